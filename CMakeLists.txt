@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.22)
+project(citymorph VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# Geometry must be exact: no fast-math, no fused multiply-add contraction that changes rounding.
+add_library(citymorph_flags INTERFACE)
+target_compile_options(citymorph_flags INTERFACE -Wall -Wextra -Wno-missing-field-initializers -fno-fast-math -ffp-contract=off)
+
+find_package(CGAL REQUIRED)
+find_package(GDAL CONFIG REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_library(GEOGRAPHICLIB_LIBRARY GeographicLib REQUIRED)
+find_path(GEOGRAPHICLIB_INCLUDE_DIR GeographicLib/TransverseMercator.hpp REQUIRED)
+
+# Where the shared real-data sets live (tests and benchmarks read them; they are never copied in).
+set(CITYMORPH_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "shared footprint datasets")
+
+add_subdirectory(core)
+add_subdirectory(repair)
+add_subdirectory(io)
+add_subdirectory(tools)
+
+enable_testing()
+add_subdirectory(tests)

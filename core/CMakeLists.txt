@@ -1,0 +1,12 @@
+add_library(citymorph_core
+  finding_codes.cpp
+  geometry_stats.cpp
+  params.cpp
+  pipeline.cpp
+  report.cpp
+  summary.cpp
+  suppress.cpp
+  command_line.cpp
+)
+target_include_directories(citymorph_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(citymorph_core PUBLIC CGAL::CGAL citymorph_flags)

@@ -1,0 +1,46 @@
+// The model every stage reads and returns: buildings in a local metric frame.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/kernel.h"
+
+namespace citymorph {
+
+// Which polygon part of which source feature a building came from.
+struct SourceRef {
+  std::string feature;  // "<layer>:<fid>", unique over all inputs
+  int part = 0;         // polygon index inside a MultiPolygon, 0 otherwise
+};
+
+struct Building {
+  int id = 0;                      // stable: assigned in reading order
+  std::vector<SourceRef> sources;  // after merges, several
+  Footprint footprint;             // local metric coordinates, outer ring CCW, holes CW
+  double height = 0;               // metres above base
+  double base = 0;                 // base elevation (0 for now)
+};
+
+// How local coordinates relate to the source data.
+//   projected = local + origin, in the metric frame described by `projected_crs`;
+//   for geographic input that frame is a transverse Mercator centred on the data.
+struct Frame {
+  std::string source_crs_wkt;   // CRS of the input as WKT; empty when the input had none
+  std::string source_crs_name;  // human-readable name
+  bool geographic = false;      // source coordinates are lon/lat degrees
+  bool crs_assumed = false;     // no CRS in the source: geographic guessed or --assume-crs
+  double unit_to_metre = 1;     // projected input whose linear unit is not the metre
+  // Transverse Mercator used for geographic input (unused otherwise).
+  double lon0 = 0, lat0 = 0;
+  double semi_major = 6378137.0, inv_flattening = 298.257223563;
+  std::string projected_crs;    // the metric frame as a PROJ string (or the source name)
+  double origin_x = 0, origin_y = 0;  // local = projected - origin
+};
+
+struct CityModel {
+  Frame frame;
+  std::vector<Building> buildings;
+};
+
+}  // namespace citymorph

@@ -1,0 +1,50 @@
+#include "core/finding_codes.h"
+
+#include <array>
+#include <stdexcept>
+
+namespace citymorph {
+namespace {
+
+using enum Severity;
+constexpr std::array kCodes = {
+    CodeInfo{Code::ring_too_few_points, "ring_too_few_points", error, "ring has fewer than 3 distinct vertices"},
+    CodeInfo{Code::ring_repeated_vertex, "ring_repeated_vertex", warning,
+             "consecutive duplicate vertices (zero-length edges); removed"},
+    CodeInfo{Code::ring_self_intersection, "ring_self_intersection", error, "edges of a ring cross or touch"},
+    CodeInfo{Code::ring_zero_area, "ring_zero_area", error, "ring vertices are collinear: no interior"},
+    CodeInfo{Code::polygon_hole_outside, "polygon_hole_outside", error, "a hole lies (partly) outside its shell"},
+    CodeInfo{Code::input_unreadable, "input_unreadable", error, "file, layer or feature cannot be read"},
+    CodeInfo{Code::input_unsupported_geometry, "input_unsupported_geometry", error,
+             "feature geometry is not a polygon or multipolygon"},
+    CodeInfo{Code::input_no_height, "input_no_height", error, "no height value for the building"},
+    CodeInfo{Code::input_bad_height, "input_bad_height", error, "height value is not a finite positive number"},
+    CodeInfo{Code::input_non_finite_coordinate, "input_non_finite_coordinate", error,
+             "a coordinate is NaN or infinite"},
+    CodeInfo{Code::input_empty_geometry, "input_empty_geometry", error, "feature has no geometry"},
+    CodeInfo{Code::input_crs_assumed, "input_crs_assumed", warning, "source has no CRS; one was assumed"},
+    CodeInfo{Code::input_height_defaulted, "input_height_defaulted", warning,
+             "no usable height; --default-height used"},
+    CodeInfo{Code::input_reader_message, "input_reader_message", warning, "the GDAL driver reported a problem"},
+};
+
+}  // namespace
+
+std::span<const CodeInfo> all_codes() { return kCodes; }
+
+const CodeInfo& code_info(Code code) {
+  for (const CodeInfo& c : kCodes)
+    if (c.code == code) return c;
+  throw std::logic_error("unknown finding code " + std::to_string(static_cast<int>(code)));
+}
+
+std::string_view severity_name(Severity s) {
+  switch (s) {
+    case error: return "error";
+    case warning: return "warning";
+    case info: return "info";
+  }
+  return "?";
+}
+
+}  // namespace citymorph

@@ -1,0 +1,43 @@
+// Stable finding codes, grouped by level: 1xx ring, 2xx polygon, 3xx partition, 4xx solid, 9xx input.
+// Numbers never change meaning; new codes get new numbers.
+#pragma once
+
+#include <span>
+#include <string_view>
+
+namespace citymorph {
+
+enum class Severity { error, warning, info };
+
+enum class Code : int {
+  // 1xx ring
+  ring_too_few_points = 101,     // fewer than 3 distinct vertices
+  ring_repeated_vertex = 102,    // consecutive duplicate vertices (zero-length edges)
+  ring_self_intersection = 103,  // edges of one ring cross or touch
+  ring_zero_area = 104,          // all vertices collinear
+  // 2xx polygon
+  polygon_hole_outside = 201,    // a hole vertex lies outside its shell
+  // 9xx input
+  input_unreadable = 901,        // file or layer cannot be opened or read
+  input_unsupported_geometry = 902,
+  input_no_height = 903,         // height attribute empty or missing
+  input_bad_height = 904,        // height attribute not a finite positive number
+  input_non_finite_coordinate = 905,
+  input_empty_geometry = 906,
+  input_crs_assumed = 907,       // no CRS in the source: one was assumed
+  input_height_defaulted = 908,  // --default-height used
+  input_reader_message = 909,    // the GDAL driver reported a problem with a feature
+};
+
+struct CodeInfo {
+  Code code;
+  std::string_view name;
+  Severity severity;
+  std::string_view description;
+};
+
+std::span<const CodeInfo> all_codes();
+const CodeInfo& code_info(Code code);
+std::string_view severity_name(Severity s);
+
+}  // namespace citymorph

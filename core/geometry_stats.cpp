@@ -1,0 +1,47 @@
+#include "core/geometry_stats.h"
+
+#include <cmath>
+
+namespace citymorph {
+namespace {
+
+std::size_t short_edges_of(const Ring& r, double limit) {
+  std::size_t n = 0;
+  const double limit2 = limit * limit;
+  for (auto e = r.edges_begin(); e != r.edges_end(); ++e)
+    if (CGAL::to_double(e->squared_length()) < limit2) ++n;
+  return n;
+}
+
+}  // namespace
+
+double footprint_area(const Footprint& f) {
+  double a = std::abs(CGAL::to_double(f.outer_boundary().area()));
+  for (const Ring& h : f.holes()) a -= std::abs(CGAL::to_double(h.area()));
+  return a;
+}
+
+std::size_t edge_count(const Footprint& f) {
+  std::size_t n = f.outer_boundary().size();
+  for (const Ring& h : f.holes()) n += h.size();
+  return n;
+}
+
+std::size_t short_edge_count(const Footprint& f, double shorter_than) {
+  std::size_t n = short_edges_of(f.outer_boundary(), shorter_than);
+  for (const Ring& h : f.holes()) n += short_edges_of(h, shorter_than);
+  return n;
+}
+
+ModelStats model_stats(const CityModel& model) {
+  ModelStats s;
+  s.buildings = model.buildings.size();
+  for (const Building& b : model.buildings) {
+    s.edges += edge_count(b.footprint);
+    s.short_edges += short_edge_count(b.footprint);
+    s.area += footprint_area(b.footprint);
+  }
+  return s;
+}
+
+}  // namespace citymorph

@@ -1,0 +1,24 @@
+// Counts the paper's tables use: buildings, edges, edges shorter than a length, area.
+#pragma once
+
+#include <cstddef>
+
+#include "core/city_model.h"
+
+namespace citymorph {
+
+inline constexpr double kShortEdge = 5.0;  // metres: the paper's "edges < 5 m"
+
+struct ModelStats {
+  std::size_t buildings = 0;
+  std::size_t edges = 0;
+  std::size_t short_edges = 0;  // shorter than kShortEdge
+  double area = 0;              // m²
+};
+
+double footprint_area(const Footprint& f);  // outer minus holes
+std::size_t edge_count(const Footprint& f);
+std::size_t short_edge_count(const Footprint& f, double shorter_than = kShortEdge);
+ModelStats model_stats(const CityModel& model);
+
+}  // namespace citymorph

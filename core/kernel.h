@@ -1,0 +1,21 @@
+// Kernel typedefs for the whole project: one place to choose them.
+#pragma once
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_2.h>
+#include <CGAL/Polygon_with_holes_2.h>
+
+namespace citymorph {
+
+// Exact predicates, double coordinates: storage and every test of geometry.
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+// Exact constructions: where new points are built (snapping, intersections).
+using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
+
+using Point = Kernel::Point_2;
+using Segment = Kernel::Segment_2;
+using Ring = CGAL::Polygon_2<Kernel>;
+using Footprint = CGAL::Polygon_with_holes_2<Kernel>;
+
+}  // namespace citymorph

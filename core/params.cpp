@@ -1,0 +1,103 @@
+#include "core/params.h"
+
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+namespace citymorph {
+namespace {
+
+const std::array kSpecs = {
+    ParamSpec{"layer", "", "read", "", "layer to read (default: the only polygon layer, or the one named like 'building')",
+              &Params::layer},
+    ParamSpec{"where", "", "read", "", "OGR SQL attribute filter, e.g. \"type='building'\"", &Params::where},
+    ParamSpec{"height-field", "", "read", "m",
+              "attribute holding the height in metres (default: a field named 'height' or 'height_m')",
+              &Params::height_field},
+    ParamSpec{"floors-field", "", "read", "", "attribute holding the number of floors, used where the height is unusable",
+              &Params::floors_field},
+    ParamSpec{"floor-height", "", "read", "m", "metres per floor for --floors-field", &Params::floor_height, 0.0, true},
+    ParamSpec{"default-height", "", "read", "m",
+              "height given to buildings without a usable one (off: such buildings are rejected)",
+              &Params::default_height, 0.0, true},
+    ParamSpec{"assume-crs", "", "read", "",
+              "CRS for inputs that carry none, e.g. EPSG:32616 (default: lon/lat if every coordinate fits)",
+              &Params::assume_crs},
+    ParamSpec{"min-area", "B_a", "suppress", "m2", "drop buildings with a footprint area below this", &Params::min_area,
+              0.0},
+    ParamSpec{"min-height", "B_h", "suppress", "m", "drop buildings lower than this", &Params::min_height, 0.0},
+    ParamSpec{"keep-low-area", "", "suppress", "m2",
+              "keep a building lower than B_h when its area is at least this (off by default)",
+              &Params::keep_low_area, 0.0},
+};
+
+std::string format_number(double v) {
+  std::ostringstream os;
+  os.precision(15);
+  os << v;
+  return os.str();
+}
+
+void check_minimum(const ParamSpec& spec, double v) {
+  if (!spec.minimum) return;
+  if (v < *spec.minimum || (spec.minimum_exclusive && v == *spec.minimum))
+    throw ParamError("--" + std::string(spec.name) + ": " + format_number(v) + " must be " +
+                     (spec.minimum_exclusive ? "greater than " : "at least ") + format_number(*spec.minimum));
+}
+
+}  // namespace
+
+std::span<const ParamSpec> param_specs() { return kSpecs; }
+
+const ParamSpec* find_param(std::string_view name) {
+  for (const ParamSpec& s : kSpecs)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+std::optional<double> parse_number(std::string_view text) {
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front()))) text.remove_prefix(1);
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.remove_suffix(1);
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  if (text.empty()) return std::nullopt;
+  double v = 0;
+  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v, std::chars_format::general);
+  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+bool is_numeric(const ParamSpec& spec) { return !std::holds_alternative<std::string Params::*>(spec.field); }
+
+void set_param(Params& params, const ParamSpec& spec, double value) {
+  if (!is_numeric(spec)) throw ParamError("--" + std::string(spec.name) + " takes text, not a number");
+  if (!std::isfinite(value)) throw ParamError("--" + std::string(spec.name) + ": not a finite number");
+  check_minimum(spec, value);
+  if (auto m = std::get_if<double Params::*>(&spec.field)) params.*(*m) = value;
+  if (auto m = std::get_if<std::optional<double> Params::*>(&spec.field)) params.*(*m) = value;
+}
+
+void set_param(Params& params, const ParamSpec& spec, std::string_view text) {
+  if (auto m = std::get_if<std::string Params::*>(&spec.field)) {
+    params.*(*m) = std::string(text);
+    return;
+  }
+  auto v = parse_number(text);
+  if (!v) throw ParamError("--" + std::string(spec.name) + ": '" + std::string(text) + "' is not a number");
+  set_param(params, spec, *v);
+}
+
+std::string param_text(const Params& params, const ParamSpec& spec) {
+  if (auto m = std::get_if<std::string Params::*>(&spec.field)) return params.*(*m);
+  auto v = param_number(params, spec);
+  return v ? format_number(*v) : "";
+}
+
+std::optional<double> param_number(const Params& params, const ParamSpec& spec) {
+  if (auto m = std::get_if<double Params::*>(&spec.field)) return params.*(*m);
+  if (auto m = std::get_if<std::optional<double> Params::*>(&spec.field)) return params.*(*m);
+  return std::nullopt;
+}
+
+}  // namespace citymorph

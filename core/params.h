@@ -1,0 +1,63 @@
+// Every user parameter, declared once. The table drives the command-line flags, --help,
+// the JSON --config file and the report.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <variant>
+
+namespace citymorph {
+
+struct Params {
+  // reading
+  std::string layer;
+  std::string where;
+  std::string height_field;
+  std::string floors_field;
+  double floor_height = 3.0;
+  std::optional<double> default_height;
+  std::string assume_crs;
+  // suppression (paper: B_a, B_h)
+  double min_area = 10.0;
+  double min_height = 5.0;
+  std::optional<double> keep_low_area;
+};
+
+struct ParamSpec {
+  std::string_view name;    // flag without the dashes, and the key in --config and the report
+  std::string_view symbol;  // the paper's symbol, empty when the paper has none
+  std::string_view group;   // the stage it belongs to
+  std::string_view unit;
+  std::string_view help;
+  std::variant<double Params::*, std::optional<double> Params::*, std::string Params::*> field;
+  std::optional<double> minimum;  // numbers below are refused
+  bool minimum_exclusive = false;
+};
+
+class ParamError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::span<const ParamSpec> param_specs();
+const ParamSpec* find_param(std::string_view name);
+
+// Sets a parameter from its text form (a flag's argument); throws ParamError naming the parameter.
+void set_param(Params& params, const ParamSpec& spec, std::string_view text);
+// Sets a numeric parameter from a number (a JSON config value).
+void set_param(Params& params, const ParamSpec& spec, double value);
+bool is_numeric(const ParamSpec& spec);
+
+// The current value as text; empty optional and empty string give "".
+std::string param_text(const Params& params, const ParamSpec& spec);
+// The value as a number, for numeric parameters that are set.
+std::optional<double> param_number(const Params& params, const ParamSpec& spec);
+
+// Strict number parsing shared by flags and attribute values: the whole text (spaces trimmed)
+// must be a finite decimal number.
+std::optional<double> parse_number(std::string_view text);
+
+}  // namespace citymorph

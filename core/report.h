@@ -1,0 +1,94 @@
+// The run's record: parameters, per-stage statistics, the fate of every source feature, findings.
+// Plain data; io/report_json writes it.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/city_model.h"
+#include "core/finding_codes.h"
+#include "core/geometry_stats.h"
+#include "core/params.h"
+
+namespace citymorph {
+
+struct Finding {
+  Code code;
+  Severity severity;                 // from the code table unless overridden
+  std::string file;                  // input file, when the finding is about input
+  std::vector<std::string> sources;  // source feature ids
+  std::vector<int> buildings;        // building ids
+  std::optional<Point> location;     // local coordinates
+  std::optional<double> measured;
+  std::optional<double> tolerance;
+  std::string message;
+};
+
+enum class FateKind { kept, merged, suppressed, rejected };
+std::string_view fate_name(FateKind k);
+
+// What happened to one polygon part of a source feature.
+struct PartFate {
+  FateKind kind = FateKind::kept;
+  std::optional<int> building;  // the output building it lives in (kept, merged)
+  std::string rule;             // suppressed: parameter name; rejected: finding code name
+  std::optional<double> value;  // the measured value the rule was applied to
+  std::optional<double> threshold;
+  std::string reason;           // one sentence for a person
+};
+
+struct SourceRecord {
+  std::string id;  // "<layer>:<fid>"
+  std::string file;
+  long long fid = 0;
+  std::vector<PartFate> parts;  // one per polygon part; a rejected feature has one
+  // kept if any part is kept or merged, else suppressed if any part is, else rejected.
+  FateKind overall() const;
+};
+
+struct InputRecord {
+  std::string path;
+  std::string layer;
+  std::string driver;
+  long long features = 0;
+  std::string crs_name;
+};
+
+struct StageRecord {
+  std::string name;
+  double seconds = 0;
+  ModelStats after;
+  std::map<std::string, double> counts;  // stage-specific counts
+};
+
+class Report {
+ public:
+  Params params;
+  std::vector<InputRecord> inputs;
+  Frame frame;
+  std::vector<StageRecord> stages;
+  std::vector<Finding> findings;
+
+  SourceRecord& add_source(std::string id, std::string file, long long fid);
+  SourceRecord& source(const std::string& id);
+  const SourceRecord& source(const std::string& id) const;
+  const std::vector<SourceRecord>& sources() const { return sources_; }
+  PartFate& fate(const SourceRef& ref);
+
+  // Records a finding that rejects a whole source feature, or the polygon parts a building holds.
+  void reject_feature(const std::string& source_id, Finding finding);
+  void reject_parts(const std::vector<SourceRef>& refs, Finding finding);
+  // Records a finding with the severity of its code.
+  Finding& add(Code code, std::string message);
+
+  std::size_t count(FateKind kind) const;
+  std::size_t error_count() const;
+
+ private:
+  std::vector<SourceRecord> sources_;
+  std::map<std::string, std::size_t> index_;
+};
+
+}  // namespace citymorph

@@ -1,0 +1,77 @@
+#include "io/frame.h"
+
+#include <GeographicLib/TransverseMercator.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace citymorph::io {
+
+void Bounds::add(double x, double y) {
+  min_x = std::min(min_x, x);
+  min_y = std::min(min_y, y);
+  max_x = std::max(max_x, x);
+  max_y = std::max(max_y, y);
+}
+
+Frame geographic_frame(const Bounds& lonlat, double semi_major, double inv_flattening) {
+  Frame f;
+  f.geographic = true;
+  f.semi_major = semi_major;
+  f.inv_flattening = inv_flattening;
+  // Centre rounded to 1e-6 degrees so the frame is easy to quote and reproduce.
+  auto round6 = [](double v) { return std::round(v * 1e6) / 1e6; };
+  f.lon0 = round6((lonlat.min_x + lonlat.max_x) / 2);
+  f.lat0 = round6((lonlat.min_y + lonlat.max_y) / 2);
+  GeographicLib::TransverseMercator tm(semi_major, 1 / inv_flattening, 1.0);
+  double x0, y0;
+  tm.Forward(f.lon0, f.lat0, f.lon0, x0, y0);
+  f.origin_x = x0;  // 0 on the central meridian
+  f.origin_y = y0;
+  std::ostringstream os;
+  os.precision(12);
+  os << "+proj=tmerc +lat_0=0 +lon_0=" << f.lon0 << " +k=1 +x_0=0 +y_0=0 +a=" << semi_major
+     << " +rf=" << inv_flattening << " +units=m +no_defs";
+  f.projected_crs = os.str();
+  return f;
+}
+
+Frame projected_frame(const Bounds& xy, double unit_to_metre) {
+  Frame f;
+  f.unit_to_metre = unit_to_metre;
+  f.origin_x = std::round((xy.min_x + xy.max_x) / 2 * unit_to_metre);
+  f.origin_y = std::round((xy.min_y + xy.max_y) / 2 * unit_to_metre);
+  return f;
+}
+
+FrameTransform::FrameTransform(const Frame& frame) : frame_(frame) {
+  if (frame_.geographic)
+    tm_ = std::make_unique<GeographicLib::TransverseMercator>(frame_.semi_major, 1 / frame_.inv_flattening, 1.0);
+}
+
+FrameTransform::~FrameTransform() = default;
+
+Point FrameTransform::to_local(double x, double y) const {
+  if (tm_) {
+    double px, py;
+    tm_->Forward(frame_.lon0, y, x, px, py);
+    return Point(px - frame_.origin_x, py - frame_.origin_y);
+  }
+  return Point(x * frame_.unit_to_metre - frame_.origin_x, y * frame_.unit_to_metre - frame_.origin_y);
+}
+
+void FrameTransform::to_source(const Point& p, double& x, double& y) const {
+  const double px = p.x() + frame_.origin_x, py = p.y() + frame_.origin_y;
+  if (tm_) {
+    double lat, lon;
+    tm_->Reverse(frame_.lon0, px, py, lat, lon);
+    x = lon;
+    y = lat;
+    return;
+  }
+  x = px / frame_.unit_to_metre;
+  y = py / frame_.unit_to_metre;
+}
+
+}  // namespace citymorph::io

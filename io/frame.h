@@ -1,0 +1,41 @@
+// The local metric frame: projection of geographic input (GeographicLib) and the origin shift.
+#pragma once
+
+#include <memory>
+
+#include "core/city_model.h"
+
+namespace GeographicLib {
+class TransverseMercator;
+}
+
+namespace citymorph::io {
+
+struct Bounds {
+  double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
+  void add(double x, double y);
+  bool empty() const { return min_x > max_x; }
+};
+
+// Geographic input: a transverse Mercator (scale 1) centred on the bounds, origin at the centre.
+Frame geographic_frame(const Bounds& lonlat, double semi_major, double inv_flattening);
+// Projected input: coordinates stay in metres (scaled by unit_to_metre), origin at the rounded centre.
+Frame projected_frame(const Bounds& xy, double unit_to_metre);
+
+// Converts between source coordinates (lon/lat degrees or projected units) and local metres.
+class FrameTransform {
+ public:
+  explicit FrameTransform(const Frame& frame);
+  ~FrameTransform();
+  FrameTransform(const FrameTransform&) = delete;
+  FrameTransform& operator=(const FrameTransform&) = delete;
+
+  Point to_local(double x, double y) const;
+  void to_source(const Point& p, double& x, double& y) const;
+
+ private:
+  Frame frame_;
+  std::unique_ptr<GeographicLib::TransverseMercator> tm_;
+};
+
+}  // namespace citymorph::io

@@ -1,0 +1,25 @@
+// The JSON forms of the report and of the --config file.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/report.h"
+
+namespace citymorph::io {
+
+struct RunInfo {
+  std::string command;               // "convert", "info"
+  std::vector<std::string> outputs;  // files written
+  double seconds = 0;                // wall time of the whole run
+};
+
+// Writes the report as JSON; throws std::runtime_error naming the file on failure.
+void write_report(const Report& report, const RunInfo& run, const std::string& path);
+std::string report_json(const Report& report, const RunInfo& run);
+
+// Reads a JSON object of parameter names to values into `params`. Every problem (unknown key,
+// wrong type, bad value) is collected; throws ParamError listing them all.
+void read_config(const std::string& path, Params& params);
+
+}  // namespace citymorph::io

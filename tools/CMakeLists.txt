@@ -1,0 +1,16 @@
+add_executable(citymorph citymorph.cpp)
+target_link_libraries(citymorph PRIVATE citymorph_io citymorph_repair citymorph_core)
+set_target_properties(citymorph PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+add_executable(citymorph-sample make_sample.cpp)
+target_link_libraries(citymorph-sample PRIVATE citymorph_io)
+set_target_properties(citymorph-sample PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The embedded sample district, generated at build time (it is deterministic, so never committed).
+set(SAMPLE_SHP ${CMAKE_BINARY_DIR}/sample/district.shp)
+add_custom_command(OUTPUT ${SAMPLE_SHP}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/sample
+  COMMAND citymorph-sample ${SAMPLE_SHP}
+  DEPENDS citymorph-sample
+  COMMENT "Generating the sample district")
+add_custom_target(sample ALL DEPENDS ${SAMPLE_SHP})

@@ -1,0 +1,136 @@
+// citymorph: the command-line tool. Parses the command, runs the stages, writes the outputs.
+#include <chrono>
+#include <map>
+#include <cstdio>
+#include <iostream>
+
+#include "core/command_line.h"
+#include "core/suppress.h"
+#include "core/summary.h"
+#include "io/footprint_writer.h"
+#include "io/ogr_reader.h"
+#include "io/report_json.h"
+#include "repair/check_footprints.h"
+
+using namespace citymorph;
+
+namespace {
+
+void print_findings(const Report& report, std::size_t max_listed) {
+  std::map<int, std::size_t> by_code;
+  for (const Finding& f : report.findings) ++by_code[static_cast<int>(f.code)];
+  for (auto [code, n] : by_code) {
+    const CodeInfo& info = code_info(static_cast<Code>(code));
+    std::printf("  %d %-28s %-7s %zu\n", code, std::string(info.name).c_str(),
+                std::string(severity_name(info.severity)).c_str(), n);
+  }
+  std::size_t listed = 0;
+  for (const Finding& f : report.findings) {
+    if (f.severity != Severity::error || listed++ >= max_listed) continue;
+    std::string who;
+    for (const std::string& s : f.sources) who += (who.empty() ? "" : ",") + s;
+    std::printf("  error %d %s: %s\n", static_cast<int>(f.code), who.c_str(), f.message.c_str());
+  }
+  if (listed > max_listed) std::printf("  ... %zu more errors (see --report)\n", listed - max_listed);
+}
+
+void print_stages(const Report& report) {
+  std::printf("%-10s %10s %10s %12s %9s\n", "stage", "buildings", "edges", "edges<5m", "seconds");
+  for (const StageRecord& s : report.stages)
+    std::printf("%-10s %10zu %10zu %12zu %9.3f\n", s.name.c_str(), s.after.buildings, s.after.edges,
+                s.after.short_edges, s.seconds);
+}
+
+void write_report_if_asked(const CommandLine& cl, const Report& report, io::RunInfo run,
+                           std::chrono::steady_clock::time_point start) {
+  if (cl.report_path.empty()) return;
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  io::write_report(report, run, cl.report_path);
+}
+
+int info(const CommandLine& cl, const Params& params, Report& report) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::unique_ptr<Stage>> stages;
+  stages.push_back(std::make_unique<io::ReadStage>(cl.inputs, params, io::HeightPolicy::optional));
+  stages.push_back(std::make_unique<repair::CheckStage>(repair::OnInvalid::report));
+  CityModel model;
+  run_pipeline(stages, model, report);
+  for (const InputSummary& s : summarize_inputs(model, report)) {
+    std::printf("%s\n  features %zu, polygons %zu, holes %zu, edges %zu, edges < 5 m %zu, area %.1f m2\n",
+                s.file.c_str(), s.features, s.polygons, s.holes, s.edges, s.short_edges, s.area);
+    std::printf("  local bbox [%.2f %.2f, %.2f %.2f] m\n", s.min_x, s.min_y, s.max_x, s.max_y);
+    if (s.with_height)
+      std::printf("  height on %zu polygons: min %.2f, median %.2f, max %.2f m\n", s.with_height, s.height_min,
+                  s.height_median, s.height_max);
+    else
+      std::printf("  no usable heights\n");
+  }
+  const Frame& f = report.frame;
+  std::printf("CRS: %s%s%s\n", f.source_crs_name.c_str(), f.geographic ? " (geographic)" : "",
+              f.crs_assumed ? " (assumed)" : "");
+  std::printf("local frame: %s, origin offset (%.3f, %.3f)\n", f.projected_crs.c_str(), f.origin_x, f.origin_y);
+  std::printf("findings:\n");
+  print_findings(report, 20);
+  write_report_if_asked(cl, report, {"info", {}, 0}, start);
+  return exit_ok;
+}
+
+int convert(const CommandLine& cl, const Params& params, Report& report) {
+  const auto start = std::chrono::steady_clock::now();
+  if (cl.outputs.empty()) throw ParamError("convert needs at least one -o OUT");
+  for (const std::string& out : cl.outputs)
+    if (!io::is_footprint_output(out)) throw ParamError(out + ": unknown output format (use .geojson, .shp or .gpkg)");
+
+  std::vector<std::unique_ptr<Stage>> stages;
+  stages.push_back(std::make_unique<io::ReadStage>(cl.inputs, params));
+  stages.push_back(std::make_unique<repair::CheckStage>(repair::OnInvalid::reject));
+  stages.push_back(std::make_unique<SuppressStage>(params));
+  CityModel model;
+  run_pipeline(stages, model, report);
+  print_stages(report);
+  std::printf("source features %zu: kept %zu, suppressed %zu, rejected %zu\n", report.sources().size(),
+              report.count(FateKind::kept), report.count(FateKind::suppressed), report.count(FateKind::rejected));
+  if (!report.findings.empty()) {
+    std::printf("findings:\n");
+    print_findings(report, 10);
+  }
+  if (model.buildings.empty()) {
+    write_report_if_asked(cl, report, {"convert", {}, 0}, start);
+    std::fprintf(stderr, "citymorph: no building left to write (all rejected or suppressed)\n");
+    return exit_input;
+  }
+  for (const std::string& out : cl.outputs) {
+    io::write_footprints(model, out);
+    std::printf("wrote %s (%zu buildings)\n", out.c_str(), model.buildings.size());
+  }
+  write_report_if_asked(cl, report, {"convert", cl.outputs, 0}, start);
+  if (!cl.report_path.empty()) std::printf("wrote %s\n", cl.report_path.c_str());
+  return exit_ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const CommandLine cl = parse_command_line(argc, argv);
+    if (cl.command == "version") return std::puts("citymorph 0.1.0"), exit_ok;
+    if (cl.command == "help" || cl.help) return std::fputs(usage(cl.command).c_str(), stdout), exit_ok;
+    if (cl.inputs.empty()) throw ParamError(cl.command + " needs at least one input file");
+    Report report;
+    if (!cl.config_path.empty()) io::read_config(cl.config_path, report.params);
+    apply_settings(cl, report.params);
+    return cl.command == "info" ? info(cl, report.params, report) : convert(cl, report.params, report);
+  } catch (const ParamError& e) {
+    std::fprintf(stderr, "citymorph: %s\n", e.what());
+    return exit_usage;
+  } catch (const io::InputError& e) {
+    std::fprintf(stderr, "citymorph: input error: %s\n", e.what());
+    return exit_input;
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "citymorph: %s\n", e.what());
+    return exit_output;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "citymorph: internal error: %s\n", e.what());
+    return exit_internal;
+  }
+}
