@@ -1,5 +1,7 @@
 #include "core/command_line.h"
 
+#include <algorithm>
+#include <cctype>
 #include <sstream>
 
 namespace citymorph {
@@ -99,7 +101,9 @@ std::string usage(const std::string& command) {
         group = spec.group;
         os << "\n" << group << ":\n";
       }
-      std::string flag = "  --" + std::string(spec.name) + (spec.unit.empty() ? " TEXT" : " " + std::string(spec.unit));
+      std::string placeholder = is_numeric(spec) ? std::string(spec.unit) : "TEXT";
+      std::transform(placeholder.begin(), placeholder.end(), placeholder.begin(), ::toupper);
+      std::string flag = "  --" + std::string(spec.name) + " " + placeholder;
       os << flag << std::string(flag.size() < 25 ? 25 - flag.size() : 1, ' ') << spec.help;
       std::string def = param_text(defaults, spec);
       if (!spec.symbol.empty() || !def.empty()) {

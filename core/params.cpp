@@ -13,7 +13,7 @@ const std::array kSpecs = {
     ParamSpec{"layer", "", "read", "", "layer to read (default: the only polygon layer, or the one named like 'building')",
               &Params::layer},
     ParamSpec{"where", "", "read", "", "OGR SQL attribute filter, e.g. \"type='building'\"", &Params::where},
-    ParamSpec{"height-field", "", "read", "m",
+    ParamSpec{"height-field", "", "read", "",
               "attribute holding the height in metres (default: a field named 'height' or 'height_m')",
               &Params::height_field},
     ParamSpec{"floors-field", "", "read", "", "attribute holding the number of floors, used where the height is unusable",

@@ -44,14 +44,21 @@ std::string lower(std::string s) {
   return s;
 }
 
-bool is_polygonal(OGRwkbGeometryType t) {
+// A layer declared as polygons.
+bool is_polygon_layer(OGRwkbGeometryType t) {
   switch (wkbFlatten(t)) {
     case wkbPolygon: case wkbMultiPolygon: case wkbCurvePolygon: case wkbMultiSurface:
-    case wkbUnknown: case wkbGeometryCollection: case wkbPolyhedralSurface: case wkbTIN:
+    case wkbPolyhedralSurface: case wkbTIN:
       return true;
     default:
       return false;
   }
+}
+
+// A layer whose features may be polygons (mixed layers are checked feature by feature).
+bool may_hold_polygons(OGRwkbGeometryType t) {
+  const auto flat = wkbFlatten(t);
+  return is_polygon_layer(t) || flat == wkbUnknown || flat == wkbGeometryCollection;
 }
 
 // A shapefile needs its index (.shx) and attribute table (.dbf) beside it.
@@ -74,7 +81,7 @@ OGRLayer* choose_layer(GDALDataset& ds, const std::string& path, const std::stri
   for (OGRLayer* l : ds.GetLayers()) {
     names << (names.tellp() > 0 ? ", " : "") << l->GetName() << " (" << OGRGeometryTypeToName(l->GetGeomType())
           << ")";
-    if (is_polygonal(l->GetGeomType())) {
+    if (is_polygon_layer(l->GetGeomType())) {
       polygonal.push_back(l);
       if (lower(l->GetName()).find("building") != std::string::npos) buildings.push_back(l);
     }
@@ -245,7 +252,7 @@ RawInput read_input(const std::string& path, const Params& params, Report& repor
     throw InputError(path, "cannot be opened as vector data" + (why.empty() ? "" : ": " + why));
   }
   OGRLayer* layer = choose_layer(*ds, path, params.layer);
-  if (!is_polygonal(layer->GetGeomType()))
+  if (!may_hold_polygons(layer->GetGeomType()))
     throw InputError(path, std::string("layer '") + layer->GetName() + "' holds " +
                                OGRGeometryTypeToName(layer->GetGeomType()) +
                                " geometries; building footprints must be polygons");
@@ -269,6 +276,8 @@ RawInput read_input(const std::string& path, const Params& params, Report& repor
   for (int n = 2; layer_names.count(prefix); ++n) prefix = std::string(layer->GetName()) + "#" + std::to_string(n);
   layer_names.insert(prefix);
 
+  const bool has_height_field = fields.height >= 0 || fields.floors >= 0;
+  long long defaulted = 0;
   messages.take();
   layer->ResetReading();
   long long count = 0;
@@ -280,8 +289,10 @@ RawInput read_input(const std::string& path, const Params& params, Report& repor
     GeometryResult g = read_geometry(f->GetGeometryRef());
     const std::string driver_said = messages.take();
     if (g.error) {
-      report.reject_feature(raw.id, input_finding(*g.error, path,
-                                                  g.reason + (driver_said.empty() ? "" : " (" + driver_said + ")")));
+      // A geometry the driver failed to read is unreadable, not empty.
+      const Code code = *g.error == Code::input_empty_geometry && !driver_said.empty() ? Code::input_unreadable : *g.error;
+      const std::string why = code == Code::input_unreadable ? "geometry cannot be read" : g.reason;
+      report.reject_feature(raw.id, input_finding(code, path, why + (driver_said.empty() ? "" : ": " + driver_said)));
       continue;
     }
     if (!driver_said.empty()) {
@@ -294,10 +305,14 @@ RawInput read_input(const std::string& path, const Params& params, Report& repor
       raw.height = *h.metres;
     } else if (params.default_height) {
       raw.height = *params.default_height;
-      Finding& w = report.add(Code::input_height_defaulted, h.reason + "; --default-height used");
-      w.file = path;
-      w.sources = {raw.id};
-      w.measured = raw.height;
+      if (has_height_field) {  // without any height field, one finding for the file says it all
+        Finding& w = report.add(Code::input_height_defaulted, h.reason + "; --default-height used");
+        w.file = path;
+        w.sources = {raw.id};
+        w.measured = raw.height;
+      } else {
+        ++defaulted;
+      }
     } else if (heights == HeightPolicy::required) {
       report.reject_feature(raw.id, input_finding(h.code, path, h.reason));
       continue;
@@ -313,6 +328,12 @@ RawInput read_input(const std::string& path, const Params& params, Report& repor
     throw InputError(path, std::string("layer '") + layer->GetName() + "' has no features" +
                                (params.where.empty() ? "" : " matching --where \"" + params.where + "\""));
 
+  if (defaulted) {
+    Finding& w = report.add(Code::input_height_defaulted,
+                            "no height field; --default-height used for all " + std::to_string(defaulted) + " features");
+    w.file = path;
+    w.measured = *params.default_height;
+  }
   report.inputs.push_back(InputRecord{path, layer->GetName(), ds->GetDriver()->GetDescription(), count,
                                       in.srs ? in.srs->GetName() : ""});
   return in;

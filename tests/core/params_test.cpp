@@ -1,0 +1,57 @@
+#include "core/params.h"
+
+#include <gtest/gtest.h>
+
+namespace citymorph {
+namespace {
+
+TEST(Params, DefaultsAreThePapers) {
+  Params p;
+  EXPECT_EQ(p.min_area, 10.0);   // B_a
+  EXPECT_EQ(p.min_height, 5.0);  // B_h
+  EXPECT_FALSE(p.keep_low_area);
+  EXPECT_FALSE(p.default_height);
+  EXPECT_EQ(find_param("min-area")->symbol, "B_a");
+  EXPECT_EQ(find_param("min-height")->symbol, "B_h");
+}
+
+TEST(Params, EveryNameIsUnique) {
+  for (const ParamSpec& a : param_specs())
+    for (const ParamSpec& b : param_specs())
+      if (&a != &b) EXPECT_NE(a.name, b.name);
+}
+
+TEST(Params, SetFromTextParsesAndChecks) {
+  Params p;
+  set_param(p, *find_param("min-area"), "25.5");
+  EXPECT_EQ(p.min_area, 25.5);
+  set_param(p, *find_param("keep-low-area"), "400");
+  EXPECT_EQ(p.keep_low_area, 400.0);
+  set_param(p, *find_param("height-field"), "height_m");
+  EXPECT_EQ(p.height_field, "height_m");
+  EXPECT_THROW(set_param(p, *find_param("min-area"), "ten"), ParamError);
+  EXPECT_THROW(set_param(p, *find_param("min-area"), "-1"), ParamError);
+  EXPECT_THROW(set_param(p, *find_param("floor-height"), "0"), ParamError);  // must be > 0
+  EXPECT_THROW(set_param(p, *find_param("default-height"), "nan"), ParamError);
+  EXPECT_EQ(p.min_area, 25.5);  // a refused value changes nothing
+}
+
+TEST(Params, TextRoundTrip) {
+  Params p;
+  EXPECT_EQ(param_text(p, *find_param("min-area")), "10");
+  EXPECT_EQ(param_text(p, *find_param("keep-low-area")), "");
+  EXPECT_EQ(param_number(p, *find_param("keep-low-area")), std::nullopt);
+}
+
+TEST(ParseNumber, IsStrict) {
+  EXPECT_EQ(parse_number("12.5"), 12.5);
+  EXPECT_EQ(parse_number(" 7 "), 7.0);
+  EXPECT_EQ(parse_number("+3"), 3.0);
+  EXPECT_EQ(parse_number("-4"), -4.0);
+  EXPECT_EQ(parse_number("1e2"), 100.0);
+  for (const char* bad : {"", " ", "1i", "brick", "1`", "12 m", "nan", "inf", "-inf", "1,5", "0x10", "3..5"})
+    EXPECT_EQ(parse_number(bad), std::nullopt) << "'" << bad << "'";
+}
+
+}  // namespace
+}  // namespace citymorph

@@ -1,0 +1,73 @@
+#include "repair/check_footprints.h"
+
+#include <gtest/gtest.h>
+
+namespace citymorph::repair {
+namespace {
+
+Ring ring(std::initializer_list<std::pair<double, double>> pts) {
+  Ring r;
+  for (auto [x, y] : pts) r.push_back(Point(x, y));
+  return r;
+}
+
+std::vector<Code> codes(const Footprint& f) {
+  std::vector<Code> out;
+  for (const Problem& p : check_footprint(f)) out.push_back(p.code);
+  return out;
+}
+
+TEST(CheckFootprint, ValidSquareAndCourtyard) {
+  Footprint sq(ring({{0, 0}, {10, 0}, {10, 10}, {0, 10}}));
+  EXPECT_TRUE(codes(sq).empty());
+  sq.add_hole(ring({{2, 2}, {2, 8}, {8, 8}, {8, 2}}));
+  EXPECT_TRUE(codes(sq).empty());
+}
+
+TEST(CheckFootprint, RingLevelCodes) {
+  EXPECT_EQ(codes(Footprint(ring({{0, 0}, {10, 0}}))), std::vector<Code>{Code::ring_too_few_points});
+  EXPECT_EQ(codes(Footprint(ring({{0, 0}, {5, 0}, {10, 0}}))), std::vector<Code>{Code::ring_zero_area});
+  const auto bowtie = check_footprint(Footprint(ring({{0, 0}, {10, 10}, {10, 0}, {0, 10}})));
+  ASSERT_EQ(bowtie.size(), 1u);
+  EXPECT_EQ(bowtie[0].code, Code::ring_self_intersection);
+  ASSERT_TRUE(bowtie[0].location);
+  EXPECT_EQ(*bowtie[0].location, Point(5, 5));
+  // Touching itself at a vertex is not simple either.
+  EXPECT_EQ(codes(Footprint(ring({{0, 0}, {10, 0}, {5, 5}, {10, 10}, {0, 10}, {5, 5}}))),
+            std::vector<Code>{Code::ring_self_intersection});
+}
+
+TEST(CheckFootprint, PolygonChecksRunOnlyOnValidRings) {
+  Footprint f(ring({{0, 0}, {10, 0}, {10, 10}, {0, 10}}));
+  f.add_hole(ring({{20, 20}, {20, 25}, {25, 25}, {25, 20}}));
+  EXPECT_EQ(codes(f), std::vector<Code>{Code::polygon_hole_outside});
+  Footprint g(ring({{0, 0}, {10, 10}, {10, 0}, {0, 10}}));
+  g.add_hole(ring({{20, 20}, {20, 25}, {25, 25}, {25, 20}}));
+  EXPECT_EQ(codes(g), std::vector<Code>{Code::ring_self_intersection});  // bottom-up: stops at the ring
+}
+
+TEST(CheckFootprints, RemovesRepeatedVerticesAndRejectsInvalid) {
+  CityModel m;
+  Report r;
+  for (int i = 0; i < 3; ++i) r.add_source("s:" + std::to_string(i), "t", i).parts.resize(1);
+  Building ok;
+  ok.id = 1;
+  ok.sources = {{"s:0", 0}};
+  ok.footprint = Footprint(ring({{0, 0}, {10, 0}, {10, 0}, {10, 10}, {0, 10}, {0, 0}}));
+  Building bad = ok;
+  bad.id = 2;
+  bad.sources = {{"s:1", 0}};
+  bad.footprint = Footprint(ring({{0, 0}, {10, 10}, {10, 0}, {0, 10}}));
+  m.buildings = {ok, bad};
+  check_footprints(m, r, OnInvalid::reject);
+  ASSERT_EQ(m.buildings.size(), 1u);
+  EXPECT_EQ(m.buildings[0].footprint.outer_boundary().size(), 4u);
+  EXPECT_EQ(r.source("s:1").overall(), FateKind::rejected);
+  EXPECT_EQ(r.source("s:1").parts[0].rule, "ring_self_intersection");
+  ASSERT_EQ(r.findings.size(), 2u);
+  EXPECT_EQ(r.findings[0].code, Code::ring_repeated_vertex);
+  EXPECT_EQ(*r.findings[0].measured, 2.0);
+}
+
+}  // namespace
+}  // namespace citymorph::repair

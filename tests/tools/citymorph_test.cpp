@@ -1,0 +1,114 @@
+// The command-line tool end to end: exit codes, outputs, and the report's accounting.
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/test_support.h"
+
+namespace citymorph {
+namespace {
+
+using test::run_citymorph;
+
+nlohmann::json read_json(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+TEST(Cli, ConvertsTheSample) {
+  const auto dir = test::scratch_dir();
+  const auto r = run_citymorph(std::string("convert ") + CITYMORPH_SAMPLE + " -o " + (dir / "d.geojson").string() +
+                               " -o " + (dir / "d.gpkg").string() + " --report " + (dir / "r.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "d.geojson"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "d.gpkg"));
+  const auto j = read_json(dir / "r.json");
+  EXPECT_EQ(j["command"], "convert");
+  EXPECT_EQ(j["stages"].size(), 3u);
+  // The sample's sheds are too small, the warehouse too low, one building has no height.
+  EXPECT_EQ(j["counts"]["rejected"], 1);
+  EXPECT_GE(j["counts"]["suppressed"].get<int>(), 4);
+}
+
+TEST(Cli, KeepLowAreaKeepsTheWarehouse) {
+  const auto dir = test::scratch_dir();
+  const std::string base = std::string("convert ") + CITYMORPH_SAMPLE + " -o " + (dir / "d.geojson").string();
+  ASSERT_EQ(run_citymorph(base + " --report " + (dir / "a.json").string()).exit_code, 0);
+  ASSERT_EQ(run_citymorph(base + " --keep-low-area 1000 --report " + (dir / "b.json").string()).exit_code, 0);
+  EXPECT_EQ(read_json(dir / "b.json")["counts"]["kept"].get<int>(),
+            read_json(dir / "a.json")["counts"]["kept"].get<int>() + 1);
+}
+
+TEST(Cli, NycSuppressionAccountsForEveryBuilding) {
+  const auto dir = test::scratch_dir();
+  const auto r = run_citymorph("convert " + test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp") +
+                               " --height-field height_m -o " + (dir / "nyc.geojson").string() + " --report " +
+                               (dir / "r.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = read_json(dir / "r.json");
+  const auto& c = j["counts"];
+  EXPECT_EQ(c["source_features"], 1520);
+  EXPECT_EQ(c["kept"].get<int>() + c["suppressed"].get<int>() + c["rejected"].get<int>(), 1520);
+  EXPECT_EQ(c["rejected"], 11);  // height_m is missing on 11 of the 1,520 (SOURCE.txt: present on 1,509)
+  int suppressed = 0, by_area = 0, by_height = 0;
+  for (const auto& s : j["sources"]) {
+    if (s["fate"] != "suppressed") continue;
+    ++suppressed;
+    for (const auto& p : s["parts"]) {
+      ASSERT_TRUE(p.contains("rule") && p.contains("value") && p.contains("threshold")) << s.dump();
+      if (p["rule"] == "min-area") {
+        ++by_area;
+        EXPECT_LT(p["value"].get<double>(), 10.0);
+      } else {
+        EXPECT_EQ(p["rule"], "min-height");
+        EXPECT_LT(p["value"].get<double>(), 5.0);
+        ++by_height;
+      }
+    }
+  }
+  EXPECT_EQ(suppressed, c["suppressed"].get<int>());
+  EXPECT_GT(by_height, 0);
+  std::printf("nyc-osm suppression: %d suppressed (%d by area, %d by height), %d kept, %d rejected\n", suppressed,
+              by_area, by_height, c["kept"].get<int>(), c["rejected"].get<int>());
+  // The written file has exactly the kept buildings.
+  EXPECT_EQ(j["stages"].back()["after"]["buildings"].get<int>(), c["kept"].get<int>());
+}
+
+TEST(Cli, ExitCodes) {
+  EXPECT_EQ(run_citymorph("--help").exit_code, 0);
+  EXPECT_EQ(run_citymorph("convert --help").exit_code, 0);
+  EXPECT_EQ(run_citymorph("frobnicate x").exit_code, 2);
+  EXPECT_EQ(run_citymorph(std::string("convert ") + CITYMORPH_SAMPLE + " -o x.dxf").exit_code, 2);
+  EXPECT_EQ(run_citymorph(std::string("convert ") + CITYMORPH_SAMPLE + " -o x.geojson --min-area ten").exit_code, 2);
+  EXPECT_EQ(run_citymorph(std::string("convert ") + CITYMORPH_SAMPLE).exit_code, 2);  // no output
+  const auto missing = run_citymorph("convert /nonexistent.shp -o x.geojson");
+  EXPECT_EQ(missing.exit_code, 3);
+  EXPECT_NE(missing.output.find("/nonexistent.shp"), std::string::npos);
+  EXPECT_EQ(run_citymorph(std::string("convert ") + CITYMORPH_SAMPLE + " -o /nonexistent-dir/x.geojson").exit_code, 4);
+}
+
+TEST(Cli, ConfigFileAndFlagsOverrideIt) {
+  const auto dir = test::scratch_dir();
+  std::ofstream(dir / "c.json") << R"({"min-area": 1000, "min-height": 1})";
+  const std::string base = std::string("convert ") + CITYMORPH_SAMPLE + " -o " + (dir / "d.geojson").string() +
+                           " --config " + (dir / "c.json").string();
+  ASSERT_EQ(run_citymorph(base + " --report " + (dir / "a.json").string()).exit_code, 0);
+  EXPECT_EQ(read_json(dir / "a.json")["parameters"]["min-area"]["value"], 1000.0);
+  ASSERT_EQ(run_citymorph(base + " --min-area 20 --report " + (dir / "b.json").string()).exit_code, 0);
+  EXPECT_EQ(read_json(dir / "b.json")["parameters"]["min-area"]["value"], 20.0);
+  std::ofstream(dir / "bad.json") << R"({"min_area": 3})";
+  const auto bad = run_citymorph(std::string("convert ") + CITYMORPH_SAMPLE + " -o x.geojson --config " +
+                                 (dir / "bad.json").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("unknown parameter 'min_area'"), std::string::npos) << bad.output;
+}
+
+TEST(Cli, InfoOnLowerManhattan) {
+  const auto r = run_citymorph("info " + test::shared_data("nyc-lower-manhattan/buildings.shp") +
+                               " --where \"type='building'\"");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("features 645,"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(geographic)"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace citymorph
