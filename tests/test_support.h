@@ -9,8 +9,11 @@
 
 namespace citymorph::test {
 
+// A file of the real datasets beside the repository (../shared/data); a missing one fails the test.
 inline std::string shared_data(const std::string& relative) {
-  return std::string(CITYMORPH_SHARED_DATA) + "/" + relative;
+  const std::string path = std::string(CITYMORPH_SHARED_DATA) + "/" + relative;
+  if (!std::filesystem::exists(path)) ADD_FAILURE() << "missing shared dataset " << path;
+  return path;
 }
 
 // A fresh, empty folder for one test's files.
