@@ -15,12 +15,16 @@ namespace citymorph::io {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kNyc = test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings");
+// The nyc shapefile without its extension.
+std::string nyc() {
+  const std::string shp = test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp");
+  return shp.substr(0, shp.size() - 4);
+}
 
 // Copies the nyc shapefile into `dir` with the given sidecar extensions; returns the .shp path.
 std::string copy_nyc(const fs::path& dir, std::initializer_list<const char*> extensions) {
   for (const char* ext : extensions) {
-    fs::copy_file(kNyc + ext, dir / (std::string("nyc") + ext));
+    fs::copy_file(nyc() + ext, dir / (std::string("nyc") + ext));
     fs::permissions(dir / (std::string("nyc") + ext), fs::perms::owner_write, fs::perm_options::add);
   }
   return (dir / "nyc.shp").string();
@@ -114,14 +118,14 @@ TEST(BadInput, EmptyLayerAndEmptySelection) {
 
   Params p;
   p.where = "osm_id = 'none'";
-  const std::string none = input_error(kNyc + ".shp", p);
+  const std::string none = input_error(nyc() + ".shp", p);
   EXPECT_NE(none.find("has no features matching --where"), std::string::npos) << none;
 }
 
 TEST(BadInput, AbsentHeightFieldNamesTheFields) {
   Params p;
   p.height_field = "hoehe";
-  const std::string msg = input_error(kNyc + ".shp", p);
+  const std::string msg = input_error(nyc() + ".shp", p);
   EXPECT_NE(msg.find("no field 'hoehe'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("height_m"), std::string::npos) << msg;  // lists what is there
 }
