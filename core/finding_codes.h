@@ -15,8 +15,18 @@ enum class Code : int {
   ring_repeated_vertex = 102,    // consecutive duplicate vertices (zero-length edges)
   ring_self_intersection = 103,  // edges of one ring cross or touch
   ring_zero_area = 104,          // all vertices collinear
+  ring_spike = 105,              // the ring goes out and straight back along itself
   // 2xx polygon
-  polygon_hole_outside = 201,    // a hole vertex lies outside its shell
+  polygon_hole_outside = 201,    // a hole lies (partly) outside its shell
+  polygon_nested_holes = 202,    // a hole lies inside, or overlaps, another hole
+  polygon_rings_cross = 203,     // two rings cross or share a segment
+  polygon_disconnected_interior = 204,  // rings touch so that the interior falls apart
+  // 3xx partition between buildings
+  partition_overlap = 301,       // the interiors of two buildings overlap
+  partition_narrow_gap = 302,    // two buildings closer than T_gap without touching
+  partition_t_joint = 303,       // a vertex of one building on an edge of another that has no vertex there
+  partition_corner_contact = 304,  // two buildings touch at points only (non-manifold in 3D)
+  partition_duplicate = 305,     // two buildings with the same footprint
   // 9xx input
   input_unreadable = 901,        // file or layer cannot be opened or read
   input_unsupported_geometry = 902,

@@ -1,34 +1,17 @@
-// Ring and polygon validity of each footprint (codes 1xx, 2xx), checked bottom-up: polygon-level
-// checks run only on footprints whose rings are all valid.
+// The check stage: removes repeated vertices and validates every footprint as read.
 #pragma once
 
-#include <optional>
-#include <string>
-#include <vector>
-
 #include "core/pipeline.h"
+#include "repair/validate_footprint.h"
 
 namespace citymorph::repair {
 
-struct Problem {
-  Code code;
-  std::optional<Point> location;
-  std::optional<double> measured;
-  std::string message;
-};
-
-// Removes consecutive duplicate vertices from every ring; returns how many were removed.
-std::size_t remove_repeated_vertices(Footprint& footprint);
-
-// The problems of one footprint with its repeated vertices already removed; empty when valid.
-std::vector<Problem> check_footprint(const Footprint& footprint);
-
 enum class OnInvalid {
   reject,  // an invalid footprint is removed and its sources rejected
-  report,  // findings only (`info`)
+  report,  // findings only (`info`, `validate`)
 };
 
-// Removes repeated vertices (a warning finding) and checks every building.
+// Removes repeated vertices (a warning finding) and validates every building.
 void check_footprints(CityModel& model, Report& report, OnInvalid on_invalid);
 
 class CheckStage : public Stage {

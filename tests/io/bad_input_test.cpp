@@ -269,7 +269,7 @@ std::string shapefile_without_crs(const fs::path& dir, double x, double y) {
   OGRPolygon poly;
   poly.addRing(&ring);
   f.SetGeometry(&poly);
-  layer->CreateFeature(&f);
+  EXPECT_EQ(layer->CreateFeature(&f), OGRERR_NONE);
   return path;
 }
 

@@ -13,7 +13,7 @@ Ring ring(std::initializer_list<std::pair<double, double>> pts) {
 
 std::vector<Code> codes(const Footprint& f) {
   std::vector<Code> out;
-  for (const Problem& p : check_footprint(f)) out.push_back(p.code);
+  for (const Problem& p : validate_footprint(f)) out.push_back(p.code);
   return out;
 }
 
@@ -27,7 +27,7 @@ TEST(CheckFootprint, ValidSquareAndCourtyard) {
 TEST(CheckFootprint, RingLevelCodes) {
   EXPECT_EQ(codes(Footprint(ring({{0, 0}, {10, 0}}))), std::vector<Code>{Code::ring_too_few_points});
   EXPECT_EQ(codes(Footprint(ring({{0, 0}, {5, 0}, {10, 0}}))), std::vector<Code>{Code::ring_zero_area});
-  const auto bowtie = check_footprint(Footprint(ring({{0, 0}, {10, 10}, {10, 0}, {0, 10}})));
+  const auto bowtie = validate_footprint(Footprint(ring({{0, 0}, {10, 10}, {10, 0}, {0, 10}})));
   ASSERT_EQ(bowtie.size(), 1u);
   EXPECT_EQ(bowtie[0].code, Code::ring_self_intersection);
   ASSERT_TRUE(bowtie[0].location);
@@ -44,6 +44,41 @@ TEST(CheckFootprint, PolygonChecksRunOnlyOnValidRings) {
   Footprint g(ring({{0, 0}, {10, 10}, {10, 0}, {0, 10}}));
   g.add_hole(ring({{20, 20}, {20, 25}, {25, 25}, {25, 20}}));
   EXPECT_EQ(codes(g), std::vector<Code>{Code::ring_self_intersection});  // bottom-up: stops at the ring
+}
+
+TEST(CheckFootprint, SpikeAndRepeatedVertices) {
+  const auto spike = validate_footprint(Footprint(ring({{0, 0}, {10, 0}, {10, 10}, {10, 14}, {10, 10}, {0, 10}})));
+  ASSERT_EQ(spike.size(), 1u);
+  EXPECT_EQ(spike[0].code, Code::ring_spike);
+  EXPECT_EQ(*spike[0].location, Point(10, 14));
+  EXPECT_DOUBLE_EQ(*spike[0].measured, 4.0);
+  const auto repeated = validate_footprint(Footprint(ring({{0, 0}, {10, 0}, {10, 0}, {10, 10}, {0, 10}, {0, 0}})));
+  ASSERT_EQ(repeated.size(), 1u);
+  EXPECT_EQ(repeated[0].code, Code::ring_repeated_vertex);
+  EXPECT_TRUE(is_valid(repeated));
+}
+
+TEST(CheckFootprint, HoleRules) {
+  const Ring shell = ring({{0, 0}, {10, 0}, {10, 10}, {0, 10}});
+  auto with = [&](std::vector<Ring> holes) {
+    Footprint f(shell);
+    for (Ring& h : holes) f.add_hole(h);
+    return codes(f);
+  };
+  // A hole touching the shell at one point is valid; at two it cuts the interior apart.
+  EXPECT_TRUE(with({ring({{0, 5}, {5, 8}, {5, 2}})}).empty());
+  EXPECT_EQ(with({ring({{0, 5}, {5, 10}, {5, 2}})}), std::vector<Code>{Code::polygon_disconnected_interior});
+  // Crossing the shell, sharing its edge, nesting, overlapping holes.
+  EXPECT_EQ(with({ring({{5, 5}, {15, 5}, {15, 6}, {5, 6}})}), std::vector<Code>{Code::polygon_rings_cross});
+  EXPECT_EQ(with({ring({{0, 0}, {5, 0}, {5, 5}})}), std::vector<Code>{Code::polygon_rings_cross});
+  EXPECT_EQ(with({ring({{1, 1}, {1, 9}, {9, 9}, {9, 1}}), ring({{3, 3}, {3, 4}, {4, 4}})}),
+            std::vector<Code>{Code::polygon_nested_holes});
+  EXPECT_EQ(with({ring({{1, 1}, {1, 3}, {3, 3}, {3, 1}}), ring({{2, 2}, {2, 4}, {4, 4}, {4, 2}})}),
+            std::vector<Code>{Code::polygon_rings_cross});
+  // Two holes touching each other once are fine; touching in two points cut out a piece.
+  EXPECT_TRUE(with({ring({{1, 1}, {1, 3}, {3, 3}}), ring({{3, 3}, {5, 3}, {5, 5}})}).empty());
+  EXPECT_EQ(with({ring({{1, 1}, {3, 1}, {3, 3}, {1, 3}}), ring({{3, 1}, {5, 2}, {3, 3}, {4, 2}})}),
+            std::vector<Code>{Code::polygon_disconnected_interior});
 }
 
 TEST(CheckFootprints, RemovesRepeatedVerticesAndRejectsInvalid) {

@@ -1,0 +1,31 @@
+// Validity of one footprint, bottom-up: ring checks (1xx) first, polygon checks (2xx) only when
+// every ring is valid. OGC simple-feature rules, with exact predicates; repeated vertices are a warning.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/finding_codes.h"
+#include "core/kernel.h"
+
+namespace citymorph::repair {
+
+struct Problem {
+  Code code;
+  std::optional<Point> location;
+  std::optional<double> measured;
+  std::string message;
+};
+
+// Removes consecutive duplicate vertices (and a closing copy of the first) from every ring;
+// returns how many were removed.
+std::size_t remove_repeated_vertices(Footprint& footprint);
+
+// Every problem of the footprint; warnings (102) do not make it invalid.
+std::vector<Problem> validate_footprint(const Footprint& footprint);
+
+// True when none of the problems is an error.
+bool is_valid(const std::vector<Problem>& problems);
+
+}  // namespace citymorph::repair
