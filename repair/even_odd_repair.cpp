@@ -1,0 +1,141 @@
+#include "repair/even_odd_repair.h"
+
+#include <CGAL/Arr_curve_data_traits_2.h>
+#include <CGAL/Arr_extended_dcel.h>
+#include <CGAL/Arr_segment_traits_2.h>
+#include <CGAL/Arrangement_2.h>
+
+#include <deque>
+#include <map>
+
+namespace citymorph::repair {
+namespace {
+
+// Overlapping input edges add up: the parity of the count says whether crossing the edge flips inside/outside.
+struct AddCounts {
+  int operator()(int a, int b) const { return a + b; }
+};
+
+using SegmentTraits = CGAL::Arr_segment_traits_2<ExactKernel>;
+using Traits = CGAL::Arr_curve_data_traits_2<SegmentTraits, int, AddCounts>;
+using Dcel = CGAL::Arr_face_extended_dcel<Traits, int>;  // face data: 1 inside, 0 outside, -1 unknown
+using Arrangement = CGAL::Arrangement_2<Traits, Dcel>;
+using EPoint = ExactKernel::Point_2;
+
+void add_ring(const Ring& ring, std::vector<Traits::Curve_2>& curves) {
+  const std::size_t n = ring.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const EPoint a(ring[i].x(), ring[i].y()), b(ring[(i + 1) % n].x(), ring[(i + 1) % n].y());
+    if (a != b) curves.emplace_back(SegmentTraits::Curve_2(a, b), 1);
+  }
+}
+
+// Inside/outside of every face, walking out from the unbounded face.
+void mark_parity(Arrangement& arr) {
+  for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) f->set_data(-1);
+  std::deque<Arrangement::Face_handle> todo{arr.unbounded_face()};
+  arr.unbounded_face()->set_data(0);
+  auto visit_ccb = [&](Arrangement::Ccb_halfedge_circulator start, int parity) {
+    auto he = start;
+    do {
+      auto other = he->twin()->face();
+      if (other->data() < 0) {
+        other->set_data(parity ^ (he->curve().data() & 1));
+        todo.push_back(other);
+      }
+    } while (++he != start);
+  };
+  while (!todo.empty()) {
+    auto f = todo.front();
+    todo.pop_front();
+    if (!f->is_unbounded()) visit_ccb(f->outer_ccb(), f->data());
+    for (auto inner = f->inner_ccbs_begin(); inner != f->inner_ccbs_end(); ++inner) visit_ccb(*inner, f->data());
+  }
+}
+
+Point rounded(const EPoint& p) { return Point(CGAL::to_double(p.x()), CGAL::to_double(p.y())); }
+
+// Splits a closed boundary walk at repeated vertices into simple cycles.
+std::vector<std::vector<EPoint>> simple_cycles(const std::vector<EPoint>& walk) {
+  std::vector<std::vector<EPoint>> cycles;
+  std::vector<EPoint> stack;
+  std::map<EPoint, std::size_t> position;
+  for (const EPoint& p : walk) {
+    auto it = position.find(p);
+    if (it == position.end()) {
+      position.emplace(p, stack.size());
+      stack.push_back(p);
+      continue;
+    }
+    std::vector<EPoint> cycle(stack.begin() + it->second, stack.end());
+    for (std::size_t k = it->second + 1; k < stack.size(); ++k) position.erase(stack[k]);
+    stack.resize(it->second + 1);
+    if (cycle.size() >= 3) cycles.push_back(std::move(cycle));
+  }
+  if (stack.size() >= 3) cycles.push_back(std::move(stack));
+  return cycles;
+}
+
+std::vector<EPoint> walk(Arrangement::Ccb_halfedge_const_circulator start) {
+  std::vector<EPoint> pts;
+  auto he = start;
+  do pts.push_back(he->source()->point());
+  while (++he != start);
+  return pts;
+}
+
+Ring to_ring(const std::vector<EPoint>& cycle) {
+  Ring r;
+  for (const EPoint& p : cycle) r.push_back(rounded(p));
+  return r;
+}
+
+}  // namespace
+
+std::vector<Footprint> repair_even_odd(const Footprint& input) {
+  return repair_even_odd(std::vector<Footprint>{input});
+}
+
+std::vector<Footprint> repair_even_odd(const std::vector<Footprint>& inputs) {
+  std::vector<Traits::Curve_2> curves;
+  for (const Footprint& input : inputs) {
+    add_ring(input.outer_boundary(), curves);
+    for (const Ring& h : input.holes()) add_ring(h, curves);
+  }
+  Arrangement arr;
+  CGAL::insert(arr, curves.begin(), curves.end());
+  mark_parity(arr);
+
+  // Edges with the same side on both faces (inside-inside, outside-outside, antennas) are not boundary.
+  std::vector<Arrangement::Halfedge_handle> redundant;
+  for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e)
+    if (e->face()->data() == e->twin()->face()->data()) redundant.push_back(e);
+  for (auto e : redundant) arr.remove_edge(e);
+
+  std::vector<Footprint> out;
+  for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
+    if (f->is_unbounded() || f->data() != 1) continue;
+    // The outer walk has one counter-clockwise cycle, the shell; cycles pinched off it are touching holes.
+    std::optional<Ring> shell;
+    std::vector<Ring> holes;
+    for (auto& cycle : simple_cycles(walk(f->outer_ccb()))) {
+      Ring r = to_ring(cycle);
+      if (r.area() > 0 && !shell)
+        shell = std::move(r);
+      else {
+        if (r.area() > 0) r.reverse_orientation();
+        holes.push_back(std::move(r));
+      }
+    }
+    for (auto inner = f->inner_ccbs_begin(); inner != f->inner_ccbs_end(); ++inner)
+      for (auto& cycle : simple_cycles(walk(*inner))) {
+        Ring r = to_ring(cycle);
+        if (r.area() > 0) r.reverse_orientation();
+        holes.push_back(std::move(r));
+      }
+    if (shell) out.emplace_back(std::move(*shell), holes.begin(), holes.end());
+  }
+  return out;
+}
+
+}  // namespace citymorph::repair
