@@ -10,6 +10,7 @@ namespace {
 const char* kCommands[][2] = {
     {"convert", "IN [IN2 ...] -o OUT [-o OUT2 ...]  read, check and suppress; write footprints"},
     {"info", "IN [IN2 ...]  features, polygons, edges, CRS, bounds and heights of the inputs"},
+    {"validate", "IN [IN2 ...]  check rings, polygons and the partition between buildings; exit 5 on errors"},
 };
 
 bool known_command(const std::string& c) {
@@ -46,6 +47,10 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     }
     if (arg == "-h" || arg == "--help") {
       cl.help = true;
+      continue;
+    }
+    if (arg == "--list-errors") {
+      cl.list_errors = true;
       continue;
     }
     std::string name = arg, value;
@@ -90,6 +95,7 @@ std::string usage(const std::string& command) {
     for (auto& k : kCommands)
       if (command == k[0]) os << "usage: citymorph " << k[0] << ' ' << k[1] << "\n\n";
     os << "options:\n";
+    if (command == "validate") os << "  --list-errors          print the table of finding codes\n";
     if (command == "convert")
       os << "  -o, --output FILE      .geojson, .shp or .gpkg (several allowed), in the input's CRS\n";
     os << "  --report FILE.json     parameters, counts, time per stage, the fate of every source feature, findings\n"
@@ -116,7 +122,7 @@ std::string usage(const std::string& command) {
     }
   }
   os << "\nexit codes: 0 ok, 1 internal error, 2 usage error, 3 input error (unreadable or nothing usable), "
-        "4 output error\n";
+        "4 output error, 5 validation errors remain\n";
   return os.str();
 }
 

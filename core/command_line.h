@@ -16,6 +16,7 @@ enum ExitCode : int {
   exit_usage = 2,     // bad command, flag, parameter value or config file
   exit_input = 3,     // an input cannot be read, or no building in it is usable
   exit_output = 4,    // an output or the report cannot be written
+  exit_invalid = 5,   // validation found errors that remain
 };
 
 struct CommandLine {
@@ -25,6 +26,7 @@ struct CommandLine {
   std::string report_path;
   std::string config_path;
   bool help = false;
+  bool list_errors = false;
   std::vector<std::pair<const ParamSpec*, std::string>> settings;  // parameter flags, in the order given
 };
 

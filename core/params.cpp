@@ -31,6 +31,8 @@ const std::array kSpecs = {
     ParamSpec{"keep-low-area", "", "suppress", "m2",
               "keep a building lower than B_h when its area is at least this (off by default)",
               &Params::keep_low_area, 0.0},
+    ParamSpec{"snap-tolerance", "T_gap", "repair", "m",
+              "gaps narrower than this between buildings are closed (validate: reported)", &Params::snap_tolerance, 0.0},
 };
 
 std::string format_number(double v) {

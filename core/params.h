@@ -24,6 +24,8 @@ struct Params {
   double min_area = 10.0;
   double min_height = 5.0;
   std::optional<double> keep_low_area;
+  // repair and validation (paper: T_gap)
+  double snap_tolerance = 1.5;
 };
 
 struct ParamSpec {

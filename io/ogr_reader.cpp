@@ -173,6 +173,7 @@ struct GeometryResult {
 void add_polygon(const OGRPolygon& poly, GeometryResult& out) {
   RawPolygon rings;
   for (const OGRLinearRing* ring : poly) {
+    if (ring->IsEmpty()) continue;  // OGC: an empty ring does not count
     RawRing r;
     const int n = ring->getNumPoints();
     r.reserve(n);

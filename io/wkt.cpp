@@ -21,7 +21,8 @@ Ring ring_of(const OGRLinearRing& r) {
 Footprint footprint_of(const OGRPolygon& p) {
   if (p.IsEmpty()) return Footprint();
   std::vector<Ring> holes;
-  for (int i = 0; i < p.getNumInteriorRings(); ++i) holes.push_back(ring_of(*p.getInteriorRing(i)));
+  for (int i = 0; i < p.getNumInteriorRings(); ++i)
+    if (!p.getInteriorRing(i)->IsEmpty()) holes.push_back(ring_of(*p.getInteriorRing(i)));  // OGC: empty rings do not count
   return Footprint(ring_of(*p.getExteriorRing()), holes.begin(), holes.end());
 }
 

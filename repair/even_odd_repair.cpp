@@ -11,26 +11,32 @@
 namespace citymorph::repair {
 namespace {
 
-// Overlapping input edges add up: the parity of the count says whether crossing the edge flips inside/outside.
-struct AddCounts {
-  int operator()(int a, int b) const { return a + b; }
+// An edge's data is a bit mask of the rings' owners whose inside flips across it. Overlapping edges combine
+// by XOR: two edges of one owner on the same segment flip it twice (even-odd), edges of two owners flip both.
+struct FlipOwners {
+  int operator()(int a, int b) const { return a ^ b; }
 };
 
 using SegmentTraits = CGAL::Arr_segment_traits_2<ExactKernel>;
-using Traits = CGAL::Arr_curve_data_traits_2<SegmentTraits, int, AddCounts>;
-using Dcel = CGAL::Arr_face_extended_dcel<Traits, int>;  // face data: 1 inside, 0 outside, -1 unknown
+using Traits = CGAL::Arr_curve_data_traits_2<SegmentTraits, int, FlipOwners>;
+using Dcel = CGAL::Arr_face_extended_dcel<Traits, int>;  // face data: mask of owners inside, -1 unknown
 using Arrangement = CGAL::Arrangement_2<Traits, Dcel>;
 using EPoint = ExactKernel::Point_2;
 
-void add_ring(const Ring& ring, std::vector<Traits::Curve_2>& curves) {
+void add_ring(const Ring& ring, std::vector<Traits::Curve_2>& curves, int owner = 1) {
   const std::size_t n = ring.size();
   for (std::size_t i = 0; i < n; ++i) {
     const EPoint a(ring[i].x(), ring[i].y()), b(ring[(i + 1) % n].x(), ring[(i + 1) % n].y());
-    if (a != b) curves.emplace_back(SegmentTraits::Curve_2(a, b), 1);
+    if (a != b) curves.emplace_back(SegmentTraits::Curve_2(a, b), owner);
   }
 }
 
-// Inside/outside of every face, walking out from the unbounded face.
+void add_footprint(const Footprint& f, std::vector<Traits::Curve_2>& curves, int owner = 1) {
+  add_ring(f.outer_boundary(), curves, owner);
+  for (const Ring& h : f.holes()) add_ring(h, curves, owner);
+}
+
+// Which owners each face is inside of, walking out from the unbounded face.
 void mark_parity(Arrangement& arr) {
   for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) f->set_data(-1);
   std::deque<Arrangement::Face_handle> todo{arr.unbounded_face()};
@@ -40,7 +46,7 @@ void mark_parity(Arrangement& arr) {
     do {
       auto other = he->twin()->face();
       if (other->data() < 0) {
-        other->set_data(parity ^ (he->curve().data() & 1));
+        other->set_data(parity ^ he->curve().data());
         todo.push_back(other);
       }
     } while (++he != start);
@@ -98,10 +104,7 @@ std::vector<Footprint> repair_even_odd(const Footprint& input) {
 
 std::vector<Footprint> repair_even_odd(const std::vector<Footprint>& inputs) {
   std::vector<Traits::Curve_2> curves;
-  for (const Footprint& input : inputs) {
-    add_ring(input.outer_boundary(), curves);
-    for (const Ring& h : input.holes()) add_ring(h, curves);
-  }
+  for (const Footprint& input : inputs) add_footprint(input, curves);
   Arrangement arr;
   CGAL::insert(arr, curves.begin(), curves.end());
   mark_parity(arr);
@@ -136,6 +139,31 @@ std::vector<Footprint> repair_even_odd(const std::vector<Footprint>& inputs) {
     if (shell) out.emplace_back(std::move(*shell), holes.begin(), holes.end());
   }
   return out;
+}
+
+double intersection_area(const Footprint& a, const Footprint& b) {
+  std::vector<Traits::Curve_2> curves;
+  add_footprint(a, curves, 1);
+  add_footprint(b, curves, 2);
+  Arrangement arr;
+  CGAL::insert(arr, curves.begin(), curves.end());
+  mark_parity(arr);
+  ExactKernel::FT area = 0;
+  auto walk_area = [](Arrangement::Ccb_halfedge_const_circulator start) {
+    ExactKernel::FT twice = 0;
+    auto he = start;
+    do {
+      const EPoint &p = he->source()->point(), &q = he->target()->point();
+      twice += p.x() * q.y() - q.x() * p.y();
+    } while (++he != start);
+    return twice / 2;
+  };
+  for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
+    if (f->is_unbounded() || f->data() != 3) continue;
+    area += walk_area(f->outer_ccb());  // counter-clockwise: positive
+    for (auto inner = f->inner_ccbs_begin(); inner != f->inner_ccbs_end(); ++inner) area += walk_area(*inner);
+  }
+  return CGAL::to_double(area);
 }
 
 }  // namespace citymorph::repair

@@ -15,4 +15,7 @@ std::vector<Footprint> repair_even_odd(const Footprint& input);
 // The same over the rings of several polygons together (a MultiPolygon).
 std::vector<Footprint> repair_even_odd(const std::vector<Footprint>& inputs);
 
+// The area two valid footprints share, computed exactly on the same arrangement machinery.
+double intersection_area(const Footprint& a, const Footprint& b);
+
 }  // namespace citymorph::repair

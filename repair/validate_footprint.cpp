@@ -2,6 +2,7 @@
 
 #include <CGAL/Polygon_2_algorithms.h>
 
+#include <functional>
 #include <map>
 #include <numeric>
 #include <set>
@@ -126,10 +127,22 @@ std::vector<Problem> check_polygon(const Footprint& f) {
   std::vector<ERing> rings{exact(f.outer_boundary())};
   for (const Ring& h : f.holes()) rings.push_back(exact(h));
   std::vector<Problem> problems;
+  // Rings and touch points form a graph (ring - point where it touches); a cycle cuts the interior apart.
   std::vector<std::size_t> parent(rings.size());
   std::iota(parent.begin(), parent.end(), 0);
+  std::map<EPoint, std::size_t> point_node;
+  std::set<std::pair<std::size_t, std::size_t>> links;
   std::function<std::size_t(std::size_t)> root = [&](std::size_t i) {
     return parent[i] == i ? i : parent[i] = root(parent[i]);
+  };
+  auto link = [&](std::size_t ring, const EPoint& p) {  // false when the link closes a cycle
+    auto [it, fresh] = point_node.emplace(p, parent.size());
+    if (fresh) parent.push_back(parent.size());
+    if (!links.emplace(ring, it->second).second) return true;
+    const std::size_t a = root(ring), b = root(it->second);
+    if (a == b) return false;
+    parent[a] = b;
+    return true;
   };
   for (std::size_t i = 0; i < rings.size(); ++i)
     for (std::size_t j = std::max<std::size_t>(i + 1, 1); j < rings.size(); ++j) {
@@ -150,18 +163,13 @@ std::vector<Problem> check_polygon(const Footprint& f) {
           problems.push_back({Code::polygon_nested_holes, inexact(*p), std::nullopt,
                               ring_name(i) + " and " + ring_name(j) + " overlap or nest"});
       }
-      // Each touch joins two rings; a join of rings already joined closes a loop that cuts the interior.
-      for (const EPoint& t : c.touches) {
-        const std::size_t ri = root(i), rj = root(j);
-        if (ri == rj) {
+      for (const EPoint& t : c.touches)
+        if (!link(i, t) || !link(j, t)) {
           problems.push_back({Code::polygon_disconnected_interior, inexact(t), std::nullopt,
                               "rings touch in a loop at this point: the interior is not connected"});
           return problems;
         }
-        parent[ri] = rj;
-      }
     }
-  // A hole equal to, or covering, the shell leaves no interior.
   return problems;
 }
 

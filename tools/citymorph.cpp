@@ -11,6 +11,7 @@
 #include "io/ogr_reader.h"
 #include "io/report_json.h"
 #include "repair/check_footprints.h"
+#include "repair/validate_model.h"
 
 using namespace citymorph;
 
@@ -75,6 +76,28 @@ int info(const CommandLine& cl, const Params& params, Report& report) {
   return exit_ok;
 }
 
+void list_errors() {
+  std::printf("%-5s %-30s %-8s %s\n", "code", "name", "severity", "meaning");
+  for (const CodeInfo& c : all_codes())
+    std::printf("%-5d %-30s %-8s %s\n", static_cast<int>(c.code), std::string(c.name).c_str(),
+                std::string(severity_name(c.severity)).c_str(), std::string(c.description).c_str());
+}
+
+int validate(const CommandLine& cl, const Params& params, Report& report) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::unique_ptr<Stage>> stages;
+  stages.push_back(std::make_unique<io::ReadStage>(cl.inputs, params, io::HeightPolicy::optional));
+  stages.push_back(std::make_unique<repair::ValidateStage>(params.snap_tolerance));
+  CityModel model;
+  run_pipeline(stages, model, report);
+  const std::size_t errors = report.error_count();
+  std::printf("%zu buildings, %zu findings, %zu errors\n", model.buildings.size(), report.findings.size(), errors);
+  print_findings(report, 50);
+  write_report_if_asked(cl, report, {"validate", {}, 0}, start);
+  std::printf(errors ? "INVALID\n" : "VALID\n");
+  return errors ? exit_invalid : exit_ok;
+}
+
 int convert(const CommandLine& cl, const Params& params, Report& report) {
   const auto start = std::chrono::steady_clock::now();
   if (cl.outputs.empty()) throw ParamError("convert needs at least one -o OUT");
@@ -115,11 +138,14 @@ int main(int argc, char** argv) {
     const CommandLine cl = parse_command_line(argc, argv);
     if (cl.command == "version") return std::puts("citymorph 0.1.0"), exit_ok;
     if (cl.command == "help" || cl.help) return std::fputs(usage(cl.command).c_str(), stdout), exit_ok;
+    if (cl.list_errors) return list_errors(), exit_ok;
     if (cl.inputs.empty()) throw ParamError(cl.command + " needs at least one input file");
     Report report;
     if (!cl.config_path.empty()) io::read_config(cl.config_path, report.params);
     apply_settings(cl, report.params);
-    return cl.command == "info" ? info(cl, report.params, report) : convert(cl, report.params, report);
+    if (cl.command == "info") return info(cl, report.params, report);
+    if (cl.command == "validate") return validate(cl, report.params, report);
+    return convert(cl, report.params, report);
   } catch (const ParamError& e) {
     std::fprintf(stderr, "citymorph: %s\n", e.what());
     return exit_usage;

@@ -1,0 +1,33 @@
+#include "repair/validate_model.h"
+
+#include "repair/validate_footprint.h"
+#include "repair/validate_partition.h"
+
+namespace citymorph::repair {
+
+std::size_t validate_model(const CityModel& model, Report& report, double gap_tolerance) {
+  const std::size_t errors_before = report.error_count();
+  CityModel valid;
+  for (const Building& b : model.buildings) {
+    const std::vector<Problem> problems = validate_footprint(b.footprint);
+    for (const Problem& p : problems) {
+      Finding& f = report.add(p.code, p.message);
+      for (const SourceRef& s : b.sources) f.sources.push_back(s.feature);
+      f.buildings = {b.id};
+      f.location = p.location;
+      f.measured = p.measured;
+    }
+    if (is_valid(problems)) {
+      valid.buildings.push_back(b);
+      remove_repeated_vertices(valid.buildings.back().footprint);
+    }
+  }
+  for (Finding& f : validate_partition(valid, gap_tolerance)) report.findings.push_back(std::move(f));
+  return report.error_count() - errors_before;
+}
+
+void ValidateStage::run(CityModel& model, Report& report, StageRecord& record) {
+  record.counts["errors"] = static_cast<double>(validate_model(model, report, gap_tolerance_));
+}
+
+}  // namespace citymorph::repair

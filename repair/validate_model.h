@@ -1,0 +1,22 @@
+// The validator over a whole model, bottom-up: every footprint (1xx, 2xx), then the partition
+// between the footprints that are valid (3xx). Findings only; the model is not changed.
+#pragma once
+
+#include "core/pipeline.h"
+
+namespace citymorph::repair {
+
+// Adds one finding per problem; returns the number of error findings added.
+std::size_t validate_model(const CityModel& model, Report& report, double gap_tolerance);
+
+class ValidateStage : public Stage {
+ public:
+  explicit ValidateStage(double gap_tolerance) : gap_tolerance_(gap_tolerance) {}
+  std::string name() const override { return "validate"; }
+  void run(CityModel& model, Report& report, StageRecord& record) override;
+
+ private:
+  double gap_tolerance_;
+};
+
+}  // namespace citymorph::repair

@@ -1,0 +1,189 @@
+#include "repair/validate_partition.h"
+
+#include <CGAL/box_intersection_d.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "repair/even_odd_repair.h"
+
+namespace citymorph::repair {
+namespace {
+
+using EPoint = ExactKernel::Point_2;
+using ESegment = ExactKernel::Segment_2;
+
+// A footprint's edges with the interior on their left (shell counter-clockwise, holes clockwise).
+std::vector<Segment> oriented_edges(const Footprint& f) {
+  std::vector<Segment> out;
+  auto add = [&](const Ring& r, bool ccw) {
+    const bool flip = (r.area() > 0) != ccw;
+    for (auto e = r.edges_begin(); e != r.edges_end(); ++e) out.push_back(flip ? e->opposite() : *e);
+  };
+  add(f.outer_boundary(), true);
+  for (const Ring& h : f.holes()) add(h, false);
+  return out;
+}
+
+CGAL::Bounded_side side_of(const Footprint& f, const Point& p) {
+  const auto outer = f.outer_boundary().bounded_side(p);
+  if (outer != CGAL::ON_BOUNDED_SIDE) return outer;
+  for (const Ring& h : f.holes()) {
+    const auto s = h.bounded_side(p);
+    if (s == CGAL::ON_BOUNDED_SIDE) return CGAL::ON_UNBOUNDED_SIDE;
+    if (s == CGAL::ON_BOUNDARY) return CGAL::ON_BOUNDARY;
+  }
+  return CGAL::ON_BOUNDED_SIDE;
+}
+
+bool same_cycle(const Ring& a, const Ring& b) {
+  if (a.size() != b.size() || a.is_empty()) return false;
+  const std::size_t n = a.size();
+  for (std::size_t shift = 0; shift < n; ++shift) {
+    if (b[shift] != a[0]) continue;
+    bool fwd = true, back = true;
+    for (std::size_t i = 0; i < n && (fwd || back); ++i) {
+      fwd = fwd && a[i] == b[(shift + i) % n];
+      back = back && a[i] == b[(shift + n - i) % n];
+    }
+    if (fwd || back) return true;
+  }
+  return false;
+}
+
+Point midpoint(const Segment& s) { return CGAL::midpoint(s.source(), s.target()); }
+
+// Vertices of `from` inside an edge of `to` (within kOnEdge) with no vertex of `to` near them.
+void find_t_joints(const std::vector<Segment>& from, const std::vector<Segment>& to, std::vector<Point>& out) {
+  const double eps2 = kOnEdge * kOnEdge;
+  for (const Segment& s : from) {
+    const Point& v = s.source();
+    for (const Segment& e : to) {
+      if (CGAL::to_double(CGAL::squared_distance(v, e)) > eps2) continue;
+      if (CGAL::to_double(CGAL::squared_distance(v, e.source())) <= eps2 ||
+          CGAL::to_double(CGAL::squared_distance(v, e.target())) <= eps2)
+        continue;
+      out.push_back(v);
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+PairContact pair_contact(const Footprint& a, const Footprint& b, double near_distance) {
+  PairContact c;
+  if (same_cycle(a.outer_boundary(), b.outer_boundary()) && a.number_of_holes() == b.number_of_holes()) {
+    c.duplicate = c.overlap = true;
+    c.where = a.outer_boundary()[0];
+    return c;
+  }
+  const std::vector<Segment> ea = oriented_edges(a), eb = oriented_edges(b);
+  std::set<Point> touches;
+  double best2 = near_distance * near_distance;
+  for (const Segment& s : ea) {
+    const auto bs = s.bbox();
+    for (const Segment& t : eb) {
+      const auto bt = t.bbox();
+      const bool boxes_near = bs.xmin() - near_distance <= bt.xmax() && bt.xmin() - near_distance <= bs.xmax() &&
+                              bs.ymin() - near_distance <= bt.ymax() && bt.ymin() - near_distance <= bs.ymax();
+      if (!boxes_near) continue;
+      if (!CGAL::do_intersect(s, t)) {
+        const double d2 = CGAL::to_double(CGAL::squared_distance(s, t));
+        if (d2 < best2) best2 = d2, c.where = CGAL::midpoint(s.source(), t.source());
+        continue;
+      }
+      best2 = 0;
+      const ESegment xs(EPoint(s.source().x(), s.source().y()), EPoint(s.target().x(), s.target().y()));
+      const ESegment xt(EPoint(t.source().x(), t.source().y()), EPoint(t.target().x(), t.target().y()));
+      auto hit = CGAL::intersection(xs, xt);
+      if (const ESegment* shared = boost::get<ESegment>(&*hit)) {
+        // A shared piece is a wall when the interiors lie on opposite sides (edges run opposite ways).
+        const bool same_direction = CGAL::angle(s.to_vector(), t.to_vector()) == CGAL::ACUTE;
+        const Point m(CGAL::to_double(CGAL::midpoint(shared->source(), shared->target()).x()),
+                      CGAL::to_double(CGAL::midpoint(shared->source(), shared->target()).y()));
+        if (same_direction) c.overlap = true, c.where = m;
+        c.shared_length += std::sqrt(CGAL::to_double(shared->squared_length()));
+        if (!c.where) c.where = m;
+        continue;
+      }
+      const EPoint& p = *boost::get<EPoint>(&*hit);
+      const bool at_end = p == xs.source() || p == xs.target() || p == xt.source() || p == xt.target();
+      const Point q(CGAL::to_double(p.x()), CGAL::to_double(p.y()));
+      if (!at_end) {
+        c.overlap = true;  // boundaries cross properly
+        c.where = q;
+      } else {
+        touches.insert(q);
+      }
+    }
+  }
+  if (!c.overlap) {
+    // One inside the other, or crossing at vertices: a vertex or edge midpoint strictly inside the other.
+    auto inside = [&](const std::vector<Segment>& edges, const Footprint& other) -> std::optional<Point> {
+      for (const Segment& s : edges)
+        for (const Point& p : {s.source(), midpoint(s)})
+          if (side_of(other, p) == CGAL::ON_BOUNDED_SIDE) return p;
+      return std::nullopt;
+    };
+    if (auto p = inside(ea, b)) c.overlap = true, c.where = p;
+    else if (auto q = inside(eb, a)) c.overlap = true, c.where = q;
+  }
+  c.distance = std::sqrt(best2);
+  if (c.shared_length > 0 || !touches.empty()) {
+    find_t_joints(ea, eb, c.t_joints);
+    find_t_joints(eb, ea, c.t_joints);
+  }
+  // Touch points that are ends of shared segments belong to the wall, not to a corner contact.
+  if (c.shared_length == 0) c.touch_points = touches.size();
+  if (!c.where && !touches.empty()) c.where = *touches.begin();
+  return c;
+}
+
+std::vector<Finding> validate_partition(const CityModel& model, double gap_tolerance) {
+  using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, std::size_t,
+                                                           CGAL::Box_intersection_d::ID_EXPLICIT>;
+  std::vector<Box> boxes;
+  boxes.reserve(model.buildings.size());
+  const double half = gap_tolerance / 2;
+  for (std::size_t i = 0; i < model.buildings.size(); ++i) {
+    const auto b = model.buildings[i].footprint.outer_boundary().bbox();
+    double lo[2] = {b.xmin() - half, b.ymin() - half}, hi[2] = {b.xmax() + half, b.ymax() + half};
+    boxes.emplace_back(Box(lo, hi, i));
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& x, const Box& y) {
+    pairs.emplace_back(std::min(x.handle(), y.handle()), std::max(x.handle(), y.handle()));
+  });
+  std::sort(pairs.begin(), pairs.end());  // the same order of findings every run
+
+  std::vector<Finding> findings;
+  auto add = [&](Code code, const Building& a, const Building& b, std::optional<Point> where,
+                 std::optional<double> measured, std::optional<double> tolerance, std::string message) {
+    Finding f{code, code_info(code).severity, {}, {}, {a.id, b.id}, where, measured, tolerance, std::move(message)};
+    for (const Building* x : {&a, &b})
+      for (const SourceRef& s : x->sources) f.sources.push_back(s.feature);
+    findings.push_back(std::move(f));
+  };
+  for (auto [i, j] : pairs) {
+    const Building &a = model.buildings[i], &b = model.buildings[j];
+    const PairContact c = pair_contact(a.footprint, b.footprint, gap_tolerance);
+    const std::string who = "buildings " + std::to_string(a.id) + " and " + std::to_string(b.id);
+    if (c.duplicate) {
+      add(Code::partition_duplicate, a, b, c.where, footprint_area(a.footprint), std::nullopt, who + " are duplicates");
+    } else if (c.overlap) {
+      add(Code::partition_overlap, a, b, c.where, intersection_area(a.footprint, b.footprint), 0.0, who + " overlap");
+    } else if (c.shared_length > 0 || c.touch_points > 0) {
+      if (c.shared_length == 0)
+        add(Code::partition_corner_contact, a, b, c.where, static_cast<double>(c.touch_points), std::nullopt,
+            who + " touch at points only");
+      for (const Point& t : c.t_joints)
+        add(Code::partition_t_joint, a, b, t, std::nullopt, kOnEdge, who + ": a vertex lies on the other's edge");
+    } else if (c.distance < gap_tolerance) {
+      add(Code::partition_narrow_gap, a, b, c.where, c.distance, gap_tolerance, who + " are closer than T_gap");
+    }
+  }
+  return findings;
+}
+
+}  // namespace citymorph::repair

@@ -1,0 +1,31 @@
+// Validity of the partition between buildings (codes 3xx): overlaps, narrow gaps, T-joints,
+// corner-only contacts and duplicates, for every pair whose boxes come within the gap tolerance.
+#pragma once
+
+#include <optional>
+#include <set>
+#include <vector>
+
+#include "core/report.h"
+
+namespace citymorph::repair {
+
+// How two valid footprints meet. Orientation does not matter (both are normalised inside).
+struct PairContact {
+  bool overlap = false;          // interiors share area
+  bool duplicate = false;        // same vertices in the same cyclic order
+  double shared_length = 0;      // boundary length they share (walls)
+  std::size_t touch_points = 0;  // points where boundaries meet without sharing a segment
+  std::optional<Point> where;    // a point of the contact (overlap, touch or nearest approach)
+  double distance = 0;           // boundary distance when they do not meet
+  std::vector<Point> t_joints;   // vertices of one lying inside an edge of the other
+};
+
+inline constexpr double kOnEdge = 1e-3;  // metres: a vertex this close to an edge is on it
+
+PairContact pair_contact(const Footprint& a, const Footprint& b, double near_distance);
+
+// Findings for every offending pair; `gap_tolerance` is T_gap.
+std::vector<Finding> validate_partition(const CityModel& model, double gap_tolerance);
+
+}  // namespace citymorph::repair
