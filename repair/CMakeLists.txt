@@ -1,7 +1,10 @@
 add_library(citymorph_repair
   check_footprints.cpp
   validate_footprint.cpp
-  even_odd_repair.cpp
+  polygon_ops.cpp
+  sanitize.cpp
+  snap.cpp
+  partition.cpp
   validate_partition.cpp
   validate_model.cpp
 )

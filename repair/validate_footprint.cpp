@@ -44,7 +44,7 @@ std::optional<Point> self_crossing(const Ring& ring) {
   return std::nullopt;
 }
 
-std::optional<Problem> check_ring(const Ring& ring, const std::string& which) {
+std::optional<Problem> check_ring(const Ring& ring, const std::string& which, bool locate = true) {
   const std::size_t n = ring.size();
   if (n < 3) {
     return Problem{Code::ring_too_few_points, n ? std::optional<Point>(ring[0]) : std::nullopt,
@@ -62,7 +62,7 @@ std::optional<Problem> check_ring(const Ring& ring, const std::string& which) {
     }
   }
   if (!CGAL::is_simple_2(ring.vertices_begin(), ring.vertices_end(), Kernel()))
-    return Problem{Code::ring_self_intersection, self_crossing(ring), std::nullopt,
+    return Problem{Code::ring_self_intersection, locate ? self_crossing(ring) : std::nullopt, std::nullopt,
                    which + " crosses or touches itself"};
   return std::nullopt;
 }
@@ -195,6 +195,12 @@ std::vector<Problem> validate_footprint(const Footprint& original) {
   if (!rings_ok) return problems;  // bottom-up: polygon checks need valid rings
   for (Problem& p : check_polygon(f)) problems.push_back(std::move(p));
   return problems;
+}
+
+std::optional<Problem> validate_ring(const Ring& ring) {
+  Ring r = ring;
+  dedupe(r);
+  return check_ring(r, "ring", /*locate=*/false);
 }
 
 bool is_valid(const std::vector<Problem>& problems) {

@@ -25,6 +25,9 @@ std::size_t remove_repeated_vertices(Footprint& footprint);
 // Every problem of the footprint; warnings (102) do not make it invalid.
 std::vector<Problem> validate_footprint(const Footprint& footprint);
 
+// The first problem of one ring (repeated vertices ignored), or nullopt when it is valid.
+std::optional<Problem> validate_ring(const Ring& ring);
+
 // True when none of the problems is an error.
 bool is_valid(const std::vector<Problem>& problems);
 

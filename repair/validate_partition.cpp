@@ -5,7 +5,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "repair/even_odd_repair.h"
+#include "repair/polygon_ops.h"
 
 namespace citymorph::repair {
 namespace {
@@ -56,8 +56,11 @@ Point midpoint(const Segment& s) { return CGAL::midpoint(s.source(), s.target())
 // Vertices of `from` inside an edge of `to` (within kOnEdge) with no vertex of `to` near them.
 void find_t_joints(const std::vector<Segment>& from, const std::vector<Segment>& to, std::vector<Point>& out) {
   const double eps2 = kOnEdge * kOnEdge;
+  std::set<Point> shared;
+  for (const Segment& e : to) shared.insert(e.source());
   for (const Segment& s : from) {
     const Point& v = s.source();
+    if (shared.count(v)) continue;  // a vertex of both cannot be a T-joint
     for (const Segment& e : to) {
       if (CGAL::to_double(CGAL::squared_distance(v, e)) > eps2) continue;
       if (CGAL::to_double(CGAL::squared_distance(v, e.source())) <= eps2 ||
@@ -171,8 +174,8 @@ std::vector<Finding> validate_partition(const CityModel& model, double gap_toler
     const std::string who = "buildings " + std::to_string(a.id) + " and " + std::to_string(b.id);
     if (c.duplicate) {
       add(Code::partition_duplicate, a, b, c.where, footprint_area(a.footprint), std::nullopt, who + " are duplicates");
-    } else if (c.overlap) {
-      add(Code::partition_overlap, a, b, c.where, intersection_area(a.footprint, b.footprint), 0.0, who + " overlap");
+    } else if (const double area = c.overlap ? intersection_area(a.footprint, b.footprint) : 0; area > 0) {
+      add(Code::partition_overlap, a, b, c.where, area, 0.0, who + " overlap");
     } else if (c.shared_length > 0 || c.touch_points > 0) {
       if (c.shared_length == 0)
         add(Code::partition_corner_contact, a, b, c.where, static_cast<double>(c.touch_points), std::nullopt,

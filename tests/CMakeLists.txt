@@ -18,6 +18,7 @@ endfunction()
 citymorph_test(test_core core/params_test.cpp core/command_line_test.cpp core/suppress_test.cpp core/report_test.cpp)
 citymorph_test(test_io io/frame_test.cpp io/read_datasets_test.cpp io/bad_input_test.cpp io/footprint_writer_test.cpp
                io/sample_district_test.cpp io/report_json_test.cpp)
-citymorph_test(test_repair repair/check_footprints_test.cpp repair/even_odd_repair_test.cpp
-               repair/validate_footprint_suite_test.cpp)
+citymorph_test(test_repair repair/check_footprints_test.cpp repair/polygon_ops_test.cpp
+               repair/validate_footprint_suite_test.cpp repair/validate_partition_test.cpp repair/snap_test.cpp
+               repair/sanitize_test.cpp)
 citymorph_test(test_tools tools/citymorph_test.cpp)

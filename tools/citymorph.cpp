@@ -11,6 +11,8 @@
 #include "io/ogr_reader.h"
 #include "io/report_json.h"
 #include "repair/check_footprints.h"
+#include "repair/sanitize.h"
+#include "repair/snap.h"
 #include "repair/validate_model.h"
 
 using namespace citymorph;
@@ -18,13 +20,11 @@ using namespace citymorph;
 namespace {
 
 void print_findings(const Report& report, std::size_t max_listed) {
-  std::map<int, std::size_t> by_code;
-  for (const Finding& f : report.findings) ++by_code[static_cast<int>(f.code)];
-  for (auto [code, n] : by_code) {
-    const CodeInfo& info = code_info(static_cast<Code>(code));
-    std::printf("  %d %-28s %-7s %zu\n", code, std::string(info.name).c_str(),
-                std::string(severity_name(info.severity)).c_str(), n);
-  }
+  std::map<std::pair<int, Severity>, std::size_t> by_code;
+  for (const Finding& f : report.findings) ++by_code[{static_cast<int>(f.code), f.severity}];
+  for (auto [key, n] : by_code)
+    std::printf("  %d %-28s %-7s %zu\n", key.first, std::string(code_info(static_cast<Code>(key.first)).name).c_str(),
+                std::string(severity_name(key.second)).c_str(), n);
   std::size_t listed = 0;
   for (const Finding& f : report.findings) {
     if (f.severity != Severity::error || listed++ >= max_listed) continue;
@@ -106,13 +106,16 @@ int convert(const CommandLine& cl, const Params& params, Report& report) {
 
   std::vector<std::unique_ptr<Stage>> stages;
   stages.push_back(std::make_unique<io::ReadStage>(cl.inputs, params));
-  stages.push_back(std::make_unique<repair::CheckStage>(repair::OnInvalid::reject));
+  stages.push_back(std::make_unique<repair::SanitizeStage>());
   stages.push_back(std::make_unique<SuppressStage>(params));
+  stages.push_back(std::make_unique<repair::SnapStage>(params.snap_tolerance));
+  stages.push_back(std::make_unique<repair::ValidateStage>(params.snap_tolerance));
   CityModel model;
   run_pipeline(stages, model, report);
   print_stages(report);
-  std::printf("source features %zu: kept %zu, suppressed %zu, rejected %zu\n", report.sources().size(),
-              report.count(FateKind::kept), report.count(FateKind::suppressed), report.count(FateKind::rejected));
+  std::printf("source features %zu: kept %zu, merged %zu, suppressed %zu, rejected %zu\n", report.sources().size(),
+              report.count(FateKind::kept), report.count(FateKind::merged), report.count(FateKind::suppressed),
+              report.count(FateKind::rejected));
   if (!report.findings.empty()) {
     std::printf("findings:\n");
     print_findings(report, 10);
@@ -128,6 +131,12 @@ int convert(const CommandLine& cl, const Params& params, Report& report) {
   }
   write_report_if_asked(cl, report, {"convert", cl.outputs, 0}, start);
   if (!cl.report_path.empty()) std::printf("wrote %s\n", cl.report_path.c_str());
+  const double remaining = report.stages.back().counts["errors"];
+  if (remaining > 0) {
+    std::printf("validation: %.0f errors remain in the result (see the findings; `citymorph validate` rechecks a file)\n",
+                remaining);
+    return exit_invalid;
+  }
   return exit_ok;
 }
 

@@ -1,5 +1,5 @@
 // The sanitiser against CGAL's own Polygon_repair suite (in/ and ref/ WKT), with GEOS as the area oracle.
-#include "repair/even_odd_repair.h"
+#include "repair/polygon_ops.h"
 
 #include <ogr_geometry.h>
 

@@ -1,4 +1,4 @@
-#include "repair/even_odd_repair.h"
+#include "repair/polygon_ops.h"
 
 #include <CGAL/Arr_curve_data_traits_2.h>
 #include <CGAL/Arr_extended_dcel.h>
@@ -96,28 +96,21 @@ Ring to_ring(const std::vector<EPoint>& cycle) {
   return r;
 }
 
-}  // namespace
-
-std::vector<Footprint> repair_even_odd(const Footprint& input) {
-  return repair_even_odd(std::vector<Footprint>{input});
-}
-
-std::vector<Footprint> repair_even_odd(const std::vector<Footprint>& inputs) {
-  std::vector<Traits::Curve_2> curves;
-  for (const Footprint& input : inputs) add_footprint(input, curves);
+// The polygons formed by the faces whose owner mask `keep` accepts, adjacent kept faces merged.
+template <typename Keep>
+std::vector<Footprint> regions(const std::vector<Traits::Curve_2>& curves, Keep keep) {
   Arrangement arr;
   CGAL::insert(arr, curves.begin(), curves.end());
   mark_parity(arr);
-
   // Edges with the same side on both faces (inside-inside, outside-outside, antennas) are not boundary.
   std::vector<Arrangement::Halfedge_handle> redundant;
   for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e)
-    if (e->face()->data() == e->twin()->face()->data()) redundant.push_back(e);
+    if (keep(e->face()->data()) == keep(e->twin()->face()->data())) redundant.push_back(e);
   for (auto e : redundant) arr.remove_edge(e);
 
   std::vector<Footprint> out;
   for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
-    if (f->is_unbounded() || f->data() != 1) continue;
+    if (f->is_unbounded() || !keep(f->data())) continue;
     // The outer walk has one counter-clockwise cycle, the shell; cycles pinched off it are touching holes.
     std::optional<Ring> shell;
     std::vector<Ring> holes;
@@ -139,6 +132,25 @@ std::vector<Footprint> repair_even_odd(const std::vector<Footprint>& inputs) {
     if (shell) out.emplace_back(std::move(*shell), holes.begin(), holes.end());
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<Footprint> repair_even_odd(const Footprint& input) {
+  return repair_even_odd(std::vector<Footprint>{input});
+}
+
+std::vector<Footprint> repair_even_odd(const std::vector<Footprint>& inputs) {
+  std::vector<Traits::Curve_2> curves;
+  for (const Footprint& input : inputs) add_footprint(input, curves);
+  return regions(curves, [](int owners) { return owners == 1; });
+}
+
+std::vector<Footprint> subtract(const Footprint& a, const Footprint& b) {
+  std::vector<Traits::Curve_2> curves;
+  add_footprint(a, curves, 1);
+  add_footprint(b, curves, 2);
+  return regions(curves, [](int owners) { return owners == 1; });
 }
 
 double intersection_area(const Footprint& a, const Footprint& b) {

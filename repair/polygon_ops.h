@@ -1,0 +1,24 @@
+// Exact polygon operations on a CGAL Arrangement_2 (EPECK): even-odd repair (as CGAL's Polygon_repair
+// defines it; CGAL 5.5 does not ship that package), difference and intersection area.
+// Results are valid polygons (OGC rules); new intersection points are rounded to doubles.
+#pragma once
+
+#include <vector>
+
+#include "core/kernel.h"
+
+namespace citymorph::repair {
+
+// Valid polygons (holes may touch the shell or each other at single points) covering exactly the points
+// inside an odd number of the rings of `input`. Empty when that interior is empty (collapsed input).
+std::vector<Footprint> repair_even_odd(const Footprint& input);
+// The same over the rings of several polygons together (a MultiPolygon).
+std::vector<Footprint> repair_even_odd(const std::vector<Footprint>& inputs);
+
+// The parts of valid `a` outside valid `b`.
+std::vector<Footprint> subtract(const Footprint& a, const Footprint& b);
+
+// The area two valid footprints share.
+double intersection_area(const Footprint& a, const Footprint& b);
+
+}  // namespace citymorph::repair

@@ -1,0 +1,129 @@
+#include "repair/sanitize.h"
+
+#include <algorithm>
+#include <map>
+
+#include "repair/polygon_ops.h"
+#include "repair/validate_footprint.h"
+#include "repair/validate_partition.h"
+
+namespace citymorph::repair {
+namespace {
+
+std::vector<std::string> source_ids(const Building& b) {
+  std::vector<std::string> ids;
+  for (const SourceRef& s : b.sources) ids.push_back(s.feature);
+  return ids;
+}
+
+Finding building_finding(Code code, Severity severity, const Building& b, const Problem& p, std::string message) {
+  return Finding{code, severity, {}, source_ids(b), {b.id}, p.location, p.measured, std::nullopt, std::move(message)};
+}
+
+// Merges exact duplicates into the first of them, which takes the greater height.
+std::size_t merge_duplicates(CityModel& model, Report& report) {
+  // Buildings with the same sorted vertex list are candidates; pair_contact decides.
+  std::map<std::vector<std::pair<double, double>>, std::vector<std::size_t>> by_vertices;
+  for (std::size_t i = 0; i < model.buildings.size(); ++i) {
+    std::vector<std::pair<double, double>> key;
+    for (const Point& p : model.buildings[i].footprint.outer_boundary()) key.emplace_back(p.x(), p.y());
+    std::sort(key.begin(), key.end());
+    by_vertices[key].push_back(i);
+  }
+  std::vector<bool> gone(model.buildings.size(), false);
+  std::size_t merged = 0;
+  for (auto& [key, group] : by_vertices) {
+    if (group.size() < 2) continue;
+    std::sort(group.begin(), group.end());
+    for (std::size_t k = 1; k < group.size(); ++k) {
+      Building& keep = model.buildings[group[0]];
+      Building& dup = model.buildings[group[k]];
+      if (!pair_contact(keep.footprint, dup.footprint, 0).duplicate) continue;
+      keep.height = std::max(keep.height, dup.height);
+      for (const SourceRef& s : dup.sources) {
+        PartFate& f = report.fate(s);
+        f.kind = FateKind::merged;
+        f.building = keep.id;
+        f.rule = "duplicate";
+        f.reason = "exact duplicate of building " + std::to_string(keep.id) + ", merged into it";
+        keep.sources.push_back(s);
+      }
+      Finding& w = report.add(Code::partition_duplicate, "building " + std::to_string(dup.id) +
+                                                             " duplicates building " + std::to_string(keep.id) +
+                                                             "; merged, keeping the greater height");
+      w.severity = Severity::warning;
+      w.sources = source_ids(dup);
+      w.buildings = {keep.id, dup.id};
+      w.location = keep.footprint.outer_boundary()[0];
+      gone[group[k]] = true;
+      ++merged;
+    }
+  }
+  std::vector<Building> kept;
+  for (std::size_t i = 0; i < model.buildings.size(); ++i)
+    if (!gone[i]) kept.push_back(std::move(model.buildings[i]));
+  model.buildings = std::move(kept);
+  return merged;
+}
+
+}  // namespace
+
+SanitizeCounts sanitize(CityModel& model, Report& report) {
+  SanitizeCounts n;
+  int next_id = 1;
+  for (const Building& b : model.buildings) next_id = std::max(next_id, b.id + 1);
+  std::vector<Building> out;
+  out.reserve(model.buildings.size());
+  for (Building& b : model.buildings) {
+    const std::vector<Problem> problems = validate_footprint(b.footprint);
+    const std::size_t removed = remove_repeated_vertices(b.footprint);
+    if (removed) {
+      n.repeated_vertices += removed;
+      Problem p{Code::ring_repeated_vertex, std::nullopt, static_cast<double>(removed), ""};
+      report.findings.push_back(building_finding(Code::ring_repeated_vertex, Severity::warning, b, p,
+                                                 std::to_string(removed) + " repeated vertices removed"));
+    }
+    if (is_valid(problems)) {
+      out.push_back(std::move(b));
+      continue;
+    }
+    const Problem& first = *std::find_if(problems.begin(), problems.end(),
+                                         [](const Problem& p) { return code_info(p.code).severity == Severity::error; });
+    std::vector<Footprint> pieces = repair_even_odd(b.footprint);
+    std::erase_if(pieces, [](const Footprint& f) { return !is_valid(validate_footprint(f)); });
+    if (pieces.empty()) {
+      ++n.collapsed;
+      report.reject_parts(b.sources, building_finding(first.code, Severity::error, b, first,
+                                                      first.message + "; nothing is left after repair"));
+      continue;
+    }
+    ++n.repaired;
+    std::string message = first.message + "; repaired by the even-odd rule";
+    if (pieces.size() > 1) message += " into " + std::to_string(pieces.size()) + " buildings";
+    report.findings.push_back(building_finding(first.code, Severity::warning, b, first, message));
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      Building piece = b;
+      piece.footprint = std::move(pieces[k]);
+      if (k > 0) {
+        piece.id = next_id++;
+        ++n.split;
+      }
+      out.push_back(std::move(piece));
+    }
+    for (const SourceRef& s : b.sources) report.fate(s).reason = message;
+  }
+  model.buildings = std::move(out);
+  n.duplicates = merge_duplicates(model, report);
+  return n;
+}
+
+void SanitizeStage::run(CityModel& model, Report& report, StageRecord& record) {
+  const SanitizeCounts n = sanitize(model, report);
+  record.counts["repeated_vertices_removed"] = static_cast<double>(n.repeated_vertices);
+  record.counts["repaired"] = static_cast<double>(n.repaired);
+  record.counts["split_pieces"] = static_cast<double>(n.split);
+  record.counts["collapsed_rejected"] = static_cast<double>(n.collapsed);
+  record.counts["duplicates_merged"] = static_cast<double>(n.duplicates);
+}
+
+}  // namespace citymorph::repair

@@ -1,0 +1,462 @@
+#include "repair/snap.h"
+
+#include <CGAL/box_intersection_d.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "repair/partition.h"
+#include "repair/polygon_ops.h"
+#include "repair/validate_footprint.h"
+#include "repair/validate_partition.h"
+
+namespace citymorph::repair {
+namespace {
+
+using EPoint = ExactKernel::Point_2;
+using Cell = std::pair<long long, long long>;
+
+// A uniform grid of ids: the spatial index for vertex and edge candidates.
+class Grid {
+ public:
+  // Cells are at least 1 m so that long edges of a fine search do not fill millions of cells.
+  explicit Grid(double cell) : cell_(std::max(cell, 1.0)) {}
+  Cell key(double x, double y) const {
+    return {static_cast<long long>(std::floor(x / cell_)), static_cast<long long>(std::floor(y / cell_))};
+  }
+  void add(const Point& p, std::uint32_t id) { cells_[key(p.x(), p.y())].push_back(id); }
+  void add(const CGAL::Bbox_2& box, double grow, std::uint32_t id) {
+    const Cell lo = key(box.xmin() - grow, box.ymin() - grow), hi = key(box.xmax() + grow, box.ymax() + grow);
+    for (long long i = lo.first; i <= hi.first; ++i)
+      for (long long j = lo.second; j <= hi.second; ++j) cells_[{i, j}].push_back(id);
+  }
+  // Calls f(id) for the ids in the cells a box overlaps (an id may come more than once).
+  template <typename F>
+  void visit(const CGAL::Bbox_2& box, double grow, F f) const {
+    const Cell lo = key(box.xmin() - grow, box.ymin() - grow), hi = key(box.xmax() + grow, box.ymax() + grow);
+    for (long long i = lo.first; i <= hi.first; ++i)
+      for (long long j = lo.second; j <= hi.second; ++j)
+        if (auto it = cells_.find({i, j}); it != cells_.end())
+          for (std::uint32_t id : it->second) f(id);
+  }
+
+ private:
+  double cell_;
+  std::map<Cell, std::vector<std::uint32_t>> cells_;
+};
+
+// Every ring of every building as a plain vertex list.
+struct Rings {
+  std::vector<std::vector<Point>> pts;
+  std::vector<std::size_t> owner;  // building index of each ring
+};
+
+Rings unpack(const std::vector<Building>& buildings) {
+  Rings r;
+  for (std::size_t b = 0; b < buildings.size(); ++b) {
+    const Footprint& f = buildings[b].footprint;
+    r.pts.emplace_back(f.outer_boundary().vertices_begin(), f.outer_boundary().vertices_end());
+    r.owner.push_back(b);
+    for (const Ring& h : f.holes()) {
+      r.pts.emplace_back(h.vertices_begin(), h.vertices_end());
+      r.owner.push_back(b);
+    }
+  }
+  return r;
+}
+
+void pack(const Rings& r, std::vector<Building>& buildings) {
+  std::size_t k = 0;
+  for (std::size_t b = 0; b < buildings.size(); ++b) {
+    Ring outer(r.pts[k].begin(), r.pts[k].end());
+    ++k;
+    std::vector<Ring> holes;
+    while (k < r.pts.size() && r.owner[k] == b) {
+      holes.emplace_back(r.pts[k].begin(), r.pts[k].end());
+      ++k;
+    }
+    buildings[b].footprint = Footprint(std::move(outer), holes.begin(), holes.end());
+  }
+}
+
+Point rounded(const EPoint& p) { return Point(CGAL::to_double(p.x()), CGAL::to_double(p.y())); }
+EPoint exact(const Point& p) { return EPoint(p.x(), p.y()); }
+
+struct Occurrence {
+  std::uint32_t ring, index;
+};
+
+bool rings_stay_valid(const std::map<std::uint32_t, std::vector<Point>>& rings) {
+  for (const auto& [ring, pts] : rings)
+    if (validate_ring(Ring(pts.begin(), pts.end()))) return false;
+  return true;
+}
+
+// Vertex-to-vertex: each vertex gathers the nearest vertex within `tol` of every other building; the
+// group moves to its exact centroid (the midpoint for two).
+void snap_vertices(Rings& r, double tol, SnapCounts& n) {
+  std::vector<Occurrence> occ;
+  for (std::uint32_t i = 0; i < r.pts.size(); ++i)
+    for (std::uint32_t k = 0; k < r.pts[i].size(); ++k) occ.push_back({i, k});
+  auto pos = [&](std::uint32_t o) -> const Point& { return r.pts[occ[o].ring][occ[o].index]; };
+  auto owner = [&](std::uint32_t o) { return r.owner[occ[o].ring]; };
+  Grid grid(tol);
+  for (std::uint32_t o = 0; o < occ.size(); ++o) grid.add(pos(o), o);
+
+  const double tol2 = tol * tol;
+  std::vector<char> assigned(occ.size(), 0);
+  for (std::uint32_t o = 0; o < occ.size(); ++o) {
+    if (assigned[o]) continue;
+    assigned[o] = 1;
+    const Point seed = pos(o);
+    std::map<std::size_t, std::pair<double, std::uint32_t>> nearest;  // building -> (d2, occurrence)
+    grid.visit(CGAL::Bbox_2(seed.x(), seed.y(), seed.x(), seed.y()), tol, [&](std::uint32_t w) {
+      if (assigned[w] || owner(w) == owner(o)) return;
+      const double d2 = CGAL::to_double(CGAL::squared_distance(seed, pos(w)));
+      if (d2 >= tol2) return;
+      auto [it, fresh] = nearest.try_emplace(owner(w), d2, w);
+      if (!fresh && (d2 < it->second.first || (d2 == it->second.first && w < it->second.second)))
+        it->second = {d2, w};
+    });
+    if (nearest.empty()) continue;
+    std::vector<std::uint32_t> members{o};
+    for (auto& [b, e] : nearest) members.push_back(e.second);
+    ExactKernel::FT sx = 0, sy = 0;
+    for (std::uint32_t m : members) sx += pos(m).x(), sy += pos(m).y();
+    const Point t = rounded(EPoint(sx / static_cast<int>(members.size()), sy / static_cast<int>(members.size())));
+    // The move is made only when every ring it touches stays valid.
+    std::map<std::uint32_t, std::vector<Point>> changed;
+    for (std::uint32_t m : members) {
+      auto [it, fresh] = changed.try_emplace(occ[m].ring, r.pts[occ[m].ring]);
+      it->second[occ[m].index] = t;
+    }
+    if (!rings_stay_valid(changed)) {
+      ++n.refused;
+      continue;
+    }
+    ++n.vertex_clusters;
+    for (std::uint32_t m : members) {
+      assigned[m] = 1;
+      if (pos(m) != t) ++n.vertices_moved;
+    }
+    for (auto& [ring, pts] : changed) r.pts[ring] = std::move(pts);
+  }
+}
+
+// Inserts points into ring edges: `inserts` maps (ring, edge index) to points on that edge.
+void apply_inserts(Rings& r, std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<Point>>& inserts) {
+  std::map<std::uint32_t, std::vector<std::uint32_t>> by_ring;
+  for (auto& [edge, pts] : inserts) by_ring[edge.first].push_back(edge.second);
+  for (auto& [ring, edges] : by_ring) {
+    const std::vector<Point>& old = r.pts[ring];
+    std::vector<Point> fresh;
+    for (std::uint32_t k = 0; k < old.size(); ++k) {
+      fresh.push_back(old[k]);
+      auto it = inserts.find({ring, k});
+      if (it == inserts.end()) continue;
+      std::vector<Point>& pts = it->second;
+      const Point& a = old[k];
+      std::sort(pts.begin(), pts.end(), [&](const Point& p, const Point& q) {
+        return CGAL::compare_distance_to_point(a, p, q) == CGAL::SMALLER;
+      });
+      pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+      for (const Point& p : pts)
+        if (p != fresh.back() && p != old[(k + 1) % old.size()]) fresh.push_back(p);
+    }
+    r.pts[ring] = std::move(fresh);
+  }
+}
+
+// The buildings, and the rings, with a vertex at each distinct point.
+struct PointUse {
+  std::vector<std::size_t> buildings;  // sorted
+  std::vector<std::uint32_t> rings;
+  bool has(std::size_t b) const { return std::binary_search(buildings.begin(), buildings.end(), b); }
+};
+
+std::map<Point, PointUse> point_uses(const Rings& r) {
+  std::map<Point, PointUse> uses;
+  for (std::uint32_t i = 0; i < r.pts.size(); ++i)
+    for (const Point& p : r.pts[i]) {
+      PointUse& u = uses[p];
+      if (!u.has(r.owner[i])) u.buildings.insert(std::upper_bound(u.buildings.begin(), u.buildings.end(), r.owner[i]), r.owner[i]);
+      if (u.rings.empty() || u.rings.back() != i) u.rings.push_back(i);
+    }
+  return uses;
+}
+
+// Vertex-to-edge: a vertex within `tol` of another building's edge moves to its projection, which is
+// inserted into that edge. Rounds repeat until nothing moves; within a round, an edge that receives a
+// vertex keeps its ends, and a moved vertex is no edge's end.
+void snap_to_edges(Rings& r, double tol, SnapCounts& n) {
+  const double tol2 = tol * tol;
+  for (int round = 0; round < 3; ++round) {
+    const auto uses = point_uses(r);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+    Grid grid(tol);
+    for (std::uint32_t i = 0; i < r.pts.size(); ++i)
+      for (std::uint32_t k = 0; k < r.pts[i].size(); ++k) {
+        const Point &a = r.pts[i][k], &b = r.pts[i][(k + 1) % r.pts[i].size()];
+        grid.add(Segment(a, b).bbox(), tol, static_cast<std::uint32_t>(edges.size()));
+        edges.emplace_back(i, k);
+      }
+    std::set<Point> moved, locked;
+    std::map<Point, Point> moves;
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<Point>> inserts;
+    for (const auto& [p, use] : uses) {
+      if (locked.count(p)) continue;
+      std::optional<std::uint32_t> best;
+      double best_d2 = tol2;
+      grid.visit(CGAL::Bbox_2(p.x(), p.y(), p.x(), p.y()), 0, [&](std::uint32_t e) {
+        const auto [ring, k] = edges[e];
+        if (use.has(r.owner[ring])) return;
+        const Point &a = r.pts[ring][k], &b = r.pts[ring][(k + 1) % r.pts[ring].size()];
+        if (moved.count(a) || moved.count(b)) return;
+        const double d2 = CGAL::to_double(CGAL::squared_distance(p, Segment(a, b)));
+        if (d2 < best_d2 || (d2 == best_d2 && best && e < *best)) best_d2 = d2, best = e;
+      });
+      if (!best) continue;
+      const auto [ring, k] = edges[*best];
+      const Point &a = r.pts[ring][k], &b = r.pts[ring][(k + 1) % r.pts[ring].size()];
+      // Exact projection onto the line through a and b, kept only when it falls inside the edge.
+      const EPoint ea = exact(a), eb = exact(b), ep = exact(p);
+      const auto ab = eb - ea;
+      const auto t = ((ep - ea) * ab) / ab.squared_length();
+      if (t <= 0 || t >= 1) continue;
+      const Point q = rounded(ea + t * ab);
+      if (CGAL::to_double(CGAL::squared_distance(q, a)) <= kOnEdge * kOnEdge ||
+          CGAL::to_double(CGAL::squared_distance(q, b)) <= kOnEdge * kOnEdge || moved.count(q))
+        continue;
+      // The move is made only when the rings it touches stay valid (the receiving ring with q inserted).
+      std::map<std::uint32_t, std::vector<Point>> changed;
+      for (std::uint32_t i : use.rings) {
+        std::vector<Point> pts = r.pts[i];
+        std::replace(pts.begin(), pts.end(), p, q);
+        changed.emplace(i, std::move(pts));
+      }
+      {
+        std::vector<Point> pts = r.pts[ring];
+        pts.insert(pts.begin() + k + 1, q);
+        changed.emplace(ring, std::move(pts));
+      }
+      if (!rings_stay_valid(changed)) {
+        ++n.refused;
+        continue;
+      }
+      moves[p] = q;
+      moved.insert(p);
+      moved.insert(q);
+      locked.insert(a);
+      locked.insert(b);
+      inserts[{ring, k}].push_back(q);
+      ++n.edge_snaps;
+    }
+    if (moves.empty()) return;
+    for (auto& ring : r.pts)
+      for (Point& v : ring)
+        if (auto it = moves.find(v); it != moves.end()) v = it->second;
+    apply_inserts(r, inserts);
+  }
+}
+
+std::vector<std::string> source_ids(const Building& b) {
+  std::vector<std::string> ids;
+  for (const SourceRef& s : b.sources) ids.push_back(s.feature);
+  return ids;
+}
+
+// Makes every building valid again after its vertices moved: even-odd repair, split pieces become buildings.
+void revalidate(std::vector<Building>& buildings, Report& report, int& next_id, SnapCounts& n) {
+  std::vector<Building> extra;
+  for (Building& b : buildings) {
+    remove_repeated_vertices(b.footprint);
+    const std::vector<Problem> problems = validate_footprint(b.footprint);
+    if (is_valid(problems)) continue;
+    std::vector<Footprint> pieces = repair_even_odd(b.footprint);
+    std::erase_if(pieces, [](const Footprint& f) { return !is_valid(validate_footprint(f)); });
+    std::sort(pieces.begin(), pieces.end(),
+              [](const Footprint& x, const Footprint& y) { return footprint_area(x) > footprint_area(y); });
+    ++n.repaired;
+    Finding& w = report.add(problems.front().code, "snapping made the footprint invalid (" + problems.front().message +
+                                                       "); repaired by the even-odd rule");
+    w.severity = Severity::warning;
+    w.sources = source_ids(b);
+    w.buildings = {b.id};
+    w.location = problems.front().location;
+    if (pieces.empty()) {
+      b.footprint = Footprint();  // collapsed: dropped by the caller
+      continue;
+    }
+    b.footprint = std::move(pieces[0]);
+    for (std::size_t k = 1; k < pieces.size(); ++k) {
+      Building piece = b;
+      piece.id = next_id++;
+      piece.footprint = std::move(pieces[k]);
+      extra.push_back(std::move(piece));
+    }
+  }
+  for (Building& e : extra) buildings.push_back(std::move(e));
+}
+
+CGAL::Bbox_2 box_of(const Footprint& f) { return f.outer_boundary().bbox(); }
+
+Footprint square(const Point& c, double half) {
+  Ring r;
+  r.push_back(Point(c.x() - half, c.y() - half));
+  r.push_back(Point(c.x() + half, c.y() - half));
+  r.push_back(Point(c.x() + half, c.y() + half));
+  r.push_back(Point(c.x() - half, c.y() + half));
+  return Footprint(r);
+}
+
+// A corner-only contact is opened by cutting a square of half-size `tol` around the contact point out of
+// the lower building (ties: the higher id). Returns whether anything was cut.
+bool open_corner_contacts(CityModel& model, Report& report, double tol, int& next_id, SnapCounts& n) {
+  std::vector<Building>& bs = model.buildings;
+  using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, std::size_t,
+                                                           CGAL::Box_intersection_d::ID_EXPLICIT>;
+  std::vector<Box> boxes;
+  for (std::size_t i = 0; i < bs.size(); ++i) {
+    const auto b = box_of(bs[i].footprint);
+    double lo[2] = {b.xmin() - 1e-6, b.ymin() - 1e-6}, hi[2] = {b.xmax() + 1e-6, b.ymax() + 1e-6};
+    boxes.emplace_back(lo, hi, i);
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& x, const Box& y) {
+    pairs.emplace_back(std::min(x.handle(), y.handle()), std::max(x.handle(), y.handle()));
+  });
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<char> gone(bs.size(), 0);
+  bool cut = false;
+  for (auto [i, j] : pairs) {
+    if (gone[i] || gone[j] || bs[i].footprint.outer_boundary().is_empty() || bs[j].footprint.outer_boundary().is_empty())
+      continue;
+    const PairContact c = pair_contact(bs[i].footprint, bs[j].footprint, 0);
+    if (c.overlap || c.shared_length > 0 || c.touch_points == 0) continue;
+    const bool i_lower = bs[i].height < bs[j].height || (bs[i].height == bs[j].height && bs[i].id > bs[j].id);
+    const std::size_t lo = i_lower ? i : j, hi = i_lower ? j : i;
+    Building &lower = bs[lo], &higher = bs[hi];
+    const Footprint cutter = square(*c.where, tol);
+    const double lost = intersection_area(lower.footprint, cutter);
+    std::vector<Footprint> pieces = subtract(lower.footprint, cutter);
+    std::erase_if(pieces, [](const Footprint& f) { return !is_valid(validate_footprint(f)); });
+    std::sort(pieces.begin(), pieces.end(),
+              [](const Footprint& x, const Footprint& y) { return footprint_area(x) > footprint_area(y); });
+    std::string message = "corner-only contact with building " + std::to_string(higher.id) +
+                          " opened: a square of half-size T_gap cut from building " + std::to_string(lower.id);
+    ++n.corner_contacts;
+    cut = true;
+    if (pieces.empty()) {
+      gone[lo] = 1;
+      ++n.absorbed;
+      message += "; nothing of building " + std::to_string(lower.id) + " is left";
+      for (const SourceRef& s : lower.sources) {
+        PartFate& f = report.fate(s);
+        f.kind = FateKind::suppressed;
+        f.building = std::nullopt;
+        f.rule = "corner-contact";
+        f.value = lost;
+        f.threshold = tol;
+        f.reason = message;
+      }
+    } else {
+      lower.footprint = std::move(pieces[0]);
+      for (std::size_t k = 1; k < pieces.size(); ++k) {
+        Building piece = lower;
+        piece.id = next_id++;
+        piece.footprint = std::move(pieces[k]);
+        bs.push_back(std::move(piece));
+        gone.push_back(0);
+      }
+    }
+    Finding& w = report.add(Code::partition_corner_contact, message);
+    w.severity = Severity::warning;
+    w.sources = source_ids(lower);
+    for (const std::string& s : source_ids(higher)) w.sources.push_back(s);
+    w.buildings = {lower.id, higher.id};
+    w.location = c.where;
+    w.measured = lost;
+  }
+  std::vector<Building> kept;
+  for (std::size_t i = 0; i < bs.size(); ++i)
+    if (!gone[i]) kept.push_back(std::move(bs[i]));
+  bs = std::move(kept);
+  return cut;
+}
+
+void drop_collapsed(CityModel& model, Report& report) {
+  std::erase_if(model.buildings, [&](const Building& b) {
+    if (!b.footprint.outer_boundary().is_empty()) return false;
+    Finding f{Code::ring_too_few_points, Severity::error, {}, source_ids(b), {b.id}, std::nullopt, std::nullopt,
+              std::nullopt, "nothing is left of building " + std::to_string(b.id) + " after snapping"};
+    report.reject_parts(b.sources, f);
+    return true;
+  });
+}
+
+// Buildings that snapping made invalid go back to their shape before it.
+void revert_invalid(std::vector<Building>& buildings, const std::vector<Footprint>& before, Report& report,
+                    SnapCounts& n) {
+  for (std::size_t i = 0; i < buildings.size(); ++i) {
+    Building& b = buildings[i];
+    remove_repeated_vertices(b.footprint);
+    const std::vector<Problem> problems = validate_footprint(b.footprint);
+    if (is_valid(problems)) continue;
+    b.footprint = before[i];
+    ++n.reverted;
+    Finding& w = report.add(problems.front().code, "snapping would make it invalid (" + problems.front().message +
+                                                       "); its shape before snapping is kept");
+    w.severity = Severity::warning;
+    w.sources = source_ids(b);
+    w.buildings = {b.id};
+    w.location = problems.front().location;
+  }
+}
+
+}  // namespace
+
+SnapCounts snap_buildings(CityModel& model, Report& report, double tolerance) {
+  SnapCounts n;
+  int next_id = 1;
+  for (const Building& b : model.buildings) next_id = std::max(next_id, b.id + 1);
+  std::vector<Footprint> before;
+  for (const Building& b : model.buildings) before.push_back(b.footprint);
+
+  // The paper's steps: vertex-to-vertex, then vertex-to-edge snapping.
+  Rings r = unpack(model.buildings);
+  snap_vertices(r, tolerance, n);
+  snap_to_edges(r, tolerance, n);
+  pack(r, model.buildings);
+  revert_invalid(model.buildings, before, report, n);
+  // Noding in one arrangement: T-joints get their vertex on both sides, overlaps go to the taller building.
+  PartitionCounts p = build_partition(model, report);
+  if (open_corner_contacts(model, report, tolerance, next_id, n)) {
+    const PartitionCounts again = build_partition(model, report);
+    p.overlaps += again.overlaps, p.split += again.split, p.absorbed += again.absorbed;
+  }
+  n.overlaps = p.overlaps;
+  n.absorbed += p.absorbed;
+  n.split = p.split;
+  // Rounding the arrangement's new points to doubles can, rarely, break a ring: repair it.
+  revalidate(model.buildings, report, next_id, n);
+  drop_collapsed(model, report);
+  return n;
+}
+
+void SnapStage::run(CityModel& model, Report& report, StageRecord& record) {
+  const SnapCounts n = snap_buildings(model, report, tolerance_);
+  record.counts["vertex_clusters"] = static_cast<double>(n.vertex_clusters);
+  record.counts["vertices_moved"] = static_cast<double>(n.vertices_moved);
+  record.counts["edge_snaps"] = static_cast<double>(n.edge_snaps);
+  record.counts["refused"] = static_cast<double>(n.refused);
+  record.counts["reverted"] = static_cast<double>(n.reverted);
+  record.counts["split_pieces"] = static_cast<double>(n.split);
+  record.counts["overlaps_resolved"] = static_cast<double>(n.overlaps);
+  record.counts["corner_contacts_opened"] = static_cast<double>(n.corner_contacts);
+  record.counts["repaired_after_snapping"] = static_cast<double>(n.repaired);
+  record.counts["absorbed"] = static_cast<double>(n.absorbed);
+}
+
+}  // namespace citymorph::repair

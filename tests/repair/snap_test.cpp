@@ -1,0 +1,105 @@
+// Repair between buildings: snapping, noding, overlaps, corner contacts; the result validates clean.
+#include "repair/snap.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "repair/validate_model.h"
+#include "repair/validate_partition.h"
+#include "tests/repair/repair_fixtures.h"
+
+namespace citymorph::repair {
+namespace {
+
+using test::Fixture;
+using test::rect;
+
+// Errors the validator still finds after repair.
+std::vector<Code> errors_after_repair(Fixture& f, double tol = 1.5) {
+  snap_buildings(f.model, f.report, tol);
+  Report check;
+  for (const SourceRecord& s : f.report.sources()) check.add_source(s.id, s.file, s.fid);
+  validate_model(f.model, check, tol);
+  std::vector<Code> out;
+  for (const Finding& x : check.findings)
+    if (x.severity == Severity::error) out.push_back(x.code);
+  return out;
+}
+
+TEST(Snap, PartyWallGapBecomesASharedWall) {
+  Fixture f;
+  f.add(rect(0, 0, 6, 10), 9);
+  f.add(rect(6.4, 0, 12, 10), 12);  // a 0.4 m gap
+  EXPECT_TRUE(errors_after_repair(f).empty());
+  const PairContact c = pair_contact(f.model.buildings[0].footprint, f.model.buildings[1].footprint, 1.5);
+  EXPECT_FALSE(c.overlap);
+  EXPECT_NEAR(c.shared_length, 10.0, 1e-9);
+}
+
+TEST(Snap, CloseOverlapSnapsToTheMidpoint) {
+  Fixture f;
+  f.add(rect(0, 0, 10, 10), 20);
+  f.add(rect(9.7, 0, 20, 10), 8);  // 0.3 m overlap: the corners snap to their midpoints
+  EXPECT_TRUE(errors_after_repair(f).empty());
+  EXPECT_NEAR(footprint_area(f.model.buildings[0].footprint), 98.5, 1e-9);
+  EXPECT_NEAR(footprint_area(f.model.buildings[1].footprint), 101.5, 1e-9);
+}
+
+TEST(Snap, OverlapGoesToTheTallerBuilding) {
+  Fixture f;
+  f.add(rect(0, 0, 10, 10), 20);
+  f.add(rect(7, 2, 20, 8), 8);  // overlaps 3 m x 6 m, no vertex within T_gap of the other
+  EXPECT_TRUE(errors_after_repair(f).empty());
+  EXPECT_NEAR(footprint_area(f.model.buildings[0].footprint), 100.0, 1e-9);  // the taller keeps its shape
+  EXPECT_NEAR(footprint_area(f.model.buildings[1].footprint), 78.0 - 18.0, 1e-9);
+  bool reported = false;
+  for (const Finding& x : f.report.findings)
+    reported |= x.code == Code::partition_overlap && x.measured && std::abs(*x.measured - 18.0) < 1e-9;
+  EXPECT_TRUE(reported);
+}
+
+TEST(Snap, TJointsGetTheirVertexOnBothSides) {
+  Fixture f;
+  f.add(rect(0, 0, 30, 10), 10);
+  f.add(rect(10, 10, 20, 20), 15);  // sits on the long wall
+  EXPECT_TRUE(errors_after_repair(f).empty());
+  EXPECT_EQ(f.model.buildings[0].footprint.outer_boundary().size(), 6u);  // two vertices inserted
+}
+
+TEST(Snap, CornerOnlyContactIsOpened) {
+  Fixture f;
+  f.add(rect(0, 0, 10, 10), 10);
+  f.add(rect(10, 10, 20, 20), 25);
+  EXPECT_TRUE(errors_after_repair(f).empty());
+  const PairContact c = pair_contact(f.model.buildings[0].footprint, f.model.buildings[1].footprint, 1.5);
+  EXPECT_GE(c.distance, 1.5 - 1e-9);  // a gap of T_gap, cut from the lower building
+  EXPECT_NEAR(footprint_area(f.model.buildings[1].footprint), 100.0, 1e-9);
+}
+
+// Perturbed rows of touching rectangles, replayable from the printed seed.
+TEST(Snap, RandomPerturbedTerracesRepairClean) {
+  const unsigned seed = std::random_device{}();
+  std::printf("seed %u (replay: CITYMORPH_SEED=%u)\n", seed, seed);
+  const char* forced = std::getenv("CITYMORPH_SEED");
+  std::mt19937 rng(forced ? static_cast<unsigned>(std::stoul(forced)) : seed);
+  std::uniform_real_distribution<double> misfit(-0.4, 0.4), height(6, 30);
+  int clean = 0;
+  const int trials = 20;
+  for (int t = 0; t < trials; ++t) {
+    Fixture f;
+    for (int row = 0; row < 3; ++row)
+      for (int i = 0; i < 6; ++i) {
+        const double x0 = i * 8 + (i ? misfit(rng) : 0), x1 = (i + 1) * 8 + misfit(rng);
+        const double y0 = row * 20 + misfit(rng) * 0.5, y1 = row * 20 + 12 + misfit(rng) * 0.5;
+        f.add(rect(x0, y0, x1, y1), height(rng));
+      }
+    const std::vector<Code> left = errors_after_repair(f);
+    if (left.empty()) ++clean;
+    for (Code c : left) ADD_FAILURE() << "trial " << t << ": code " << static_cast<int>(c) << " remains";
+  }
+  EXPECT_EQ(clean, trials);
+}
+
+}  // namespace
+}  // namespace citymorph::repair

@@ -1,0 +1,54 @@
+// One fixture per partition code: each triggers exactly that code.
+#include "repair/validate_partition.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/repair/repair_fixtures.h"
+
+namespace citymorph::repair {
+namespace {
+
+using test::rect;
+
+std::vector<Code> partition_codes(std::vector<Footprint> footprints, double gap = 1.5) {
+  CityModel m;
+  int id = 1;
+  for (Footprint& f : footprints) {
+    Building b;
+    b.id = id++;
+    b.footprint = std::move(f);
+    m.buildings.push_back(std::move(b));
+  }
+  std::vector<Code> out;
+  for (const Finding& f : validate_partition(m, gap)) out.push_back(f.code);
+  return out;
+}
+
+TEST(ValidatePartition, ConformingWallIsClean) {
+  EXPECT_TRUE(partition_codes({rect(0, 0, 10, 10), rect(10, 0, 20, 10)}).empty());
+  EXPECT_TRUE(partition_codes({rect(0, 0, 10, 10), rect(20, 0, 30, 10)}).empty());  // 10 m apart
+}
+
+TEST(ValidatePartition, EachCode) {
+  EXPECT_EQ(partition_codes({rect(0, 0, 10, 10), rect(9, 0, 20, 10)}), std::vector<Code>{Code::partition_overlap});
+  EXPECT_EQ(partition_codes({rect(0, 0, 10, 10), rect(10.5, 0, 20, 10)}),
+            std::vector<Code>{Code::partition_narrow_gap});
+  // The small building's corners lie on the long wall, which has no vertices there.
+  EXPECT_EQ(partition_codes({rect(0, 0, 30, 10), rect(10, 10, 20, 20)}),
+            (std::vector<Code>{Code::partition_t_joint, Code::partition_t_joint}));
+  EXPECT_EQ(partition_codes({rect(0, 0, 10, 10), rect(10, 10, 20, 20)}),
+            std::vector<Code>{Code::partition_corner_contact});
+  EXPECT_EQ(partition_codes({rect(0, 0, 10, 10), rect(0, 0, 10, 10)}), std::vector<Code>{Code::partition_duplicate});
+}
+
+TEST(ValidatePartition, OverlapAreaIsMeasured) {
+  CityModel m;
+  for (int i = 0; i < 2; ++i) m.buildings.push_back(Building{i + 1, {}, rect(i * 9.0, 0, i * 9.0 + 10, 10), 10});
+  const auto findings = validate_partition(m, 1.5);
+  ASSERT_EQ(findings.size(), 1u);
+  EXPECT_DOUBLE_EQ(*findings[0].measured, 10.0);  // 1 m x 10 m
+  EXPECT_EQ(findings[0].buildings, (std::vector<int>{1, 2}));
+}
+
+}  // namespace
+}  // namespace citymorph::repair
