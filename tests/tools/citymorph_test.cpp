@@ -81,8 +81,9 @@ TEST(Cli, NycSuppressionAccountsForEveryBuilding) {
               by_area, by_height, c["kept"].get<int>(), c["rejected"].get<int>());
   // Every kept or merged part names a building that is in the written file, and every written building
   // comes from a source that says so.
+  const auto out = read_json(dir / "nyc.geojson");
   std::set<int> written;
-  for (const auto& f : read_json(dir / "nyc.geojson")["features"]) written.insert(f["properties"]["id"].get<int>());
+  for (const auto& f : out["features"]) written.insert(f["properties"]["id"].get<int>());
   EXPECT_EQ(written.size(), j["stages"].back()["after"]["buildings"].get<std::size_t>());
   std::set<int> claimed;
   for (const auto& s : j["sources"])
@@ -96,7 +97,7 @@ TEST(Cli, NycSuppressionAccountsForEveryBuilding) {
     if (!claimed.count(id)) {
       // pieces split off a footprint carry the sources of the footprint they came from
       bool from_split = false;
-      for (const auto& f : read_json(dir / "nyc.geojson")["features"])
+      for (const auto& f : out["features"])
         if (f["properties"]["id"] == id) from_split = !f["properties"]["sources"].empty();
       EXPECT_TRUE(from_split) << id;
     }
