@@ -132,6 +132,45 @@ TEST(Cli, ConfigFileAndFlagsOverrideIt) {
   EXPECT_NE(bad.output.find("unknown parameter 'min_area'"), std::string::npos) << bad.output;
 }
 
+TEST(Cli, ValidateRawBostonNamesTheInvalidPolygonsAndOverlaps) {
+  const auto dir = test::scratch_dir();
+  const auto r = run_citymorph("validate " + test::shared_data("boston-osgearth/boston_buildings_utm19.shp") +
+                               " --report " + (dir / "v.json").string());
+  EXPECT_EQ(r.exit_code, 5) << r.output;
+  EXPECT_NE(r.output.find("INVALID"), std::string::npos);
+  const auto j = read_json(dir / "v.json");
+  std::set<std::string> invalid;
+  int overlaps = 0, big_overlaps = 0, duplicates = 0;
+  for (const auto& f : j["findings"]) {
+    const int code = f["code"];
+    if (code >= 100 && code < 300 && f["severity"] == "error") invalid.insert(f["sources"][0].get<std::string>());
+    if (code == 301) {
+      ++overlaps;
+      ASSERT_EQ(f["buildings"].size(), 2u);
+      if (f["measured"].get<double>() > 0.01) ++big_overlaps;
+    }
+    if (code == 305) ++duplicates;
+  }
+  const std::set<std::string> expected = {
+      "boston_buildings_utm19:7672",  "boston_buildings_utm19:7799",  "boston_buildings_utm19:8519",
+      "boston_buildings_utm19:11201", "boston_buildings_utm19:18292", "boston_buildings_utm19:18491",
+      "boston_buildings_utm19:18964", "boston_buildings_utm19:21689", "boston_buildings_utm19:21850"};
+  EXPECT_EQ(invalid, expected);
+  // SOURCE.txt (GEOS): 146 pairs overlap by more than 0.01 m2, and 89 pairs are exact duplicates. The
+  // validator works bottom-up, so pairs with one of the 9 invalid polygons are not partition-checked, and it
+  // counts a pair of identical footprints as a duplicate, not an overlap: compare the sums, within 2 pairs.
+  std::printf("boston raw: %d overlapping pairs (%d over 0.01 m2), %d duplicate pairs\n", overlaps, big_overlaps,
+              duplicates);
+  EXPECT_NEAR(big_overlaps + duplicates, 146 + 89, 2);
+  EXPECT_GE(duplicates, 89);
+}
+
+TEST(Cli, ListErrorsPrintsEveryCode) {
+  const auto r = run_citymorph("validate --list-errors");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* code : {"101", "105", "204", "301", "305", "909"}) EXPECT_NE(r.output.find(code), std::string::npos);
+}
+
 TEST(Cli, InfoOnLowerManhattan) {
   const auto r = run_citymorph("info " + test::shared_data("nyc-lower-manhattan/buildings.shp") +
                                " --where \"type='building'\"");
