@@ -1,4 +1,5 @@
 add_library(citymorph_core
+  extrude.cpp
   finding_codes.cpp
   geometry_stats.cpp
   params.cpp

@@ -1,4 +1,5 @@
 add_library(citymorph_io
+  cad_writers.cpp
   footprint_writer.cpp
   frame.cpp
   gdal_util.cpp

@@ -1,0 +1,34 @@
+// Extrusion: each footprint (with holes) becomes a closed planar B-rep solid of its height.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/city_model.h"
+
+namespace citymorph {
+
+struct PlanarFace {
+  std::vector<std::vector<std::size_t>> loops;  // vertex indices; loop 0 the outer bound, then holes
+  std::array<double, 3> normal;                  // outward unit normal
+};
+
+// A closed shell of planar faces. Loops run counter-clockwise seen from outside, so every edge is used
+// once in each direction by the two faces that share it.
+struct Solid {
+  int building = 0;
+  std::string name;                          // "building_<id>"
+  std::vector<std::array<double, 3>> vertices;  // local metric coordinates
+  std::vector<PlanarFace> faces;             // bottom, top, then one wall per footprint edge
+};
+
+Solid extrude(const Building& building);
+
+// Faces and shared edges of a solid, for writers that need each edge once.
+struct SolidEdge {
+  std::size_t a, b;  // vertex indices, a < b
+};
+std::vector<SolidEdge> solid_edges(const Solid& solid);
+
+}  // namespace citymorph

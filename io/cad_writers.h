@@ -1,0 +1,20 @@
+// Streaming writers for the 3D model: STEP (AP214, or AP203), IGES 5.3 B-rep, STL and OBJ. Each building
+// is extruded and written as it comes, so time and memory are linear in the number of faces.
+// Units are metres, coordinates in the local frame (the origin offset and the CRS are in the report).
+#pragma once
+
+#include <string>
+
+#include "core/city_model.h"
+
+namespace citymorph::io {
+
+enum class StepSchema { ap214, ap203 };
+
+// True when the extension names a CAD format written here (.step .stp .igs .iges .stl .obj).
+bool is_cad_output(const std::string& path);
+
+// Writes the model by extension; throws std::runtime_error naming the file on failure.
+void write_cad(const CityModel& model, const std::string& path, StepSchema schema = StepSchema::ap214);
+
+}  // namespace citymorph::io
