@@ -8,7 +8,7 @@ namespace citymorph {
 namespace {
 
 const char* kCommands[][2] = {
-    {"convert", "IN [IN2 ...] -o OUT [-o OUT2 ...]  read, check and suppress; write footprints"},
+    {"convert", "IN [IN2 ...] -o OUT [-o OUT2 ...]  read, sanitise, suppress, repair, validate; write"},
     {"info", "IN [IN2 ...]  features, polygons, edges, CRS, bounds and heights of the inputs"},
     {"validate", "IN [IN2 ...]  check rings, polygons and the partition between buildings; exit 5 on errors"},
 };
@@ -51,6 +51,10 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     }
     if (arg == "--list-errors") {
       cl.list_errors = true;
+      continue;
+    }
+    if (arg == "--force") {
+      cl.force = true;
       continue;
     }
     std::string name = arg, value;
@@ -97,7 +101,9 @@ std::string usage(const std::string& command) {
     os << "options:\n";
     if (command == "validate") os << "  --list-errors          print the table of finding codes\n";
     if (command == "convert")
-      os << "  -o, --output FILE      .geojson, .shp or .gpkg (several allowed), in the input's CRS\n";
+      os << "  -o, --output FILE      footprints: .geojson .shp .gpkg (in the input's CRS); solids: .step .stp\n"
+            "                         (several allowed)\n"
+            "  --force                write solids even when validation errors remain\n";
     os << "  --report FILE.json     parameters, counts, time per stage, the fate of every source feature, findings\n"
           "  --config FILE.json     parameters as a JSON object {\"min-area\": 10, ...}; flags override it\n";
     Params defaults;

@@ -27,6 +27,7 @@ struct CommandLine {
   std::string config_path;
   bool help = false;
   bool list_errors = false;
+  bool force = false;  // write CAD output even when validation errors remain
   std::vector<std::pair<const ParamSpec*, std::string>> settings;  // parameter flags, in the order given
 };
 

@@ -33,6 +33,7 @@ const std::array kSpecs = {
               &Params::keep_low_area, 0.0},
     ParamSpec{"snap-tolerance", "T_gap", "repair", "m",
               "gaps narrower than this between buildings are closed (validate: reported)", &Params::snap_tolerance, 0.0},
+    ParamSpec{"step-schema", "", "export", "", "STEP schema: ap214 or ap203", &Params::step_schema},
 };
 
 std::string format_number(double v) {

@@ -26,6 +26,8 @@ struct Params {
   std::optional<double> keep_low_area;
   // repair and validation (paper: T_gap)
   double snap_tolerance = 1.5;
+  // export
+  std::string step_schema = "ap214";
 };
 
 struct ParamSpec {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -152,11 +153,131 @@ class StepWriter {
   std::vector<long> solids_;
 };
 
+// ---- IGES 5.3 ---------------------------------------------------------------------------------------
+// Fixed 80-column records. The directory (D) precedes the parameter data (P) but points into it, so the
+// parameter data streams to a temporary file while the directory, 160 bytes an entity, stays in memory.
+
+class IgesWriter {
+ public:
+  explicit IgesWriter(std::ostream& out) : out_(out), params_(std::tmpfile()) {
+    if (!params_) throw std::runtime_error("IGES: cannot open a temporary file");
+  }
+  ~IgesWriter() {
+    if (params_) std::fclose(params_);
+  }
+
+  void solid(const Solid& s) {
+    // One vertex list and one edge list per solid; lines as the edges' model curves.
+    std::vector<double> coords;
+    for (const auto& v : s.vertices) coords.insert(coords.end(), v.begin(), v.end());
+    std::vector<std::string> vl{"502", std::to_string(s.vertices.size())};
+    for (double c : coords) vl.push_back(real(c));
+    const std::vector<SolidEdge> edges = solid_edges(s);
+    std::vector<long> lines;
+    for (const SolidEdge& e : edges) {
+      const auto &p = s.vertices[e.a], &q = s.vertices[e.b];
+      lines.push_back(entity(110, 0, {"110", real(p[0]), real(p[1]), real(p[2]), real(q[0]), real(q[1]), real(q[2])}));
+    }
+    const long vertex_list = entity(502, 1, vl);
+    std::vector<std::string> el{"504", std::to_string(edges.size())};
+    std::map<std::pair<std::size_t, std::size_t>, std::size_t> edge_index;  // 1-based
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      const std::string v = std::to_string(vertex_list);
+      el.insert(el.end(), {std::to_string(lines[i]), v, std::to_string(edges[i].a + 1), v, std::to_string(edges[i].b + 1)});
+      edge_index[{edges[i].a, edges[i].b}] = i + 1;
+    }
+    const long edge_list = entity(504, 1, el);
+    std::vector<std::string> shell{"514", std::to_string(s.faces.size())};
+    for (const PlanarFace& f : s.faces) {
+      const auto& o = s.vertices[f.loops[0][0]];
+      const long point = entity(116, 0, {"116", real(o[0]), real(o[1]), real(o[2])});
+      const long normal = entity(123, 0, {"123", real(f.normal[0]), real(f.normal[1]), real(f.normal[2])});
+      const long plane = entity(190, 0, {"190", std::to_string(point), std::to_string(normal)});
+      std::vector<std::string> face{"510", std::to_string(plane), std::to_string(f.loops.size()), "1"};
+      for (const auto& loop : f.loops) {
+        std::vector<std::string> lp{"508", std::to_string(loop.size())};
+        for (std::size_t i = 0; i < loop.size(); ++i) {
+          const std::size_t a = loop[i], b = loop[(i + 1) % loop.size()];
+          const std::size_t k = edge_index.at({std::min(a, b), std::max(a, b)});
+          lp.insert(lp.end(), {"0", std::to_string(edge_list), std::to_string(k), a < b ? "1" : "0", "0"});
+        }
+        face.push_back(std::to_string(entity(508, 1, lp)));
+      }
+      shell.push_back(std::to_string(entity(510, 1, face)));
+      shell.push_back("1");
+    }
+    const long shell_de = entity(514, 1, shell);
+    entity(186, 0, {"186", std::to_string(shell_de), "1", "0"}, /*independent=*/true, "BUILDING", s.building);
+  }
+
+  void finish(const std::string& name, double max_coordinate) {
+    std::vector<std::string> start{"citymorph: one manifold solid B-rep (entity 186) per building; metres"};
+    for (const std::string& line : start) record(line, 'S', ++s_);
+    auto hollerith = [](const std::string& t) { return std::to_string(t.size()) + "H" + t; };
+    const std::vector<std::string> global = {
+        "1H,", "1H;", hollerith(name), hollerith(name + ".igs"), hollerith("citymorph"), hollerith("citymorph 0.1"),
+        "32", "38", "6", "308", "15", hollerith(name), "1.", "6", hollerith("M"), "1", "1.", hollerith("20000101.000000"),
+        "1.E-06", real(max_coordinate), hollerith("citymorph"), hollerith("citymorph"), "11", "0", hollerith("20000101.000000")};
+    for (const std::string& line : wrap(global, 72)) record(line, 'G', ++g_);
+    for (const std::string& d : directory_) out_ << d;
+    std::fflush(params_);
+    std::rewind(params_);
+    char buf[1 << 16];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, params_)) > 0;) out_.write(buf, static_cast<std::streamsize>(n));
+    char t[81];
+    std::snprintf(t, sizeof t, "S%7ldG%7ldD%7ldP%7ld%40sT%7d\n", s_, g_, static_cast<long>(directory_.size() * 2), p_,
+                  "", 1);
+    out_ << t;
+  }
+
+ private:
+  // Splits parameters into lines of at most `width` characters, ending with the record delimiter.
+  static std::vector<std::string> wrap(const std::vector<std::string>& items, std::size_t width) {
+    std::vector<std::string> lines{""};
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string token = items[i] + (i + 1 < items.size() ? "," : ";");
+      if (lines.back().size() + token.size() > width) lines.emplace_back();
+      lines.back() += token;
+    }
+    return lines;
+  }
+
+  void record(const std::string& text, char section, long seq) {
+    char line[82];
+    std::snprintf(line, sizeof line, "%-72s%c%7ld\n", text.c_str(), section, seq);
+    out_ << line;
+  }
+
+  long entity(int type, int form, const std::vector<std::string>& params, bool independent = false,
+              const std::string& name = "", int subscript = 0) {
+    const long de = static_cast<long>(directory_.size()) * 2 + 1;
+    const long first_p = p_ + 1;
+    const std::vector<std::string> lines = wrap(params, 64);
+    for (const std::string& l : lines) {
+      char line[82];
+      std::snprintf(line, sizeof line, "%-64s%8ldP%7ld\n", l.c_str(), de, ++p_);
+      std::fputs(line, params_);
+    }
+    // Status: visible, independent (solids) or physically dependent (their parts), geometry.
+    const char* status = independent ? "00000000" : "00010000";
+    char d[170];
+    std::snprintf(d, sizeof d, "%8d%8ld%8d%8d%8d%8d%8d%8d%8sD%7ld\n%8d%8d%8d%8zu%8d%8s%8s%8s%8dD%7ld\n", type, first_p,
+                  0, 0, 0, 0, 0, 0, status, de, type, 0, 0, lines.size(), form, "", "", name.c_str(), subscript, de + 1);
+    directory_.emplace_back(d);
+    return de;
+  }
+
+  std::ostream& out_;
+  std::FILE* params_;
+  std::vector<std::string> directory_;
+  long s_ = 0, g_ = 0, p_ = 0;
+};
+
 }  // namespace
 
 bool is_cad_output(const std::string& path) {
   const std::string ext = lower_extension(path);
-  return ext == ".step" || ext == ".stp";
+  return ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges";
 }
 
 void write_cad(const CityModel& model, const std::string& path, StepSchema schema) {
@@ -167,6 +288,16 @@ void write_cad(const CityModel& model, const std::string& path, StepSchema schem
     w.header(std::filesystem::path(path).stem().string());
     for (const Building& b : model.buildings) w.solid(extrude(b));
     w.footer();
+  } else if (ext == ".igs" || ext == ".iges") {
+    IgesWriter w(out.stream());
+    double max_coordinate = 0;
+    for (const Building& b : model.buildings) {
+      const Solid s = extrude(b);
+      for (const auto& v : s.vertices)
+        for (double c : v) max_coordinate = std::max(max_coordinate, std::abs(c));
+      w.solid(s);
+    }
+    w.finish(std::filesystem::path(path).stem().string(), max_coordinate);
   } else {
     throw std::runtime_error(path + ": unknown CAD format");
   }

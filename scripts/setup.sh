@@ -11,6 +11,7 @@ PACKAGES=(
   libgeographiclib-dev                         # projection to a local metric frame
   libgdal-dev                                  # OGR vector I/O
   nlohmann-json3-dev                           # config and report JSON
+  libocct-data-exchange-dev libocct-modeling-algorithms-dev  # tests read STEP/IGES back with OpenCASCADE
   libgtest-dev googletest                      # tests
 )
 

@@ -2,11 +2,13 @@
 #include <chrono>
 #include <map>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "core/command_line.h"
 #include "core/suppress.h"
 #include "core/summary.h"
+#include "io/cad_writers.h"
 #include "io/footprint_writer.h"
 #include "io/ogr_reader.h"
 #include "io/report_json.h"
@@ -102,7 +104,10 @@ int convert(const CommandLine& cl, const Params& params, Report& report) {
   const auto start = std::chrono::steady_clock::now();
   if (cl.outputs.empty()) throw ParamError("convert needs at least one -o OUT");
   for (const std::string& out : cl.outputs)
-    if (!io::is_footprint_output(out)) throw ParamError(out + ": unknown output format (use .geojson, .shp or .gpkg)");
+    if (!io::is_footprint_output(out) && !io::is_cad_output(out))
+      throw ParamError(out + ": unknown output format (use .geojson, .shp, .gpkg, .step or .stp)");
+  if (params.step_schema != "ap214" && params.step_schema != "ap203")
+    throw ParamError("--step-schema: '" + params.step_schema + "' is not ap214 or ap203");
 
   std::vector<std::unique_ptr<Stage>> stages;
   stages.push_back(std::make_unique<io::ReadStage>(cl.inputs, params));
@@ -125,13 +130,29 @@ int convert(const CommandLine& cl, const Params& params, Report& report) {
     std::fprintf(stderr, "citymorph: no building left to write (all rejected or suppressed)\n");
     return exit_input;
   }
+  // Footprints are always written (to inspect in a GIS); solids only from a clean model, unless --force.
+  const double remaining = report.stages.back().counts["errors"];
+  std::vector<std::string> written;
   for (const std::string& out : cl.outputs) {
-    io::write_footprints(model, out);
+    if (io::is_cad_output(out)) {
+      if (remaining > 0 && !cl.force) {
+        std::printf("not written: %s (validation errors remain; --force writes it anyway)\n", out.c_str());
+        continue;
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      io::write_cad(model, out, params.step_schema == "ap203" ? io::StepSchema::ap203 : io::StepSchema::ap214);
+      StageRecord w{"write " + out, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                    model_stats(model), {}};
+      w.counts["bytes"] = static_cast<double>(std::filesystem::file_size(out));
+      report.stages.push_back(w);
+    } else {
+      io::write_footprints(model, out);
+    }
+    written.push_back(out);
     std::printf("wrote %s (%zu buildings)\n", out.c_str(), model.buildings.size());
   }
-  write_report_if_asked(cl, report, {"convert", cl.outputs, 0}, start);
+  write_report_if_asked(cl, report, {"convert", written, 0}, start);
   if (!cl.report_path.empty()) std::printf("wrote %s\n", cl.report_path.c_str());
-  const double remaining = report.stages.back().counts["errors"];
   if (remaining > 0) {
     std::printf("validation: %.0f errors remain in the result (see the findings; `citymorph validate` rechecks a file)\n",
                 remaining);

@@ -6,6 +6,7 @@
 #include <BRep_Tool.hxx>
 #include <GProp_GProps.hxx>
 #include <Interface_Static.hxx>
+#include <IGESControl_Reader.hxx>
 #include <STEPControl_Reader.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
@@ -32,13 +33,21 @@ struct ReadBack {
 
 // OpenCASCADE converts lengths to its session unit: set it to metres, so that volumes read back equal
 // area x height only if the file really declares metres.
-ReadBack read_step(const std::string& path) {
-  STEPControl_Reader reader;
-  Interface_Static::SetCVal("xstep.cascade.unit", "M");
+TopoDS_Shape read_cad(const std::string& path) {
+  std::unique_ptr<XSControl_Reader> reader;
+  if (path.ends_with(".igs"))
+    reader = std::make_unique<IGESControl_Reader>();
+  else
+    reader = std::make_unique<STEPControl_Reader>();
+  Interface_Static::SetCVal("xstep.cascade.unit", "M");  // after the reader: its controller resets the statics
+  if (reader->ReadFile(path.c_str()) != IFSelect_RetDone) return TopoDS_Shape();
+  reader->TransferRoots();
+  return reader->OneShape();
+}
+
+ReadBack read_back(const std::string& path) {
   ReadBack r;
-  if (reader.ReadFile(path.c_str()) != IFSelect_RetDone) return r;
-  reader.TransferRoots();
-  const TopoDS_Shape shape = reader.OneShape();
+  const TopoDS_Shape shape = read_cad(path);
   for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next()) {
     ++r.solids;
     const TopoDS_Solid& solid = TopoDS::Solid(ex.Current());
@@ -65,19 +74,19 @@ std::string bytes(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-TEST(CadWriters, StepReadsBackAsValidClosedSolidsWithTheRightVolumes) {
+TEST(CadWriters, StepAndIgesReadBackAsValidClosedSolidsWithTheRightVolumes) {
   const CityModel m = repaired_sample();
   const auto dir = test::scratch_dir();
-  for (StepSchema schema : {StepSchema::ap214, StepSchema::ap203}) {
-    const std::string path = (dir / (schema == StepSchema::ap214 ? "city.step" : "city203.stp")).string();
-    write_cad(m, path, schema);
-    const ReadBack r = read_step(path);
+  for (const char* name : {"city.step", "city203.stp", "city.igs"}) {
+    const std::string path = (dir / name).string();
+    write_cad(m, path, std::string(name) == "city203.stp" ? StepSchema::ap203 : StepSchema::ap214);
+    const ReadBack r = read_back(path);
     ASSERT_EQ(r.solids, static_cast<int>(m.buildings.size())) << path;
     EXPECT_EQ(r.invalid, 0);
     EXPECT_EQ(r.open_shells, 0);
     for (std::size_t i = 0; i < m.buildings.size(); ++i) {
       const double expected = footprint_area(m.buildings[i].footprint) * m.buildings[i].height;
-      EXPECT_NEAR(r.volumes[i], expected, 1e-6 * expected) << "building " << m.buildings[i].id;
+      EXPECT_NEAR(r.volumes[i], expected, 1e-6 * expected) << path << ": building " << m.buildings[i].id;
     }
   }
   // Deterministic: the same model gives the same bytes (the file's name is in its header: same path).
