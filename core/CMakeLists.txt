@@ -7,6 +7,7 @@ add_library(citymorph_core
   report.cpp
   summary.cpp
   suppress.cpp
+  triangulate.cpp
   command_line.cpp
 )
 target_include_directories(citymorph_core PUBLIC ${CMAKE_SOURCE_DIR})

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/extrude.h"
+#include "core/triangulate.h"
 
 namespace citymorph::io {
 namespace {
@@ -273,11 +274,75 @@ class IgesWriter {
   long s_ = 0, g_ = 0, p_ = 0;
 };
 
+// ---- STL and OBJ ------------------------------------------------------------------------------------
+// Triangle meshes of the same solids: roof and floor by constrained Delaunay triangulation, each wall two
+// triangles; vertices shared within a solid, so every mesh is closed and consistently oriented outwards.
+
+struct Mesh {
+  std::vector<std::array<double, 3>> vertices;
+  std::vector<std::array<std::size_t, 3>> triangles;  // counter-clockwise seen from outside
+};
+
+Mesh mesh_of(const Building& b) {
+  const Solid s = extrude(b);
+  Mesh m{s.vertices, {}};
+  std::map<std::pair<double, double>, std::size_t> bottom_index, top_index;
+  for (std::size_t i = 0; i < s.vertices.size(); ++i)
+    (s.vertices[i][2] == b.base ? bottom_index : top_index)[{s.vertices[i][0], s.vertices[i][1]}] = i;
+  for (const auto& t : triangulate(b.footprint)) {
+    std::array<std::size_t, 3> up, down;
+    for (int k = 0; k < 3; ++k) {
+      up[k] = top_index.at({t[k].x(), t[k].y()});
+      down[2 - k] = bottom_index.at({t[k].x(), t[k].y()});
+    }
+    m.triangles.push_back(up);
+    m.triangles.push_back(down);
+  }
+  for (std::size_t f = 2; f < s.faces.size(); ++f) {  // walls: quads a, b, b', a'
+    const auto& q = s.faces[f].loops[0];
+    m.triangles.push_back({q[0], q[1], q[2]});
+    m.triangles.push_back({q[0], q[2], q[3]});
+  }
+  return m;
+}
+
+void write_stl(std::ostream& out, const CityModel& model) {
+  for (const Building& b : model.buildings) {
+    const Mesh m = mesh_of(b);
+    out << "solid building_" << b.id << '\n';
+    for (const auto& t : m.triangles) {
+      const auto &p = m.vertices[t[0]], &q = m.vertices[t[1]], &r = m.vertices[t[2]];
+      const double ux = q[0] - p[0], uy = q[1] - p[1], uz = q[2] - p[2];
+      const double vx = r[0] - p[0], vy = r[1] - p[1], vz = r[2] - p[2];
+      double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+      const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
+      if (len > 0) nx /= len, ny /= len, nz /= len;
+      out << " facet normal " << real(nx) << ' ' << real(ny) << ' ' << real(nz) << "\n  outer loop\n";
+      for (const auto* v : {&p, &q, &r})
+        out << "   vertex " << real((*v)[0]) << ' ' << real((*v)[1]) << ' ' << real((*v)[2]) << '\n';
+      out << "  endloop\n endfacet\n";
+    }
+    out << "endsolid building_" << b.id << '\n';
+  }
+}
+
+void write_obj(std::ostream& out, const CityModel& model) {
+  out << "# citymorph: one object per building, metres, local frame\n";
+  std::size_t offset = 1;
+  for (const Building& b : model.buildings) {
+    const Mesh m = mesh_of(b);
+    out << "o building_" << b.id << '\n';
+    for (const auto& v : m.vertices) out << "v " << real(v[0]) << ' ' << real(v[1]) << ' ' << real(v[2]) << '\n';
+    for (const auto& t : m.triangles) out << "f " << t[0] + offset << ' ' << t[1] + offset << ' ' << t[2] + offset << '\n';
+    offset += m.vertices.size();
+  }
+}
+
 }  // namespace
 
 bool is_cad_output(const std::string& path) {
   const std::string ext = lower_extension(path);
-  return ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges";
+  return ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges" || ext == ".stl" || ext == ".obj";
 }
 
 void write_cad(const CityModel& model, const std::string& path, StepSchema schema) {
@@ -298,6 +363,10 @@ void write_cad(const CityModel& model, const std::string& path, StepSchema schem
       w.solid(s);
     }
     w.finish(std::filesystem::path(path).stem().string(), max_coordinate);
+  } else if (ext == ".stl") {
+    write_stl(out.stream(), model);
+  } else if (ext == ".obj") {
+    write_obj(out.stream(), model);
   } else {
     throw std::runtime_error(path + ": unknown CAD format");
   }

@@ -1,4 +1,4 @@
-// Streaming writers for the 3D model: STEP (AP214, or AP203), IGES 5.3 B-rep, STL and OBJ. Each building
+// Streaming writers for the 3D model: STEP (AP214, or AP203), IGES 5.3 B-rep, ASCII STL and OBJ. Each building
 // is extruded and written as it comes, so time and memory are linear in the number of faces.
 // Units are metres, coordinates in the local frame (the origin offset and the CRS are in the report).
 #pragma once

@@ -14,3 +14,7 @@ add_custom_command(OUTPUT ${SAMPLE_SHP}
   DEPENDS citymorph-sample
   COMMENT "Generating the sample district")
 add_custom_target(sample ALL DEPENDS ${SAMPLE_SHP})
+
+add_executable(citymorph-bench-writers bench_writers.cpp)
+target_link_libraries(citymorph-bench-writers PRIVATE citymorph_io)
+set_target_properties(citymorph-bench-writers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

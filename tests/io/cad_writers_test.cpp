@@ -14,7 +14,9 @@
 #include <TopoDS_Shell.hxx>
 #include <TopoDS_Solid.hxx>
 
+#include <array>
 #include <fstream>
+#include <map>
 #include <iterator>
 
 #include "core/geometry_stats.h"
@@ -93,6 +95,55 @@ TEST(CadWriters, StepAndIgesReadBackAsValidClosedSolidsWithTheRightVolumes) {
   const std::string first = bytes((dir / "city.step").string());
   write_cad(m, (dir / "city.step").string());
   EXPECT_TRUE(bytes((dir / "city.step").string()) == first);
+}
+
+// Every solid of an ASCII STL: closed (each directed edge once, its reverse once) and oriented outwards
+// (positive volume equal to area x height).
+TEST(CadWriters, StlSolidsAreClosedAndOrientedOutwards) {
+  const CityModel m = repaired_sample();
+  const std::string path = (test::scratch_dir() / "city.stl").string();
+  write_cad(m, path);
+  std::ifstream in(path);
+  std::string word;
+  std::size_t solid = 0;
+  std::map<std::pair<std::string, std::string>, int> directed;
+  std::vector<std::array<double, 3>> tri;
+  std::vector<std::string> keys;
+  double volume = 0;
+  auto finish_solid = [&]() {
+    for (const auto& [edge, n] : directed) {
+      EXPECT_EQ(n, 1) << "solid " << solid;
+      const auto back = directed.find({edge.second, edge.first});
+      EXPECT_TRUE(back != directed.end() && back->second == 1) << "solid " << solid << ": open edge";
+    }
+    const Building& b = m.buildings.at(solid);
+    const double expected = footprint_area(b.footprint) * b.height;
+    EXPECT_NEAR(volume, expected, 1e-6 * expected) << "solid " << solid;
+    directed.clear();
+    volume = 0;
+    ++solid;
+  };
+  while (in >> word) {
+    if (word == "vertex") {
+      std::array<double, 3> v;
+      std::string text[3];
+      in >> text[0] >> text[1] >> text[2];
+      for (int k = 0; k < 3; ++k) v[k] = std::stod(text[k]);
+      tri.push_back(v);
+      keys.push_back(text[0] + " " + text[1] + " " + text[2]);
+      if (tri.size() == 3) {
+        for (int k = 0; k < 3; ++k) ++directed[{keys[k], keys[(k + 1) % 3]}];
+        const auto &a = tri[0], &b = tri[1], &c = tri[2];
+        volume += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+                   a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
+        tri.clear();
+        keys.clear();
+      }
+    } else if (word == "endsolid") {
+      finish_solid();
+    }
+  }
+  EXPECT_EQ(solid, m.buildings.size());
 }
 
 }  // namespace
