@@ -220,13 +220,14 @@ class IgesWriter {
         "32", "38", "6", "308", "15", hollerith(name), "1.", "6", hollerith("M"), "1", "1.", hollerith("20000101.000000"),
         "1.E-06", real(max_coordinate), hollerith("citymorph"), hollerith("citymorph"), "11", "0", hollerith("20000101.000000")};
     for (const std::string& line : wrap(global, 72)) record(line, 'G', ++g_);
-    for (const std::string& d : directory_) out_ << d;
+    out_ << directory_;
+    flush_params();
     std::fflush(params_);
     std::rewind(params_);
     char buf[1 << 16];
     for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, params_)) > 0;) out_.write(buf, static_cast<std::streamsize>(n));
     char t[81];
-    std::snprintf(t, sizeof t, "S%7ldG%7ldD%7ldP%7ld%40sT%7d\n", s_, g_, static_cast<long>(directory_.size() * 2), p_,
+    std::snprintf(t, sizeof t, "S%7ldG%7ldD%7ldP%7ld%40sT%7d\n", s_, g_, directory_lines_, p_,
                   "", 1);
     out_ << t;
   }
@@ -249,28 +250,61 @@ class IgesWriter {
     out_ << line;
   }
 
+  // Appends `v` right-justified in `width` columns.
+  static void field(std::string& out, long v, int width = 8) {
+    char buf[24];
+    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+    out.append(static_cast<std::size_t>(std::max<long>(0, width - (end - buf))), ' ');
+    out.append(buf, end);
+  }
+  static void field(std::string& out, const std::string& text, int width = 8) {
+    out.append(static_cast<std::size_t>(std::max<long>(0, width - static_cast<long>(text.size()))), ' ');
+    out += text;
+  }
+
   long entity(int type, int form, const std::vector<std::string>& params, bool independent = false,
               const std::string& name = "", int subscript = 0) {
-    const long de = static_cast<long>(directory_.size()) * 2 + 1;
+    const long de = directory_lines_ + 1;
     const long first_p = p_ + 1;
     const std::vector<std::string> lines = wrap(params, 64);
     for (const std::string& l : lines) {
-      char line[82];
-      std::snprintf(line, sizeof line, "%-64s%8ldP%7ld\n", l.c_str(), de, ++p_);
-      std::fputs(line, params_);
+      pending_ += l;
+      pending_.append(64 - l.size(), ' ');
+      field(pending_, de);
+      pending_ += 'P';
+      field(pending_, ++p_, 7);
+      pending_ += '\n';
     }
+    if (pending_.size() > (1u << 20)) flush_params();
     // Status: visible, independent (solids) or physically dependent (their parts), geometry.
-    const char* status = independent ? "00000000" : "00010000";
-    char d[170];
-    std::snprintf(d, sizeof d, "%8d%8ld%8d%8d%8d%8d%8d%8d%8sD%7ld\n%8d%8d%8d%8zu%8d%8s%8s%8s%8dD%7ld\n", type, first_p,
-                  0, 0, 0, 0, 0, 0, status, de, type, 0, 0, lines.size(), form, "", "", name.c_str(), subscript, de + 1);
-    directory_.emplace_back(d);
+    for (long v : {static_cast<long>(type), first_p, 0L, 0L, 0L, 0L, 0L, 0L}) field(directory_, v);
+    directory_ += independent ? "00000000" : "00010000";
+    directory_ += 'D';
+    field(directory_, de, 7);
+    directory_ += '\n';
+    for (long v : {static_cast<long>(type), 0L, 0L, static_cast<long>(lines.size()), static_cast<long>(form)})
+      field(directory_, v);
+    directory_.append(16, ' ');
+    field(directory_, name);
+    field(directory_, subscript);
+    directory_ += 'D';
+    field(directory_, de + 1, 7);
+    directory_ += '\n';
+    directory_lines_ += 2;
     return de;
+  }
+
+  void flush_params() {
+    if (std::fwrite(pending_.data(), 1, pending_.size(), params_) != pending_.size())
+      throw std::runtime_error("IGES: cannot write the temporary file");
+    pending_.clear();
   }
 
   std::ostream& out_;
   std::FILE* params_;
-  std::vector<std::string> directory_;
+  std::string pending_;     // parameter lines not yet in the temporary file
+  std::string directory_;   // the D section
+  long directory_lines_ = 0;
   long s_ = 0, g_ = 0, p_ = 0;
 };
 
