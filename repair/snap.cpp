@@ -18,7 +18,8 @@ namespace {
 using EPoint = ExactKernel::Point_2;
 using Cell = std::pair<long long, long long>;
 
-// A uniform grid of ids: the spatial index for vertex and edge candidates.
+// A uniform grid of ids: the spatial index for vertex and edge candidates. Entries are (cell, id) pairs kept
+// in one sorted vector, which is much kinder to the cache than a tree of cells.
 class Grid {
  public:
   // Cells are at least 1 m so that long edges of a fine search do not fill millions of cells.
@@ -26,25 +27,38 @@ class Grid {
   Cell key(double x, double y) const {
     return {static_cast<long long>(std::floor(x / cell_)), static_cast<long long>(std::floor(y / cell_))};
   }
-  void add(const Point& p, std::uint32_t id) { cells_[key(p.x(), p.y())].push_back(id); }
+  void add(const Point& p, std::uint32_t id) {
+    entries_.push_back({key(p.x(), p.y()), id});
+    sorted_ = false;
+  }
   void add(const CGAL::Bbox_2& box, double grow, std::uint32_t id) {
     const Cell lo = key(box.xmin() - grow, box.ymin() - grow), hi = key(box.xmax() + grow, box.ymax() + grow);
     for (long long i = lo.first; i <= hi.first; ++i)
-      for (long long j = lo.second; j <= hi.second; ++j) cells_[{i, j}].push_back(id);
+      for (long long j = lo.second; j <= hi.second; ++j) entries_.push_back({{i, j}, id});
+    sorted_ = false;
   }
-  // Calls f(id) for the ids in the cells a box overlaps (an id may come more than once).
+  // Calls f(id) for the ids in the cells a box overlaps (an id may come more than once), in id order per cell.
   template <typename F>
-  void visit(const CGAL::Bbox_2& box, double grow, F f) const {
+  void visit(const CGAL::Bbox_2& box, double grow, F f) {
+    if (!sorted_) std::sort(entries_.begin(), entries_.end()), sorted_ = true;
     const Cell lo = key(box.xmin() - grow, box.ymin() - grow), hi = key(box.xmax() + grow, box.ymax() + grow);
     for (long long i = lo.first; i <= hi.first; ++i)
-      for (long long j = lo.second; j <= hi.second; ++j)
-        if (auto it = cells_.find({i, j}); it != cells_.end())
-          for (std::uint32_t id : it->second) f(id);
+      for (long long j = lo.second; j <= hi.second; ++j) {
+        const Cell c{i, j};
+        auto it = std::lower_bound(entries_.begin(), entries_.end(), Entry{c, 0});
+        for (; it != entries_.end() && it->cell == c; ++it) f(it->id);
+      }
   }
 
  private:
+  struct Entry {
+    Cell cell;
+    std::uint32_t id;
+    bool operator<(const Entry& o) const { return cell < o.cell || (cell == o.cell && id < o.id); }
+  };
   double cell_;
-  std::map<Cell, std::vector<std::uint32_t>> cells_;
+  std::vector<Entry> entries_;
+  bool sorted_ = true;
 };
 
 // Every ring of every building as a plain vertex list.
