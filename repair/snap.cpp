@@ -410,6 +410,59 @@ void drop_collapsed(CityModel& model, Report& report) {
   });
 }
 
+// A vertex within kOnEdge of another building's edge (a near T-joint the noding cannot see, since the two do
+// not touch) is inserted into that edge, when the edge's ring stays valid. Returns the ids of the buildings
+// whose edges received vertices.
+std::set<int> insert_near_t_joints(std::vector<Building>& buildings, SnapCounts& n) {
+  Rings r = unpack(buildings);
+  const auto uses = point_uses(r);
+  std::vector<const std::pair<const Point, PointUse>*> points;
+  Grid grid(1.0);
+  for (const auto& entry : uses) {
+    grid.add(entry.first, static_cast<std::uint32_t>(points.size()));
+    points.push_back(&entry);
+  }
+  const double eps2 = kOnEdge * kOnEdge;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<Point>> inserts;
+  for (std::uint32_t i = 0; i < r.pts.size(); ++i)
+    for (std::uint32_t k = 0; k < r.pts[i].size(); ++k) {
+      const Point &a = r.pts[i][k], &b = r.pts[i][(k + 1) % r.pts[i].size()];
+      const Segment edge(a, b);
+      std::set<Point> found;
+      grid.visit(edge.bbox(), kOnEdge, [&](std::uint32_t id) {
+        const auto& [p, use] = *points[id];
+        if (use.has(r.owner[i]) || p == a || p == b) return;
+        if (CGAL::to_double(CGAL::squared_distance(p, edge)) > eps2) return;
+        if (CGAL::to_double(CGAL::squared_distance(p, a)) <= eps2 ||
+            CGAL::to_double(CGAL::squared_distance(p, b)) <= eps2)
+          return;
+        found.insert(p);
+      });
+      if (!found.empty()) inserts[{i, k}].assign(found.begin(), found.end());
+    }
+  // Keep only the insertions whose ring stays valid.
+  std::map<std::uint32_t, std::vector<std::uint32_t>> by_ring;
+  for (auto& [edge, pts] : inserts) by_ring[edge.first].push_back(edge.second);
+  std::set<int> changed;
+  for (auto& [ring, edges] : by_ring) {
+    Rings one;
+    one.pts = {r.pts[ring]};
+    one.owner = {0};
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<Point>> mine;
+    for (std::uint32_t k : edges) mine[{0, k}] = inserts[{ring, k}];
+    apply_inserts(one, mine);
+    if (validate_ring(Ring(one.pts[0].begin(), one.pts[0].end()))) {
+      ++n.refused;
+      continue;
+    }
+    for (auto& [e, pts] : mine) n.t_joints += pts.size();
+    r.pts[ring] = std::move(one.pts[0]);
+    changed.insert(buildings[r.owner[ring]].id);
+  }
+  pack(r, buildings);
+  return changed;
+}
+
 // Buildings that snapping made invalid go back to their shape before it.
 void revert_invalid(std::vector<Building>& buildings, const std::vector<Footprint>& before, Report& report,
                     SnapCounts& n) {
@@ -446,9 +499,16 @@ SnapCounts snap_buildings(CityModel& model, Report& report, double tolerance) {
   revert_invalid(model.buildings, before, report, n);
   // Noding in one arrangement: T-joints get their vertex on both sides, overlaps go to the taller building.
   PartitionCounts p = build_partition(model, report);
-  if (open_corner_contacts(model, report, tolerance, next_id, n)) {
-    const PartitionCounts again = build_partition(model, report);
+  auto add = [&](const PartitionCounts& again) {
     p.overlaps += again.overlaps, p.split += again.split, p.absorbed += again.absorbed;
+  };
+  for (int round = 0; round < 2 && open_corner_contacts(model, report, tolerance, next_id, n); ++round)
+    add(build_partition(model, report));
+  // Near T-joints left by refused snaps, rounding and cuts: insert the vertex, node those groups again.
+  for (int round = 0; round < 2; ++round) {
+    const std::set<int> changed = insert_near_t_joints(model.buildings, n);
+    if (changed.empty()) break;
+    add(build_partition(model, report, &changed));
   }
   n.overlaps = p.overlaps;
   n.absorbed += p.absorbed;
@@ -465,6 +525,7 @@ void SnapStage::run(CityModel& model, Report& report, StageRecord& record) {
   record.counts["vertices_moved"] = static_cast<double>(n.vertices_moved);
   record.counts["edge_snaps"] = static_cast<double>(n.edge_snaps);
   record.counts["refused"] = static_cast<double>(n.refused);
+  record.counts["near_t_joints_inserted"] = static_cast<double>(n.t_joints);
   record.counts["reverted"] = static_cast<double>(n.reverted);
   record.counts["split_pieces"] = static_cast<double>(n.split);
   record.counts["overlaps_resolved"] = static_cast<double>(n.overlaps);

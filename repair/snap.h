@@ -14,6 +14,7 @@ struct SnapCounts {
   std::size_t vertex_clusters = 0;   // groups of vertices of different buildings snapped together
   std::size_t vertices_moved = 0;
   std::size_t edge_snaps = 0;        // vertices projected onto another building's edge
+  std::size_t t_joints = 0;          // vertices within 1 mm of another building's edge inserted into it
   std::size_t refused = 0;           // snaps not made because a ring would become invalid
   std::size_t reverted = 0;          // buildings snapping would have made invalid, left unsnapped
   std::size_t split = 0;             // extra buildings from footprints cut in pieces
