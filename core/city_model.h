@@ -20,6 +20,12 @@ struct Building {
   Footprint footprint;             // local metric coordinates, outer ring CCW, holes CW
   double height = 0;               // metres above base
   double base = 0;                 // base elevation (0 for now)
+
+  std::vector<std::string> source_ids() const {
+    std::vector<std::string> ids;
+    for (const SourceRef& s : sources) ids.push_back(s.feature);
+    return ids;
+  }
 };
 
 // How local coordinates relate to the source data.

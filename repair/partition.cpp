@@ -1,5 +1,7 @@
 #include "repair/partition.h"
 
+#include "repair/arrangement_faces.h"
+
 #include <CGAL/Arr_curve_data_traits_2.h>
 #include <CGAL/Arr_extended_dcel.h>
 #include <CGAL/Arr_segment_traits_2.h>
@@ -70,78 +72,6 @@ void mark_faces(Arrangement& arr) {
   }
 }
 
-ExactKernel::FT walk_area(Arrangement::Ccb_halfedge_const_circulator start) {
-  ExactKernel::FT twice = 0;
-  auto he = start;
-  do {
-    const EPoint &p = he->source()->point(), &q = he->target()->point();
-    twice += p.x() * q.y() - q.x() * p.y();
-  } while (++he != start);
-  return twice / 2;
-}
-
-ExactKernel::FT face_area(Arrangement::Face_const_handle f) {
-  ExactKernel::FT a = walk_area(f->outer_ccb());
-  for (auto inner = f->inner_ccbs_begin(); inner != f->inner_ccbs_end(); ++inner) a += walk_area(*inner);
-  return a;
-}
-
-// Splits a closed boundary walk at repeated vertices into simple cycles.
-std::vector<std::vector<EPoint>> simple_cycles(const std::vector<EPoint>& walk) {
-  std::vector<std::vector<EPoint>> cycles;
-  std::vector<EPoint> stack;
-  std::map<EPoint, std::size_t> position;
-  for (const EPoint& p : walk) {
-    auto it = position.find(p);
-    if (it == position.end()) {
-      position.emplace(p, stack.size());
-      stack.push_back(p);
-      continue;
-    }
-    std::vector<EPoint> cycle(stack.begin() + it->second, stack.end());
-    for (std::size_t k = it->second + 1; k < stack.size(); ++k) position.erase(stack[k]);
-    stack.resize(it->second + 1);
-    if (cycle.size() >= 3) cycles.push_back(std::move(cycle));
-  }
-  if (stack.size() >= 3) cycles.push_back(std::move(stack));
-  return cycles;
-}
-
-std::vector<EPoint> walk(Arrangement::Ccb_halfedge_const_circulator start) {
-  std::vector<EPoint> pts;
-  auto he = start;
-  do pts.push_back(he->source()->point());
-  while (++he != start);
-  return pts;
-}
-
-Ring to_ring(const std::vector<EPoint>& cycle) {
-  Ring r;
-  for (const EPoint& p : cycle) r.push_back(Point(CGAL::to_double(p.x()), CGAL::to_double(p.y())));
-  return r;
-}
-
-Footprint face_polygon(Arrangement::Face_const_handle f) {
-  std::optional<Ring> shell;
-  std::vector<Ring> holes;
-  for (auto& cycle : simple_cycles(walk(f->outer_ccb()))) {
-    Ring r = to_ring(cycle);
-    if (r.area() > 0 && !shell) {
-      shell = std::move(r);
-    } else {
-      if (r.area() > 0) r.reverse_orientation();
-      holes.push_back(std::move(r));
-    }
-  }
-  for (auto inner = f->inner_ccbs_begin(); inner != f->inner_ccbs_end(); ++inner)
-    for (auto& cycle : simple_cycles(walk(*inner))) {
-      Ring r = to_ring(cycle);
-      if (r.area() > 0) r.reverse_orientation();
-      holes.push_back(std::move(r));
-    }
-  return shell ? Footprint(std::move(*shell), holes.begin(), holes.end()) : Footprint();
-}
-
 // Groups of buildings whose boxes touch (union-find over box intersections).
 std::vector<std::vector<std::size_t>> touching_groups(const std::vector<Building>& bs) {
   using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, std::size_t,
@@ -206,7 +136,7 @@ PartitionCounts build_partition(CityModel& model, Report& report, const std::set
       }
       f->data().label = best;
       if (in.size() > 1) {
-        const ExactKernel::FT area = face_area(f);
+        const ExactKernel::FT area = faces::face_area(f);
         for (int k : in)
           if (k != best) overlap[{best, k}] += area;
       }
@@ -233,7 +163,7 @@ PartitionCounts build_partition(CityModel& model, Report& report, const std::set
     std::vector<std::vector<Footprint>> pieces(group.size());
     for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
       if (!f->is_unbounded() && f->data().label >= 0) {
-        Footprint fp = face_polygon(f);
+        Footprint fp = faces::face_polygon(f);
         if (!fp.outer_boundary().is_empty()) pieces[f->data().label].push_back(std::move(fp));
       }
     for (std::size_t k = 0; k < group.size(); ++k) {

@@ -1,5 +1,7 @@
 #include "repair/polygon_ops.h"
 
+#include "repair/arrangement_faces.h"
+
 #include <CGAL/Arr_curve_data_traits_2.h>
 #include <CGAL/Arr_extended_dcel.h>
 #include <CGAL/Arr_segment_traits_2.h>
@@ -59,43 +61,6 @@ void mark_parity(Arrangement& arr) {
   }
 }
 
-Point rounded(const EPoint& p) { return Point(CGAL::to_double(p.x()), CGAL::to_double(p.y())); }
-
-// Splits a closed boundary walk at repeated vertices into simple cycles.
-std::vector<std::vector<EPoint>> simple_cycles(const std::vector<EPoint>& walk) {
-  std::vector<std::vector<EPoint>> cycles;
-  std::vector<EPoint> stack;
-  std::map<EPoint, std::size_t> position;
-  for (const EPoint& p : walk) {
-    auto it = position.find(p);
-    if (it == position.end()) {
-      position.emplace(p, stack.size());
-      stack.push_back(p);
-      continue;
-    }
-    std::vector<EPoint> cycle(stack.begin() + it->second, stack.end());
-    for (std::size_t k = it->second + 1; k < stack.size(); ++k) position.erase(stack[k]);
-    stack.resize(it->second + 1);
-    if (cycle.size() >= 3) cycles.push_back(std::move(cycle));
-  }
-  if (stack.size() >= 3) cycles.push_back(std::move(stack));
-  return cycles;
-}
-
-std::vector<EPoint> walk(Arrangement::Ccb_halfedge_const_circulator start) {
-  std::vector<EPoint> pts;
-  auto he = start;
-  do pts.push_back(he->source()->point());
-  while (++he != start);
-  return pts;
-}
-
-Ring to_ring(const std::vector<EPoint>& cycle) {
-  Ring r;
-  for (const EPoint& p : cycle) r.push_back(rounded(p));
-  return r;
-}
-
 // The polygons formed by the faces whose owner mask `keep` accepts, adjacent kept faces merged.
 template <typename Keep>
 std::vector<Footprint> regions(const std::vector<Traits::Curve_2>& curves, Keep keep) {
@@ -111,25 +76,8 @@ std::vector<Footprint> regions(const std::vector<Traits::Curve_2>& curves, Keep 
   std::vector<Footprint> out;
   for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
     if (f->is_unbounded() || !keep(f->data())) continue;
-    // The outer walk has one counter-clockwise cycle, the shell; cycles pinched off it are touching holes.
-    std::optional<Ring> shell;
-    std::vector<Ring> holes;
-    for (auto& cycle : simple_cycles(walk(f->outer_ccb()))) {
-      Ring r = to_ring(cycle);
-      if (r.area() > 0 && !shell)
-        shell = std::move(r);
-      else {
-        if (r.area() > 0) r.reverse_orientation();
-        holes.push_back(std::move(r));
-      }
-    }
-    for (auto inner = f->inner_ccbs_begin(); inner != f->inner_ccbs_end(); ++inner)
-      for (auto& cycle : simple_cycles(walk(*inner))) {
-        Ring r = to_ring(cycle);
-        if (r.area() > 0) r.reverse_orientation();
-        holes.push_back(std::move(r));
-      }
-    if (shell) out.emplace_back(std::move(*shell), holes.begin(), holes.end());
+    Footprint fp = faces::face_polygon(f);
+    if (!fp.outer_boundary().is_empty()) out.push_back(std::move(fp));
   }
   return out;
 }
@@ -161,20 +109,8 @@ double intersection_area(const Footprint& a, const Footprint& b) {
   CGAL::insert(arr, curves.begin(), curves.end());
   mark_parity(arr);
   ExactKernel::FT area = 0;
-  auto walk_area = [](Arrangement::Ccb_halfedge_const_circulator start) {
-    ExactKernel::FT twice = 0;
-    auto he = start;
-    do {
-      const EPoint &p = he->source()->point(), &q = he->target()->point();
-      twice += p.x() * q.y() - q.x() * p.y();
-    } while (++he != start);
-    return twice / 2;
-  };
-  for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
-    if (f->is_unbounded() || f->data() != 3) continue;
-    area += walk_area(f->outer_ccb());  // counter-clockwise: positive
-    for (auto inner = f->inner_ccbs_begin(); inner != f->inner_ccbs_end(); ++inner) area += walk_area(*inner);
-  }
+  for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
+    if (!f->is_unbounded() && f->data() == 3) area += faces::face_area(f);
   return CGAL::to_double(area);
 }
 

@@ -10,14 +10,8 @@
 namespace citymorph::repair {
 namespace {
 
-std::vector<std::string> source_ids(const Building& b) {
-  std::vector<std::string> ids;
-  for (const SourceRef& s : b.sources) ids.push_back(s.feature);
-  return ids;
-}
-
 Finding building_finding(Code code, Severity severity, const Building& b, const Problem& p, std::string message) {
-  return Finding{code, severity, {}, source_ids(b), {b.id}, p.location, p.measured, std::nullopt, std::move(message)};
+  return Finding{code, severity, {}, b.source_ids(), {b.id}, p.location, p.measured, std::nullopt, std::move(message)};
 }
 
 // Merges exact duplicates into the first of them, which takes the greater height.
@@ -52,7 +46,7 @@ std::size_t merge_duplicates(CityModel& model, Report& report) {
                                                              " duplicates building " + std::to_string(keep.id) +
                                                              "; merged, keeping the greater height");
       w.severity = Severity::warning;
-      w.sources = source_ids(dup);
+      w.sources = dup.source_ids();
       w.buildings = {keep.id, dup.id};
       w.location = keep.footprint.outer_boundary()[0];
       gone[group[k]] = true;

@@ -275,12 +275,6 @@ void snap_to_edges(Rings& r, double tol, SnapCounts& n) {
   }
 }
 
-std::vector<std::string> source_ids(const Building& b) {
-  std::vector<std::string> ids;
-  for (const SourceRef& s : b.sources) ids.push_back(s.feature);
-  return ids;
-}
-
 // Makes every building valid again after its vertices moved: even-odd repair, split pieces become buildings.
 void revalidate(std::vector<Building>& buildings, Report& report, int& next_id, SnapCounts& n) {
   std::vector<Building> extra;
@@ -293,10 +287,10 @@ void revalidate(std::vector<Building>& buildings, Report& report, int& next_id, 
     std::sort(pieces.begin(), pieces.end(),
               [](const Footprint& x, const Footprint& y) { return footprint_area(x) > footprint_area(y); });
     ++n.repaired;
-    Finding& w = report.add(problems.front().code, "snapping made the footprint invalid (" + problems.front().message +
+    Finding& w = report.add(problems.front().code, "noding and rounding made the footprint invalid (" + problems.front().message +
                                                        "); repaired by the even-odd rule");
     w.severity = Severity::warning;
-    w.sources = source_ids(b);
+    w.sources = b.source_ids();
     w.buildings = {b.id};
     w.location = problems.front().location;
     if (pieces.empty()) {
@@ -387,8 +381,8 @@ bool open_corner_contacts(CityModel& model, Report& report, double tol, int& nex
     }
     Finding& w = report.add(Code::partition_corner_contact, message);
     w.severity = Severity::warning;
-    w.sources = source_ids(lower);
-    for (const std::string& s : source_ids(higher)) w.sources.push_back(s);
+    w.sources = lower.source_ids();
+    for (const std::string& s : higher.source_ids()) w.sources.push_back(s);
     w.buildings = {lower.id, higher.id};
     w.location = c.where;
     w.measured = lost;
@@ -403,7 +397,7 @@ bool open_corner_contacts(CityModel& model, Report& report, double tol, int& nex
 void drop_collapsed(CityModel& model, Report& report) {
   std::erase_if(model.buildings, [&](const Building& b) {
     if (!b.footprint.outer_boundary().is_empty()) return false;
-    Finding f{Code::ring_too_few_points, Severity::error, {}, source_ids(b), {b.id}, std::nullopt, std::nullopt,
+    Finding f{Code::ring_too_few_points, Severity::error, {}, b.source_ids(), {b.id}, std::nullopt, std::nullopt,
               std::nullopt, "nothing is left of building " + std::to_string(b.id) + " after snapping"};
     report.reject_parts(b.sources, f);
     return true;
@@ -476,7 +470,7 @@ void revert_invalid(std::vector<Building>& buildings, const std::vector<Footprin
     Finding& w = report.add(problems.front().code, "snapping would make it invalid (" + problems.front().message +
                                                        "); its shape before snapping is kept");
     w.severity = Severity::warning;
-    w.sources = source_ids(b);
+    w.sources = b.source_ids();
     w.buildings = {b.id};
     w.location = problems.front().location;
   }

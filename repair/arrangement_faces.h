@@ -1,0 +1,93 @@
+// Reading faces of an exact CGAL arrangement back as footprints; shared by polygon_ops and partition.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "core/kernel.h"
+
+namespace citymorph::repair::faces {
+
+using EPoint = ExactKernel::Point_2;
+
+// Splits a closed boundary walk at repeated vertices into simple cycles.
+inline std::vector<std::vector<EPoint>> simple_cycles(const std::vector<EPoint>& walk) {
+  std::vector<std::vector<EPoint>> cycles;
+  std::vector<EPoint> stack;
+  std::map<EPoint, std::size_t> position;
+  for (const EPoint& p : walk) {
+    auto it = position.find(p);
+    if (it == position.end()) {
+      position.emplace(p, stack.size());
+      stack.push_back(p);
+      continue;
+    }
+    std::vector<EPoint> cycle(stack.begin() + it->second, stack.end());
+    for (std::size_t k = it->second + 1; k < stack.size(); ++k) position.erase(stack[k]);
+    stack.resize(it->second + 1);
+    if (cycle.size() >= 3) cycles.push_back(std::move(cycle));
+  }
+  if (stack.size() >= 3) cycles.push_back(std::move(stack));
+  return cycles;
+}
+
+template <typename Circulator>
+std::vector<EPoint> walk(Circulator start) {
+  std::vector<EPoint> pts;
+  auto he = start;
+  do pts.push_back(he->source()->point());
+  while (++he != start);
+  return pts;
+}
+
+// The signed area enclosed by a boundary walk, exactly.
+template <typename Circulator>
+ExactKernel::FT walk_area(Circulator start) {
+  ExactKernel::FT twice = 0;
+  auto he = start;
+  do {
+    const EPoint &p = he->source()->point(), &q = he->target()->point();
+    twice += p.x() * q.y() - q.x() * p.y();
+  } while (++he != start);
+  return twice / 2;
+}
+
+template <typename FaceHandle>
+ExactKernel::FT face_area(FaceHandle f) {
+  ExactKernel::FT a = walk_area(f->outer_ccb());
+  for (auto inner = f->inner_ccbs_begin(); inner != f->inner_ccbs_end(); ++inner) a += walk_area(*inner);
+  return a;
+}
+
+inline Ring to_ring(const std::vector<EPoint>& cycle) {
+  Ring r;
+  for (const EPoint& p : cycle) r.push_back(Point(CGAL::to_double(p.x()), CGAL::to_double(p.y())));
+  return r;
+}
+
+// A bounded face as a valid footprint: the outer walk has one counter-clockwise cycle, the shell; cycles
+// pinched off it, and the inner walks, are holes. Empty when the face has no shell.
+template <typename FaceHandle>
+Footprint face_polygon(FaceHandle f) {
+  std::optional<Ring> shell;
+  std::vector<Ring> holes;
+  for (auto& cycle : simple_cycles(walk(f->outer_ccb()))) {
+    Ring r = to_ring(cycle);
+    if (r.area() > 0 && !shell) {
+      shell = std::move(r);
+    } else {
+      if (r.area() > 0) r.reverse_orientation();
+      holes.push_back(std::move(r));
+    }
+  }
+  for (auto inner = f->inner_ccbs_begin(); inner != f->inner_ccbs_end(); ++inner)
+    for (auto& cycle : simple_cycles(walk(*inner))) {
+      Ring r = to_ring(cycle);
+      if (r.area() > 0) r.reverse_orientation();
+      holes.push_back(std::move(r));
+    }
+  return shell ? Footprint(std::move(*shell), holes.begin(), holes.end()) : Footprint();
+}
+
+}  // namespace citymorph::repair::faces
