@@ -55,7 +55,7 @@ int info(const CommandLine& cl, const Params& params, Report& report) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::unique_ptr<Stage>> stages;
   stages.push_back(std::make_unique<io::ReadStage>(cl.inputs, params, io::HeightPolicy::optional));
-  stages.push_back(std::make_unique<repair::CheckStage>(repair::OnInvalid::report));
+  stages.push_back(std::make_unique<repair::CheckStage>());
   CityModel model;
   run_pipeline(stages, model, report);
   for (const InputSummary& s : summarize_inputs(model, report)) {

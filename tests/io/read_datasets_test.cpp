@@ -25,7 +25,7 @@ struct Read {
 Read info(const std::vector<std::string>& paths, Params params = {}) {
   Read r;
   r.model = read_footprints(paths, params, r.report, HeightPolicy::optional);
-  repair::check_footprints(r.model, r.report, repair::OnInvalid::report);
+  repair::check_footprints(r.model, r.report);
   r.total = summarize_inputs(r.model, r.report).back();
   return r;
 }

@@ -81,10 +81,9 @@ TEST(CheckFootprint, HoleRules) {
             std::vector<Code>{Code::polygon_disconnected_interior});
 }
 
-TEST(CheckFootprints, RemovesRepeatedVerticesAndRejectsInvalid) {
+TEST(CheckFootprints, RemovesRepeatedVerticesAndReportsInvalidWithoutDropping) {
   CityModel m;
   Report r;
-  for (int i = 0; i < 3; ++i) r.add_source("s:" + std::to_string(i), "t", i).parts.resize(1);
   Building ok;
   ok.id = 1;
   ok.sources = {{"s:0", 0}};
@@ -94,14 +93,14 @@ TEST(CheckFootprints, RemovesRepeatedVerticesAndRejectsInvalid) {
   bad.sources = {{"s:1", 0}};
   bad.footprint = Footprint(ring({{0, 0}, {10, 10}, {10, 0}, {0, 10}}));
   m.buildings = {ok, bad};
-  check_footprints(m, r, OnInvalid::reject);
-  ASSERT_EQ(m.buildings.size(), 1u);
+  check_footprints(m, r);
+  ASSERT_EQ(m.buildings.size(), 2u);
   EXPECT_EQ(m.buildings[0].footprint.outer_boundary().size(), 4u);
-  EXPECT_EQ(r.source("s:1").overall(), FateKind::rejected);
-  EXPECT_EQ(r.source("s:1").parts[0].rule, "ring_self_intersection");
   ASSERT_EQ(r.findings.size(), 2u);
   EXPECT_EQ(r.findings[0].code, Code::ring_repeated_vertex);
   EXPECT_EQ(*r.findings[0].measured, 2.0);
+  EXPECT_EQ(r.findings[1].code, Code::ring_self_intersection);
+  EXPECT_EQ(r.findings[1].sources, std::vector<std::string>{"s:1"});
 }
 
 }  // namespace
