@@ -102,7 +102,7 @@ std::string usage(const std::string& command) {
     if (command == "validate") os << "  --list-errors          print the table of finding codes\n";
     if (command == "convert")
       os << "  -o, --output FILE      footprints: .geojson .shp .gpkg (in the input's CRS); solids: .step .stp\n"
-            "                         (several allowed)\n"
+            "                         .igs .iges, meshes: .stl .obj (local frame, metres); several allowed\n"
             "  --force                write solids even when validation errors remain\n";
     os << "  --report FILE.json     parameters, counts, time per stage, the fate of every source feature, findings\n"
           "  --config FILE.json     parameters as a JSON object {\"min-area\": 10, ...}; flags override it\n";

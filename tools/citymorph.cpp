@@ -105,7 +105,7 @@ int convert(const CommandLine& cl, const Params& params, Report& report) {
   if (cl.outputs.empty()) throw ParamError("convert needs at least one -o OUT");
   for (const std::string& out : cl.outputs)
     if (!io::is_footprint_output(out) && !io::is_cad_output(out))
-      throw ParamError(out + ": unknown output format (use .geojson, .shp, .gpkg, .step or .stp)");
+      throw ParamError(out + ": unknown output format (use .geojson .shp .gpkg .step .stp .igs .iges .stl .obj)");
   if (params.step_schema != "ap214" && params.step_schema != "ap203")
     throw ParamError("--step-schema: '" + params.step_schema + "' is not ap214 or ap203");
 

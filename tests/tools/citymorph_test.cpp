@@ -165,6 +165,27 @@ TEST(Cli, ValidateRawBostonNamesTheInvalidPolygonsAndOverlaps) {
   EXPECT_GE(duplicates, 89);
 }
 
+TEST(Cli, SolidsAreWrittenOnlyFromACleanModelUnlessForced) {
+  const auto dir = test::scratch_dir();
+  // The sample validates clean: every format is written.
+  const auto ok = run_citymorph(std::string("convert ") + CITYMORPH_SAMPLE + " -o " + (dir / "d.step").string() +
+                                " -o " + (dir / "d.igs").string() + " -o " + (dir / "d.stl").string() + " -o " +
+                                (dir / "d.obj").string());
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  for (const char* f : {"d.step", "d.igs", "d.stl", "d.obj"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  // nyc-osm still has validation errors after repair: footprints yes, solids only with --force.
+  const std::string nyc = test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp") + " --height-field height_m";
+  const auto refused = run_citymorph("convert " + nyc + " -o " + (dir / "n.step").string() + " -o " +
+                                     (dir / "n.geojson").string());
+  EXPECT_EQ(refused.exit_code, 5);
+  EXPECT_FALSE(std::filesystem::exists(dir / "n.step"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "n.geojson"));
+  EXPECT_NE(refused.output.find("not written"), std::string::npos);
+  const auto forced = run_citymorph("convert " + nyc + " --force -o " + (dir / "n.step").string());
+  EXPECT_EQ(forced.exit_code, 5);
+  EXPECT_TRUE(std::filesystem::exists(dir / "n.step"));
+}
+
 TEST(Cli, ListErrorsPrintsEveryCode) {
   const auto r = run_citymorph("validate --list-errors");
   EXPECT_EQ(r.exit_code, 0);
