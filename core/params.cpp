@@ -34,6 +34,9 @@ const std::array kSpecs = {
     ParamSpec{"snap-tolerance", "T_gap", "repair", "m",
               "gaps narrower than this between buildings are closed (validate: reported)", &Params::snap_tolerance, 0.0},
     ParamSpec{"step-schema", "", "export", "", "STEP schema: ap214 or ap203", &Params::step_schema},
+    ParamSpec{"walls", "", "export", "",
+              "conforming: split a wall at a lower neighbour's top so solids meet face to face; plain: one face per wall",
+              &Params::walls},
 };
 
 std::string format_number(double v) {

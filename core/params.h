@@ -28,6 +28,7 @@ struct Params {
   double snap_tolerance = 1.5;
   // export
   std::string step_schema = "ap214";
+  std::string walls = "conforming";
 };
 
 struct ParamSpec {

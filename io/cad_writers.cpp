@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -317,8 +318,8 @@ struct Mesh {
   std::vector<std::array<std::size_t, 3>> triangles;  // counter-clockwise seen from outside
 };
 
-Mesh mesh_of(const Building& b) {
-  const Solid s = extrude(b);
+Mesh mesh_of(const Building& b, const WallSplits* splits) {
+  const Solid s = extrude(b, splits);
   Mesh m{s.vertices, {}};
   std::map<std::pair<double, double>, std::size_t> bottom_index, top_index;
   for (std::size_t i = 0; i < s.vertices.size(); ++i)
@@ -332,17 +333,34 @@ Mesh mesh_of(const Building& b) {
     m.triangles.push_back(up);
     m.triangles.push_back(down);
   }
-  for (std::size_t f = 2; f < s.faces.size(); ++f) {  // walls: quads a, b, b', a'
+  // Walls: the loop is a@lo, b@lo, up the b side to b@hi, a@hi, down the a side. Triangulate as a ladder
+  // between the two sides, so split vertical edges stay shared with the neighbouring walls.
+  for (std::size_t f = 2; f < s.faces.size(); ++f) {
     const auto& q = s.faces[f].loops[0];
-    m.triangles.push_back({q[0], q[1], q[2]});
-    m.triangles.push_back({q[0], q[2], q[3]});
+    const double xa = m.vertices[q[0]][0], ya = m.vertices[q[0]][1];
+    std::vector<std::size_t> right, left{q[0]};
+    std::size_t k = 1;
+    for (; k < q.size() && !(m.vertices[q[k]][0] == xa && m.vertices[q[k]][1] == ya); ++k) right.push_back(q[k]);
+    for (std::size_t t = q.size(); t-- > k;) left.push_back(q[t]);  // a side, ascending
+    std::size_t i = 0, j = 0;
+    while (i + 1 < left.size() || j + 1 < right.size()) {
+      const bool step_right = j + 1 < right.size() &&
+                              (i + 1 == left.size() || m.vertices[right[j + 1]][2] <= m.vertices[left[i + 1]][2]);
+      if (step_right) {
+        m.triangles.push_back({left[i], right[j], right[j + 1]});
+        ++j;
+      } else {
+        m.triangles.push_back({left[i], right[j], left[i + 1]});
+        ++i;
+      }
+    }
   }
   return m;
 }
 
-void write_stl(std::ostream& out, const CityModel& model) {
+void write_stl(std::ostream& out, const CityModel& model, const WallSplits* splits) {
   for (const Building& b : model.buildings) {
-    const Mesh m = mesh_of(b);
+    const Mesh m = mesh_of(b, splits);
     out << "solid building_" << b.id << '\n';
     for (const auto& t : m.triangles) {
       const auto &p = m.vertices[t[0]], &q = m.vertices[t[1]], &r = m.vertices[t[2]];
@@ -360,11 +378,11 @@ void write_stl(std::ostream& out, const CityModel& model) {
   }
 }
 
-void write_obj(std::ostream& out, const CityModel& model) {
+void write_obj(std::ostream& out, const CityModel& model, const WallSplits* splits) {
   out << "# citymorph: one object per building, metres, local frame\n";
   std::size_t offset = 1;
   for (const Building& b : model.buildings) {
-    const Mesh m = mesh_of(b);
+    const Mesh m = mesh_of(b, splits);
     out << "o building_" << b.id << '\n';
     for (const auto& v : m.vertices) out << "v " << real(v[0]) << ' ' << real(v[1]) << ' ' << real(v[2]) << '\n';
     for (const auto& t : m.triangles) out << "f " << t[0] + offset << ' ' << t[1] + offset << ' ' << t[2] + offset << '\n';
@@ -379,28 +397,31 @@ bool is_cad_output(const std::string& path) {
   return ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges" || ext == ".stl" || ext == ".obj";
 }
 
-void write_cad(const CityModel& model, const std::string& path, StepSchema schema) {
+void write_cad(const CityModel& model, const std::string& path, StepSchema schema, Walls walls) {
   const std::string ext = lower_extension(path);
+  std::optional<WallSplits> split_walls;
+  if (walls == Walls::conforming) split_walls.emplace(model);
+  const WallSplits* splits = split_walls ? &*split_walls : nullptr;
   Output out(path);
   if (ext == ".step" || ext == ".stp") {
     StepWriter w(out.stream(), schema);
     w.header(std::filesystem::path(path).stem().string());
-    for (const Building& b : model.buildings) w.solid(extrude(b));
+    for (const Building& b : model.buildings) w.solid(extrude(b, splits));
     w.footer();
   } else if (ext == ".igs" || ext == ".iges") {
     IgesWriter w(out.stream());
     double max_coordinate = 0;
     for (const Building& b : model.buildings) {
-      const Solid s = extrude(b);
+      const Solid s = extrude(b, splits);
       for (const auto& v : s.vertices)
         for (double c : v) max_coordinate = std::max(max_coordinate, std::abs(c));
       w.solid(s);
     }
     w.finish(std::filesystem::path(path).stem().string(), max_coordinate);
   } else if (ext == ".stl") {
-    write_stl(out.stream(), model);
+    write_stl(out.stream(), model, splits);
   } else if (ext == ".obj") {
-    write_obj(out.stream(), model);
+    write_obj(out.stream(), model, splits);
   } else {
     throw std::runtime_error(path + ": unknown CAD format");
   }

@@ -11,10 +11,15 @@ namespace citymorph::io {
 
 enum class StepSchema { ap214, ap203 };
 
+// conforming: a wall shared with a lower neighbour is split at the neighbour's top, so touching solids meet
+// face to face and edge to edge (what a mesher needs); plain: one face per wall.
+enum class Walls { conforming, plain };
+
 // True when the extension names a CAD format written here (.step .stp .igs .iges .stl .obj).
 bool is_cad_output(const std::string& path);
 
 // Writes the model by extension; throws std::runtime_error naming the file on failure.
-void write_cad(const CityModel& model, const std::string& path, StepSchema schema = StepSchema::ap214);
+void write_cad(const CityModel& model, const std::string& path, StepSchema schema = StepSchema::ap214,
+               Walls walls = Walls::conforming);
 
 }  // namespace citymorph::io

@@ -108,6 +108,8 @@ int convert(const CommandLine& cl, const Params& params, Report& report) {
       throw ParamError(out + ": unknown output format (use .geojson .shp .gpkg .step .stp .igs .iges .stl .obj)");
   if (params.step_schema != "ap214" && params.step_schema != "ap203")
     throw ParamError("--step-schema: '" + params.step_schema + "' is not ap214 or ap203");
+  if (params.walls != "conforming" && params.walls != "plain")
+    throw ParamError("--walls: '" + params.walls + "' is not conforming or plain");
 
   std::vector<std::unique_ptr<Stage>> stages;
   stages.push_back(std::make_unique<io::ReadStage>(cl.inputs, params));
@@ -140,7 +142,8 @@ int convert(const CommandLine& cl, const Params& params, Report& report) {
         continue;
       }
       const auto t0 = std::chrono::steady_clock::now();
-      io::write_cad(model, out, params.step_schema == "ap203" ? io::StepSchema::ap203 : io::StepSchema::ap214);
+      io::write_cad(model, out, params.step_schema == "ap203" ? io::StepSchema::ap203 : io::StepSchema::ap214,
+                    params.walls == "plain" ? io::Walls::plain : io::Walls::conforming);
       StageRecord w{"write " + out, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
                     model_stats(model), {}};
       w.counts["bytes"] = static_cast<double>(std::filesystem::file_size(out));
