@@ -12,6 +12,7 @@ PACKAGES=(
   libgdal-dev                                  # OGR vector I/O
   nlohmann-json3-dev                           # config and report JSON
   libocct-data-exchange-dev libocct-modeling-algorithms-dev  # tests read STEP/IGES back with OpenCASCADE
+  gmsh                                         # tests mesh the written solids
   libgtest-dev googletest                      # tests
 )
 
