@@ -7,7 +7,6 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config
   libcgal-dev libgmp-dev libmpfr-dev           # exact geometry
-  libopencv-core-dev libopencv-imgproc-dev     # raster morphology
   libgeographiclib-dev                         # projection to a local metric frame
   libgdal-dev                                  # OGR vector I/O
   nlohmann-json3-dev                           # config and report JSON
