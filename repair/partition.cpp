@@ -1,6 +1,7 @@
 #include "repair/partition.h"
 
 #include "repair/arrangement_faces.h"
+#include "repair/pieces.h"
 
 #include <CGAL/Arr_curve_data_traits_2.h>
 #include <CGAL/Arr_extended_dcel.h>
@@ -104,8 +105,7 @@ std::vector<std::vector<std::size_t>> touching_groups(const std::vector<Building
 PartitionCounts build_partition(CityModel& model, Report& report, const std::set<int>* only) {
   PartitionCounts n;
   std::vector<Building>& bs = model.buildings;
-  int next_id = 1;
-  for (const Building& b : bs) next_id = std::max(next_id, b.id + 1);
+  int next_id = next_building_id(bs);
   std::vector<Building> extra;
   std::vector<char> gone(bs.size(), 0);
 
@@ -169,8 +169,6 @@ PartitionCounts build_partition(CityModel& model, Report& report, const std::set
     for (std::size_t k = 0; k < group.size(); ++k) {
       Building& b = bs[group[k]];
       auto& mine = pieces[k];
-      std::sort(mine.begin(), mine.end(),
-                [](const Footprint& x, const Footprint& y) { return footprint_area(x) > footprint_area(y); });
       if (mine.empty()) {
         gone[group[k]] = 1;
         ++n.absorbed;
@@ -184,14 +182,7 @@ PartitionCounts build_partition(CityModel& model, Report& report, const std::set
         }
         continue;
       }
-      b.footprint = std::move(mine[0]);
-      for (std::size_t p = 1; p < mine.size(); ++p) {
-        Building piece = b;
-        piece.id = next_id++;
-        piece.footprint = std::move(mine[p]);
-        extra.push_back(std::move(piece));
-        ++n.split;
-      }
+      n.split += keep_largest_piece(b, std::move(mine), next_id, extra);
     }
   }
   std::vector<Building> kept;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 
+#include "repair/pieces.h"
 #include "repair/polygon_ops.h"
 #include "repair/validate_footprint.h"
 #include "repair/validate_partition.h"
@@ -64,8 +65,7 @@ std::size_t merge_duplicates(CityModel& model, Report& report) {
 
 SanitizeCounts sanitize(CityModel& model, Report& report) {
   SanitizeCounts n;
-  int next_id = 1;
-  for (const Building& b : model.buildings) next_id = std::max(next_id, b.id + 1);
+  int next_id = next_building_id(model.buildings);
   std::vector<Building> out;
   out.reserve(model.buildings.size());
   for (Building& b : model.buildings) {

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "repair/partition.h"
+#include "repair/pieces.h"
 #include "repair/polygon_ops.h"
 #include "repair/validate_footprint.h"
 #include "repair/validate_partition.h"
@@ -284,8 +285,6 @@ void revalidate(std::vector<Building>& buildings, Report& report, int& next_id, 
     if (is_valid(problems)) continue;
     std::vector<Footprint> pieces = repair_even_odd(b.footprint);
     std::erase_if(pieces, [](const Footprint& f) { return !is_valid(validate_footprint(f)); });
-    std::sort(pieces.begin(), pieces.end(),
-              [](const Footprint& x, const Footprint& y) { return footprint_area(x) > footprint_area(y); });
     ++n.repaired;
     Finding& w = report.add(problems.front().code, "noding and rounding made the footprint invalid (" + problems.front().message +
                                                        "); repaired by the even-odd rule");
@@ -297,13 +296,7 @@ void revalidate(std::vector<Building>& buildings, Report& report, int& next_id, 
       b.footprint = Footprint();  // collapsed: dropped by the caller
       continue;
     }
-    b.footprint = std::move(pieces[0]);
-    for (std::size_t k = 1; k < pieces.size(); ++k) {
-      Building piece = b;
-      piece.id = next_id++;
-      piece.footprint = std::move(pieces[k]);
-      extra.push_back(std::move(piece));
-    }
+    keep_largest_piece(b, std::move(pieces), next_id, extra);
   }
   for (Building& e : extra) buildings.push_back(std::move(e));
 }
@@ -337,6 +330,7 @@ bool open_corner_contacts(CityModel& model, Report& report, double tol, int& nex
   });
   std::sort(pairs.begin(), pairs.end());
   std::vector<char> gone(bs.size(), 0);
+  std::vector<Building> extra;  // pieces cut off, appended at the end
   bool cut = false;
   for (auto [i, j] : pairs) {
     if (gone[i] || gone[j] || bs[i].footprint.outer_boundary().is_empty() || bs[j].footprint.outer_boundary().is_empty())
@@ -350,8 +344,6 @@ bool open_corner_contacts(CityModel& model, Report& report, double tol, int& nex
     const double lost = intersection_area(lower.footprint, cutter);
     std::vector<Footprint> pieces = subtract(lower.footprint, cutter);
     std::erase_if(pieces, [](const Footprint& f) { return !is_valid(validate_footprint(f)); });
-    std::sort(pieces.begin(), pieces.end(),
-              [](const Footprint& x, const Footprint& y) { return footprint_area(x) > footprint_area(y); });
     std::string message = "corner-only contact with building " + std::to_string(higher.id) +
                           " opened: a square of half-size T_gap cut from building " + std::to_string(lower.id);
     ++n.corner_contacts;
@@ -370,14 +362,7 @@ bool open_corner_contacts(CityModel& model, Report& report, double tol, int& nex
         f.reason = message;
       }
     } else {
-      lower.footprint = std::move(pieces[0]);
-      for (std::size_t k = 1; k < pieces.size(); ++k) {
-        Building piece = lower;
-        piece.id = next_id++;
-        piece.footprint = std::move(pieces[k]);
-        bs.push_back(std::move(piece));
-        gone.push_back(0);
-      }
+      keep_largest_piece(lower, std::move(pieces), next_id, extra);
     }
     Finding& w = report.add(Code::partition_corner_contact, message);
     w.severity = Severity::warning;
@@ -390,6 +375,7 @@ bool open_corner_contacts(CityModel& model, Report& report, double tol, int& nex
   std::vector<Building> kept;
   for (std::size_t i = 0; i < bs.size(); ++i)
     if (!gone[i]) kept.push_back(std::move(bs[i]));
+  for (Building& e : extra) kept.push_back(std::move(e));
   bs = std::move(kept);
   return cut;
 }
@@ -480,8 +466,7 @@ void revert_invalid(std::vector<Building>& buildings, const std::vector<Footprin
 
 SnapCounts snap_buildings(CityModel& model, Report& report, double tolerance) {
   SnapCounts n;
-  int next_id = 1;
-  for (const Building& b : model.buildings) next_id = std::max(next_id, b.id + 1);
+  int next_id = next_building_id(model.buildings);
   std::vector<Footprint> before;
   for (const Building& b : model.buildings) before.push_back(b.footprint);
 
