@@ -22,6 +22,7 @@ find_path(GEOGRAPHICLIB_INCLUDE_DIR GeographicLib/TransverseMercator.hpp REQUIRE
 set(CITYMORPH_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "shared footprint datasets")
 
 add_subdirectory(core)
+add_subdirectory(raster)
 add_subdirectory(repair)
 add_subdirectory(io)
 add_subdirectory(tools)

@@ -31,6 +31,31 @@ const std::array kSpecs = {
     ParamSpec{"keep-low-area", "", "suppress", "m2",
               "keep a building lower than B_h when its area is at least this (off by default)",
               &Params::keep_low_area, 0.0},
+    ParamSpec{"simplify", "", "simplify", "", "raster (the paper's morphology), dp (Douglas-Peucker per polygon) or none",
+              &Params::simplify},
+    ParamSpec{"cluster", "", "simplify", "", "on: closing and height merging cluster neighbours; off: opening only",
+              &Params::cluster},
+    ParamSpec{"pixel-size", "PPA", "simplify", "m", "raster pixel size", &Params::pixel_size, 0.0, true},
+    ParamSpec{"cluster-gap", "T_c", "simplify", "m", "gaps narrower than this between buildings are filled (closing)",
+              &Params::cluster_gap, 0.0},
+    ParamSpec{"feature-size", "T_f", "simplify", "m",
+              "parts narrower than this are removed or absorbed by a neighbour (opening)", &Params::feature_size, 0.0},
+    ParamSpec{"merge-tolerance", "T_m", "simplify", "m",
+              "touching buildings whose heights differ by at most this merge (area-weighted height)",
+              &Params::merge_tolerance, 0.0},
+    ParamSpec{"keep-tall", "", "simplify", "m",
+              "a building the opening would erase is kept when at least this tall ('off': never)", &Params::keep_tall,
+              0.0},
+    ParamSpec{"fill-holes", "", "simplify", "m2", "enclosed courtyards up to this area are filled",
+              &Params::fill_holes, 0.0},
+    ParamSpec{"arc-tolerance", "", "simplify", "m", "Douglas-Peucker tolerance for the traced outlines",
+              &Params::arc_tolerance, 0.0},
+    ParamSpec{"jog-tolerance", "", "simplify", "m", "wall offsets up to this are straightened (0: off)",
+              &Params::jog_tolerance, 0.0},
+    ParamSpec{"recover-distance", "", "simplify", "m",
+              "a simplified vertex this close to a source vertex takes its coordinates (0: off)",
+              &Params::recover_distance, 0.0},
+    ParamSpec{"dp-tolerance", "", "simplify", "m", "tolerance of --simplify dp", &Params::dp_tolerance, 0.0},
     ParamSpec{"snap-tolerance", "T_gap", "repair", "m",
               "gaps narrower than this between buildings are closed (validate: reported)", &Params::snap_tolerance, 0.0},
     ParamSpec{"step-schema", "", "export", "", "STEP schema: ap214 or ap203", &Params::step_schema},
@@ -87,6 +112,10 @@ void set_param(Params& params, const ParamSpec& spec, double value) {
 void set_param(Params& params, const ParamSpec& spec, std::string_view text) {
   if (auto m = std::get_if<std::string Params::*>(&spec.field)) {
     params.*(*m) = std::string(text);
+    return;
+  }
+  if (auto m = std::get_if<std::optional<double> Params::*>(&spec.field); m && text == "off") {
+    params.*(*m) = std::nullopt;
     return;
   }
   auto v = parse_number(text);

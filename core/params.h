@@ -24,6 +24,19 @@ struct Params {
   double min_area = 10.0;
   double min_height = 5.0;
   std::optional<double> keep_low_area;
+  // simplification (paper: PPA, T_c, T_f, T_m)
+  std::string simplify = "raster";
+  std::string cluster = "on";
+  double pixel_size = 1.0;
+  double cluster_gap = 5.0;
+  double feature_size = 5.0;
+  double merge_tolerance = 10.0;
+  std::optional<double> keep_tall = 20.0;
+  double fill_holes = 25.0;
+  double arc_tolerance = 1.5;
+  double jog_tolerance = 2.0;
+  double recover_distance = 1.0;
+  double dp_tolerance = 1.0;
   // repair and validation (paper: T_gap)
   double snap_tolerance = 1.5;
   // export

@@ -61,6 +61,7 @@ struct StageRecord {
   double seconds = 0;
   ModelStats after;
   std::map<std::string, double> counts;  // stage-specific counts
+  std::vector<std::map<std::string, double>> parts;  // the same per part of the work (simplify: per cluster)
 };
 
 class Report {

@@ -111,6 +111,7 @@ std::string report_json(const Report& report, const RunInfo& run) {
   for (const StageRecord& s : report.stages) {
     Json sj{{"name", s.name}, {"seconds", s.seconds}, {"after", stats_json(s.after)}};
     if (!s.counts.empty()) sj["counts"] = s.counts;
+    if (!s.parts.empty()) sj["parts"] = s.parts;
     stages.push_back(sj);
   }
   j["stages"] = stages;

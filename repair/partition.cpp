@@ -1,7 +1,7 @@
 #include "repair/partition.h"
 
 #include "repair/arrangement_faces.h"
-#include "repair/pieces.h"
+#include "core/pieces.h"
 
 #include <CGAL/Arr_curve_data_traits_2.h>
 #include <CGAL/Arr_extended_dcel.h>

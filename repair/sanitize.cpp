@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <map>
 
-#include "repair/pieces.h"
+#include "core/pieces.h"
 #include "repair/polygon_ops.h"
 #include "repair/validate_footprint.h"
 #include "repair/validate_partition.h"

@@ -8,7 +8,7 @@
 #include <set>
 
 #include "repair/partition.h"
-#include "repair/pieces.h"
+#include "core/pieces.h"
 #include "repair/polygon_ops.h"
 #include "repair/validate_footprint.h"
 #include "repair/validate_partition.h"
@@ -498,7 +498,21 @@ SnapCounts snap_buildings(CityModel& model, Report& report, double tolerance) {
   return n;
 }
 
+bool already_conforming(const CityModel& model, double tolerance) {
+  for (const Building& b : model.buildings)
+    if (!is_valid(validate_footprint(b.footprint))) return false;
+  for (const Finding& f : validate_partition(model, tolerance))
+    if (f.severity == Severity::error) return false;
+  return true;
+}
+
 void SnapStage::run(CityModel& model, Report& report, StageRecord& record) {
+  // Snapping moves vertices that are close but already right (a wall's vertices 1 m apart): a partition
+  // with nothing to repair is left as it is.
+  if (already_conforming(model, tolerance_)) {
+    record.counts["skipped_already_conforming"] = 1;
+    return;
+  }
   const SnapCounts n = snap_buildings(model, report, tolerance_);
   record.counts["vertex_clusters"] = static_cast<double>(n.vertex_clusters);
   record.counts["vertices_moved"] = static_cast<double>(n.vertices_moved);

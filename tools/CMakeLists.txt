@@ -1,5 +1,5 @@
 add_executable(citymorph citymorph.cpp)
-target_link_libraries(citymorph PRIVATE citymorph_io citymorph_repair citymorph_core)
+target_link_libraries(citymorph PRIVATE citymorph_io citymorph_raster citymorph_repair citymorph_core)
 set_target_properties(citymorph PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_executable(citymorph-sample make_sample.cpp)

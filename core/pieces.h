@@ -6,7 +6,7 @@
 
 #include "core/geometry_stats.h"
 
-namespace citymorph::repair {
+namespace citymorph {
 
 // An id no building of the model has yet.
 inline int next_building_id(const std::vector<Building>& buildings) {
@@ -31,4 +31,4 @@ inline std::size_t keep_largest_piece(Building& b, std::vector<Footprint> pieces
   return pieces.size() - 1;
 }
 
-}  // namespace citymorph::repair
+}  // namespace citymorph

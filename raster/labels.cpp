@@ -1,0 +1,255 @@
+#include "raster/labels.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace citymorph::raster {
+
+cv::Mat disc(double diameter, double pixel) {
+  const int k = std::max(1, 2 * static_cast<int>(std::floor((diameter / pixel - 1) / 2 + 1e-9)) + 1);
+  return cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k));
+}
+
+void assign_nearest(cv::Mat& labels, const cv::Mat& targets) {
+  if (cv::countNonZero(targets) == 0 || cv::countNonZero(labels) == 0) return;
+  // Distances are computed for the unlabelled pixels; `nearest` names the labelled pixel each is closest to.
+  cv::Mat unlabelled = labels == 0, distance, nearest;
+  cv::distanceTransform(unlabelled, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
+  std::vector<int> label_of(static_cast<std::size_t>(labels.rows) * labels.cols + 1, 0);
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    const int* n = nearest.ptr<int>(r);
+    for (int c = 0; c < labels.cols; ++c)
+      if (l[c]) label_of[n[c]] = l[c];
+  }
+  for (int r = 0; r < labels.rows; ++r) {
+    int* l = labels.ptr<int>(r);
+    const int* n = nearest.ptr<int>(r);
+    const uchar* t = targets.ptr<uchar>(r);
+    for (int c = 0; c < labels.cols; ++c)
+      if (t[c] && !l[c]) l[c] = label_of[n[c]];
+  }
+}
+
+std::size_t close_labels(cv::Mat& labels, const cv::Mat& element) {
+  cv::Mat mask = labels != 0, closed;
+  cv::morphologyEx(mask, closed, cv::MORPH_CLOSE, element, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
+  cv::Mat added = closed & ~mask;
+  const std::size_t n = static_cast<std::size_t>(cv::countNonZero(added));
+  assign_nearest(labels, added);
+  return n;
+}
+
+std::size_t fill_small_holes(cv::Mat& labels, int max_pixels) {
+  if (max_pixels <= 0) return 0;
+  cv::Mat ground = labels == 0, pieces, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(ground, pieces, stats, centroids, 4, CV_32S);
+  std::vector<bool> fill(static_cast<std::size_t>(n), false);
+  std::size_t filled = 0;
+  for (int i = 1; i < n; ++i) {
+    const int x = stats.at<int>(i, cv::CC_STAT_LEFT), y = stats.at<int>(i, cv::CC_STAT_TOP);
+    const int w = stats.at<int>(i, cv::CC_STAT_WIDTH), h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
+    const bool enclosed = x > 0 && y > 0 && x + w < labels.cols && y + h < labels.rows;
+    if (enclosed && stats.at<int>(i, cv::CC_STAT_AREA) <= max_pixels) fill[i] = true, ++filled;
+  }
+  if (!filled) return 0;
+  cv::Mat targets = cv::Mat::zeros(labels.size(), CV_8U);
+  for (int r = 0; r < labels.rows; ++r)
+    for (int c = 0; c < labels.cols; ++c)
+      if (fill[pieces.at<int>(r, c)]) targets.at<uchar>(r, c) = 255;
+  assign_nearest(labels, targets);
+  return filled;
+}
+
+namespace {
+
+// Bounding rectangle of every label 1..max_label (empty when the label has no pixel).
+std::vector<cv::Rect> label_boxes(const cv::Mat& labels, int max_label) {
+  std::vector<int> x0(max_label + 1, labels.cols), y0(max_label + 1, labels.rows), x1(max_label + 1, -1),
+      y1(max_label + 1, -1);
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    for (int c = 0; c < labels.cols; ++c) {
+      const int k = l[c];
+      if (!k) continue;
+      x0[k] = std::min(x0[k], c), x1[k] = std::max(x1[k], c);
+      y0[k] = std::min(y0[k], r), y1[k] = std::max(y1[k], r);
+    }
+  }
+  std::vector<cv::Rect> boxes(max_label + 1);
+  for (int k = 1; k <= max_label; ++k)
+    if (x1[k] >= 0) boxes[k] = cv::Rect(x0[k], y0[k], x1[k] - x0[k] + 1, y1[k] - y0[k] + 1);
+  return boxes;
+}
+
+cv::Rect padded(const cv::Rect& r, int pad, const cv::Size& size) {
+  return cv::Rect(r.x - pad, r.y - pad, r.width + 2 * pad, r.height + 2 * pad) & cv::Rect(cv::Point(0, 0), size);
+}
+
+}  // namespace
+
+OpeningCounts open_labels(cv::Mat& labels, const cv::Mat& element, double crumb_pixels,
+                          const std::vector<bool>& keep) {
+  OpeningCounts counts;
+  const int max_label = static_cast<int>(keep.size()) - 1;
+  cv::Mat before = labels != 0, built;
+  cv::morphologyEx(before, built, cv::MORPH_OPEN, element, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
+
+  // Give back removed pieces that stick out no more than `crumb_pixels` from what stays.
+  cv::Mat removed = before & ~built;
+  if (cv::countNonZero(removed) && cv::countNonZero(built)) {
+    cv::Mat not_built = built == 0, distance, pieces;
+    cv::distanceTransform(not_built, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    const int n = cv::connectedComponents(removed, pieces, 8, CV_32S);
+    std::vector<float> depth(static_cast<std::size_t>(n), 0.f);
+    for (int r = 0; r < labels.rows; ++r)
+      for (int c = 0; c < labels.cols; ++c)
+        if (const int p = pieces.at<int>(r, c)) depth[p] = std::max(depth[p], distance.at<float>(r, c));
+    for (int r = 0; r < labels.rows; ++r)
+      for (int c = 0; c < labels.cols; ++c)
+        if (const int p = pieces.at<int>(r, c); p && depth[p] <= crumb_pixels) built.at<uchar>(r, c) = 255;
+    for (int p = 1; p < n; ++p) counts.crumbs_restored += depth[p] <= crumb_pixels;
+  }
+  counts.pixels_removed = static_cast<std::size_t>(cv::countNonZero(before & ~built));
+
+  // Per label: the opening of its own pixels inside the built area.
+  const std::vector<cv::Rect> boxes = label_boxes(labels, max_label);
+  const int pad = element.cols / 2 + 1;
+  cv::Mat survivors = cv::Mat::zeros(labels.size(), CV_32S);
+  std::vector<bool> survived(max_label + 1, false);
+  for (int k = 1; k <= max_label; ++k) {
+    if (boxes[k].empty()) continue;
+    const cv::Rect roi = padded(boxes[k], pad, labels.size());
+    cv::Mat own = (labels(roi) == k) & built(roi), opened;
+    cv::morphologyEx(own, opened, cv::MORPH_OPEN, element, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
+    if (cv::countNonZero(opened)) {
+      survivors(roi).setTo(k, opened);
+      survived[k] = true;
+    } else if (keep[k]) {
+      cv::Mat all = labels(roi) == k;
+      survivors(roi).setTo(k, all);
+      built(roi).setTo(255, all);
+      survived[k] = true;
+      ++counts.kept_tall;
+    }
+  }
+
+  // A block of the built area in which no label survived is kept by its largest label.
+  cv::Mat blocks;
+  const int n_blocks = cv::connectedComponents(built, blocks, 4, CV_32S);
+  std::vector<bool> has_survivor(static_cast<std::size_t>(n_blocks), false);
+  for (int r = 0; r < labels.rows; ++r)
+    for (int c = 0; c < labels.cols; ++c)
+      if (survivors.at<int>(r, c)) has_survivor[blocks.at<int>(r, c)] = true;
+  std::map<int, std::map<int, int>> orphan_counts;  // block -> label -> pixels
+  for (int r = 0; r < labels.rows; ++r)
+    for (int c = 0; c < labels.cols; ++c)
+      if (const int b = blocks.at<int>(r, c); b && !has_survivor[b]) ++orphan_counts[b][labels.at<int>(r, c)];
+  for (const auto& [block, per_label] : orphan_counts) {
+    int best = 0, most = -1;
+    for (const auto& [k, n] : per_label)
+      if (n > most) best = k, most = n;
+    for (int r = 0; r < labels.rows; ++r)
+      for (int c = 0; c < labels.cols; ++c)
+        if (blocks.at<int>(r, c) == block && labels.at<int>(r, c) == best) survivors.at<int>(r, c) = best;
+    ++counts.kept_alone;
+  }
+
+  cv::Mat lost = built & (survivors == 0);
+  labels = survivors;
+  assign_nearest(labels, lost);
+  return counts;
+}
+
+std::vector<Contact> label_contacts(const cv::Mat& labels) {
+  std::map<std::pair<int, int>, int> shared;
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    const int* below = r + 1 < labels.rows ? labels.ptr<int>(r + 1) : nullptr;
+    for (int c = 0; c < labels.cols; ++c) {
+      if (!l[c]) continue;
+      if (c + 1 < labels.cols && l[c + 1] && l[c + 1] != l[c])
+        ++shared[{std::min(l[c], l[c + 1]), std::max(l[c], l[c + 1])}];
+      if (below && below[c] && below[c] != l[c]) ++shared[{std::min(l[c], below[c]), std::max(l[c], below[c])}];
+    }
+  }
+  std::vector<Contact> out;
+  for (const auto& [pair, n] : shared) out.push_back({pair.first, pair.second, n});
+  return out;
+}
+
+std::size_t resolve_corner_contacts(cv::Mat& labels) {
+  std::size_t changed = 0;
+  for (int sweep = 0; sweep < 32; ++sweep) {
+    std::size_t now = 0;
+    for (int r = 0; r + 1 < labels.rows; ++r) {
+      int* top = labels.ptr<int>(r);
+      int* bottom = labels.ptr<int>(r + 1);
+      for (int c = 0; c + 1 < labels.cols; ++c) {
+        int &p00 = top[c], &p01 = top[c + 1], &p10 = bottom[c], &p11 = bottom[c + 1];
+        // Diagonal p00-p11 joined only at the corner.
+        if (p00 == p11 && p01 != p00 && p10 != p00) {
+          if (p00 != 0) {
+            (p01 == 0 || p10 != 0 ? p01 : p10) = p00;
+          } else {
+            p00 = p01;  // two buildings meeting at a corner: open ground between them becomes one of them
+          }
+          ++now;
+        }
+        if (p01 == p10 && p00 != p01 && p11 != p01) {
+          if (p01 != 0) {
+            (p00 == 0 || p11 != 0 ? p00 : p11) = p01;
+          } else {
+            p01 = p00;
+          }
+          ++now;
+        }
+      }
+    }
+    changed += now;
+    if (!now) break;
+  }
+  return changed;
+}
+
+int label_regions(const cv::Mat& labels, cv::Mat& regions, std::vector<int>& region_label) {
+  regions = cv::Mat::zeros(labels.size(), CV_32S);
+  region_label.assign(1, 0);
+  std::vector<cv::Point> stack;
+  int next = 0;
+  for (int r = 0; r < labels.rows; ++r)
+    for (int c = 0; c < labels.cols; ++c) {
+      const int k = labels.at<int>(r, c);
+      if (!k || regions.at<int>(r, c)) continue;
+      ++next;
+      region_label.push_back(k);
+      regions.at<int>(r, c) = next;
+      stack.assign(1, cv::Point(c, r));
+      while (!stack.empty()) {
+        const cv::Point p = stack.back();
+        stack.pop_back();
+        const cv::Point around[4] = {{p.x + 1, p.y}, {p.x - 1, p.y}, {p.x, p.y + 1}, {p.x, p.y - 1}};
+        for (const cv::Point& q : around) {
+          if (q.x < 0 || q.y < 0 || q.x >= labels.cols || q.y >= labels.rows) continue;
+          if (labels.at<int>(q) != k || regions.at<int>(q)) continue;
+          regions.at<int>(q) = next;
+          stack.push_back(q);
+        }
+      }
+    }
+  return next;
+}
+
+std::vector<int> label_areas(const cv::Mat& labels, int max_label) {
+  std::vector<int> area(max_label + 1, 0);
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    for (int c = 0; c < labels.cols; ++c) ++area[l[c]];
+  }
+  return area;
+}
+
+}  // namespace citymorph::raster

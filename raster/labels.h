@@ -1,0 +1,62 @@
+// Morphology on a label image (CV_32S: 0 is open ground, k > 0 a building): closing that clusters neighbours,
+// opening that removes fins and thin buildings while keeping the built area whole, and the clean-up that makes
+// every label's pixels polygonizable (no corner-only contacts). Heights live in tables, not in the image.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <cstddef>
+#include <vector>
+
+namespace citymorph::raster {
+
+// An elliptic structuring element whose diameter in pixels is the odd number nearest below diameter / pixel
+// (at least 1): closing with it fills gaps narrower than `diameter`, opening removes parts narrower than it.
+cv::Mat disc(double diameter, double pixel);
+
+// Every pixel of `targets` (CV_8U, non-zero) that has label 0 takes the label of the nearest labelled pixel.
+void assign_nearest(cv::Mat& labels, const cv::Mat& targets);
+
+// Closes the union of all labels with `element`; new pixels take the nearest building's label.
+// Returns how many pixels were added.
+std::size_t close_labels(cv::Mat& labels, const cv::Mat& element);
+
+// Enclosed pieces of open ground (4-connected, not reaching the image border) of at most `max_pixels`
+// pixels become the nearest building's. Returns how many pieces were filled.
+std::size_t fill_small_holes(cv::Mat& labels, int max_pixels);
+
+struct OpeningCounts {
+  std::size_t pixels_removed = 0;   // taken out of the built area
+  std::size_t crumbs_restored = 0;  // shallow pieces of the outline given back
+  std::size_t kept_tall = 0;        // labels the opening would erase, kept for their height
+  std::size_t kept_alone = 0;       // a block whose every label was too thin: its largest label kept it
+};
+
+// The opening, answering two questions with two openings by `element`. On the union mask: what is built
+// (fins and thin outliers go; removed pieces no deeper than `crumb_pixels` from what stays are given back, so
+// opening does not round corners). Per label: which buildings stay separate; pixels a label loses inside the
+// built area go to the nearest surviving label. A label the opening would erase keeps its pixels when
+// `keep[label]` is true (tall buildings). `labels` must be padded by at least the element's radius.
+OpeningCounts open_labels(cv::Mat& labels, const cv::Mat& element, double crumb_pixels, const std::vector<bool>& keep);
+
+// Labels that touch along at least one pixel side (4-neighbours), as pairs (a < b) with the number of
+// pixel sides they share.
+struct Contact {
+  int a = 0, b = 0;
+  int length = 0;
+};
+std::vector<Contact> label_contacts(const cv::Mat& labels);
+
+// Removes corner-only contacts: wherever two diagonal pixels of a 2x2 block share a label that neither other
+// pixel has, one more pixel of the block joins them (a building pixel grows into open ground first).
+// Returns how many pixels changed.
+std::size_t resolve_corner_contacts(cv::Mat& labels);
+
+// 4-connected regions of equal non-zero label, numbered from 1 in scan order; `region_label[r]` is the label
+// of region r (index 0 unused).
+int label_regions(const cv::Mat& labels, cv::Mat& regions, std::vector<int>& region_label);
+
+// Pixel count of every label 0..max_label.
+std::vector<int> label_areas(const cv::Mat& labels, int max_label);
+
+}  // namespace citymorph::raster

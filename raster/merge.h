@@ -1,0 +1,26 @@
+// Height-aware merging of touching buildings (the paper's T_m): smallest height difference first, with the
+// area-weighted height H = sum(A_i H_i) / sum(A_i), and no merged group spanning more than the tolerance.
+#pragma once
+
+#include <vector>
+
+#include "raster/labels.h"
+
+namespace citymorph::raster {
+
+struct MergeItem {
+  int id = 0;         // building id: breaks ties, so the result does not depend on label order
+  double area = 0;    // source footprint area
+  double height = 0;
+};
+
+struct MergeGroup {
+  std::vector<int> members;  // indices into the items, ascending
+  double height = 0;         // area-weighted
+};
+
+// Groups of `items` (index i is label i + 1 in `contacts`). Items in no contact stay alone.
+std::vector<MergeGroup> merge_by_height(const std::vector<MergeItem>& items, const std::vector<Contact>& contacts,
+                                        double tolerance);
+
+}  // namespace citymorph::raster

@@ -1,0 +1,550 @@
+#include "raster/polygonize.h"
+
+#include <CGAL/box_intersection_d.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace citymorph::raster {
+namespace {
+
+// ---- tracing -------------------------------------------------------------------------------------------
+
+enum Dir { east, south, west, north };
+constexpr int kDc[4] = {1, 0, -1, 0};
+constexpr int kDr[4] = {0, 1, 0, -1};
+
+class Cracks {
+ public:
+  explicit Cracks(const cv::Mat& regions)
+      : regions_(regions), rows_(regions.rows), cols_(regions.cols),
+        east_seen_(static_cast<std::size_t>(rows_ + 1) * cols_, 0),
+        south_seen_(static_cast<std::size_t>(rows_) * (cols_ + 1), 0) {}
+
+  int pixel(int r, int c) const {
+    return r < 0 || c < 0 || r >= rows_ || c >= cols_ ? 0 : regions_.at<int>(r, c);
+  }
+  bool exists(int r, int c, int d) const {
+    switch (d) {
+      case east: return c < cols_ && pixel(r - 1, c) != pixel(r, c);
+      case south: return r < rows_ && pixel(r, c - 1) != pixel(r, c);
+      case west: return c > 0 && pixel(r - 1, c - 1) != pixel(r, c - 1);
+      default: return r > 0 && pixel(r - 1, c - 1) != pixel(r - 1, c);
+    }
+  }
+  std::uint8_t& seen(int r, int c, int d) {
+    switch (d) {
+      case east: return east_seen_[static_cast<std::size_t>(r) * cols_ + c];
+      case south: return south_seen_[static_cast<std::size_t>(r) * (cols_ + 1) + c];
+      case west: return east_seen_[static_cast<std::size_t>(r) * cols_ + c - 1];
+      default: return south_seen_[static_cast<std::size_t>(r - 1) * (cols_ + 1) + c];
+    }
+  }
+  int degree(int r, int c) const {
+    int n = 0;
+    for (int d = 0; d < 4; ++d) n += exists(r, c, d);
+    return n;
+  }
+  // The region on the right and on the left of the crack leaving (r, c) in direction d, as seen walking it
+  // (the same in world coordinates: rows run down, y runs up, and so does "facing east, south is right").
+  int right(int r, int c, int d) const {
+    switch (d) {
+      case east: return pixel(r, c);
+      case south: return pixel(r, c - 1);
+      case west: return pixel(r - 1, c - 1);
+      default: return pixel(r - 1, c);
+    }
+  }
+  int left(int r, int c, int d) const {
+    switch (d) {
+      case east: return pixel(r - 1, c);
+      case south: return pixel(r, c);
+      case west: return pixel(r, c - 1);
+      default: return pixel(r - 1, c - 1);
+    }
+  }
+  int rows() const { return rows_; }
+  int cols() const { return cols_; }
+
+ private:
+  const cv::Mat& regions_;
+  int rows_, cols_;
+  std::vector<std::uint8_t> east_seen_, south_seen_;
+};
+
+struct Vertex {
+  Point raw;
+  Point pos;
+  bool node = false;
+  bool recovered = false;
+};
+
+struct Arc {
+  std::vector<int> raw;  // vertex ids; the first and the last are nodes
+  int right = 0, left = 0;
+  int level = 3;         // 3: simplified, recovered, jogs removed; 2: no jog removal; 1: half tolerance; 0: raw
+  std::vector<Point> pts;
+  std::vector<long> ids;  // vertex ids of pts; points built here get ids below zero
+  std::size_t jogs = 0;
+};
+
+double distance_to_segment(const Point& p, const Point& a, const Point& b) {
+  const double dx = b.x() - a.x(), dy = b.y() - a.y();
+  const double len2 = dx * dx + dy * dy;
+  double t = len2 > 0 ? ((p.x() - a.x()) * dx + (p.y() - a.y()) * dy) / len2 : 0;
+  t = std::clamp(t, 0.0, 1.0);
+  const double ex = a.x() + t * dx - p.x(), ey = a.y() + t * dy - p.y();
+  return std::sqrt(ex * ex + ey * ey);
+}
+
+double length(const Point& a, const Point& b) { return std::hypot(b.x() - a.x(), b.y() - a.y()); }
+
+// Source vertices on a hash grid, for the nearest one within a radius.
+class SourceIndex {
+ public:
+  SourceIndex(const std::vector<Point>& points, double radius) : radius_(radius) {
+    if (radius_ <= 0) return;
+    for (const Point& p : points) cells_[key(cell(p.x()), cell(p.y()))].push_back(p);
+  }
+  std::optional<Point> nearest(const Point& p) const {
+    if (radius_ <= 0) return std::nullopt;
+    std::optional<Point> best;
+    double best_d = radius_;
+    const long cx = cell(p.x()), cy = cell(p.y());
+    for (long i = cx - 1; i <= cx + 1; ++i)
+      for (long j = cy - 1; j <= cy + 1; ++j) {
+        auto it = cells_.find(key(i, j));
+        if (it == cells_.end()) continue;
+        for (const Point& q : it->second) {
+          const double d = length(p, q);
+          if (d < best_d || (d == best_d && best && q < *best)) best = q, best_d = d;
+        }
+      }
+    return best;
+  }
+
+ private:
+  long cell(double v) const { return static_cast<long>(std::floor(v / radius_)); }
+  static long long key(long i, long j) { return (static_cast<long long>(i) << 32) ^ (j & 0xffffffffLL); }
+  double radius_;
+  std::unordered_map<long long, std::vector<Point>> cells_;
+};
+
+class Network {
+ public:
+  Network(const cv::Mat& regions, const Grid& grid) : grid_(grid) { trace(regions); }
+
+  std::vector<Vertex> vertices;
+  std::vector<Arc> arcs;
+
+  void split_for_simplification() {
+    // Closed arcs first, at the vertex farthest from their start; then arcs sharing both ends with another.
+    for (std::size_t i = 0, n = arcs.size(); i < n; ++i)
+      if (arcs[i].raw.front() == arcs[i].raw.back() && arcs[i].raw.size() > 3) {
+        const Point& start = vertices[arcs[i].raw.front()].raw;
+        std::size_t far = 1;
+        double far_d = -1;
+        for (std::size_t k = 1; k + 1 < arcs[i].raw.size(); ++k)
+          if (double d = length(start, vertices[arcs[i].raw[k]].raw); d > far_d) far = k, far_d = d;
+        split(i, far);
+      }
+    std::map<std::pair<int, int>, std::vector<std::size_t>> by_ends;
+    for (std::size_t i = 0; i < arcs.size(); ++i) {
+      const int a = arcs[i].raw.front(), b = arcs[i].raw.back();
+      by_ends[{std::min(a, b), std::max(a, b)}].push_back(i);
+    }
+    for (const auto& [ends, group] : by_ends) {
+      if (group.size() < 2) continue;
+      for (std::size_t i : group) {
+        if (arcs[i].raw.size() < 3) continue;
+        const Point &a = vertices[arcs[i].raw.front()].raw, &b = vertices[arcs[i].raw.back()].raw;
+        std::size_t far = 1;
+        double far_d = -1;
+        for (std::size_t k = 1; k + 1 < arcs[i].raw.size(); ++k)
+          if (double d = distance_to_segment(vertices[arcs[i].raw[k]].raw, a, b); d > far_d) far = k, far_d = d;
+        split(i, far);
+      }
+    }
+  }
+
+ private:
+  void split(std::size_t i, std::size_t at) {
+    Arc tail;
+    tail.right = arcs[i].right;
+    tail.left = arcs[i].left;
+    tail.raw.assign(arcs[i].raw.begin() + static_cast<long>(at), arcs[i].raw.end());
+    arcs[i].raw.resize(at + 1);
+    vertices[arcs[i].raw.back()].node = true;
+    arcs.push_back(std::move(tail));
+  }
+
+  int add_vertex(const Point& p, bool node) {
+    vertices.push_back({p, p, node, false});
+    return static_cast<int>(vertices.size()) - 1;
+  }
+
+  void trace(const cv::Mat& regions) {
+    Cracks cracks(regions);
+    std::unordered_map<long long, int> node_at;  // grid point -> vertex id
+    auto grid_key = [&](int r, int c) { return static_cast<long long>(r) * (cracks.cols() + 1) + c; };
+    auto node_vertex = [&](int r, int c) {
+      auto [it, fresh] = node_at.try_emplace(grid_key(r, c), 0);
+      if (fresh) it->second = add_vertex(grid_.corner(c, r), true);
+      return it->second;
+    };
+    auto is_node = [&](int r, int c) { return node_at.count(grid_key(r, c)) > 0; };
+
+    auto follow = [&](int r, int c, int d) {
+      Arc arc;
+      arc.right = cracks.right(r, c, d);
+      arc.left = cracks.left(r, c, d);
+      arc.raw.push_back(node_vertex(r, c));
+      while (true) {
+        cracks.seen(r, c, d) = 1;
+        const int r2 = r + kDr[d], c2 = c + kDc[d];
+        arc.raw.push_back(add_vertex(grid_.corner(c + 0.5 * kDc[d], r + 0.5 * kDr[d]), false));
+        r = r2, c = c2;
+        if (is_node(r, c)) break;
+        const int back = (d + 2) % 4;
+        for (int e = 0; e < 4; ++e)
+          if (e != back && cracks.exists(r, c, e)) {
+            d = e;
+            break;
+          }
+      }
+      arc.raw.push_back(node_vertex(r, c));
+      arcs.push_back(std::move(arc));
+    };
+
+    for (int r = 0; r <= cracks.rows(); ++r)
+      for (int c = 0; c <= cracks.cols(); ++c)
+        if (cracks.degree(r, c) >= 3) node_vertex(r, c);
+    std::vector<std::pair<int, int>> nodes;
+    for (const auto& [key, id] : node_at)
+      nodes.emplace_back(static_cast<int>(key / (cracks.cols() + 1)), static_cast<int>(key % (cracks.cols() + 1)));
+    std::sort(nodes.begin(), nodes.end());
+    for (auto [r, c] : nodes)
+      for (int d = 0; d < 4; ++d)
+        if (cracks.exists(r, c, d) && !cracks.seen(r, c, d)) follow(r, c, d);
+    // Closed boundaries that meet no other: start at their first grid point in scan order.
+    for (int r = 0; r <= cracks.rows(); ++r)
+      for (int c = 0; c <= cracks.cols(); ++c)
+        for (int d = 0; d < 4; ++d)
+          if (cracks.exists(r, c, d) && !cracks.seen(r, c, d)) {
+            node_vertex(r, c);
+            follow(r, c, d);
+          }
+  }
+
+  const Grid& grid_;
+};
+
+// ---- simplification ------------------------------------------------------------------------------------
+
+void drop_collinear(std::vector<Point>& pts, std::vector<long>& ids) {
+  std::vector<Point> p;
+  std::vector<long> q;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    if (k > 0 && k + 1 < pts.size()) {
+      if (pts[k] == p.back()) continue;
+      if (CGAL::collinear(p.back(), pts[k], pts[k + 1]) &&
+          CGAL::collinear_are_ordered_along_line(p.back(), pts[k], pts[k + 1]))
+        continue;
+    }
+    p.push_back(pts[k]);
+    q.push_back(ids[k]);
+  }
+  pts = std::move(p);
+  ids = std::move(q);
+}
+
+// Straightens jogs: a short piece between two near-parallel walls going the same way. The shorter wall moves
+// onto the line of the longer one where the next wall lets it; otherwise the jog is cut by one slanted piece.
+std::size_t remove_jogs(std::vector<Point>& pts, std::vector<long>& ids, double tolerance, long& fresh_id) {
+  constexpr double kSinParallel = 0.26;  // about 15 degrees
+  std::size_t removed = 0;
+  auto vec = [&](std::size_t i, std::size_t j) { return std::pair(pts[j].x() - pts[i].x(), pts[j].y() - pts[i].y()); };
+  auto line_meet = [&](const Point& a, const Point& b, const Point& c, const Point& d) -> std::optional<Point> {
+    const double rx = b.x() - a.x(), ry = b.y() - a.y(), sx = d.x() - c.x(), sy = d.y() - c.y();
+    const double den = rx * sy - ry * sx;
+    const double lr = std::hypot(rx, ry), ls = std::hypot(sx, sy);
+    if (std::abs(den) < 0.5 * lr * ls) return std::nullopt;  // not crossing at a clear angle
+    const double t = ((c.x() - a.x()) * sy - (c.y() - a.y()) * sx) / den;
+    return Point(a.x() + t * rx, a.y() + t * ry);
+  };
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t i = 1; i + 2 < pts.size(); ++i) {
+      const double s = length(pts[i], pts[i + 1]);
+      if (s > tolerance) continue;
+      const auto [ax, ay] = vec(i - 1, i);
+      const auto [bx, by] = vec(i + 1, i + 2);
+      const double la = std::hypot(ax, ay), lb = std::hypot(bx, by);
+      if (la <= s || lb <= s || ax * bx + ay * by <= 0) continue;
+      if (std::abs(ax * by - ay * bx) > kSinParallel * la * lb) continue;
+      std::optional<Point> moved;
+      if (la >= lb && i + 3 < pts.size()) {
+        moved = line_meet(pts[i - 1], pts[i], pts[i + 2], pts[i + 3]);
+        if (moved && length(*moved, pts[i + 2]) <= 2 * tolerance) {
+          pts.erase(pts.begin() + static_cast<long>(i), pts.begin() + static_cast<long>(i) + 3);
+          ids.erase(ids.begin() + static_cast<long>(i), ids.begin() + static_cast<long>(i) + 3);
+          pts.insert(pts.begin() + static_cast<long>(i), *moved);
+          ids.insert(ids.begin() + static_cast<long>(i), fresh_id--);
+          ++removed, changed = true;
+          break;
+        }
+      } else if (lb > la && i >= 2) {
+        moved = line_meet(pts[i + 1], pts[i + 2], pts[i - 2], pts[i - 1]);
+        if (moved && length(*moved, pts[i - 1]) <= 2 * tolerance) {
+          pts.erase(pts.begin() + static_cast<long>(i) - 1, pts.begin() + static_cast<long>(i) + 2);
+          ids.erase(ids.begin() + static_cast<long>(i) - 1, ids.begin() + static_cast<long>(i) + 2);
+          pts.insert(pts.begin() + static_cast<long>(i) - 1, *moved);
+          ids.insert(ids.begin() + static_cast<long>(i) - 1, fresh_id--);
+          ++removed, changed = true;
+          break;
+        }
+      }
+      // Next to a node: cut the jog with one slanted piece when it stays within the tolerance.
+      if (distance_to_segment(pts[i], pts[i - 1], pts[i + 2]) <= tolerance &&
+          distance_to_segment(pts[i + 1], pts[i - 1], pts[i + 2]) <= tolerance) {
+        pts.erase(pts.begin() + static_cast<long>(i), pts.begin() + static_cast<long>(i) + 2);
+        ids.erase(ids.begin() + static_cast<long>(i), ids.begin() + static_cast<long>(i) + 2);
+        ++removed, changed = true;
+        break;
+      }
+    }
+  }
+  return removed;
+}
+
+struct Segment2 {
+  std::size_t arc;
+  Point a, b;
+  long ia, ib;
+};
+
+// Arcs that cross, touch or overlap another arc (or themselves) anywhere but at a shared vertex.
+std::vector<bool> conflicting_arcs(const std::vector<Arc>& arcs) {
+  std::vector<Segment2> segs;
+  std::vector<bool> bad(arcs.size(), false);
+  for (std::size_t i = 0; i < arcs.size(); ++i)
+    for (std::size_t k = 0; k + 1 < arcs[i].pts.size(); ++k) {
+      if (arcs[i].pts[k] == arcs[i].pts[k + 1]) bad[i] = true;
+      segs.push_back({i, arcs[i].pts[k], arcs[i].pts[k + 1], arcs[i].ids[k], arcs[i].ids[k + 1]});
+    }
+  using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, std::size_t,
+                                                           CGAL::Box_intersection_d::ID_EXPLICIT>;
+  std::vector<Box> boxes;
+  boxes.reserve(segs.size());
+  for (std::size_t s = 0; s < segs.size(); ++s) {
+    const double e = 1e-9 * (1 + std::abs(segs[s].a.x()) + std::abs(segs[s].a.y()));
+    double lo[2] = {std::min(segs[s].a.x(), segs[s].b.x()) - e, std::min(segs[s].a.y(), segs[s].b.y()) - e};
+    double hi[2] = {std::max(segs[s].a.x(), segs[s].b.x()) + e, std::max(segs[s].a.y(), segs[s].b.y()) + e};
+    boxes.emplace_back(Box(lo, hi, s));
+  }
+  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& x, const Box& y) {
+    const Segment2 &s = segs[x.handle()], &t = segs[y.handle()];
+    long shared = 0;
+    int n_shared = 0;
+    for (long i : {s.ia, s.ib})
+      for (long j : {t.ia, t.ib})
+        if (i == j) shared = i, ++n_shared;
+    bool conflict;
+    if (n_shared == 1) {
+      const Point& p = shared == s.ia ? s.a : s.b;
+      const Point& q1 = shared == s.ia ? s.b : s.a;
+      const Point& q2 = shared == t.ia ? t.b : t.a;
+      conflict = CGAL::collinear(p, q1, q2) && !CGAL::collinear_are_ordered_along_line(q1, p, q2);
+    } else if (n_shared == 2) {
+      conflict = true;
+    } else {
+      conflict = CGAL::do_intersect(Segment(s.a, s.b), Segment(t.a, t.b));
+    }
+    if (conflict) bad[s.arc] = bad[t.arc] = true;
+  });
+  return bad;
+}
+
+}  // namespace
+
+std::vector<std::size_t> douglas_peucker(const std::vector<Point>& points, double tolerance) {
+  const std::size_t n = points.size();
+  if (n <= 2) {
+    std::vector<std::size_t> all(n);
+    for (std::size_t i = 0; i < n; ++i) all[i] = i;
+    return all;
+  }
+  std::vector<bool> keep(n, false);
+  keep.front() = keep.back() = true;
+  std::vector<std::pair<std::size_t, std::size_t>> todo{{0, n - 1}};
+  while (!todo.empty()) {
+    auto [a, b] = todo.back();
+    todo.pop_back();
+    std::size_t far = a;
+    double far_d = tolerance;
+    for (std::size_t k = a + 1; k < b; ++k)
+      if (double d = distance_to_segment(points[k], points[a], points[b]); d > far_d) far = k, far_d = d;
+    if (far == a) continue;
+    keep[far] = true;
+    todo.emplace_back(a, far);
+    todo.emplace_back(far, b);
+  }
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < n; ++k)
+    if (keep[k]) out.push_back(k);
+  return out;
+}
+
+std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const Grid& grid,
+                                  const std::vector<Point>& sources, const PolygonizeOptions& options,
+                                  PolygonizeCounts& counts) {
+  Network net(regions, grid);
+  net.split_for_simplification();
+  std::vector<Vertex>& vertices = net.vertices;
+  std::vector<Arc>& arcs = net.arcs;
+  counts.arcs = arcs.size();
+
+  const SourceIndex index(sources, options.recover_distance);
+  for (Vertex& v : vertices)
+    if (v.node)
+      if (auto p = index.nearest(v.raw)) v.pos = *p, v.recovered = true;
+
+  long fresh_id = -1;
+  auto shape = [&](Arc& arc) {
+    std::vector<Point> raw;
+    for (int id : arc.raw) raw.push_back(vertices[id].node ? vertices[id].pos : vertices[id].raw);
+    arc.pts.clear();
+    arc.ids.clear();
+    arc.jogs = 0;
+    if (arc.level == 0) {
+      arc.pts = raw;
+      for (int id : arc.raw) arc.ids.push_back(id);
+      drop_collinear(arc.pts, arc.ids);
+      return;
+    }
+    const double tolerance = arc.level == 1 ? options.arc_tolerance / 2 : options.arc_tolerance;
+    for (std::size_t k : douglas_peucker(raw, tolerance)) {
+      arc.pts.push_back(raw[k]);
+      arc.ids.push_back(arc.raw[k]);
+    }
+    if (arc.level >= 2)
+      for (std::size_t k = 1; k + 1 < arc.pts.size(); ++k)
+        if (auto p = index.nearest(arc.pts[k])) arc.pts[k] = *p;
+    if (arc.level >= 3 && options.jog_tolerance > 0)
+      arc.jogs = remove_jogs(arc.pts, arc.ids, options.jog_tolerance, fresh_id);
+    drop_collinear(arc.pts, arc.ids);
+  };
+
+  // Regions whose rings are not simple after simplification get raw arcs; a second check confirms.
+  std::vector<Footprint> out;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    for (int round = 0; round < 16; ++round) {
+      ++counts.rounds;
+      for (Arc& arc : arcs) shape(arc);
+      const std::vector<bool> bad = conflicting_arcs(arcs);
+      bool any = false;
+      for (std::size_t i = 0; i < arcs.size(); ++i) {
+        if (!bad[i]) continue;
+        any = true;
+        if (arcs[i].level > 0) {
+          --arcs[i].level;
+        } else {
+          for (int end : {arcs[i].raw.front(), arcs[i].raw.back()})
+            if (vertices[end].recovered) vertices[end].pos = vertices[end].raw, vertices[end].recovered = false;
+        }
+      }
+      if (!any) break;
+    }
+
+    // Rings per region: arcs with the region on their left as they are, the others reversed, so outer rings
+    // run counter-clockwise and holes clockwise.
+    std::vector<std::vector<std::pair<std::size_t, bool>>> sides(static_cast<std::size_t>(n_regions) + 1);
+    for (std::size_t i = 0; i < arcs.size(); ++i) {
+      if (arcs[i].left > 0) sides[arcs[i].left].emplace_back(i, false);
+      if (arcs[i].right > 0) sides[arcs[i].right].emplace_back(i, true);
+    }
+    out.assign(static_cast<std::size_t>(n_regions) + 1, Footprint());
+    std::vector<int> failed;
+    for (int region = 1; region <= n_regions; ++region) {
+      std::unordered_map<long, std::size_t> starting;  // start vertex -> position in sides[region]
+      const auto& mine = sides[region];
+      auto start_of = [&](std::size_t k) {
+        const Arc& a = arcs[mine[k].first];
+        return mine[k].second ? a.ids.back() : a.ids.front();
+      };
+      auto end_of = [&](std::size_t k) {
+        const Arc& a = arcs[mine[k].first];
+        return mine[k].second ? a.ids.front() : a.ids.back();
+      };
+      for (std::size_t k = 0; k < mine.size(); ++k) starting.emplace(start_of(k), k);
+      std::vector<bool> used(mine.size(), false);
+      std::vector<Ring> rings;
+      bool ok = !mine.empty();
+      for (std::size_t first = 0; first < mine.size() && ok; ++first) {
+        if (used[first]) continue;
+        Ring ring;
+        std::size_t k = first;
+        while (!used[k]) {
+          used[k] = true;
+          const Arc& a = arcs[mine[k].first];
+          const std::size_t n = a.pts.size();
+          for (std::size_t j = 0; j + 1 < n; ++j) ring.push_back(mine[k].second ? a.pts[n - 1 - j] : a.pts[j]);
+          auto next = starting.find(end_of(k));
+          if (next == starting.end()) {
+            ok = false;
+            break;
+          }
+          k = next->second;
+        }
+        if (k != first) ok = false;
+        rings.push_back(std::move(ring));
+      }
+      for (const Ring& ring : rings) ok = ok && ring.size() >= 3 && ring.is_simple();
+      if (!ok) {
+        failed.push_back(region);
+        continue;
+      }
+      std::size_t outer = 0;
+      for (std::size_t k = 1; k < rings.size(); ++k)
+        if (std::abs(rings[k].area()) > std::abs(rings[outer].area())) outer = k;
+      if (rings[outer].orientation() != CGAL::COUNTERCLOCKWISE) {
+        failed.push_back(region);
+        continue;
+      }
+      Footprint f(rings[outer]);
+      for (std::size_t k = 0; k < rings.size(); ++k) {
+        if (k == outer) continue;
+        if (rings[k].orientation() != CGAL::CLOCKWISE) ok = false;
+        f.add_hole(rings[k]);
+      }
+      if (!ok) {
+        failed.push_back(region);
+        continue;
+      }
+      out[region] = std::move(f);
+    }
+    if (failed.empty()) break;
+    for (int region : failed)
+      for (const auto& [i, reversed] : sides[region]) {
+        arcs[i].level = 0;
+        for (int end : {arcs[i].raw.front(), arcs[i].raw.back()})
+          if (vertices[end].recovered) vertices[end].pos = vertices[end].raw, vertices[end].recovered = false;
+      }
+  }
+
+  for (const Arc& arc : arcs) {
+    counts.arcs_lowered += arc.level > 0 && arc.level < 3;
+    counts.arcs_raw += arc.level == 0;
+    counts.jogs_removed += arc.jogs;
+    for (std::size_t k = 1; k + 1 < arc.pts.size(); ++k)
+      counts.recovered += arc.ids[k] >= 0 && arc.pts[k] != vertices[arc.ids[k]].raw;
+  }
+  for (const Vertex& v : vertices) counts.recovered += v.node && v.recovered;
+  return out;
+}
+
+}  // namespace citymorph::raster

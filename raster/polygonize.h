@@ -1,0 +1,41 @@
+// Polygons from a region image, traced along the cracks between pixels so that neighbours share exactly the
+// same boundary. The boundary network is cut into arcs between nodes (points where three regions meet); each
+// arc is simplified once and used by both of its sides, so shared walls stay conforming by construction.
+// Per arc: Douglas-Peucker on the midpoints of its unit crack edges, recovery of source vertices, removal of
+// jogs. Arcs that would cross or touch another arc are simplified less, down to the raw cracks.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <vector>
+
+#include "core/kernel.h"
+#include "raster/grid.h"
+
+namespace citymorph::raster {
+
+struct PolygonizeOptions {
+  double arc_tolerance = 1.5;     // metres: Douglas-Peucker tolerance per arc
+  double jog_tolerance = 2.0;     // metres: wall offsets up to this are straightened (0: off)
+  double recover_distance = 1.0;  // metres: simplified vertices this close to a source vertex take it (0: off)
+};
+
+struct PolygonizeCounts {
+  std::size_t arcs = 0;
+  std::size_t arcs_lowered = 0;   // simplified less than asked, to avoid a crossing
+  std::size_t arcs_raw = 0;       // left as traced
+  std::size_t recovered = 0;      // vertices moved onto a source vertex
+  std::size_t jogs_removed = 0;
+  std::size_t rounds = 0;         // crossing-check rounds
+};
+
+// The footprint of every region 1..n_regions of `regions` (CV_32S, 0 = open ground, which must include the
+// image border). Index 0 of the result is unused. `sources` are the source vertices for recovery.
+std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const Grid& grid,
+                                  const std::vector<Point>& sources, const PolygonizeOptions& options,
+                                  PolygonizeCounts& counts);
+
+// Douglas-Peucker: indices of the points kept (always the first and the last).
+std::vector<std::size_t> douglas_peucker(const std::vector<Point>& points, double tolerance);
+
+}  // namespace citymorph::raster

@@ -1,0 +1,222 @@
+#include "raster/simplify_cluster.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include "core/geometry_stats.h"
+#include "raster/grid.h"
+#include "raster/labels.h"
+#include "raster/merge.h"
+
+namespace citymorph::raster {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+CGAL::Bbox_2 box_of(const std::vector<const Building*>& buildings) {
+  CGAL::Bbox_2 box = buildings.front()->footprint.outer_boundary().bbox();
+  for (const Building* b : buildings) box += b->footprint.outer_boundary().bbox();
+  return box;
+}
+
+// Regions smaller than `min_pixels` join the neighbouring label they share most sides with; one without
+// a neighbour is dropped when its label has a larger region. Returns how many regions changed.
+std::size_t absorb_small_regions(cv::Mat& labels, int min_pixels) {
+  cv::Mat regions;
+  std::vector<int> region_label;
+  const int n = label_regions(labels, regions, region_label);
+  const std::vector<int> area = label_areas(regions, n);
+  std::map<int, int> largest;  // label -> largest region area
+  for (int r = 1; r <= n; ++r) largest[region_label[r]] = std::max(largest[region_label[r]], area[r]);
+  std::vector<int> best(n + 1, 0), best_length(n + 1, 0);
+  for (const Contact& c : label_contacts(regions)) {
+    if (c.length > best_length[c.a] || (c.length == best_length[c.a] && c.b < best[c.a]))
+      best[c.a] = c.b, best_length[c.a] = c.length;
+    if (c.length > best_length[c.b] || (c.length == best_length[c.b] && c.a < best[c.b]))
+      best[c.b] = c.a, best_length[c.b] = c.length;
+  }
+  std::vector<int> to(n + 1, -1);
+  std::size_t changed = 0;
+  for (int r = 1; r <= n; ++r) {
+    if (area[r] >= min_pixels) continue;
+    if (best[r] && area[best[r]] >= min_pixels) {
+      to[r] = region_label[best[r]];
+    } else if (!best[r] && largest[region_label[r]] > area[r]) {
+      to[r] = 0;
+    } else {
+      continue;
+    }
+    ++changed;
+  }
+  if (!changed) return 0;
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x)
+      if (const int r = regions.at<int>(y, x); r && to[r] >= 0) labels.at<int>(y, x) = to[r];
+  return changed;
+}
+
+ClusterMetrics compare(const std::vector<const Building*>& inputs, const std::vector<const Footprint*>& outputs,
+                       const Grid& coarse) {
+  Grid g = coarse;
+  g.pixel = coarse.pixel / 2;
+  g.cols = coarse.cols * 2;
+  g.rows = coarse.rows * 2;
+  cv::Mat in = cv::Mat::zeros(g.rows, g.cols, CV_8U), out = cv::Mat::zeros(g.rows, g.cols, CV_8U);
+  for (const Building* b : inputs) scan_footprint(b->footprint, g, [&](int r, int c) { in.at<uchar>(r, c) = 255; });
+  for (const Footprint* f : outputs) scan_footprint(*f, g, [&](int r, int c) { out.at<uchar>(r, c) = 255; });
+  ClusterMetrics m;
+  const double cell = g.pixel * g.pixel;
+  m.area_in = cv::countNonZero(in) * cell;
+  m.area_out = cv::countNonZero(out) * cell;
+  cv::Mat only_in = in & ~out, only_out = out & ~in;
+  m.symmetric_difference = (cv::countNonZero(only_in) + cv::countNonZero(only_out)) * cell;
+  auto distances = [&](const cv::Mat& from, const cv::Mat& to) {
+    if (!cv::countNonZero(from)) return;
+    if (!cv::countNonZero(to)) {
+      m.hausdorff = std::numeric_limits<double>::infinity();
+      return;
+    }
+    cv::Mat not_to = to == 0, d;
+    cv::distanceTransform(not_to, d, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    for (int r = 0; r < g.rows; ++r)
+      for (int c = 0; c < g.cols; ++c)
+        if (from.at<uchar>(r, c)) {
+          const float e = d.at<float>(r, c) * static_cast<float>(g.pixel);
+          m.errors.push_back(e);
+          m.hausdorff = std::max(m.hausdorff, static_cast<double>(e));
+        }
+  };
+  distances(only_in, out);
+  distances(only_out, in);
+  return m;
+}
+
+}  // namespace
+
+ClusterResult simplify_cluster(const std::vector<const Building*>& buildings, const RasterOptions& o) {
+  ClusterResult result;
+  const int n = static_cast<int>(buildings.size());
+  auto t = Clock::now();
+
+  const int pad = static_cast<int>(std::ceil(std::max(o.cluster_gap, o.feature_size) / o.pixel)) + 3;
+  const Grid grid = grid_around(box_of(buildings), o.pixel, pad);
+  cv::Mat labels = cv::Mat::zeros(grid.rows, grid.cols, CV_32S);
+  std::vector<double> area(n);
+  for (int k = 0; k < n; ++k) {
+    area[k] = footprint_area(buildings[k]->footprint);
+    // Where footprints overlap the taller building takes the pixel, then the earlier one.
+    scan_footprint(buildings[k]->footprint, grid, [&](int r, int c) {
+      int& l = labels.at<int>(r, c);
+      if (!l || buildings[l - 1]->height < buildings[k]->height) l = k + 1;
+    });
+  }
+  const cv::Mat source = labels.clone();
+  result.pixels = static_cast<std::size_t>(cv::countNonZero(labels));
+  result.seconds_rasterize = since(t);
+
+  // Morphology.
+  t = Clock::now();
+  if (o.cluster) result.closed_pixels = close_labels(labels, disc(o.cluster_gap, o.pixel));
+  std::vector<bool> keep(n + 1, false);
+  for (int k = 0; k < n; ++k) keep[k + 1] = o.keep_tall && buildings[k]->height >= *o.keep_tall;
+  const OpeningCounts opening = open_labels(labels, disc(o.feature_size, o.pixel), kCrumbDepth / o.pixel, keep);
+  result.kept_tall = opening.kept_tall;
+  result.crumbs_restored = opening.crumbs_restored;
+  result.holes_filled = fill_small_holes(labels, static_cast<int>(std::floor(o.fill_holes / (o.pixel * o.pixel))));
+  result.seconds_morphology = since(t);
+
+  // Merging.
+  t = Clock::now();
+  const std::vector<int> pixels = label_areas(labels, n);
+  std::vector<MergeGroup> groups;
+  if (o.cluster) {
+    std::vector<MergeItem> items(n);
+    for (int k = 0; k < n; ++k) items[k] = {buildings[k]->id, area[k], buildings[k]->height};
+    groups = merge_by_height(items, label_contacts(labels), o.merge_tolerance);
+  } else {
+    for (int k = 0; k < n; ++k) groups.push_back({{k}, buildings[k]->height});
+  }
+  // Labels left without pixels are gone: absorbed by whoever holds most of their ground, or removed.
+  std::vector<int> group_of(n + 1, 0);  // label -> output group + 1
+  for (const MergeGroup& g : groups) {
+    std::vector<int> alive;
+    for (int m : g.members)
+      if (pixels[m + 1]) alive.push_back(m);
+    if (alive.empty()) continue;
+    ClusterResult::Group out;
+    out.members = alive;
+    out.height = g.height;
+    if (alive.size() != g.members.size()) {  // recompute without the members that vanished
+      double a = 0, ah = 0;
+      for (int m : alive) a += area[m], ah += area[m] * buildings[m]->height;
+      out.height = a > 0 ? ah / a : buildings[alive.front()]->height;
+    }
+    out.representative = alive.front();
+    for (int m : alive)
+      if (area[m] > area[out.representative] ||
+          (area[m] == area[out.representative] && buildings[m]->id < buildings[out.representative]->id))
+        out.representative = m;
+    result.merges += alive.size() - 1;
+    for (int m : alive) group_of[m + 1] = static_cast<int>(result.groups.size()) + 1;
+    result.groups.push_back(std::move(out));
+  }
+  std::vector<std::map<int, int>> takers(n + 1);  // vanished label -> group -> pixels of its ground
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c)
+      if (const int k = source.at<int>(r, c); k && !pixels[k])
+        if (const int l = labels.at<int>(r, c)) ++takers[k][group_of[l] - 1];
+  for (int k = 0; k < n; ++k) {
+    if (pixels[k + 1]) continue;
+    ClusterResult::Gone gone{k, -1};
+    int most = 0;
+    for (const auto& [g, count] : takers[k + 1])
+      if (count > most) gone.absorbed_by = g, most = count;
+    result.gone.push_back(gone);
+  }
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c) {
+      int& l = labels.at<int>(r, c);
+      l = group_of[l];
+    }
+  result.seconds_merge = since(t);
+
+  // Polygonize.
+  t = Clock::now();
+  const int min_pixels = static_cast<int>(std::ceil(o.min_area / (o.pixel * o.pixel)));
+  for (int pass = 0; pass < 4; ++pass) {
+    result.corner_fixes += resolve_corner_contacts(labels);
+    const std::size_t small = absorb_small_regions(labels, min_pixels);
+    result.small_pieces += small;
+    if (!small) break;
+  }
+  result.corner_fixes += resolve_corner_contacts(labels);
+  cv::Mat regions;
+  std::vector<int> region_group;
+  const int n_regions = label_regions(labels, regions, region_group);
+  std::vector<Point> sources;
+  for (const Building* b : buildings) {
+    for (const Point& p : b->footprint.outer_boundary().container()) sources.push_back(p);
+    for (const Ring& h : b->footprint.holes())
+      for (const Point& p : h.container()) sources.push_back(p);
+  }
+  std::vector<Footprint> footprints = polygonize(regions, n_regions, grid, sources, o.polygonize, result.polygonize);
+  for (int r = 1; r <= n_regions; ++r)
+    if (!footprints[r].outer_boundary().is_empty())
+      result.groups[region_group[r] - 1].pieces.push_back(std::move(footprints[r]));
+  result.seconds_polygonize = since(t);
+
+  t = Clock::now();
+  std::vector<const Footprint*> outputs;
+  for (const ClusterResult::Group& g : result.groups)
+    for (const Footprint& f : g.pieces) outputs.push_back(&f);
+  result.metrics = compare(buildings, outputs, grid);
+  result.seconds_metrics = since(t);
+  return result;
+}
+
+}  // namespace citymorph::raster
