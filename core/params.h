@@ -33,9 +33,9 @@ struct Params {
   double merge_tolerance = 10.0;
   std::optional<double> keep_tall = 20.0;
   double fill_holes = 25.0;
-  double arc_tolerance = 1.5;
-  double jog_tolerance = 2.0;
-  double recover_distance = 1.0;
+  std::optional<double> arc_tolerance;     // unset: by --cluster
+  double jog_tolerance = 3.0;
+  std::optional<double> recover_distance;  // unset: by --cluster
   double dp_tolerance = 1.0;
   // repair and validation (paper: T_gap)
   double snap_tolerance = 1.5;

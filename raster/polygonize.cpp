@@ -1,5 +1,7 @@
 #include "raster/polygonize.h"
 
+#include "core/geometry_stats.h"
+
 #include <CGAL/box_intersection_d.h>
 
 #include <algorithm>
@@ -262,59 +264,68 @@ void drop_collinear(std::vector<Point>& pts, std::vector<long>& ids) {
   ids = std::move(q);
 }
 
-// Straightens jogs: a short piece between two near-parallel walls going the same way. The shorter wall moves
-// onto the line of the longer one where the next wall lets it; otherwise the jog is cut by one slanted piece.
+// Regularises walls around short pieces (up to `tolerance` long) between two longer walls. A jog (the walls
+// near-parallel, going the same way): the shorter wall moves onto the line of the longer one where the next
+// wall lets it, otherwise one slanted piece cuts the jog. A chamfer (the walls at a clear angle): the corner
+// where the two wall lines meet replaces the short piece. Arc ends (nodes) never move.
 std::size_t remove_jogs(std::vector<Point>& pts, std::vector<long>& ids, double tolerance, long& fresh_id) {
   constexpr double kSinParallel = 0.26;  // about 15 degrees
   std::size_t removed = 0;
-  auto vec = [&](std::size_t i, std::size_t j) { return std::pair(pts[j].x() - pts[i].x(), pts[j].y() - pts[i].y()); };
   auto line_meet = [&](const Point& a, const Point& b, const Point& c, const Point& d) -> std::optional<Point> {
     const double rx = b.x() - a.x(), ry = b.y() - a.y(), sx = d.x() - c.x(), sy = d.y() - c.y();
     const double den = rx * sy - ry * sx;
     const double lr = std::hypot(rx, ry), ls = std::hypot(sx, sy);
-    if (std::abs(den) < 0.5 * lr * ls) return std::nullopt;  // not crossing at a clear angle
+    if (std::abs(den) < kSinParallel * lr * ls) return std::nullopt;  // not meeting at a clear angle
     const double t = ((c.x() - a.x()) * sy - (c.y() - a.y()) * sx) / den;
     return Point(a.x() + t * rx, a.y() + t * ry);
   };
+  // Replaces pts[first, first + count) by p.
+  auto replace = [&](std::size_t first, std::size_t count, const Point& p) {
+    pts.erase(pts.begin() + static_cast<long>(first), pts.begin() + static_cast<long>(first + count));
+    ids.erase(ids.begin() + static_cast<long>(first), ids.begin() + static_cast<long>(first + count));
+    pts.insert(pts.begin() + static_cast<long>(first), p);
+    ids.insert(ids.begin() + static_cast<long>(first), fresh_id--);
+  };
   for (bool changed = true; changed;) {
     changed = false;
-    for (std::size_t i = 1; i + 2 < pts.size(); ++i) {
+    for (std::size_t i = 1; i + 2 < pts.size() && !changed; ++i) {
       const double s = length(pts[i], pts[i + 1]);
       if (s > tolerance) continue;
-      const auto [ax, ay] = vec(i - 1, i);
-      const auto [bx, by] = vec(i + 1, i + 2);
+      const double ax = pts[i].x() - pts[i - 1].x(), ay = pts[i].y() - pts[i - 1].y();
+      const double bx = pts[i + 2].x() - pts[i + 1].x(), by = pts[i + 2].y() - pts[i + 1].y();
       const double la = std::hypot(ax, ay), lb = std::hypot(bx, by);
-      if (la <= s || lb <= s || ax * bx + ay * by <= 0) continue;
-      if (std::abs(ax * by - ay * bx) > kSinParallel * la * lb) continue;
+      if (la <= s || lb <= s) continue;
+      const bool parallel = std::abs(ax * by - ay * bx) <= kSinParallel * la * lb;
+      if (!parallel) {  // chamfer
+        if (auto x = line_meet(pts[i - 1], pts[i], pts[i + 1], pts[i + 2]);
+            x && length(*x, pts[i]) <= tolerance && length(*x, pts[i + 1]) <= tolerance) {
+          replace(i, 2, *x);
+          ++removed, changed = true;
+        }
+        continue;
+      }
+      if (ax * bx + ay * by <= 0) continue;  // a notch or a bump, not a jog
       std::optional<Point> moved;
       if (la >= lb && i + 3 < pts.size()) {
         moved = line_meet(pts[i - 1], pts[i], pts[i + 2], pts[i + 3]);
         if (moved && length(*moved, pts[i + 2]) <= 2 * tolerance) {
-          pts.erase(pts.begin() + static_cast<long>(i), pts.begin() + static_cast<long>(i) + 3);
-          ids.erase(ids.begin() + static_cast<long>(i), ids.begin() + static_cast<long>(i) + 3);
-          pts.insert(pts.begin() + static_cast<long>(i), *moved);
-          ids.insert(ids.begin() + static_cast<long>(i), fresh_id--);
+          replace(i, 3, *moved);
           ++removed, changed = true;
-          break;
+          continue;
         }
       } else if (lb > la && i >= 2) {
         moved = line_meet(pts[i + 1], pts[i + 2], pts[i - 2], pts[i - 1]);
         if (moved && length(*moved, pts[i - 1]) <= 2 * tolerance) {
-          pts.erase(pts.begin() + static_cast<long>(i) - 1, pts.begin() + static_cast<long>(i) + 2);
-          ids.erase(ids.begin() + static_cast<long>(i) - 1, ids.begin() + static_cast<long>(i) + 2);
-          pts.insert(pts.begin() + static_cast<long>(i) - 1, *moved);
-          ids.insert(ids.begin() + static_cast<long>(i) - 1, fresh_id--);
+          replace(i - 1, 3, *moved);
           ++removed, changed = true;
-          break;
+          continue;
         }
       }
-      // Next to a node: cut the jog with one slanted piece when it stays within the tolerance.
       if (distance_to_segment(pts[i], pts[i - 1], pts[i + 2]) <= tolerance &&
           distance_to_segment(pts[i + 1], pts[i - 1], pts[i + 2]) <= tolerance) {
         pts.erase(pts.begin() + static_cast<long>(i), pts.begin() + static_cast<long>(i) + 2);
         ids.erase(ids.begin() + static_cast<long>(i), ids.begin() + static_cast<long>(i) + 2);
         ++removed, changed = true;
-        break;
       }
     }
   }
@@ -431,9 +442,15 @@ std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const G
       arc.pts.push_back(raw[k]);
       arc.ids.push_back(arc.raw[k]);
     }
+    // Recovery takes a source vertex unless that makes a wall piece shorter than kShortEdge that was not.
+    auto shortens = [&](const Point& fixed, const Point& from, const Point& to) {
+      return length(fixed, to) < kShortEdge && length(fixed, from) >= kShortEdge;
+    };
     if (arc.level >= 2)
       for (std::size_t k = 1; k + 1 < arc.pts.size(); ++k)
-        if (auto p = index.nearest(arc.pts[k])) arc.pts[k] = *p;
+        if (auto p = index.nearest(arc.pts[k]);
+            p && !shortens(arc.pts[k - 1], arc.pts[k], *p) && !shortens(arc.pts[k + 1], arc.pts[k], *p))
+          arc.pts[k] = *p;
     if (arc.level >= 3 && options.jog_tolerance > 0)
       arc.jogs = remove_jogs(arc.pts, arc.ids, options.jog_tolerance, fresh_id);
     drop_collinear(arc.pts, arc.ids);

@@ -45,9 +45,11 @@ RasterOptions raster_options(const Params& p) {
   o.keep_tall = p.keep_tall;
   o.fill_holes = p.fill_holes;
   o.min_area = p.min_area;
-  o.polygonize.arc_tolerance = p.arc_tolerance;
+  // Clustering simplifies for the mesher: coarser outlines, recovery only of source vertices that are very
+  // close. Without it the run approximates the source (the paper's Table 1): finer outlines, more recovery.
+  o.polygonize.arc_tolerance = p.arc_tolerance.value_or(o.cluster ? 2.5 : 1.5);
   o.polygonize.jog_tolerance = p.jog_tolerance;
-  o.polygonize.recover_distance = p.recover_distance;
+  o.polygonize.recover_distance = p.recover_distance.value_or(o.cluster ? 0.5 : 1.0);
   return o;
 }
 
