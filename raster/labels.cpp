@@ -190,8 +190,11 @@ std::size_t resolve_corner_contacts(cv::Mat& labels) {
       int* bottom = labels.ptr<int>(r + 1);
       for (int c = 0; c + 1 < labels.cols; ++c) {
         int &p00 = top[c], &p01 = top[c + 1], &p10 = bottom[c], &p11 = bottom[c + 1];
-        // Diagonal p00-p11 joined only at the corner.
-        if (p00 == p11 && p01 != p00 && p10 != p00) {
+        // Diagonal p00-p11 meeting only at this corner: the same label pinched, two buildings touching at a
+        // point, or open ground pinched between two buildings.
+        const bool a = p00 == p11 ? p01 != p00 && p10 != p00
+                                  : p00 && p11 && p01 != p00 && p01 != p11 && p10 != p00 && p10 != p11;
+        if (a) {
           if (p00 != 0) {
             (p01 == 0 || p10 != 0 ? p01 : p10) = p00;
           } else {
@@ -199,7 +202,9 @@ std::size_t resolve_corner_contacts(cv::Mat& labels) {
           }
           ++now;
         }
-        if (p01 == p10 && p00 != p01 && p11 != p01) {
+        const bool b = p01 == p10 ? p00 != p01 && p11 != p01
+                                  : p01 && p10 && p00 != p01 && p00 != p10 && p11 != p01 && p11 != p10;
+        if (b) {
           if (p01 != 0) {
             (p00 == 0 || p11 != 0 ? p00 : p11) = p01;
           } else {

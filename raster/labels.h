@@ -47,8 +47,9 @@ struct Contact {
 };
 std::vector<Contact> label_contacts(const cv::Mat& labels);
 
-// Removes corner-only contacts: wherever two diagonal pixels of a 2x2 block share a label that neither other
-// pixel has, one more pixel of the block joins them (a building pixel grows into open ground first).
+// Removes corner-only contacts: wherever the two diagonal pixels of a 2x2 block meet only at its centre (one
+// label pinched, or two different buildings), one more pixel of the block joins them (a building pixel grows
+// into open ground first). Afterwards at most three regions meet at any grid point.
 // Returns how many pixels changed.
 std::size_t resolve_corner_contacts(cv::Mat& labels);
 

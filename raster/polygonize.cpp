@@ -165,10 +165,10 @@ class Network {
         if (arcs[i].raw.size() < 3) continue;
         const Point &a = vertices[arcs[i].raw.front()].raw, &b = vertices[arcs[i].raw.back()].raw;
         std::size_t far = 1;
-        double far_d = -1;
+        double far_d = 0;
         for (std::size_t k = 1; k + 1 < arcs[i].raw.size(); ++k)
           if (double d = distance_to_segment(vertices[arcs[i].raw[k]].raw, a, b); d > far_d) far = k, far_d = d;
-        split(i, far);
+        if (far_d > 0) split(i, far);  // a straight arc stays whole: only one arc of the group can be straight
       }
     }
   }
@@ -211,12 +211,13 @@ class Network {
         arc.raw.push_back(add_vertex(grid_.corner(c + 0.5 * kDc[d], r + 0.5 * kDr[d]), false));
         r = r2, c = c2;
         if (is_node(r, c)) break;
-        const int back = (d + 2) % 4;
+        const int back = (d + 2) % 4, before = d;
         for (int e = 0; e < 4; ++e)
           if (e != back && cracks.exists(r, c, e)) {
             d = e;
             break;
           }
+        if (d != before) arc.raw.push_back(add_vertex(grid_.corner(c, r), false));  // a turn: keep its corner
       }
       arc.raw.push_back(node_vertex(r, c));
       arcs.push_back(std::move(arc));
@@ -232,14 +233,30 @@ class Network {
     for (auto [r, c] : nodes)
       for (int d = 0; d < 4; ++d)
         if (cracks.exists(r, c, d) && !cracks.seen(r, c, d)) follow(r, c, d);
-    // Closed boundaries that meet no other: start at their first grid point in scan order.
+    // Closed boundaries that meet no other: traced from their first grid point in scan order, then started
+    // again at the vertex farthest from it, so that no end is left on a minor bump.
     for (int r = 0; r <= cracks.rows(); ++r)
       for (int c = 0; c <= cracks.cols(); ++c)
         for (int d = 0; d < 4; ++d)
           if (cracks.exists(r, c, d) && !cracks.seen(r, c, d)) {
             node_vertex(r, c);
             follow(r, c, d);
+            restart_loop(arcs.back());
           }
+  }
+
+  void restart_loop(Arc& arc) {
+    std::vector<int> ring(arc.raw.begin(), arc.raw.end() - 1);
+    const Point start = vertices[ring.front()].raw;
+    std::size_t far = 0;
+    double far_d = -1;
+    for (std::size_t k = 0; k < ring.size(); ++k)
+      if (double d = length(start, vertices[ring[k]].raw); d > far_d) far = k, far_d = d;
+    vertices[ring.front()].node = false;
+    std::rotate(ring.begin(), ring.begin() + static_cast<long>(far), ring.end());
+    vertices[ring.front()].node = true;
+    ring.push_back(ring.front());
+    arc.raw = std::move(ring);
   }
 
   const Grid& grid_;
@@ -321,7 +338,9 @@ std::size_t remove_jogs(std::vector<Point>& pts, std::vector<long>& ids, double 
           continue;
         }
       }
-      if (distance_to_segment(pts[i], pts[i - 1], pts[i + 2]) <= tolerance &&
+      // Next to an arc end, where no wall can move: one slanted piece, when it stays within the tolerance.
+      const bool at_end = i == 1 || i + 3 == pts.size();
+      if (at_end && distance_to_segment(pts[i], pts[i - 1], pts[i + 2]) <= tolerance &&
           distance_to_segment(pts[i + 1], pts[i - 1], pts[i + 2]) <= tolerance) {
         pts.erase(pts.begin() + static_cast<long>(i), pts.begin() + static_cast<long>(i) + 2);
         ids.erase(ids.begin() + static_cast<long>(i), ids.begin() + static_cast<long>(i) + 2);

@@ -15,9 +15,10 @@
 namespace citymorph::raster {
 
 struct PolygonizeOptions {
-  double arc_tolerance = 1.5;     // metres: Douglas-Peucker tolerance per arc
-  double jog_tolerance = 2.0;     // metres: wall offsets up to this are straightened (0: off)
-  double recover_distance = 1.0;  // metres: simplified vertices this close to a source vertex take it (0: off)
+  // The defaults are those of `citymorph convert` with clustering on.
+  double arc_tolerance = 2.5;     // metres: Douglas-Peucker tolerance per arc
+  double jog_tolerance = 3.0;     // metres: wall pieces up to this long are regularised (0: off)
+  double recover_distance = 0.5;  // metres: simplified vertices this close to a source vertex take it (0: off)
 };
 
 struct PolygonizeCounts {

@@ -26,3 +26,4 @@ citymorph_test(test_repair repair/check_footprints_test.cpp repair/polygon_ops_t
                repair/validate_footprint_suite_test.cpp repair/validate_partition_test.cpp repair/snap_test.cpp
                repair/sanitize_test.cpp)
 citymorph_test(test_tools tools/citymorph_test.cpp)
+citymorph_test(test_raster raster/simplify_test.cpp raster/polygonize_test.cpp raster/simplify_data_test.cpp)

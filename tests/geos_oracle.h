@@ -1,0 +1,98 @@
+// An independent check of a partition: GEOS through GDAL's OGR API, sharing no code with the project's
+// validator. Candidate pairs come from a sweep over envelopes.
+#pragma once
+
+#include <ogr_geometry.h>
+
+#include <algorithm>
+#include <memory>
+#include <vector>
+
+#include "core/city_model.h"
+
+namespace citymorph::test {
+
+inline std::unique_ptr<OGRPolygon> ogr_polygon(const Footprint& f) {
+  auto poly = std::make_unique<OGRPolygon>();
+  auto add = [&](const Ring& r) {
+    auto ring = std::make_unique<OGRLinearRing>();
+    for (const Point& p : r.container()) ring->addPoint(p.x(), p.y());
+    ring->closeRings();
+    poly->addRingDirectly(ring.release());
+  };
+  add(f.outer_boundary());
+  for (const Ring& h : f.holes()) add(h);
+  return poly;
+}
+
+struct OracleCounts {
+  std::size_t invalid = 0;
+  std::size_t overlaps = 0;         // intersection with area above 1e-6 m2
+  std::size_t corner_contacts = 0;  // boundaries meet in points only
+  std::size_t narrow_gaps = 0;      // apart by less than the gap tolerance
+};
+
+// The highest dimension of the parts of a geometry (-1 when empty).
+inline int geometry_dimension(const OGRGeometry* g) {
+  if (!g || g->IsEmpty()) return -1;
+  if (const auto* c = dynamic_cast<const OGRGeometryCollection*>(g)) {
+    int d = -1;
+    for (const OGRGeometry* part : c) d = std::max(d, geometry_dimension(part));
+    return d;
+  }
+  return g->getDimension();
+}
+
+inline double geometry_area(const OGRGeometry* g) {
+  if (!g) return 0;
+  if (const auto* s = dynamic_cast<const OGRSurface*>(g)) return s->get_Area();
+  if (const auto* c = dynamic_cast<const OGRGeometryCollection*>(g)) {
+    double a = 0;
+    for (const OGRGeometry* part : c) a += geometry_area(part);
+    return a;
+  }
+  return 0;
+}
+
+inline OracleCounts geos_check(const CityModel& model, double gap) {
+  OracleCounts n;
+  std::vector<std::unique_ptr<OGRPolygon>> polys;
+  std::vector<OGREnvelope> env(model.buildings.size());
+  for (std::size_t i = 0; i < model.buildings.size(); ++i) {
+    polys.push_back(ogr_polygon(model.buildings[i].footprint));
+    if (!polys.back()->IsValid()) ++n.invalid;
+    polys.back()->getEnvelope(&env[i]);
+  }
+  std::vector<std::size_t> order(polys.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return env[a].MinX < env[b].MinX; });
+  for (std::size_t oi = 0; oi < order.size(); ++oi) {
+    const std::size_t i = order[oi];
+    for (std::size_t oj = oi + 1; oj < order.size() && env[order[oj]].MinX <= env[i].MaxX + gap; ++oj) {
+      const std::size_t j = order[oj];
+      if (env[j].MinY > env[i].MaxY + gap || env[j].MaxY < env[i].MinY - gap) continue;
+      if (polys[i]->Intersects(polys[j].get())) {
+        std::unique_ptr<OGRGeometry> x(polys[i]->Intersection(polys[j].get()));
+        if (geometry_area(x.get()) > 1e-6) ++n.overlaps;
+        else if (geometry_dimension(x.get()) == 0) ++n.corner_contacts;
+      } else if (polys[i]->Distance(polys[j].get()) < gap) {
+        ++n.narrow_gaps;
+      }
+    }
+  }
+  return n;
+}
+
+// Area of the symmetric difference between the unions of two sets of footprints.
+inline double symmetric_difference_area(const std::vector<const Footprint*>& a, const std::vector<const Footprint*>& b) {
+  auto union_of = [](const std::vector<const Footprint*>& fs) {
+    OGRMultiPolygon all;
+    for (const Footprint* f : fs) all.addGeometryDirectly(ogr_polygon(*f).release());
+    return std::unique_ptr<OGRGeometry>(all.UnionCascaded());
+  };
+  auto ua = union_of(a), ub = union_of(b);
+  std::unique_ptr<OGRGeometry> both(ua->Intersection(ub.get()));
+  return geometry_area(ua.get()) + geometry_area(ub.get()) - 2 * geometry_area(both.get());
+}
+
+}  // namespace citymorph::test

@@ -1,0 +1,130 @@
+// Crack polygonization, label clean-up and clustering on synthetic images.
+#include "raster/polygonize.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/geometry_stats.h"
+#include "raster/clusters.h"
+#include "raster/labels.h"
+#include "repair/validate_footprint.h"
+#include "repair/validate_partition.h"
+
+namespace citymorph::raster {
+namespace {
+
+Grid grid_of(const cv::Mat& m) {
+  Grid g;
+  g.x0 = 100, g.y0 = 200, g.pixel = 1;
+  g.cols = m.cols, g.rows = m.rows;
+  return g;
+}
+
+CityModel model_of(const std::vector<Footprint>& footprints) {
+  CityModel model;
+  for (std::size_t r = 1; r < footprints.size(); ++r) {
+    Building b;
+    b.id = static_cast<int>(r);
+    b.footprint = footprints[r];
+    model.buildings.push_back(b);
+  }
+  return model;
+}
+
+TEST(Polygonize, NeighboursShareTheirWallExactly) {
+  cv::Mat m = cv::Mat::zeros(12, 14, CV_32S);
+  m(cv::Rect(2, 2, 5, 7)).setTo(1);
+  m(cv::Rect(7, 2, 4, 7)).setTo(2);
+  PolygonizeCounts counts;
+  const auto f = polygonize(m, 2, grid_of(m), {}, {}, counts);
+  EXPECT_NEAR(footprint_area(f[1]), 35, 1e-9);
+  EXPECT_NEAR(footprint_area(f[2]), 28, 1e-9);
+  const repair::PairContact c = repair::pair_contact(f[1], f[2], 1.5);
+  EXPECT_NEAR(c.shared_length, 7, 1e-9);
+  EXPECT_FALSE(c.overlap);
+  EXPECT_EQ(f[1].outer_boundary().size(), 4u);
+}
+
+TEST(Polygonize, IslandInACourtyardBecomesAHole) {
+  cv::Mat m = cv::Mat::zeros(20, 20, CV_32S);
+  m(cv::Rect(2, 2, 16, 16)).setTo(1);
+  m(cv::Rect(6, 6, 8, 8)).setTo(0);
+  m(cv::Rect(8, 8, 4, 4)).setTo(2);
+  PolygonizeCounts counts;
+  const auto f = polygonize(m, 2, grid_of(m), {}, {}, counts);
+  ASSERT_EQ(f[1].number_of_holes(), 1u);
+  EXPECT_NEAR(footprint_area(f[1]), 16 * 16 - 64, 1e-9);
+  EXPECT_NEAR(footprint_area(f[2]), 16, 1e-9);
+  EXPECT_TRUE(repair::is_valid(repair::validate_footprint(f[1])));
+}
+
+TEST(Labels, CornerOnlyContactsAreResolved) {
+  cv::Mat m = cv::Mat::zeros(6, 6, CV_32S);
+  m.at<int>(2, 2) = 1, m.at<int>(3, 3) = 2;  // two buildings meeting at a corner
+  m.at<int>(1, 4) = 3, m.at<int>(2, 5) = 3;  // one building pinched at a corner
+  EXPECT_GT(resolve_corner_contacts(m), 0u);
+  EXPECT_EQ(resolve_corner_contacts(m), 0u);
+  cv::Mat regions;
+  std::vector<int> label;
+  const int n = label_regions(m, regions, label);
+  int threes = 0;
+  for (int r = 1; r <= n; ++r) threes += label[r] == 3;
+  EXPECT_EQ(threes, 1);
+}
+
+// Random blob images, cleaned the way the stage cleans them, polygonized with strong simplification:
+// every polygon valid, no overlaps, T-joints or corner-only contacts. Replay a failure with the printed seed.
+TEST(Polygonize, RandomLabelImagesGiveAConformingPartition) {
+  const unsigned seed = std::random_device{}();
+  std::printf("random label images: seed %u\n", seed);
+  std::mt19937 rng(seed);
+  for (int trial = 0; trial < 40; ++trial) {
+    SCOPED_TRACE("seed " + std::to_string(seed) + " trial " + std::to_string(trial));
+    cv::Mat m = cv::Mat::zeros(48, 48, CV_32S);
+    std::uniform_int_distribution<int> pos(3, 40), size(2, 14), label(1, 6);
+    for (int k = 0; k < 14; ++k) m(cv::Rect(pos(rng), pos(rng), size(rng), size(rng)) & cv::Rect(3, 3, 42, 42)).setTo(label(rng));
+    for (int k = 0; k < 30; ++k) m.at<int>(pos(rng), pos(rng)) = label(rng) % 3;  // speckle and holes
+    resolve_corner_contacts(m);
+    cv::Mat regions;
+    std::vector<int> region_label;
+    const int n = label_regions(m, regions, region_label);
+    std::vector<Point> sources;
+    for (int k = 0; k < 50; ++k) sources.push_back(Point(100 + pos(rng) + 0.3, 200 - pos(rng) - 0.4));
+    PolygonizeOptions o;
+    o.arc_tolerance = 3, o.jog_tolerance = 3, o.recover_distance = 1;
+    PolygonizeCounts counts;
+    const auto f = polygonize(regions, n, grid_of(m), sources, o, counts);
+    for (int r = 1; r <= n; ++r) {
+      ASSERT_FALSE(f[r].outer_boundary().is_empty()) << "region " << r;
+      EXPECT_TRUE(repair::is_valid(repair::validate_footprint(f[r]))) << "region " << r;
+    }
+    for (const Finding& x : repair::validate_partition(model_of(f), 0.0))
+      EXPECT_TRUE(x.code != Code::partition_overlap && x.code != Code::partition_t_joint &&
+                  x.code != Code::partition_corner_contact)
+          << x.message;
+  }
+}
+
+TEST(DouglasPeucker, KeepsEndsAndFarPoints) {
+  const std::vector<Point> pts{{0, 0}, {1, 0.1}, {2, -0.1}, {3, 5}, {4, 0}, {5, 0}};
+  EXPECT_EQ(douglas_peucker(pts, 0.5), (std::vector<std::size_t>{0, 2, 3, 4, 5}));
+  EXPECT_EQ(douglas_peucker(pts, 10), (std::vector<std::size_t>{0, 5}));
+}
+
+TEST(Clusters, BuildingsWithinReachClusterTransitively) {
+  std::vector<Building> b(4);
+  auto square = [](double x) {
+    Ring r;
+    r.push_back(Point(x, 0)), r.push_back(Point(x + 10, 0)), r.push_back(Point(x + 10, 10)), r.push_back(Point(x, 10));
+    return Footprint(r);
+  };
+  b[0].footprint = square(0), b[1].footprint = square(14), b[2].footprint = square(28), b[3].footprint = square(60);
+  const auto c = reach_clusters(b, 5);  // gaps of 4 m join, 22 m does not
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c[0], (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_EQ(c[1], (std::vector<std::size_t>{3}));
+}
+
+}  // namespace
+}  // namespace citymorph::raster

@@ -1,0 +1,213 @@
+// Raster simplification on small synthetic blocks: the behaviours the paper's parameters promise.
+#include "raster/simplify_stage.h"
+
+#include <gtest/gtest.h>
+
+#include "core/geometry_stats.h"
+#include "repair/validate_footprint.h"
+#include "repair/validate_partition.h"
+#include "tests/repair/repair_fixtures.h"
+
+namespace citymorph::raster {
+namespace {
+
+using repair::test::Fixture;
+using repair::test::rect;
+
+Footprint polygon(std::initializer_list<std::pair<double, double>> pts) {
+  Ring r;
+  for (auto [x, y] : pts) r.push_back(Point(x, y));
+  return Footprint(r);
+}
+
+void simplify(Fixture& f, RasterOptions o = {}) {
+  StageRecord record;
+  SimplifyStage(o).run(f.model, f.report, record);
+}
+
+const Building* find(const Fixture& f, int id) {
+  for (const Building& b : f.model.buildings)
+    if (b.id == id) return &b;
+  return nullptr;
+}
+
+double max_y(const Footprint& fp) { return fp.outer_boundary().bbox().ymax(); }
+
+// Every footprint valid, and no overlap, T-joint or corner-only contact between any two.
+void expect_clean_partition(const Fixture& f) {
+  for (const Building& b : f.model.buildings)
+    EXPECT_TRUE(repair::is_valid(repair::validate_footprint(b.footprint))) << "building " << b.id;
+  for (const Finding& x : repair::validate_partition(f.model, 1.5))
+    EXPECT_NE(x.severity, Severity::error) << x.message;
+}
+
+TEST(Simplify, SmallTallTowerSurvivesWithKeepTall) {
+  Fixture f;
+  f.add(rect(0, 0, 3, 3), 40);
+  RasterOptions o;
+  o.keep_tall = 30;
+  simplify(f, o);
+  ASSERT_EQ(f.model.buildings.size(), 1u);
+  EXPECT_EQ(f.model.buildings[0].height, 40);
+  EXPECT_NEAR(footprint_area(f.model.buildings[0].footprint), 9, 1e-9);
+  EXPECT_EQ(f.report.fate({"t:0", 0}).kind, FateKind::kept);
+}
+
+TEST(Simplify, SmallTowerGoesWhenKeepTallIsOff) {
+  Fixture f;
+  f.add(rect(0, 0, 3, 3), 40);
+  RasterOptions o;
+  o.keep_tall.reset();
+  simplify(f, o);
+  EXPECT_TRUE(f.model.buildings.empty());
+  const PartFate& fate = f.report.fate({"t:0", 0});
+  EXPECT_EQ(fate.kind, FateKind::suppressed);
+  EXPECT_EQ(fate.rule, "feature-size");
+}
+
+TEST(Simplify, SmallLowShedIsRemoved) {
+  Fixture f;
+  f.add(rect(0, 0, 3, 3), 6);
+  f.add(rect(50, 0, 70, 20), 12);  // far away: its own cluster
+  RasterOptions o;
+  o.keep_tall = 30;
+  simplify(f, o);
+  ASSERT_EQ(f.model.buildings.size(), 1u);
+  EXPECT_EQ(f.model.buildings[0].id, 2);
+  EXPECT_EQ(f.report.fate({"t:0", 0}).kind, FateKind::suppressed);
+}
+
+TEST(Simplify, TouchingBuildingsWithinTmMergeToTheAreaWeightedHeight) {
+  Fixture f;
+  f.add(rect(0, 0, 10, 20), 12);   // 200 m2
+  f.add(rect(10, 0, 25, 20), 18);  // 300 m2
+  simplify(f);
+  ASSERT_EQ(f.model.buildings.size(), 1u);
+  const Building& b = f.model.buildings[0];
+  EXPECT_DOUBLE_EQ(b.height, (200 * 12.0 + 300 * 18.0) / 500);
+  EXPECT_EQ(b.id, 2);  // the larger one keeps its id
+  EXPECT_EQ(b.sources.size(), 2u);
+  EXPECT_EQ(f.report.fate({"t:0", 0}).kind, FateKind::merged);
+  EXPECT_EQ(f.report.fate({"t:0", 0}).building, 2);
+  EXPECT_NEAR(footprint_area(b.footprint), 500, 1e-6);
+}
+
+TEST(Simplify, HeightsFurtherApartThanTmKeepOneSharedWall) {
+  Fixture f;
+  f.add(rect(0, 0, 10, 20), 12);
+  f.add(rect(10, 0, 25, 20), 30);
+  simplify(f);
+  ASSERT_EQ(f.model.buildings.size(), 2u);
+  const repair::PairContact c =
+      repair::pair_contact(f.model.buildings[0].footprint, f.model.buildings[1].footprint, 1.5);
+  EXPECT_FALSE(c.overlap);
+  EXPECT_NEAR(c.shared_length, 20, 1e-9);
+  EXPECT_EQ(find(f, 1)->height, 12);
+  EXPECT_EQ(find(f, 2)->height, 30);
+  expect_clean_partition(f);
+}
+
+TEST(Simplify, ChainOfSmallStepsDoesNotCollapseIntoOneBuilding) {
+  Fixture f;
+  const double heights[] = {10, 18, 26, 34};
+  for (int i = 0; i < 4; ++i) f.add(rect(10.0 * i, 0, 10.0 * (i + 1), 20), heights[i]);
+  simplify(f);
+  ASSERT_EQ(f.model.buildings.size(), 2u);
+  for (const Building& b : f.model.buildings) EXPECT_EQ(b.sources.size(), 2u);
+  std::vector<double> h{f.model.buildings[0].height, f.model.buildings[1].height};
+  std::sort(h.begin(), h.end());
+  EXPECT_DOUBLE_EQ(h[0], 14);
+  EXPECT_DOUBLE_EQ(h[1], 30);
+  expect_clean_partition(f);
+}
+
+TEST(Simplify, FourMetreFinDisappearsSixMetreWingStays) {
+  Fixture fin, wing;
+  fin.add(polygon({{0, 0}, {30, 0}, {30, 20}, {17, 20}, {17, 28}, {13, 28}, {13, 20}, {0, 20}}), 15);
+  wing.add(polygon({{0, 0}, {30, 0}, {30, 20}, {18, 20}, {18, 28}, {12, 28}, {12, 20}, {0, 20}}), 15);
+  simplify(fin);
+  simplify(wing);
+  ASSERT_EQ(fin.model.buildings.size(), 1u);
+  ASSERT_EQ(wing.model.buildings.size(), 1u);
+  EXPECT_NEAR(max_y(fin.model.buildings[0].footprint), 20, 1.0) << CGAL::Polygon_2<Kernel>(fin.model.buildings[0].footprint.outer_boundary());
+  EXPECT_NEAR(max_y(wing.model.buildings[0].footprint), 28, 1.0);
+}
+
+TEST(Simplify, ThinHouseBetweenOthersIsAbsorbedWithoutANotch) {
+  Fixture f;
+  f.add(rect(0, 0, 12, 20), 10);
+  f.add(rect(12, 0, 16, 20), 30);  // 4 m wide: narrower than T_f
+  f.add(rect(16, 0, 28, 20), 50);
+  simplify(f);
+  ASSERT_EQ(f.model.buildings.size(), 2u);
+  double area = 0;
+  for (const Building& b : f.model.buildings) area += footprint_area(b.footprint);
+  EXPECT_NEAR(area, 28 * 20, 1e-6);  // the whole block, no notch where the thin house was
+  const PartFate& thin = f.report.fate({"t:1", 0});
+  EXPECT_EQ(thin.kind, FateKind::merged);
+  EXPECT_EQ(thin.rule, "feature-size");
+  ASSERT_TRUE(thin.building);
+  EXPECT_TRUE(*thin.building == 1 || *thin.building == 3);
+  const repair::PairContact c =
+      repair::pair_contact(f.model.buildings[0].footprint, f.model.buildings[1].footprint, 1.5);
+  EXPECT_NEAR(c.shared_length, 20, 1e-9);
+  expect_clean_partition(f);
+}
+
+TEST(Simplify, ClosingFillsANarrowGapAndMerges) {
+  Fixture f;
+  f.add(rect(0, 0, 10, 20), 12);
+  f.add(rect(13, 0, 23, 20), 14);  // 3 m gap < T_c
+  simplify(f);
+  ASSERT_EQ(f.model.buildings.size(), 1u);
+  EXPECT_NEAR(footprint_area(f.model.buildings[0].footprint), 23 * 20, 1e-6);
+}
+
+TEST(Simplify, ClusterOffKeepsGapsAndHeights) {
+  Fixture f;
+  f.add(rect(0, 0, 10, 20), 12);
+  f.add(rect(13, 0, 23, 20), 14);
+  RasterOptions o;
+  o.cluster = false;
+  simplify(f, o);
+  ASSERT_EQ(f.model.buildings.size(), 2u);
+  EXPECT_NEAR(footprint_area(f.model.buildings[0].footprint), 200, 1e-6);
+  EXPECT_NEAR(footprint_area(f.model.buildings[1].footprint), 200, 1e-6);
+}
+
+TEST(Simplify, VertexRecoveryKeepsSourceCoordinates) {
+  Fixture f;
+  f.add(rect(0.3, 0.2, 20.3, 15.2), 12);  // off the pixel grid
+  RasterOptions o;
+  o.polygonize.recover_distance = 1.0;
+  simplify(f, o);
+  ASSERT_EQ(f.model.buildings.size(), 1u);
+  const Ring& r = f.model.buildings[0].footprint.outer_boundary();
+  ASSERT_EQ(r.size(), 4u);
+  for (const Point& p : r.container())
+    EXPECT_TRUE(p == Point(0.3, 0.2) || p == Point(20.3, 0.2) || p == Point(20.3, 15.2) || p == Point(0.3, 15.2))
+        << p;
+}
+
+TEST(Simplify, ResultDoesNotDependOnThreads) {
+  Fixture one, two;
+  for (int i = 0; i < 30; ++i)
+    for (Fixture* f : {&one, &two}) {
+      const double x = 40.0 * (i % 6), y = 35.0 * (i / 6);
+      f->add(rect(x, y, x + 11.3, y + 17.7), 8 + i);
+      f->add(rect(x + 11.3, y, x + 19.1, y + 12.4), 30 + i);
+    }
+  StageRecord r1, r2;
+  SimplifyStage(RasterOptions{}, 1).run(one.model, one.report, r1);
+  SimplifyStage(RasterOptions{}, 2).run(two.model, two.report, r2);
+  ASSERT_EQ(one.model.buildings.size(), two.model.buildings.size());
+  for (std::size_t i = 0; i < one.model.buildings.size(); ++i) {
+    EXPECT_EQ(one.model.buildings[i].id, two.model.buildings[i].id);
+    EXPECT_EQ(one.model.buildings[i].height, two.model.buildings[i].height);
+    EXPECT_TRUE(one.model.buildings[i].footprint.outer_boundary().container() ==
+                two.model.buildings[i].footprint.outer_boundary().container());
+  }
+}
+
+}  // namespace
+}  // namespace citymorph::raster
