@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 namespace citymorph::raster {
 
@@ -246,6 +247,34 @@ int label_regions(const cv::Mat& labels, cv::Mat& regions, std::vector<int>& reg
       }
     }
   return next;
+}
+
+std::size_t fill_narrow_slots(cv::Mat& labels, int max_gap_pixels) {
+  if (max_gap_pixels <= 0) return 0;
+  const int radius = (max_gap_pixels + 1) / 2;
+  const cv::Mat element = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * radius + 1, 2 * radius + 1));
+  cv::Mat regions;
+  std::vector<int> region_label;
+  const int n = label_regions(labels, regions, region_label);
+  const std::vector<cv::Rect> boxes = label_boxes(regions, n);
+  std::set<std::pair<int, int>> touching;  // regions sharing a wall are not across a slot from each other
+  for (const Contact& c : label_contacts(regions)) touching.emplace(c.a, c.b);
+  cv::Mat first = cv::Mat::zeros(labels.size(), CV_32S), slots = cv::Mat::zeros(labels.size(), CV_8U);
+  for (int k = 1; k <= n; ++k) {
+    const cv::Rect roi = padded(boxes[k], radius, labels.size());
+    cv::Mat own = regions(roi) == k, reach;
+    cv::dilate(own, reach, element);
+    for (int r = 0; r < roi.height; ++r)
+      for (int c = 0; c < roi.width; ++c) {
+        if (!reach.at<uchar>(r, c) || labels.at<int>(roi.y + r, roi.x + c)) continue;
+        int& f = first.at<int>(roi.y + r, roi.x + c);
+        if (!f) f = k;
+        else if (f != k && !touching.count({std::min(f, k), std::max(f, k)})) slots.at<uchar>(roi.y + r, roi.x + c) = 255;
+      }
+  }
+  const std::size_t filled = static_cast<std::size_t>(cv::countNonZero(slots));
+  assign_nearest(labels, slots);
+  return filled;
 }
 
 std::vector<int> label_areas(const cv::Mat& labels, int max_label) {

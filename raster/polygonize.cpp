@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <unordered_map>
@@ -355,23 +356,51 @@ struct Segment2 {
   std::size_t arc;
   Point a, b;
   long ia, ib;
+  std::size_t raw_from, raw_to;  // the traced cracks it stands for: raw[raw_from..raw_to] of its arc
 };
 
-// Arcs that cross, touch or overlap another arc (or themselves) anywhere but at a shared vertex.
-std::vector<bool> conflicting_arcs(const std::vector<Arc>& arcs) {
+// Arcs that cross, touch or overlap another arc (or themselves) anywhere but at a shared vertex, or whose
+// segments came closer than `clearance` to another arc's where the cracks they stand for were not that close.
+std::vector<bool> conflicting_arcs(const std::vector<Arc>& arcs, const std::vector<Vertex>& vertices,
+                                   double clearance) {
   std::vector<Segment2> segs;
   std::vector<bool> bad(arcs.size(), false);
-  for (std::size_t i = 0; i < arcs.size(); ++i)
-    for (std::size_t k = 0; k + 1 < arcs[i].pts.size(); ++k) {
-      if (arcs[i].pts[k] == arcs[i].pts[k + 1]) bad[i] = true;
-      segs.push_back({i, arcs[i].pts[k], arcs[i].pts[k + 1], arcs[i].ids[k], arcs[i].ids[k + 1]});
+  // Distance between the traced cracks two simplified segments stand for.
+  auto raw_distance = [&](const Segment2& s, const Segment2& t) {
+    double best = std::numeric_limits<double>::infinity();
+    const auto &ri = arcs[s.arc].raw, &rj = arcs[t.arc].raw;
+    for (std::size_t a = s.raw_from; a < s.raw_to; ++a)
+      for (std::size_t b = t.raw_from; b < t.raw_to; ++b)
+        best = std::min(best, CGAL::squared_distance(Segment(vertices[ri[a]].raw, vertices[ri[a + 1]].raw),
+                                                     Segment(vertices[rj[b]].raw, vertices[rj[b + 1]].raw)));
+    return std::sqrt(best);
+  };
+  for (std::size_t i = 0; i < arcs.size(); ++i) {
+    // Where each point sits on the traced arc; a point built by regularisation takes its neighbours' span.
+    std::unordered_map<long, std::size_t> at;
+    for (std::size_t k = 0; k < arcs[i].raw.size(); ++k) at.emplace(arcs[i].raw[k], k);
+    const std::size_t n = arcs[i].pts.size();
+    std::vector<std::size_t> lo(n), hi(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      auto it = at.find(arcs[i].ids[k]);
+      lo[k] = it != at.end() ? it->second : (k ? lo[k - 1] : 0);
     }
+    for (std::size_t k = n; k-- > 0;) {
+      auto it = at.find(arcs[i].ids[k]);
+      hi[k] = it != at.end() ? it->second : (k + 1 < n ? hi[k + 1] : arcs[i].raw.size() - 1);
+    }
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      if (arcs[i].pts[k] == arcs[i].pts[k + 1]) bad[i] = true;
+      segs.push_back({i, arcs[i].pts[k], arcs[i].pts[k + 1], arcs[i].ids[k], arcs[i].ids[k + 1],
+                      std::min(lo[k], hi[k + 1]), std::max(lo[k], hi[k + 1])});
+    }
+  }
   using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, std::size_t,
                                                            CGAL::Box_intersection_d::ID_EXPLICIT>;
   std::vector<Box> boxes;
   boxes.reserve(segs.size());
   for (std::size_t s = 0; s < segs.size(); ++s) {
-    const double e = 1e-9 * (1 + std::abs(segs[s].a.x()) + std::abs(segs[s].a.y()));
+    const double e = clearance / 2 + 1e-9 * (1 + std::abs(segs[s].a.x()) + std::abs(segs[s].a.y()));
     double lo[2] = {std::min(segs[s].a.x(), segs[s].b.x()) - e, std::min(segs[s].a.y(), segs[s].b.y()) - e};
     double hi[2] = {std::max(segs[s].a.x(), segs[s].b.x()) + e, std::max(segs[s].a.y(), segs[s].b.y()) + e};
     boxes.emplace_back(Box(lo, hi, s));
@@ -392,7 +421,13 @@ std::vector<bool> conflicting_arcs(const std::vector<Arc>& arcs) {
     } else if (n_shared == 2) {
       conflict = true;
     } else {
-      conflict = CGAL::do_intersect(Segment(s.a, s.b), Segment(t.a, t.b));
+      const Segment ss(s.a, s.b), ts(t.a, t.b);
+      conflict = CGAL::do_intersect(ss, ts);
+      if (!conflict) {
+        // Closer than a millimetre is touching, for the validator (a T-joint): always a conflict.
+        const double d2 = CGAL::squared_distance(ss, ts);
+        conflict = d2 < 1e-6 || (s.arc != t.arc && d2 < clearance * clearance && raw_distance(s, t) >= clearance);
+      }
     }
     if (conflict) bad[s.arc] = bad[t.arc] = true;
   });
@@ -481,7 +516,7 @@ std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const G
     for (int round = 0; round < 16; ++round) {
       ++counts.rounds;
       for (Arc& arc : arcs) shape(arc);
-      const std::vector<bool> bad = conflicting_arcs(arcs);
+      const std::vector<bool> bad = conflicting_arcs(arcs, vertices, options.clearance);
       bool any = false;
       for (std::size_t i = 0; i < arcs.size(); ++i) {
         if (!bad[i]) continue;
@@ -563,6 +598,52 @@ std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const G
       }
       out[region] = std::move(f);
     }
+    // Simplification can carry an arc past a small ring without crossing it: a hole that left its shell, a
+    // region that ended up inside another. One vertex off the other's boundary tells which side a ring is on.
+    auto inside = [](const Ring& ring, const Footprint& f) -> std::optional<bool> {
+      for (const Point& p : ring.container()) {
+        const auto outer = f.outer_boundary().bounded_side(p);
+        if (outer == CGAL::ON_BOUNDARY) continue;
+        bool on_hole = false, in_hole = false;
+        for (const Ring& h : f.holes()) {
+          const auto side = h.bounded_side(p);
+          on_hole = on_hole || side == CGAL::ON_BOUNDARY;
+          in_hole = in_hole || side == CGAL::ON_BOUNDED_SIDE;
+        }
+        if (on_hole) continue;
+        return outer == CGAL::ON_BOUNDED_SIDE && !in_hole;
+      }
+      return std::nullopt;
+    };
+    std::vector<bool> bad_region(static_cast<std::size_t>(n_regions) + 1, false);
+    for (int region : failed) bad_region[region] = true;
+    for (int region = 1; region <= n_regions; ++region) {
+      const Footprint& f = out[region];
+      if (bad_region[region] || f.outer_boundary().is_empty()) continue;
+      for (const Ring& h : f.holes()) {
+        Footprint shell(f.outer_boundary());
+        if (inside(h, shell) == false) bad_region[region] = true;
+      }
+    }
+    {
+      using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, std::size_t,
+                                                               CGAL::Box_intersection_d::ID_EXPLICIT>;
+      std::vector<Box> boxes;
+      for (int region = 1; region <= n_regions; ++region) {
+        if (out[region].outer_boundary().is_empty()) continue;
+        const CGAL::Bbox_2 b = out[region].outer_boundary().bbox();
+        double lo[2] = {b.xmin(), b.ymin()}, hi[2] = {b.xmax(), b.ymax()};
+        boxes.emplace_back(Box(lo, hi, static_cast<std::size_t>(region)));
+      }
+      CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& x, const Box& y) {
+        const int a = static_cast<int>(x.handle()), b = static_cast<int>(y.handle());
+        if (inside(out[a].outer_boundary(), out[b]) == true || inside(out[b].outer_boundary(), out[a]) == true)
+          bad_region[a] = bad_region[b] = true;
+      });
+    }
+    failed.clear();
+    for (int region = 1; region <= n_regions; ++region)
+      if (bad_region[region]) failed.push_back(region);
     if (failed.empty()) break;
     for (int region : failed)
       for (const auto& [i, reversed] : sides[region]) {

@@ -19,6 +19,7 @@ struct PolygonizeOptions {
   double arc_tolerance = 2.5;     // metres: Douglas-Peucker tolerance per arc
   double jog_tolerance = 3.0;     // metres: wall pieces up to this long are regularised (0: off)
   double recover_distance = 0.5;  // metres: simplified vertices this close to a source vertex take it (0: off)
+  double clearance = 1.5;         // metres: arcs apart by more than this stay so (T_gap)
 };
 
 struct PolygonizeCounts {

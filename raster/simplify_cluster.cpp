@@ -172,7 +172,14 @@ ClusterResult simplify_cluster(const std::vector<const Building*>& buildings, co
         if (const int l = labels.at<int>(r, c)) ++takers[k][group_of[l] - 1];
   for (int k = 0; k < n; ++k) {
     if (pixels[k + 1]) continue;
-    ClusterResult::Gone gone{k, -1};
+    ClusterResult::Gone gone{k, -1, 0};
+    {
+      cv::Mat own = source == k + 1, inside;
+      cv::distanceTransform(own, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+      double most_inside = 0;
+      cv::minMaxLoc(inside, nullptr, &most_inside);
+      gone.width = 2 * most_inside * o.pixel;
+    }
     int most = 0;
     for (const auto& [g, count] : takers[k + 1])
       if (count > most) gone.absorbed_by = g, most = count;
@@ -194,7 +201,15 @@ ClusterResult simplify_cluster(const std::vector<const Building*>& buildings, co
     result.small_pieces += small;
     if (!small) break;
   }
-  result.corner_fixes += resolve_corner_contacts(labels);
+  // The opening can cut a thin bridge and leave its two ends a pixel apart: slots narrower than the gap
+  // tolerance between any two pieces fill, so the pieces touch (a shared wall) instead.
+  const int max_gap = static_cast<int>(std::ceil(o.polygonize.clearance / o.pixel)) - 1;
+  for (int pass = 0; pass < 3; ++pass) {
+    const std::size_t filled = fill_narrow_slots(labels, max_gap);
+    result.slot_pixels += filled;
+    result.corner_fixes += resolve_corner_contacts(labels);
+    if (!filled) break;
+  }
   cv::Mat regions;
   std::vector<int> region_group;
   const int n_regions = label_regions(labels, regions, region_group);

@@ -43,10 +43,11 @@ struct ClusterResult {
   struct Gone {
     int member = 0;
     int absorbed_by = -1;  // group index whose building took its ground; -1: removed with the open ground
+    double width = 0;      // metres: twice the largest distance from inside it to its outline (pixels)
   };
   std::vector<Group> groups;
   std::vector<Gone> gone;
-  std::size_t pixels = 0, closed_pixels = 0, holes_filled = 0, corner_fixes = 0, small_pieces = 0;
+  std::size_t pixels = 0, closed_pixels = 0, holes_filled = 0, corner_fixes = 0, small_pieces = 0, slot_pixels = 0;
   std::size_t kept_tall = 0, crumbs_restored = 0, merges = 0;
   PolygonizeCounts polygonize;
   ClusterMetrics metrics;

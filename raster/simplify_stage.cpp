@@ -49,6 +49,7 @@ RasterOptions raster_options(const Params& p) {
   // close. Without it the run approximates the source (the paper's Table 1): finer outlines, more recovery.
   o.polygonize.arc_tolerance = p.arc_tolerance.value_or(o.cluster ? 2.5 : 1.5);
   o.polygonize.jog_tolerance = p.jog_tolerance;
+  o.polygonize.clearance = p.snap_tolerance;
   o.polygonize.recover_distance = p.recover_distance.value_or(o.cluster ? 0.5 : 1.0);
   return o;
 }
@@ -140,6 +141,7 @@ void SimplifyStage::run(CityModel& model, Report& report, StageRecord& record) {
       for (const SourceRef& ref : src.sources) {
         PartFate& f = report.fate(ref);
         f.rule = "feature-size";
+        f.value = gone.width;
         f.threshold = options_.feature_size;
         if (gone.absorbed_by >= 0 && !res.groups[gone.absorbed_by].pieces.empty()) {
           f.kind = FateKind::merged;
@@ -168,6 +170,7 @@ void SimplifyStage::run(CityModel& model, Report& report, StageRecord& record) {
     auto& c = record.counts;
     c["closed_pixels"] += static_cast<double>(res.closed_pixels);
     c["holes_filled"] += static_cast<double>(res.holes_filled);
+    c["slot_pixels_filled"] += static_cast<double>(res.slot_pixels);
     c["crumbs_restored"] += static_cast<double>(res.crumbs_restored);
     c["kept_tall"] += static_cast<double>(res.kept_tall);
     c["corner_fixes"] += static_cast<double>(res.corner_fixes);

@@ -498,22 +498,58 @@ SnapCounts snap_buildings(CityModel& model, Report& report, double tolerance) {
   return n;
 }
 
-bool already_conforming(const CityModel& model, double tolerance) {
+namespace {
+
+// Ids of the buildings in an error: invalid ones and both sides of every partition error.
+std::set<int> buildings_in_error(const CityModel& model, double tolerance) {
+  std::set<int> ids;
   for (const Building& b : model.buildings)
-    if (!is_valid(validate_footprint(b.footprint))) return false;
+    if (!is_valid(validate_footprint(b.footprint))) ids.insert(b.id);
   for (const Finding& f : validate_partition(model, tolerance))
-    if (f.severity == Severity::error) return false;
-  return true;
+    if (f.severity == Severity::error) ids.insert(f.buildings.begin(), f.buildings.end());
+  return ids;
 }
 
+}  // namespace
+
+bool already_conforming(const CityModel& model, double tolerance) { return buildings_in_error(model, tolerance).empty(); }
+
 void SnapStage::run(CityModel& model, Report& report, StageRecord& record) {
-  // Snapping moves vertices that are close but already right (a wall's vertices 1 m apart): a partition
-  // with nothing to repair is left as it is.
-  if (already_conforming(model, tolerance_)) {
-    record.counts["skipped_already_conforming"] = 1;
-    return;
+  // Snapping moves vertices that are close but already right (a wall's vertices 1 m apart), so it runs only
+  // where something is wrong: on the buildings in an error and the neighbours within reach of them. The
+  // others stay as they are (a partition with nothing to repair is left untouched).
+  const std::set<int> wrong = buildings_in_error(model, tolerance_);
+  record.counts["buildings_in_error"] = static_cast<double>(wrong.size());
+  if (wrong.empty()) return;
+  std::vector<CGAL::Bbox_2> reach;
+  for (const Building& b : model.buildings)
+    if (wrong.count(b.id)) {
+      const CGAL::Bbox_2 box = b.footprint.outer_boundary().bbox();
+      reach.emplace_back(box.xmin() - tolerance_, box.ymin() - tolerance_, box.xmax() + tolerance_,
+                         box.ymax() + tolerance_);
+    }
+  CityModel part;
+  part.frame = model.frame;
+  std::vector<Building> rest;
+  for (Building& b : model.buildings) {
+    bool near = wrong.count(b.id) > 0;
+    for (std::size_t k = 0; k < reach.size() && !near; ++k)
+      near = CGAL::do_overlap(reach[k], b.footprint.outer_boundary().bbox());
+    (near ? part.buildings : rest).push_back(std::move(b));
   }
-  const SnapCounts n = snap_buildings(model, report, tolerance_);
+  record.counts["buildings_repaired"] = static_cast<double>(part.buildings.size());
+  SnapCounts n = snap_buildings(part, report, tolerance_);
+  // Pieces split off in the repaired part may have taken ids of untouched buildings: give them fresh ones.
+  std::set<int> taken;
+  for (const Building& b : rest) taken.insert(b.id);
+  int next_id = std::max(next_building_id(rest), next_building_id(part.buildings));
+  model.buildings = std::move(rest);
+  for (Building& b : part.buildings) {
+    if (taken.count(b.id)) b.id = next_id++;
+    model.buildings.push_back(std::move(b));
+  }
+  std::stable_sort(model.buildings.begin(), model.buildings.end(),
+                   [](const Building& a, const Building& b) { return a.id < b.id; });
   record.counts["vertex_clusters"] = static_cast<double>(n.vertex_clusters);
   record.counts["vertices_moved"] = static_cast<double>(n.vertices_moved);
   record.counts["edge_snaps"] = static_cast<double>(n.edge_snaps);

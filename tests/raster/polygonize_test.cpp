@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <random>
 
 #include "core/geometry_stats.h"
@@ -74,9 +75,11 @@ TEST(Labels, CornerOnlyContactsAreResolved) {
 }
 
 // Random blob images, cleaned the way the stage cleans them, polygonized with strong simplification:
-// every polygon valid, no overlaps, T-joints or corner-only contacts. Replay a failure with the printed seed.
+// every polygon valid, no overlaps, T-joints or corner-only contacts. Replay a failure with the printed seed:
+// CITYMORPH_SEED=<seed> test_raster --gtest_filter=Polygonize.Random*
 TEST(Polygonize, RandomLabelImagesGiveAConformingPartition) {
-  const unsigned seed = std::random_device{}();
+  const char* replay = std::getenv("CITYMORPH_SEED");
+  const unsigned seed = replay ? static_cast<unsigned>(std::stoul(replay)) : std::random_device{}();
   std::printf("random label images: seed %u\n", seed);
   std::mt19937 rng(seed);
   for (int trial = 0; trial < 40; ++trial) {
@@ -97,7 +100,9 @@ TEST(Polygonize, RandomLabelImagesGiveAConformingPartition) {
     const auto f = polygonize(regions, n, grid_of(m), sources, o, counts);
     for (int r = 1; r <= n; ++r) {
       ASSERT_FALSE(f[r].outer_boundary().is_empty()) << "region " << r;
-      EXPECT_TRUE(repair::is_valid(repair::validate_footprint(f[r]))) << "region " << r;
+      const auto problems = repair::validate_footprint(f[r]);
+      EXPECT_TRUE(repair::is_valid(problems)) << "region " << r << ": " << problems.front().message << "\n"
+                                              << f[r];
     }
     for (const Finding& x : repair::validate_partition(model_of(f), 0.0))
       EXPECT_TRUE(x.code != Code::partition_overlap && x.code != Code::partition_t_joint &&

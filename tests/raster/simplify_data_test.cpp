@@ -46,9 +46,12 @@ void expect_simplified_and_clean(const Converted& r, const std::string& name) {
               r.read.short_edges, r.out.short_edges, 100 * shorts);
   EXPECT_GE(edges, 0.70);
   EXPECT_GE(shorts, 0.90);
-  // The project's validator: no error beyond the input's own (features without a height).
-  for (const Finding& f : r.report.findings)
-    if (f.severity == Severity::error) EXPECT_EQ(f.code, Code::input_no_height) << f.message;
+  // The project's validator on the result (the report also holds the input's own errors: rejected features).
+  Report check;
+  for (const SourceRecord& s : r.report.sources()) check.add_source(s.id, s.file, s.fid);
+  EXPECT_EQ(repair::validate_model(r.model, check, 1.5), 0u);
+  for (const Finding& f : check.findings)
+    if (f.severity == Severity::error) ADD_FAILURE() << f.message;
   // GEOS.
   const test::OracleCounts g = test::geos_check(r.model, 1.5);
   std::printf("%s GEOS: %zu invalid, %zu overlaps, %zu corner contacts, %zu gaps < 1.5 m\n", name.c_str(), g.invalid,

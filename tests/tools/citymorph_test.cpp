@@ -26,7 +26,7 @@ TEST(Cli, ConvertsTheSample) {
   EXPECT_EQ(j["command"], "convert");
   std::vector<std::string> stages;
   for (const auto& s : j["stages"]) stages.push_back(s["name"]);
-  EXPECT_EQ(stages, (std::vector<std::string>{"read", "sanitize", "suppress", "repair", "validate"}));
+  EXPECT_EQ(stages, (std::vector<std::string>{"read", "sanitize", "suppress", "simplify", "repair", "validate"}));
   EXPECT_EQ(j["stages"].back()["counts"]["errors"], 0);  // the repaired sample validates clean
   // The sample's sheds are too small, the warehouse too low, one building has no height.
   EXPECT_EQ(j["counts"]["rejected"], 1);
@@ -47,9 +47,8 @@ TEST(Cli, NycSuppressionAccountsForEveryBuilding) {
   const auto r = run_citymorph("convert " + test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp") +
                                " --height-field height_m -o " + (dir / "nyc.geojson").string() + " --report " +
                                (dir / "r.json").string());
-  // The repair stage does not close every gap of this dataset yet: the footprints are written and the run
-  // says that validation errors remain (exit 5).
-  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 5) << r.output;
+  // Simplified, repaired and validated clean: exit 0.
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = read_json(dir / "r.json");
   EXPECT_EQ(r.exit_code == 5, j["stages"].back()["counts"]["errors"].get<int>() > 0);
   const auto& c = j["counts"];
@@ -66,6 +65,9 @@ TEST(Cli, NycSuppressionAccountsForEveryBuilding) {
       if (p["rule"] == "min-area") {
         ++by_area;
         EXPECT_LT(p["value"].get<double>(), 10.0);
+      } else if (p["rule"] == "feature-size") {
+        EXPECT_LT(p["value"].get<double>(), 5.0);  // narrower than T_f: removed by the raster opening
+        EXPECT_EQ(p["threshold"], 5.0);
       } else if (p["rule"] == "corner-contact") {
         EXPECT_EQ(p["threshold"], 1.5);  // nothing left after opening a corner contact to T_gap
       } else {
@@ -173,8 +175,10 @@ TEST(Cli, SolidsAreWrittenOnlyFromACleanModelUnlessForced) {
                                 (dir / "d.obj").string());
   ASSERT_EQ(ok.exit_code, 0) << ok.output;
   for (const char* f : {"d.step", "d.igs", "d.stl", "d.obj"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
-  // nyc-osm still has validation errors after repair: footprints yes, solids only with --force.
-  const std::string nyc = test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp") + " --height-field height_m";
+  // nyc-osm without simplification still has validation errors after repair: footprints yes, solids only
+  // with --force.
+  const std::string nyc =
+      test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp") + " --height-field height_m --simplify none";
   const auto refused = run_citymorph("convert " + nyc + " -o " + (dir / "n.step").string() + " -o " +
                                      (dir / "n.geojson").string());
   EXPECT_EQ(refused.exit_code, 5);
