@@ -9,6 +9,7 @@ add_library(citymorph_core
   suppress.cpp
   triangulate.cpp
   command_line.cpp
+  douglas_peucker.cpp
 )
 target_include_directories(citymorph_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(citymorph_core PUBLIC CGAL::CGAL citymorph_flags)

@@ -1,5 +1,6 @@
 #include "raster/polygonize.h"
 
+#include "core/douglas_peucker.h"
 #include "core/geometry_stats.h"
 
 #include <CGAL/box_intersection_d.h>
@@ -94,15 +95,6 @@ struct Arc {
   std::vector<long> ids;  // vertex ids of pts; points built here get ids below zero
   std::size_t jogs = 0;
 };
-
-double distance_to_segment(const Point& p, const Point& a, const Point& b) {
-  const double dx = b.x() - a.x(), dy = b.y() - a.y();
-  const double len2 = dx * dx + dy * dy;
-  double t = len2 > 0 ? ((p.x() - a.x()) * dx + (p.y() - a.y()) * dy) / len2 : 0;
-  t = std::clamp(t, 0.0, 1.0);
-  const double ex = a.x() + t * dx - p.x(), ey = a.y() + t * dy - p.y();
-  return std::sqrt(ex * ex + ey * ey);
-}
 
 double length(const Point& a, const Point& b) { return std::hypot(b.x() - a.x(), b.y() - a.y()); }
 
@@ -435,34 +427,6 @@ std::vector<bool> conflicting_arcs(const std::vector<Arc>& arcs, const std::vect
 }
 
 }  // namespace
-
-std::vector<std::size_t> douglas_peucker(const std::vector<Point>& points, double tolerance) {
-  const std::size_t n = points.size();
-  if (n <= 2) {
-    std::vector<std::size_t> all(n);
-    for (std::size_t i = 0; i < n; ++i) all[i] = i;
-    return all;
-  }
-  std::vector<bool> keep(n, false);
-  keep.front() = keep.back() = true;
-  std::vector<std::pair<std::size_t, std::size_t>> todo{{0, n - 1}};
-  while (!todo.empty()) {
-    auto [a, b] = todo.back();
-    todo.pop_back();
-    std::size_t far = a;
-    double far_d = tolerance;
-    for (std::size_t k = a + 1; k < b; ++k)
-      if (double d = distance_to_segment(points[k], points[a], points[b]); d > far_d) far = k, far_d = d;
-    if (far == a) continue;
-    keep[far] = true;
-    todo.emplace_back(a, far);
-    todo.emplace_back(far, b);
-  }
-  std::vector<std::size_t> out;
-  for (std::size_t k = 0; k < n; ++k)
-    if (keep[k]) out.push_back(k);
-  return out;
-}
 
 std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const Grid& grid,
                                   const std::vector<Point>& sources, const PolygonizeOptions& options,

@@ -37,7 +37,4 @@ std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const G
                                   const std::vector<Point>& sources, const PolygonizeOptions& options,
                                   PolygonizeCounts& counts);
 
-// Douglas-Peucker: indices of the points kept (always the first and the last).
-std::vector<std::size_t> douglas_peucker(const std::vector<Point>& points, double tolerance);
-
 }  // namespace citymorph::raster

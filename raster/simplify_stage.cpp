@@ -49,7 +49,9 @@ RasterOptions raster_options(const Params& p) {
   // close. Without it the run approximates the source (the paper's Table 1): finer outlines, more recovery.
   o.polygonize.arc_tolerance = p.arc_tolerance.value_or(o.cluster ? 2.5 : 1.5);
   o.polygonize.jog_tolerance = p.jog_tolerance;
-  o.polygonize.clearance = p.snap_tolerance;
+  // With clustering on, no simplified wall may come closer than T_gap to another that was not; without
+  // it the input's own narrow gaps stay, for the repair stage.
+  o.polygonize.clearance = o.cluster ? p.snap_tolerance : 0;
   o.polygonize.recover_distance = p.recover_distance.value_or(o.cluster ? 0.5 : 1.0);
   return o;
 }

@@ -7,5 +7,6 @@ add_library(citymorph_repair
   partition.cpp
   validate_partition.cpp
   validate_model.cpp
+  dp_simplify.cpp
 )
 target_link_libraries(citymorph_repair PUBLIC citymorph_core)

@@ -14,6 +14,7 @@
 #include "io/report_json.h"
 #include "raster/simplify_stage.h"
 #include "repair/check_footprints.h"
+#include "repair/dp_simplify.h"
 #include "repair/sanitize.h"
 #include "repair/snap.h"
 #include "repair/validate_model.h"
@@ -111,14 +112,15 @@ int convert(const CommandLine& cl, const Params& params, Report& report) {
     throw ParamError("--step-schema: '" + params.step_schema + "' is not ap214 or ap203");
   if (params.walls != "conforming" && params.walls != "plain")
     throw ParamError("--walls: '" + params.walls + "' is not conforming or plain");
-  if (params.simplify != "raster" && params.simplify != "none")
-    throw ParamError("--simplify: '" + params.simplify + "' is not raster or none");
+  if (params.simplify != "raster" && params.simplify != "dp" && params.simplify != "none")
+    throw ParamError("--simplify: '" + params.simplify + "' is not raster, dp or none");
 
   std::vector<std::unique_ptr<Stage>> stages;
   stages.push_back(std::make_unique<io::ReadStage>(cl.inputs, params));
   stages.push_back(std::make_unique<repair::SanitizeStage>());
   stages.push_back(std::make_unique<SuppressStage>(params));
   if (params.simplify == "raster") stages.push_back(std::make_unique<raster::SimplifyStage>(raster::raster_options(params)));
+  if (params.simplify == "dp") stages.push_back(std::make_unique<repair::DpStage>(params.dp_tolerance));
   stages.push_back(std::make_unique<repair::SnapStage>(params.snap_tolerance));
   stages.push_back(std::make_unique<repair::ValidateStage>(params.snap_tolerance));
   CityModel model;

@@ -1,0 +1,17 @@
+// Douglas-Peucker line simplification, shared by the raster stage (per arc) and the vector baseline.
+#pragma once
+
+#include <vector>
+
+#include "core/kernel.h"
+
+namespace citymorph {
+
+// Distance from p to the segment ab.
+double distance_to_segment(const Point& p, const Point& a, const Point& b);
+
+// Indices of the points kept (always the first and the last): every dropped point lies within `tolerance`
+// of the segment between the kept points around it.
+std::vector<std::size_t> douglas_peucker(const std::vector<Point>& points, double tolerance);
+
+}  // namespace citymorph

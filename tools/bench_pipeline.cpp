@@ -1,0 +1,278 @@
+// citymorph-bench: the paper's tables on the shared datasets. For each dataset, the full convert pipeline
+// (read, sanitise, suppress, simplify, repair, validate, IGES + STEP) with --simplify none (the input),
+// dp and raster (clustering on and off), each run as its own process so that its peak memory is its own.
+// Prints the rows and writes them as JSON; then a Douglas-Peucker tolerance matched to the raster result's
+// symmetric difference, and a scaling run on boston.
+//   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME] [--no-scaling]
+#include <ogrsf_frmts.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <thread>
+#include <fcntl.h>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "tests/geos_oracle.h"  // the same GEOS symmetric difference the tests use
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+namespace {
+
+struct Dataset {
+  std::string name;
+  std::vector<std::string> inputs;  // relative to the data folder
+  std::vector<std::string> args;
+};
+
+struct Result {
+  std::string dataset, method;
+  int exit_code = -1;
+  double seconds = 0, peak_mb = 0;
+  Json report;
+  std::uintmax_t iges_bytes = 0, step_bytes = 0;
+  double symdiff = NAN;
+};
+
+std::string citymorph_binary;
+
+// Runs citymorph with `args`; returns the exit code, the wall time and the peak resident memory.
+int spawn(const std::vector<std::string>& args, double& seconds, double& peak_mb) {
+  std::vector<char*> argv{citymorph_binary.data()};
+  std::vector<std::string> copy = args;
+  for (std::string& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) return -1;
+  int status = 0;
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
+  posix_spawn_file_actions_destroy(&actions);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::vector<std::unique_ptr<OGRPolygon>> read_polygons(const fs::path& path) {
+  std::vector<std::unique_ptr<OGRPolygon>> out;
+  GDALDataset* ds = static_cast<GDALDataset*>(GDALOpenEx(path.c_str(), GDAL_OF_VECTOR, nullptr, nullptr, nullptr));
+  if (!ds) return out;
+  for (auto& feature : ds->GetLayer(0)) {
+    const OGRGeometry* g = feature->GetGeometryRef();
+    if (!g || wkbFlatten(g->getGeometryType()) != wkbPolygon) continue;
+    // The unsimplified reference still has the input's defects: make each polygon valid for GEOS.
+    std::unique_ptr<OGRGeometry> valid(g->MakeValid());
+    if (!valid) continue;
+    if (wkbFlatten(valid->getGeometryType()) == wkbPolygon) {
+      out.emplace_back(valid.release()->toPolygon());
+    } else if (auto* c = dynamic_cast<OGRGeometryCollection*>(valid.get())) {
+      for (auto* part : c)
+        if (wkbFlatten(part->getGeometryType()) == wkbPolygon) out.emplace_back(part->clone()->toPolygon());
+    }
+  }
+  GDALClose(ds);
+  return out;
+}
+
+double symmetric_difference_ratio(const fs::path& reference, const fs::path& result) {
+  auto a = read_polygons(reference), b = read_polygons(result);
+  auto union_of = [](std::vector<std::unique_ptr<OGRPolygon>>& ps) {
+    OGRMultiPolygon all;
+    for (auto& p : ps) all.addGeometryDirectly(p.release());
+    return std::unique_ptr<OGRGeometry>(all.UnionCascaded());
+  };
+  auto ua = union_of(a), ub = union_of(b);
+  if (!ua || !ub) return NAN;
+  std::unique_ptr<OGRGeometry> both(ua->Intersection(ub.get()));
+  const double area = citymorph::test::geometry_area(ua.get());
+  return (area + citymorph::test::geometry_area(ub.get()) - 2 * citymorph::test::geometry_area(both.get())) / area;
+}
+
+Result run(const fs::path& data, const fs::path& out, const Dataset& d, const std::string& method,
+           const std::vector<std::string>& extra, const fs::path* reference) {
+  Result r;
+  r.dataset = d.name;
+  r.method = method;
+  const fs::path dir = out / d.name / method;
+  fs::create_directories(dir);
+  std::vector<std::string> args{"convert"};
+  for (const std::string& in : d.inputs) args.push_back((data / in).string());
+  args.insert(args.end(), d.args.begin(), d.args.end());
+  args.insert(args.end(), extra.begin(), extra.end());
+  for (const char* f : {"city.geojson", "city.igs", "city.step"}) args.insert(args.end(), {"-o", (dir / f).string()});
+  args.insert(args.end(), {"--force", "--report", (dir / "report.json").string()});
+  r.exit_code = spawn(args, r.seconds, r.peak_mb);
+  std::ifstream in(dir / "report.json");
+  if (in) r.report = Json::parse(in, nullptr, false);
+  if (fs::exists(dir / "city.igs")) r.iges_bytes = fs::file_size(dir / "city.igs");
+  if (fs::exists(dir / "city.step")) r.step_bytes = fs::file_size(dir / "city.step");
+  if (reference) r.symdiff = symmetric_difference_ratio(*reference / "city.geojson", dir / "city.geojson");
+  return r;
+}
+
+Json stats_after(const Result& r, const std::string& stage) {
+  if (!r.report.is_object()) return Json::object();
+  for (const auto& s : r.report["stages"])
+    if (s["name"] == stage) return s["after"];
+  return Json::object();
+}
+
+Json row(const Result& r) {
+  Json j{{"dataset", r.dataset}, {"method", r.method}, {"exit_code", r.exit_code}, {"seconds", r.seconds},
+         {"peak_mb", r.peak_mb}, {"iges_bytes", r.iges_bytes}, {"step_bytes", r.step_bytes}};
+  const Json out = stats_after(r, "validate");
+  j["buildings"] = out.value("buildings", 0);
+  j["edges"] = out.value("edges", 0);
+  j["edges_lt_5m"] = out.value("edges_lt_5m", 0);
+  j["symmetric_difference_ratio"] = std::isnan(r.symdiff) ? Json() : Json(r.symdiff);
+  Json stages = Json::object();
+  if (r.report.is_object()) {
+    for (const auto& s : r.report["stages"]) {
+      stages[s["name"].get<std::string>()] = s["seconds"];
+      if (s["name"] == "simplify" && s.contains("counts") && s["counts"].contains("hausdorff")) {
+        j["hausdorff_m"] = s["counts"]["hausdorff"];
+        j["hausdorff_p95_m"] = s["counts"]["hausdorff_p95"];
+      }
+      if (s["name"] == "validate" && s.contains("counts")) j["defects"] = s["counts"].value("errors", Json());
+    }
+  }
+  j["stage_seconds"] = stages;
+  return j;
+}
+
+void print_header() {
+  std::printf("%-20s %-16s %9s %8s %9s %10s %10s %8s %7s %8s %8s %7s\n", "dataset", "method", "buildings", "edges",
+              "edges<5m", "IGES kB", "STEP kB", "symdiff", "defects", "seconds", "peak MB", "exit");
+}
+
+void print_row(const Json& j) {
+  const double sd = j["symmetric_difference_ratio"].is_null() ? NAN : j["symmetric_difference_ratio"].get<double>();
+  std::printf("%-20s %-16s %9d %8d %9d %10.0f %10.0f %7.2f%% %7s %8.2f %8.0f %7d\n",
+              j["dataset"].get<std::string>().c_str(), j["method"].get<std::string>().c_str(), j["buildings"].get<int>(),
+              j["edges"].get<int>(), j["edges_lt_5m"].get<int>(), j["iges_bytes"].get<double>() / 1024,
+              j["step_bytes"].get<double>() / 1024, 100 * sd,
+              j.contains("defects") && !j["defects"].is_null() ? std::to_string(j["defects"].get<int>()).c_str() : "-",
+              j["seconds"].get<double>(), j["peak_mb"].get<double>(), j["exit_code"].get<int>());
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fs::path self = fs::canonical("/proc/self/exe");
+  citymorph_binary = (self.parent_path() / "citymorph").string();
+  fs::path data = self.parent_path() / ".." / ".." / "shared" / "data";
+  if (!fs::exists(data)) data = self.parent_path().parent_path() / ".." / "shared" / "data";
+  fs::path out = fs::temp_directory_path() / "citymorph-bench";
+  std::string only;
+  bool scaling = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--data" && i + 1 < argc) data = argv[++i];
+    else if (a == "--out" && i + 1 < argc) out = argv[++i];
+    else if (a == "--only" && i + 1 < argc) only = argv[++i];
+    else if (a == "--no-scaling") scaling = false;
+    else {
+      std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME] [--no-scaling]\n");
+      return 2;
+    }
+  }
+  GDALAllRegister();
+  const std::vector<Dataset> datasets = {
+      {"nyc-osm-valhalla", {"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"}, {"--height-field", "height_m"}},
+      {"nyc-lower-manhattan", {"nyc-lower-manhattan/buildings.shp"}, {"--where", "type='building'", "--height-field", "height"}},
+      {"boston-osgearth", {"boston-osgearth/boston_buildings_utm19.shp"},
+       {"--where", "STORY_HT_ > 0", "--floors-field", "STORY_HT_", "--floor-height", "3"}},
+      {"swellendam-qgis", {"swellendam-qgis/training_data.gpkg"},
+       {"--layer", "buildings", "--floors-field", "building:levels", "--default-height", "6"}},
+      {"hancock-ms",
+       {"hancock-ms/footprints_ne.shp", "hancock-ms/footprints_nw.shp", "hancock-ms/footprints_se.shp",
+        "hancock-ms/footprints_sw.shp"},
+       {"--default-height", "8"}},
+      {"city4cfd", {"city4cfd/tudcampus.geojson"}, {"--default-height", "10"}},
+  };
+  Json rows = Json::array(), matched = Json::array(), scale = Json::array();
+  print_header();
+  for (const Dataset& d : datasets) {
+    if (!only.empty() && d.name != only) continue;
+    const Result input = run(data, out, d, "input", {"--simplify", "none"}, nullptr);
+    const fs::path reference = out / d.name / "input";
+    std::vector<Result> results{input};
+    results.push_back(run(data, out, d, "dp", {"--simplify", "dp", "--dp-tolerance", "1"}, &reference));
+    results.push_back(run(data, out, d, "raster", {}, &reference));
+    results.push_back(run(data, out, d, "raster-cluster-off", {"--cluster", "off"}, &reference));
+    for (const Result& r : results) {
+      rows.push_back(row(r));
+      print_row(rows.back());
+    }
+    // Douglas-Peucker at the raster results' symmetric differences (bisection on the tolerance).
+    if (d.name == "nyc-osm-valhalla" || d.name == "boston-osgearth") {
+      for (std::size_t against : {std::size_t{2}, std::size_t{3}}) {
+        const Result& raster = results[against];
+        double lo = 0.25, hi = 12;
+        Result best;
+        for (int step = 0; step < 6; ++step) {
+          const double mid = std::sqrt(lo * hi);
+          char tol[32];
+          std::snprintf(tol, sizeof tol, "%.3f", mid);
+          best = run(data, out, d, std::string("dp-") + tol, {"--simplify", "dp", "--dp-tolerance", tol}, &reference);
+          (best.symdiff < raster.symdiff ? lo : hi) = mid;
+        }
+        Json m = row(best);
+        m["matched_to"] = raster.method;
+        m["raster_symmetric_difference_ratio"] = raster.symdiff;
+        m["raster_edges_lt_5m"] = row(raster)["edges_lt_5m"];
+        matched.push_back(m);
+        print_row(m);
+      }
+    }
+  }
+  if (scaling && (only.empty() || only == "boston-osgearth")) {
+    std::printf("\nscaling on boston (first N features with STORY_HT_ > 0, raster, IGES + STEP)\n");
+    const Dataset& boston = datasets[2];
+    std::vector<double> xs, ys;
+    for (int part : {8, 4, 2, 1}) {
+      const long fids = 22192 / part;
+      Dataset d = boston;
+      d.name = "boston-1of" + std::to_string(part);
+      d.args[1] = "STORY_HT_ > 0 AND FID < " + std::to_string(fids);
+      const Result r = run(data, out, d, "raster", {}, nullptr);
+      Json j = row(r);
+      j["fraction"] = 1.0 / part;
+      const Json read = stats_after(r, "read");
+      j["buildings_in"] = read.value("buildings", 0);
+      scale.push_back(j);
+      xs.push_back(std::log(read.value("buildings", 1)));
+      ys.push_back(std::log(r.seconds));
+      std::printf("  1/%d: %d buildings in, %.2f s, %.0f MB\n", part, read.value("buildings", 0), r.seconds, r.peak_mb);
+    }
+    const double n = static_cast<double>(xs.size());
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < xs.size(); ++i) sx += xs[i], sy += ys[i], sxx += xs[i] * xs[i], sxy += xs[i] * ys[i];
+    const double exponent = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    std::printf("  fitted exponent (time ~ buildings^k): k = %.2f\n", exponent);
+    scale.push_back({{"exponent", exponent}});
+  }
+  const Json all{{"rows", rows}, {"dp_matched_to_raster", matched}, {"scaling_boston", scale},
+                 {"cores", std::thread::hardware_concurrency()}};
+  fs::create_directories(out);
+  std::ofstream(out / "bench.json") << all.dump(2) << "\n";
+  std::printf("\nJSON: %s\n", (out / "bench.json").c_str());
+  return 0;
+}
