@@ -116,6 +116,7 @@ std::string report_json(const Report& report, const RunInfo& run) {
   }
   j["stages"] = stages;
   j["seconds"] = run.seconds;
+  if (run.peak_memory_mb > 0) j["peak_memory_mb"] = run.peak_memory_mb;
   std::map<int, std::size_t> by_code;
   for (const Finding& f : report.findings) ++by_code[static_cast<int>(f.code)];
   Json codes = Json::object();

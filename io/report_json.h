@@ -12,6 +12,7 @@ struct RunInfo {
   std::string command;               // "convert", "info"
   std::vector<std::string> outputs;  // files written
   double seconds = 0;                // wall time of the whole run
+  double peak_memory_mb = 0;         // peak resident memory of the process so far (0: unknown)
 };
 
 // Writes the report as JSON; throws std::runtime_error naming the file on failure.

@@ -1,6 +1,6 @@
 // citymorph-bench: the paper's tables on the shared datasets. For each dataset, the full convert pipeline
 // (read, sanitise, suppress, simplify, repair, validate, IGES + STEP) with --simplify none (the input),
-// dp and raster (clustering on and off), each run as its own process so that its peak memory is its own.
+// dp and raster (clustering on and off), each run as its own process (its peak memory is the VmHWM it reports).
 // Prints the rows and writes them as JSON; then a Douglas-Peucker tolerance matched to the raster result's
 // symmetric difference, and a scaling run on boston.
 //   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME] [--no-scaling]
@@ -120,6 +120,8 @@ Result run(const fs::path& data, const fs::path& out, const Dataset& d, const st
   r.exit_code = spawn(args, r.seconds, r.peak_mb);
   std::ifstream in(dir / "report.json");
   if (in) r.report = Json::parse(in, nullptr, false);
+  // The child's own high-water mark: wait4's figure would include this process's image from before exec.
+  if (r.report.is_object() && r.report.contains("peak_memory_mb")) r.peak_mb = r.report["peak_memory_mb"];
   if (fs::exists(dir / "city.igs")) r.iges_bytes = fs::file_size(dir / "city.igs");
   if (fs::exists(dir / "city.step")) r.step_bytes = fs::file_size(dir / "city.step");
   if (reference) r.symdiff = symmetric_difference_ratio(*reference / "city.geojson", dir / "city.geojson");

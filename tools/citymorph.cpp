@@ -3,6 +3,7 @@
 #include <map>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "core/command_line.h"
@@ -46,10 +47,21 @@ void print_stages(const Report& report) {
                 s.after.short_edges, s.seconds);
 }
 
+// Peak resident memory of this process since it started (VmHWM, Linux), in MB; 0 when unknown.
+double peak_memory_mb() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  double kb = 0;
+  while (status >> key)
+    if (key == "VmHWM:" && status >> kb) return kb / 1024;
+  return 0;
+}
+
 void write_report_if_asked(const CommandLine& cl, const Report& report, io::RunInfo run,
                            std::chrono::steady_clock::time_point start) {
   if (cl.report_path.empty()) return;
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.peak_memory_mb = peak_memory_mb();
   io::write_report(report, run, cl.report_path);
 }
 

@@ -20,6 +20,8 @@
 #include <iterator>
 
 #include "core/geometry_stats.h"
+#include "core/suppress.h"
+#include "raster/simplify_stage.h"
 #include "io/ogr_reader.h"
 #include "repair/sanitize.h"
 #include "repair/snap.h"
@@ -144,6 +146,55 @@ TEST(CadWriters, StlSolidsAreClosedAndOrientedOutwards) {
     }
   }
   EXPECT_EQ(solid, m.buildings.size());
+}
+
+}  // namespace
+}  // namespace citymorph::io
+
+namespace citymorph::io {
+namespace {
+
+// nyc-osm through the whole convert pipeline (paper parameters), with or without the raster stage.
+CityModel nyc_pipeline(const std::string& simplify) {
+  Params p;
+  p.height_field = "height_m";
+  p.simplify = simplify;
+  std::vector<std::unique_ptr<Stage>> stages;
+  stages.push_back(std::make_unique<ReadStage>(
+      std::vector<std::string>{test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp")}, p));
+  stages.push_back(std::make_unique<repair::SanitizeStage>());
+  stages.push_back(std::make_unique<SuppressStage>(p));
+  if (simplify == "raster") stages.push_back(std::make_unique<raster::SimplifyStage>(raster::raster_options(p)));
+  stages.push_back(std::make_unique<repair::SnapStage>(p.snap_tolerance));
+  CityModel m;
+  Report report;
+  run_pipeline(stages, m, report);
+  return m;
+}
+
+TEST(CadWriters, NycOsmFullPipelineReadsBackAndShrinksTheIges) {
+  const CityModel simplified = nyc_pipeline("raster"), raw = nyc_pipeline("none");
+  const auto dir = test::scratch_dir();
+  write_cad(raw, (dir / "raw.igs").string());
+  for (const char* name : {"nyc.igs", "nyc.step"}) {
+    const std::string path = (dir / name).string();
+    write_cad(simplified, path);
+    const ReadBack r = read_back(path);
+    ASSERT_EQ(r.solids, static_cast<int>(simplified.buildings.size())) << path;
+    EXPECT_EQ(r.invalid, 0) << path;
+    EXPECT_EQ(r.open_shells, 0) << path;
+    for (std::size_t i = 0; i < simplified.buildings.size(); ++i) {
+      const Building& b = simplified.buildings[i];
+      const double expected = footprint_area(b.footprint) * b.height;
+      EXPECT_NEAR(r.volumes[i], expected, 1e-6 * expected) << path << ": building " << b.id;
+    }
+  }
+  const auto raw_size = std::filesystem::file_size(dir / "raw.igs");
+  const auto size = std::filesystem::file_size(dir / "nyc.igs");
+  std::printf("nyc-osm IGES: %ju kB unsimplified (%zu solids), %ju kB simplified (%zu solids)\n",
+              static_cast<std::uintmax_t>(raw_size / 1024), raw.buildings.size(),
+              static_cast<std::uintmax_t>(size / 1024), simplified.buildings.size());
+  EXPECT_LT(size, raw_size);
 }
 
 }  // namespace

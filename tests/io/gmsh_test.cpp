@@ -4,6 +4,8 @@
 #include <regex>
 
 #include "core/extrude.h"
+#include "core/suppress.h"
+#include "raster/simplify_stage.h"
 #include "io/cad_writers.h"
 #include "io/ogr_reader.h"
 #include "repair/sanitize.h"
@@ -61,6 +63,36 @@ TEST(Gmsh, FragmentsAndMeshesTheSampleWithoutOverlapsOrErrors) {
     std::printf("%s: %zu solids, %zu faces, %zu shared walls, gmsh fragments and meshes them\n", name,
                 m.buildings.size(), faces, shared);
   }
+}
+
+}  // namespace
+}  // namespace citymorph::io
+
+namespace citymorph::io {
+namespace {
+
+// The simplified nyc-osm district: gmsh fragments its STEP without adding a volume (no two solids overlap).
+TEST(Gmsh, FragmentsTheSimplifiedNycOsmWithoutOverlaps) {
+  Params p;
+  p.height_field = "height_m";
+  Report report;
+  CityModel m = read_footprints({test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp")}, p, report);
+  repair::sanitize(m, report);
+  suppress(m, report, p);
+  StageRecord record;
+  raster::SimplifyStage(raster::raster_options(p)).run(m, report, record);
+  const auto dir = test::scratch_dir();
+  write_cad(m, (dir / "nyc.step").string());
+  std::ofstream(dir / "frag.geo") << "SetFactory(\"OpenCASCADE\");\nMerge \"nyc.step\";\nv() = Volume{:};\n"
+                                  << "BooleanFragments{ Volume{:}; Delete; }{}\nw() = Volume{:};\n"
+                                  << "Printf(\"volumes before %g after %g\", #v(), #w());\n";
+  const std::string out = run("cd " + dir.string() + " && gmsh -0 frag.geo");
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(out, match, std::regex("volumes before (\\d+) after (\\d+)"))) << out;
+  EXPECT_EQ(std::stoul(match[1]), m.buildings.size());
+  EXPECT_EQ(std::stoul(match[2]), m.buildings.size());
+  EXPECT_EQ(out.find("Error"), std::string::npos) << out.substr(0, 2000);
+  std::printf("nyc-osm STEP: %zu solids, gmsh fragments keep %s volumes\n", m.buildings.size(), match[2].str().c_str());
 }
 
 }  // namespace

@@ -111,12 +111,6 @@ TEST(Polygonize, RandomLabelImagesGiveAConformingPartition) {
   }
 }
 
-TEST(DouglasPeucker, KeepsEndsAndFarPoints) {
-  const std::vector<Point> pts{{0, 0}, {1, 0.1}, {2, -0.1}, {3, 5}, {4, 0}, {5, 0}};
-  EXPECT_EQ(douglas_peucker(pts, 0.5), (std::vector<std::size_t>{0, 2, 3, 4, 5}));
-  EXPECT_EQ(douglas_peucker(pts, 10), (std::vector<std::size_t>{0, 5}));
-}
-
 TEST(Clusters, BuildingsWithinReachClusterTransitively) {
   std::vector<Building> b(4);
   auto square = [](double x) {

@@ -206,3 +206,27 @@ TEST(Cli, InfoOnLowerManhattan) {
 
 }  // namespace
 }  // namespace citymorph
+
+namespace citymorph {
+namespace {
+
+// Hancock County: 41,023 buildings over about 1,500 km2 (clusters keep the images small), no heights.
+TEST(Cli, HancockCompletesWithinTwoGigabytes) {
+  const auto dir = test::scratch_dir();
+  std::string inputs;
+  for (const char* tile : {"ne", "nw", "se", "sw"})
+    inputs += " " + test::shared_data(std::string("hancock-ms/footprints_") + tile + ".shp");
+  const auto r = test::run_citymorph("convert" + inputs + " --default-height 8 -o " + (dir / "h.geojson").string() +
+                                     " --report " + (dir / "r.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output.substr(0, 2000);
+  std::ifstream in(dir / "r.json");
+  const auto j = nlohmann::json::parse(in);
+  const double mb = j["peak_memory_mb"].get<double>();
+  std::printf("hancock: %d source features, %.0f MB peak, %.1f s\n", j["counts"]["source_features"].get<int>(), mb,
+              j["seconds"].get<double>());
+  EXPECT_EQ(j["counts"]["source_features"], 41023);
+  EXPECT_LT(mb, 2048);
+}
+
+}  // namespace
+}  // namespace citymorph
