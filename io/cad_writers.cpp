@@ -23,16 +23,29 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-// The shortest text that reads back as the same double, in the form STEP and IGES want ("1.", "2.5E-07").
-std::string real(double v) {
-  if (v == 0) return "0.";
+// Appends the shortest text that reads back as the same double, in the form STEP and IGES want ("1.",
+// "2.5E-07").
+void append_real(std::string& out, double v) {
+  if (v == 0) {
+    out += "0.";
+    return;
+  }
   char buf[32];
   auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, end);
-  const auto e = s.find('e');
-  std::string mantissa = s.substr(0, e), exponent = e == std::string::npos ? "" : s.substr(e + 1);
-  if (mantissa.find('.') == std::string::npos) mantissa += '.';
-  return exponent.empty() ? mantissa : mantissa + "E" + exponent;
+  char* e = std::find(buf, end, 'e');
+  const bool has_dot = std::find(buf, e, '.') != e;
+  out.append(buf, e);
+  if (!has_dot) out += '.';
+  if (e != end) {
+    out += 'E';
+    out.append(e + 1, end);
+  }
+}
+
+std::string real(double v) {
+  std::string s;
+  append_real(s, v);
+  return s;
 }
 
 class Output {
@@ -157,62 +170,89 @@ class StepWriter {
 
 // ---- IGES 5.3 ---------------------------------------------------------------------------------------
 // Fixed 80-column records. The directory (D) precedes the parameter data (P) but points into it, so the
-// parameter data streams to a temporary file while the directory, 160 bytes an entity, stays in memory.
+// solids go through the writer twice: the first pass only counts each entity's parameter lines, then the
+// directory is written from those counts and the second pass streams the parameter data. Nothing of the
+// size of the file is held in memory or copied.
 
 class IgesWriter {
  public:
-  explicit IgesWriter(std::ostream& out) : out_(out), params_(std::tmpfile()) {
-    if (!params_) throw std::runtime_error("IGES: cannot open a temporary file");
-  }
-  ~IgesWriter() {
-    if (params_) std::fclose(params_);
-  }
+  explicit IgesWriter(std::ostream& out) : out_(out) {}
 
   void solid(const Solid& s) {
     // One vertex list and one edge list per solid; lines as the edges' model curves.
-    std::vector<double> coords;
-    for (const auto& v : s.vertices) coords.insert(coords.end(), v.begin(), v.end());
-    std::vector<std::string> vl{"502", std::to_string(s.vertices.size())};
-    for (double c : coords) vl.push_back(real(c));
     const std::vector<SolidEdge> edges = solid_edges(s);
-    std::vector<long> lines;
-    for (const SolidEdge& e : edges) {
-      const auto &p = s.vertices[e.a], &q = s.vertices[e.b];
-      lines.push_back(entity(110, 0, {"110", real(p[0]), real(p[1]), real(p[2]), real(q[0]), real(q[1]), real(q[2])}));
+    std::vector<long> lines(edges.size());
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      const auto &p = s.vertices[edges[i].a], &q = s.vertices[edges[i].b];
+      begin(110);
+      for (double c : {p[0], p[1], p[2], q[0], q[1], q[2]}) add_real(c);
+      lines[i] = entity(110, 0);
     }
-    const long vertex_list = entity(502, 1, vl);
-    std::vector<std::string> el{"504", std::to_string(edges.size())};
+    begin(502);
+    add(static_cast<long>(s.vertices.size()));
+    for (const auto& v : s.vertices)
+      for (double c : v) add_real(c);
+    const long vertex_list = entity(502, 1);
+    begin(504);
+    add(static_cast<long>(edges.size()));
     std::map<std::pair<std::size_t, std::size_t>, std::size_t> edge_index;  // 1-based
     for (std::size_t i = 0; i < edges.size(); ++i) {
-      const std::string v = std::to_string(vertex_list);
-      el.insert(el.end(), {std::to_string(lines[i]), v, std::to_string(edges[i].a + 1), v, std::to_string(edges[i].b + 1)});
+      add(lines[i]);
+      add(vertex_list);
+      add(static_cast<long>(edges[i].a + 1));
+      add(vertex_list);
+      add(static_cast<long>(edges[i].b + 1));
       edge_index[{edges[i].a, edges[i].b}] = i + 1;
     }
-    const long edge_list = entity(504, 1, el);
-    std::vector<std::string> shell{"514", std::to_string(s.faces.size())};
+    const long edge_list = entity(504, 1);
+    std::vector<long> faces;
     for (const PlanarFace& f : s.faces) {
       const auto& o = s.vertices[f.loops[0][0]];
-      const long point = entity(116, 0, {"116", real(o[0]), real(o[1]), real(o[2])});
-      const long normal = entity(123, 0, {"123", real(f.normal[0]), real(f.normal[1]), real(f.normal[2])});
-      const long plane = entity(190, 0, {"190", std::to_string(point), std::to_string(normal)});
-      std::vector<std::string> face{"510", std::to_string(plane), std::to_string(f.loops.size()), "1"};
+      begin(116);
+      for (double c : o) add_real(c);
+      const long point = entity(116, 0);
+      begin(123);
+      for (double c : f.normal) add_real(c);
+      const long normal = entity(123, 0);
+      begin(190);
+      add(point);
+      add(normal);
+      const long plane = entity(190, 0);
+      std::vector<long> loops;
       for (const auto& loop : f.loops) {
-        std::vector<std::string> lp{"508", std::to_string(loop.size())};
+        begin(508);
+        add(static_cast<long>(loop.size()));
         for (std::size_t i = 0; i < loop.size(); ++i) {
           const std::size_t a = loop[i], b = loop[(i + 1) % loop.size()];
-          const std::size_t k = edge_index.at({std::min(a, b), std::max(a, b)});
-          lp.insert(lp.end(), {"0", std::to_string(edge_list), std::to_string(k), a < b ? "1" : "0", "0"});
+          add(0);
+          add(edge_list);
+          add(static_cast<long>(edge_index.at({std::min(a, b), std::max(a, b)})));
+          add(a < b ? 1 : 0);
+          add(0);
         }
-        face.push_back(std::to_string(entity(508, 1, lp)));
+        loops.push_back(entity(508, 1));
       }
-      shell.push_back(std::to_string(entity(510, 1, face)));
-      shell.push_back("1");
+      begin(510);
+      add(plane);
+      add(static_cast<long>(loops.size()));
+      add(1);
+      for (long l : loops) add(l);
+      faces.push_back(entity(510, 1));
     }
-    const long shell_de = entity(514, 1, shell);
-    entity(186, 0, {"186", std::to_string(shell_de), "1", "0"}, /*independent=*/true, "BUILDING", s.building);
+    begin(514);
+    add(static_cast<long>(faces.size()));
+    for (long f : faces) add(f), add(1);
+    const long shell_de = entity(514, 1);
+    begin(186);
+    add(shell_de);
+    add(1);
+    add(0);
+    entity(186, 0, /*independent=*/true, "BUILDING", s.building);
   }
 
-  void finish(const std::string& name, double max_coordinate) {
+  // Ends the counting pass: writes the start, global and directory sections. The solids then go through
+  // solid() again, in the same order, for the parameter data.
+  void start_parameters(const std::string& name, double max_coordinate) {
     std::vector<std::string> start{"citymorph: one manifold solid B-rep (entity 186) per building; metres"};
     for (const std::string& line : start) record(line, 'S', ++s_);
     auto hollerith = [](const std::string& t) { return std::to_string(t.size()) + "H" + t; };
@@ -221,14 +261,36 @@ class IgesWriter {
         "32", "38", "6", "308", "15", hollerith(name), "1.", "6", hollerith("M"), "1", "1.", hollerith("20000101.000000"),
         "1.E-06", real(max_coordinate), hollerith("citymorph"), hollerith("citymorph"), "11", "0", hollerith("20000101.000000")};
     for (const std::string& line : wrap(global, 72)) record(line, 'G', ++g_);
-    out_ << directory_;
-    flush_params();
-    std::fflush(params_);
-    std::rewind(params_);
-    char buf[1 << 16];
-    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, params_)) > 0;) out_.write(buf, static_cast<std::streamsize>(n));
+    std::string directory;
+    long de = 1, first_p = 1;
+    for (const Entry& e : entries_) {
+      // Status: visible, independent (solids) or physically dependent (their parts), geometry.
+      for (long v : {static_cast<long>(e.type), first_p, 0L, 0L, 0L, 0L, 0L, 0L}) field(directory, v);
+      directory += e.independent ? "00000000" : "00010000";
+      directory += 'D';
+      field(directory, de, 7);
+      directory += '\n';
+      for (long v : {static_cast<long>(e.type), 0L, 0L, e.lines, static_cast<long>(e.form)}) field(directory, v);
+      directory.append(16, ' ');
+      field(directory, e.name);
+      field(directory, e.subscript);
+      directory += 'D';
+      field(directory, de + 1, 7);
+      directory += '\n';
+      de += 2, first_p += e.lines;
+      if (directory.size() > (1u << 20)) out_ << directory, directory.clear();
+    }
+    out_ << directory;
+    directory_lines_ = 0;
+    p_ = 0;
+    writing_ = true;
+  }
+
+  void finish() {
+    out_ << pending_;
+    pending_.clear();
     char t[81];
-    std::snprintf(t, sizeof t, "S%7ldG%7ldD%7ldP%7ld%40sT%7d\n", s_, g_, directory_lines_, p_,
+    std::snprintf(t, sizeof t, "S%7ldG%7ldD%7ldP%7ld%40sT%7d\n", s_, g_, 2 * static_cast<long>(entries_.size()), p_,
                   "", 1);
     out_ << t;
   }
@@ -263,48 +325,71 @@ class IgesWriter {
     out += text;
   }
 
-  long entity(int type, int form, const std::vector<std::string>& params, bool independent = false,
-              const std::string& name = "", int subscript = 0) {
+  // The parameters of the next entity, as tokens in one buffer: begin(type), add..., entity(type, form).
+  void begin(int type) {
+    tokens_.clear();
+    token_ends_.clear();
+    add(type);
+  }
+  void add(long v) {
+    char buf[24];
+    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+    tokens_.append(buf, end);
+    token_ends_.push_back(tokens_.size());
+  }
+  void add_real(double v) {
+    append_real(tokens_, v);
+    token_ends_.push_back(tokens_.size());
+  }
+
+  long entity(int type, int form, bool independent = false, const char* name = "", int subscript = 0) {
     const long de = directory_lines_ + 1;
-    const long first_p = p_ + 1;
-    const std::vector<std::string> lines = wrap(params, 64);
-    for (const std::string& l : lines) {
-      pending_ += l;
-      pending_.append(64 - l.size(), ' ');
+    // Parameter lines: tokens separated by ',' and ended by ';', at most 64 columns, then the entity's
+    // directory pointer and the sequence number.
+    long lines = 0;
+    std::size_t line_start = pending_.size(), start = 0;
+    auto end_line = [&] {
+      pending_.append(64 - (pending_.size() - line_start), ' ');
       field(pending_, de);
       pending_ += 'P';
       field(pending_, ++p_, 7);
       pending_ += '\n';
+      ++lines;
+      line_start = pending_.size();
+    };
+    for (std::size_t i = 0; i < token_ends_.size(); ++i) {
+      const std::size_t length = token_ends_[i] - start + 1;
+      if (pending_.size() - line_start + length > 64) end_line();
+      pending_.append(tokens_, start, token_ends_[i] - start);
+      pending_ += i + 1 < token_ends_.size() ? ',' : ';';
+      start = token_ends_[i];
     }
-    if (pending_.size() > (1u << 20)) flush_params();
-    // Status: visible, independent (solids) or physically dependent (their parts), geometry.
-    for (long v : {static_cast<long>(type), first_p, 0L, 0L, 0L, 0L, 0L, 0L}) field(directory_, v);
-    directory_ += independent ? "00000000" : "00010000";
-    directory_ += 'D';
-    field(directory_, de, 7);
-    directory_ += '\n';
-    for (long v : {static_cast<long>(type), 0L, 0L, static_cast<long>(lines.size()), static_cast<long>(form)})
-      field(directory_, v);
-    directory_.append(16, ' ');
-    field(directory_, name);
-    field(directory_, subscript);
-    directory_ += 'D';
-    field(directory_, de + 1, 7);
-    directory_ += '\n';
+    end_line();
     directory_lines_ += 2;
+    if (!writing_) {
+      entries_.push_back({type, form, lines, independent, name, subscript});
+      pending_.clear();
+    } else if (pending_.size() > (1u << 20)) {
+      out_ << pending_;
+      pending_.clear();
+    }
     return de;
   }
 
-  void flush_params() {
-    if (std::fwrite(pending_.data(), 1, pending_.size(), params_) != pending_.size())
-      throw std::runtime_error("IGES: cannot write the temporary file");
-    pending_.clear();
-  }
+  struct Entry {
+    int type, form;
+    long lines;
+    bool independent;
+    const char* name;
+    int subscript;
+  };
 
   std::ostream& out_;
-  std::FILE* params_;
-  std::string pending_;     // parameter lines not yet in the temporary file
-  std::string directory_;   // the D section
+  bool writing_ = false;       // false: the counting pass
+  std::vector<Entry> entries_;  // every entity of the counting pass
+  std::string pending_;        // parameter lines not yet written
+  std::string tokens_;         // the next entity's parameters, back to back
+  std::vector<std::size_t> token_ends_;
   long directory_lines_ = 0;
   long s_ = 0, g_ = 0, p_ = 0;
 };
@@ -417,7 +502,9 @@ void write_cad(const CityModel& model, const std::string& path, StepSchema schem
         for (double c : v) max_coordinate = std::max(max_coordinate, std::abs(c));
       w.solid(s);
     }
-    w.finish(std::filesystem::path(path).stem().string(), max_coordinate);
+    w.start_parameters(std::filesystem::path(path).stem().string(), max_coordinate);
+    for (const Building& b : model.buildings) w.solid(extrude(b, splits));
+    w.finish();
   } else if (ext == ".stl") {
     write_stl(out.stream(), model, splits);
   } else if (ext == ".obj") {
