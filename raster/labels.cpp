@@ -65,9 +65,6 @@ std::size_t fill_small_holes(cv::Mat& labels, int max_pixels) {
   return filled;
 }
 
-namespace {
-
-// Bounding rectangle of every label 1..max_label (empty when the label has no pixel).
 std::vector<cv::Rect> label_boxes(const cv::Mat& labels, int max_label) {
   std::vector<int> x0(max_label + 1, labels.cols), y0(max_label + 1, labels.rows), x1(max_label + 1, -1),
       y1(max_label + 1, -1);
@@ -85,6 +82,8 @@ std::vector<cv::Rect> label_boxes(const cv::Mat& labels, int max_label) {
     if (x1[k] >= 0) boxes[k] = cv::Rect(x0[k], y0[k], x1[k] - x0[k] + 1, y1[k] - y0[k] + 1);
   return boxes;
 }
+
+namespace {
 
 cv::Rect padded(const cv::Rect& r, int pad, const cv::Size& size) {
   return cv::Rect(r.x - pad, r.y - pad, r.width + 2 * pad, r.height + 2 * pad) & cv::Rect(cv::Point(0, 0), size);
@@ -249,6 +248,18 @@ int label_regions(const cv::Mat& labels, cv::Mat& regions, std::vector<int>& reg
   return next;
 }
 
+namespace {
+
+// True when the pixel has region a on one side and region b on the opposite side (across or diagonally).
+bool between(const cv::Mat& regions, int r, int c, int a, int b) {
+  auto at = [&](int y, int x) { return y < 0 || x < 0 || y >= regions.rows || x >= regions.cols ? 0 : regions.at<int>(y, x); };
+  auto pair = [&](int p, int q) { return (p == a && q == b) || (p == b && q == a); };
+  return pair(at(r, c - 1), at(r, c + 1)) || pair(at(r - 1, c), at(r + 1, c)) ||
+         pair(at(r - 1, c - 1), at(r + 1, c + 1)) || pair(at(r - 1, c + 1), at(r + 1, c - 1));
+}
+
+}  // namespace
+
 std::size_t fill_narrow_slots(cv::Mat& labels, int max_gap_pixels) {
   if (max_gap_pixels <= 0) return 0;
   const int radius = (max_gap_pixels + 1) / 2;
@@ -269,7 +280,9 @@ std::size_t fill_narrow_slots(cv::Mat& labels, int max_gap_pixels) {
         if (!reach.at<uchar>(r, c) || labels.at<int>(roi.y + r, roi.x + c)) continue;
         int& f = first.at<int>(roi.y + r, roi.x + c);
         if (!f) f = k;
-        else if (f != k && !touching.count({std::min(f, k), std::max(f, k)})) slots.at<uchar>(roi.y + r, roi.x + c) = 255;
+        else if (f != k && (!touching.count({std::min(f, k), std::max(f, k)}) ||
+                            between(regions, roi.y + r, roi.x + c, f, k)))
+          slots.at<uchar>(roi.y + r, roi.x + c) = 255;
       }
   }
   const std::size_t filled = static_cast<std::size_t>(cv::countNonZero(slots));

@@ -54,13 +54,17 @@ std::vector<Contact> label_contacts(const cv::Mat& labels);
 std::size_t resolve_corner_contacts(cv::Mat& labels);
 
 // Fills the slots of open ground narrower than `max_gap_pixels` between two regions (4-connected pieces of
-// labels, also two pieces of one label) that share no wall: a pixel that dilations of two such regions by
-// half the gap both reach takes the nearest label. Returns how many pixels were filled.
+// labels, also two pieces of one label): a pixel that dilations of two regions by half the gap both reach
+// takes the nearest label; between two regions that share a wall elsewhere only a pixel with one of them on
+// each side does (the ground at the end of their wall is not a slot). Returns how many pixels were filled.
 std::size_t fill_narrow_slots(cv::Mat& labels, int max_gap_pixels);
 
 // 4-connected regions of equal non-zero label, numbered from 1 in scan order; `region_label[r]` is the label
 // of region r (index 0 unused).
 int label_regions(const cv::Mat& labels, cv::Mat& regions, std::vector<int>& region_label);
+
+// Bounding rectangle of every label 1..max_label (empty when the label has no pixel).
+std::vector<cv::Rect> label_boxes(const cv::Mat& labels, int max_label);
 
 // Pixel count of every label 0..max_label.
 std::vector<int> label_areas(const cv::Mat& labels, int max_label);

@@ -170,11 +170,13 @@ ClusterResult simplify_cluster(const std::vector<const Building*>& buildings, co
     for (int c = 0; c < grid.cols; ++c)
       if (const int k = source.at<int>(r, c); k && !pixels[k])
         if (const int l = labels.at<int>(r, c)) ++takers[k][group_of[l] - 1];
+  const std::vector<cv::Rect> source_boxes = label_boxes(source, n);
   for (int k = 0; k < n; ++k) {
     if (pixels[k + 1]) continue;
     ClusterResult::Gone gone{k, -1, 0};
-    {
-      cv::Mat own = source == k + 1, inside;
+    if (!source_boxes[k + 1].empty()) {
+      const cv::Rect roi = (source_boxes[k + 1] + cv::Size(2, 2)) - cv::Point(1, 1);  // one pixel of ground around
+      cv::Mat own = source(roi & cv::Rect(0, 0, source.cols, source.rows)) == k + 1, inside;
       cv::distanceTransform(own, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
       double most_inside = 0;
       cv::minMaxLoc(inside, nullptr, &most_inside);
