@@ -15,6 +15,7 @@ target_compile_options(citymorph_flags INTERFACE -Wall -Wextra -Wno-missing-fiel
 find_package(CGAL REQUIRED)
 find_package(GDAL CONFIG REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(OpenCASCADE CONFIG REQUIRED)  # reading STEP/IGES back (validate, tests)
 find_library(GEOGRAPHICLIB_LIBRARY GeographicLib REQUIRED)
 find_path(GEOGRAPHICLIB_INCLUDE_DIR GeographicLib/TransverseMercator.hpp REQUIRED)
 

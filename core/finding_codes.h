@@ -27,6 +27,11 @@ enum class Code : int {
   partition_t_joint = 303,       // a vertex of one building on an edge of another that has no vertex there
   partition_corner_contact = 304,  // two buildings touch at points only (non-manifold in 3D)
   partition_duplicate = 305,     // two buildings with the same footprint
+  // 4xx solid (STEP/IGES read back with OpenCASCADE)
+  solid_invalid = 401,           // OpenCASCADE's BRepCheck_Analyzer rejects the solid
+  solid_not_closed = 402,        // a shell of the solid is open
+  solid_non_manifold_edge = 403,  // an edge not shared by exactly two faces of the solid
+  solid_inside_out = 404,        // the solid's volume is negative: faces oriented inwards
   // 9xx input
   input_unreadable = 901,        // file or layer cannot be opened or read
   input_unsupported_geometry = 902,

@@ -15,13 +15,14 @@
 #include "core/triangulate.h"
 
 namespace citymorph::io {
-namespace {
 
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
+
+namespace {
 
 // Appends the shortest text that reads back as the same double, in the form STEP and IGES want ("1.",
 // "2.5E-07").

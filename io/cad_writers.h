@@ -18,6 +18,9 @@ enum class Walls { conforming, plain };
 // True when the extension names a CAD format written here (.step .stp .igs .iges .stl .obj).
 bool is_cad_output(const std::string& path);
 
+// The file's extension in lower case, with its dot (".igs").
+std::string lower_extension(const std::string& path);
+
 // Writes the model by extension; throws std::runtime_error naming the file on failure.
 void write_cad(const CityModel& model, const std::string& path, StepSchema schema = StepSchema::ap214,
                Walls walls = Walls::conforming);

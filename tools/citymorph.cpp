@@ -1,4 +1,5 @@
 // citymorph: the command-line tool. Parses the command, runs the stages, writes the outputs.
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include "core/command_line.h"
 #include "core/suppress.h"
 #include "core/summary.h"
+#include "io/cad_reader.h"
 #include "io/cad_writers.h"
 #include "io/footprint_writer.h"
 #include "io/ogr_reader.h"
@@ -99,8 +101,34 @@ void list_errors() {
                 std::string(severity_name(c.severity)).c_str(), std::string(c.description).c_str());
 }
 
+// STEP/IGES files: the solids read back with OpenCASCADE and checked (4xx).
+int validate_cad(const CommandLine& cl, Report& report, std::chrono::steady_clock::time_point start) {
+  std::size_t solids = 0;
+  for (const std::string& path : cl.inputs) {
+    io::CadCheck check;
+    try {
+      check = io::check_cad_file(path);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "citymorph: %s\n", e.what());
+      return exit_input;
+    }
+    std::printf("%s: %zu solids, %.6g m3\n", path.c_str(), check.solids, check.volume);
+    solids += check.solids;
+    for (Finding& f : check.findings) report.findings.push_back(std::move(f));
+  }
+  const std::size_t errors = report.error_count();
+  std::printf("%zu solids, %zu findings, %zu errors\n", solids, report.findings.size(), errors);
+  print_findings(report, 50);
+  write_report_if_asked(cl, report, {"validate", {}, 0}, start);
+  std::printf(errors ? "INVALID\n" : "VALID\n");
+  return errors ? exit_invalid : exit_ok;
+}
+
 int validate(const CommandLine& cl, const Params& params, Report& report) {
   const auto start = std::chrono::steady_clock::now();
+  const std::size_t cad = static_cast<std::size_t>(std::count_if(cl.inputs.begin(), cl.inputs.end(), io::is_cad_input));
+  if (cad == cl.inputs.size() && cad > 0) return validate_cad(cl, report, start);
+  if (cad > 0) throw ParamError("validate: give either footprint files or STEP/IGES files, not both");
   std::vector<std::unique_ptr<Stage>> stages;
   stages.push_back(std::make_unique<io::ReadStage>(cl.inputs, params, io::HeightPolicy::optional));
   stages.push_back(std::make_unique<repair::ValidateStage>(params.snap_tolerance));

@@ -1,0 +1,23 @@
+// STEP and IGES files read back with OpenCASCADE, the reference reader, and their solids checked
+// (codes 4xx): valid for BRepCheck_Analyzer, closed shells, every edge shared by two faces, outward faces.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/report.h"
+
+namespace citymorph::io {
+
+bool is_cad_input(const std::string& path);  // .step .stp .igs .iges
+
+struct CadCheck {
+  std::size_t solids = 0;
+  double volume = 0;  // m3, all solids
+  std::vector<Finding> findings;
+};
+
+// Throws std::runtime_error naming the file when OpenCASCADE cannot read it.
+CadCheck check_cad_file(const std::string& path);
+
+}  // namespace citymorph::io
