@@ -3,7 +3,7 @@
 // dp and raster (clustering on and off), each run as its own process (its peak memory is the VmHWM it reports).
 // Prints the rows and writes them as JSON; then a Douglas-Peucker tolerance matched to the raster result's
 // symmetric difference, and a scaling run on boston.
-//   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME] [--no-scaling]
+//   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling] [--no-scaling]
 #include <ogrsf_frmts.h>
 #include <spawn.h>
 #include <sys/resource.h>
@@ -191,7 +191,7 @@ int main(int argc, char** argv) {
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
     else if (a == "--no-scaling") scaling = false;
     else {
-      std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME] [--no-scaling]\n");
+      std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling] [--no-scaling]\n");
       return 2;
     }
   }
@@ -212,7 +212,7 @@ int main(int argc, char** argv) {
   Json rows = Json::array(), matched = Json::array(), scale = Json::array();
   print_header();
   for (const Dataset& d : datasets) {
-    if (!only.empty() && d.name != only) continue;
+    if (!only.empty() && d.name != only) continue;  // --only scaling: none of them
     const Result input = run(data, out, d, "input", {"--simplify", "none"}, nullptr);
     const fs::path reference = out / d.name / "input";
     std::vector<Result> results{input};
@@ -245,8 +245,8 @@ int main(int argc, char** argv) {
       }
     }
   }
-  if (scaling && (only.empty() || only == "boston-osgearth")) {
-    std::printf("\nscaling on boston (first N features with STORY_HT_ > 0, raster, IGES + STEP)\n");
+  if (scaling && (only.empty() || only == "boston-osgearth" || only == "scaling")) {
+    std::printf("\nscaling on boston (first N features with STORY_HT_ > 0, raster, IGES + STEP, faster of 2 runs)\n");
     const Dataset& boston = datasets[2];
     std::vector<double> xs, ys;
     for (int part : {8, 4, 2, 1}) {
@@ -254,7 +254,9 @@ int main(int argc, char** argv) {
       Dataset d = boston;
       d.name = "boston-1of" + std::to_string(part);
       d.args[1] = "STORY_HT_ > 0 AND FID < " + std::to_string(fids);
-      const Result r = run(data, out, d, "raster", {}, nullptr);
+      // The faster of two runs: the machine's own noise is not the code's scaling.
+      Result r = run(data, out, d, "raster", {}, nullptr);
+      if (const Result again = run(data, out, d, "raster", {}, nullptr); again.seconds < r.seconds) r = again;
       Json j = row(r);
       j["fraction"] = 1.0 / part;
       const Json read = stats_after(r, "read");
