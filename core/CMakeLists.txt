@@ -10,6 +10,7 @@ add_library(citymorph_core
   triangulate.cpp
   command_line.cpp
   douglas_peucker.cpp
+  box_pairs.cpp
 )
 target_include_directories(citymorph_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(citymorph_core PUBLIC CGAL::CGAL citymorph_flags)

@@ -10,7 +10,7 @@
 
 #include "core/geometry_stats.h"
 #include "core/pieces.h"
-#include "raster/clusters.h"
+#include "core/box_pairs.h"
 
 namespace citymorph::raster {
 namespace {
@@ -58,7 +58,9 @@ RasterOptions raster_options(const Params& p) {
 
 void SimplifyStage::run(CityModel& model, Report& report, StageRecord& record) {
   const double reach = (options_.cluster ? options_.cluster_gap : 0) + 2 * options_.pixel;
-  const std::vector<std::vector<std::size_t>> clusters = reach_clusters(model.buildings, reach);
+  // Clusters of reach: buildings whose boxes come within `reach` of each other, transitively; each is
+  // rasterized on its own, so memory follows the built area and not the extent of the map.
+  const std::vector<std::vector<std::size_t>> clusters = box_groups(model.buildings, reach / 2);
 
   // Clusters in parallel; each result lands in its own slot, so the outcome does not depend on scheduling.
   std::vector<ClusterResult> results(clusters.size());

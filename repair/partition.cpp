@@ -1,18 +1,17 @@
 #include "repair/partition.h"
 
 #include "repair/arrangement_faces.h"
+#include "core/box_pairs.h"
 #include "core/pieces.h"
 
 #include <CGAL/Arr_curve_data_traits_2.h>
 #include <CGAL/Arr_extended_dcel.h>
 #include <CGAL/Arr_segment_traits_2.h>
 #include <CGAL/Arrangement_2.h>
-#include <CGAL/box_intersection_d.h>
 
 #include <algorithm>
 #include <deque>
 #include <map>
-#include <numeric>
 
 namespace citymorph::repair {
 namespace {
@@ -73,32 +72,6 @@ void mark_faces(Arrangement& arr) {
   }
 }
 
-// Groups of buildings whose boxes touch (union-find over box intersections).
-std::vector<std::vector<std::size_t>> touching_groups(const std::vector<Building>& bs) {
-  using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, std::size_t,
-                                                           CGAL::Box_intersection_d::ID_EXPLICIT>;
-  std::vector<Box> boxes;
-  for (std::size_t i = 0; i < bs.size(); ++i) {
-    const auto b = bs[i].footprint.outer_boundary().bbox();
-    double lo[2] = {b.xmin() - 1e-6, b.ymin() - 1e-6}, hi[2] = {b.xmax() + 1e-6, b.ymax() + 1e-6};
-    boxes.emplace_back(lo, hi, i);
-  }
-  std::vector<std::size_t> parent(bs.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  auto root = [&](std::size_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& x, const Box& y) {
-    const std::size_t a = root(x.handle()), b = root(y.handle());
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  });
-  std::map<std::size_t, std::vector<std::size_t>> groups;
-  for (std::size_t i = 0; i < bs.size(); ++i) groups[root(i)].push_back(i);
-  std::vector<std::vector<std::size_t>> out;
-  for (auto& [r, members] : groups) out.push_back(std::move(members));
-  return out;
-}
 
 }  // namespace
 
@@ -109,7 +82,7 @@ PartitionCounts build_partition(CityModel& model, Report& report, const std::set
   std::vector<Building> extra;
   std::vector<char> gone(bs.size(), 0);
 
-  for (const std::vector<std::size_t>& group : touching_groups(bs)) {
+  for (const std::vector<std::size_t>& group : box_groups(bs, 1e-6)) {  // groups of touching boxes
     if (group.size() < 2) continue;
     if (only && std::none_of(group.begin(), group.end(), [&](std::size_t i) { return only->count(bs[i].id); }))
       continue;

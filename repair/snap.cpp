@@ -1,14 +1,13 @@
 #include "repair/snap.h"
 
-#include <CGAL/box_intersection_d.h>
-
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
 
-#include "repair/partition.h"
+#include "core/box_pairs.h"
 #include "core/pieces.h"
+#include "repair/partition.h"
 #include "repair/polygon_ops.h"
 #include "repair/validate_footprint.h"
 #include "repair/validate_partition.h"
@@ -301,8 +300,6 @@ void revalidate(std::vector<Building>& buildings, Report& report, int& next_id, 
   for (Building& e : extra) buildings.push_back(std::move(e));
 }
 
-CGAL::Bbox_2 box_of(const Footprint& f) { return f.outer_boundary().bbox(); }
-
 Footprint square(const Point& c, double half) {
   Ring r;
   r.push_back(Point(c.x() - half, c.y() - half));
@@ -316,19 +313,7 @@ Footprint square(const Point& c, double half) {
 // the lower building (ties: the higher id). Returns whether anything was cut.
 bool open_corner_contacts(CityModel& model, Report& report, double tol, int& next_id, SnapCounts& n) {
   std::vector<Building>& bs = model.buildings;
-  using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, std::size_t,
-                                                           CGAL::Box_intersection_d::ID_EXPLICIT>;
-  std::vector<Box> boxes;
-  for (std::size_t i = 0; i < bs.size(); ++i) {
-    const auto b = box_of(bs[i].footprint);
-    double lo[2] = {b.xmin() - 1e-6, b.ymin() - 1e-6}, hi[2] = {b.xmax() + 1e-6, b.ymax() + 1e-6};
-    boxes.emplace_back(lo, hi, i);
-  }
-  std::vector<std::pair<std::size_t, std::size_t>> pairs;
-  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& x, const Box& y) {
-    pairs.emplace_back(std::min(x.handle(), y.handle()), std::max(x.handle(), y.handle()));
-  });
-  std::sort(pairs.begin(), pairs.end());
+  const std::vector<std::pair<std::size_t, std::size_t>> pairs = box_pairs(bs, 1e-6);
   std::vector<char> gone(bs.size(), 0);
   std::vector<Building> extra;  // pieces cut off, appended at the end
   bool cut = false;

@@ -1,10 +1,9 @@
 #include "repair/validate_partition.h"
 
-#include <CGAL/box_intersection_d.h>
-
 #include <cmath>
 #include <sstream>
 
+#include "core/box_pairs.h"
 #include "repair/polygon_ops.h"
 
 namespace citymorph::repair {
@@ -144,21 +143,8 @@ PairContact pair_contact(const Footprint& a, const Footprint& b, double near_dis
 }
 
 std::vector<Finding> validate_partition(const CityModel& model, double gap_tolerance) {
-  using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, std::size_t,
-                                                           CGAL::Box_intersection_d::ID_EXPLICIT>;
-  std::vector<Box> boxes;
-  boxes.reserve(model.buildings.size());
-  const double half = gap_tolerance / 2;
-  for (std::size_t i = 0; i < model.buildings.size(); ++i) {
-    const auto b = model.buildings[i].footprint.outer_boundary().bbox();
-    double lo[2] = {b.xmin() - half, b.ymin() - half}, hi[2] = {b.xmax() + half, b.ymax() + half};
-    boxes.emplace_back(Box(lo, hi, i));
-  }
-  std::vector<std::pair<std::size_t, std::size_t>> pairs;
-  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& x, const Box& y) {
-    pairs.emplace_back(std::min(x.handle(), y.handle()), std::max(x.handle(), y.handle()));
-  });
-  std::sort(pairs.begin(), pairs.end());  // the same order of findings every run
+  // Sorted: the same order of findings every run.
+  const std::vector<std::pair<std::size_t, std::size_t>> pairs = box_pairs(model.buildings, gap_tolerance / 2);
 
   std::vector<Finding> findings;
   auto add = [&](Code code, const Building& a, const Building& b, std::optional<Point> where,

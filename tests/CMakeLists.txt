@@ -16,7 +16,8 @@ function(citymorph_test name)
 endfunction()
 
 citymorph_test(test_core core/params_test.cpp core/command_line_test.cpp core/suppress_test.cpp core/report_test.cpp
-               core/extrude_test.cpp core/douglas_peucker_test.cpp)
+               core/extrude_test.cpp core/douglas_peucker_test.cpp
+               core/box_pairs_test.cpp)
 citymorph_test(test_io io/frame_test.cpp io/read_datasets_test.cpp io/bad_input_test.cpp io/footprint_writer_test.cpp
                io/sample_district_test.cpp io/report_json_test.cpp io/cad_writers_test.cpp io/cad_reader_test.cpp io/gmsh_test.cpp)
 target_include_directories(test_io PRIVATE ${OpenCASCADE_INCLUDE_DIR})

@@ -7,7 +7,6 @@
 #include <random>
 
 #include "core/geometry_stats.h"
-#include "raster/clusters.h"
 #include "raster/labels.h"
 #include "repair/validate_footprint.h"
 #include "repair/validate_partition.h"
@@ -109,20 +108,6 @@ TEST(Polygonize, RandomLabelImagesGiveAConformingPartition) {
                   x.code != Code::partition_corner_contact)
           << x.message;
   }
-}
-
-TEST(Clusters, BuildingsWithinReachClusterTransitively) {
-  std::vector<Building> b(4);
-  auto square = [](double x) {
-    Ring r;
-    r.push_back(Point(x, 0)), r.push_back(Point(x + 10, 0)), r.push_back(Point(x + 10, 10)), r.push_back(Point(x, 10));
-    return Footprint(r);
-  };
-  b[0].footprint = square(0), b[1].footprint = square(14), b[2].footprint = square(28), b[3].footprint = square(60);
-  const auto c = reach_clusters(b, 5);  // gaps of 4 m join, 22 m does not
-  ASSERT_EQ(c.size(), 2u);
-  EXPECT_EQ(c[0], (std::vector<std::size_t>{0, 1, 2}));
-  EXPECT_EQ(c[1], (std::vector<std::size_t>{3}));
 }
 
 }  // namespace
