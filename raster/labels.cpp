@@ -148,15 +148,17 @@ OpeningCounts open_labels(cv::Mat& labels, const cv::Mat& element, double crumb_
   for (int r = 0; r < labels.rows; ++r)
     for (int c = 0; c < labels.cols; ++c)
       if (const int b = blocks.at<int>(r, c); b && !has_survivor[b]) ++orphan_counts[b][labels.at<int>(r, c)];
+  std::vector<int> keeper(static_cast<std::size_t>(n_blocks), 0);  // block -> its largest label
   for (const auto& [block, per_label] : orphan_counts) {
-    int best = 0, most = -1;
+    int most = -1;
     for (const auto& [k, n] : per_label)
-      if (n > most) best = k, most = n;
-    for (int r = 0; r < labels.rows; ++r)
-      for (int c = 0; c < labels.cols; ++c)
-        if (blocks.at<int>(r, c) == block && labels.at<int>(r, c) == best) survivors.at<int>(r, c) = best;
+      if (n > most) keeper[block] = k, most = n;
     ++counts.kept_alone;
   }
+  if (!orphan_counts.empty())
+    for (int r = 0; r < labels.rows; ++r)
+      for (int c = 0; c < labels.cols; ++c)
+        if (const int k = keeper[blocks.at<int>(r, c)]; k && labels.at<int>(r, c) == k) survivors.at<int>(r, c) = k;
 
   cv::Mat lost = built & (survivors == 0);
   labels = survivors;

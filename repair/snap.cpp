@@ -276,6 +276,16 @@ void snap_to_edges(Rings& r, double tol, SnapCounts& n) {
 }
 
 // Makes every building valid again after its vertices moved: even-odd repair, split pieces become buildings.
+// Records a building's problem, already dealt with, as a warning: "<cause> (<problem>); <remedy>".
+void warn_fixed(Report& report, const Building& b, const Problem& problem, const std::string& cause,
+                const std::string& remedy) {
+  Finding& w = report.add(problem.code, cause + " (" + problem.message + "); " + remedy);
+  w.severity = Severity::warning;
+  w.sources = b.source_ids();
+  w.buildings = {b.id};
+  w.location = problem.location;
+}
+
 void revalidate(std::vector<Building>& buildings, Report& report, int& next_id, SnapCounts& n) {
   std::vector<Building> extra;
   for (Building& b : buildings) {
@@ -285,12 +295,7 @@ void revalidate(std::vector<Building>& buildings, Report& report, int& next_id, 
     std::vector<Footprint> pieces = repair_even_odd(b.footprint);
     std::erase_if(pieces, [](const Footprint& f) { return !is_valid(validate_footprint(f)); });
     ++n.repaired;
-    Finding& w = report.add(problems.front().code, "noding and rounding made the footprint invalid (" + problems.front().message +
-                                                       "); repaired by the even-odd rule");
-    w.severity = Severity::warning;
-    w.sources = b.source_ids();
-    w.buildings = {b.id};
-    w.location = problems.front().location;
+    warn_fixed(report, b, problems.front(), "noding and rounding made the footprint invalid", "repaired by the even-odd rule");
     if (pieces.empty()) {
       b.footprint = Footprint();  // collapsed: dropped by the caller
       continue;
@@ -438,12 +443,7 @@ void revert_invalid(std::vector<Building>& buildings, const std::vector<Footprin
     if (is_valid(problems)) continue;
     b.footprint = before[i];
     ++n.reverted;
-    Finding& w = report.add(problems.front().code, "snapping would make it invalid (" + problems.front().message +
-                                                       "); its shape before snapping is kept");
-    w.severity = Severity::warning;
-    w.sources = b.source_ids();
-    w.buildings = {b.id};
-    w.location = problems.front().location;
+    warn_fixed(report, b, problems.front(), "snapping would make it invalid", "its shape before snapping is kept");
   }
 }
 
@@ -496,8 +496,6 @@ std::set<int> buildings_in_error(const CityModel& model, double tolerance) {
 }
 
 }  // namespace
-
-bool already_conforming(const CityModel& model, double tolerance) { return buildings_in_error(model, tolerance).empty(); }
 
 void SnapStage::run(CityModel& model, Report& report, StageRecord& record) {
   // Snapping moves vertices that are close but already right (a wall's vertices 1 m apart), so it runs only

@@ -26,9 +26,6 @@ struct SnapCounts {
 
 SnapCounts snap_buildings(CityModel& model, Report& report, double tolerance);
 
-// True when every footprint is valid and the partition has no error at this gap tolerance.
-bool already_conforming(const CityModel& model, double tolerance);
-
 class SnapStage : public Stage {
  public:
   explicit SnapStage(double tolerance) : tolerance_(tolerance) {}
