@@ -1,5 +1,6 @@
 #include "io/cad_reader.h"
 
+#include "io/cad_shape.h"
 #include "io/cad_writers.h"
 
 #include <BRepCheck_Analyzer.hxx>
@@ -27,18 +28,24 @@ bool is_cad_input(const std::string& path) {
   return ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges";
 }
 
-CadCheck check_cad_file(const std::string& path) {
+TopoDS_Shape read_cad_shape(const std::string& path) {
   const std::string ext = lower_extension(path);
   std::unique_ptr<XSControl_Reader> reader;
   if (ext == ".igs" || ext == ".iges")
     reader = std::make_unique<IGESControl_Reader>();
   else
     reader = std::make_unique<STEPControl_Reader>();
-  Interface_Static::SetCVal("xstep.cascade.unit", "M");  // after the reader: its controller resets the statics
+  // OpenCASCADE converts lengths to its session unit; in metres, volumes read back equal area x height only
+  // if the file really declares metres. Set after the reader: its controller resets the statics.
+  Interface_Static::SetCVal("xstep.cascade.unit", "M");
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
   if (reader->ReadFile(path.c_str()) != IFSelect_RetDone) throw std::runtime_error(path + ": OpenCASCADE cannot read it");
   reader->TransferRoots();
-  const TopoDS_Shape shape = reader->OneShape();
+  return reader->OneShape();
+}
+
+CadCheck check_cad_file(const std::string& path) {
+  const TopoDS_Shape shape = read_cad_shape(path);
 
   CadCheck check;
   auto add = [&](Code code, std::size_t solid, std::optional<double> measured, const std::string& what) {

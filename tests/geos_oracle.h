@@ -5,6 +5,7 @@
 #include <ogr_geometry.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -83,16 +84,33 @@ inline OracleCounts geos_check(const CityModel& model, double gap) {
   return n;
 }
 
-// Area of the symmetric difference between the unions of two sets of footprints.
-inline double symmetric_difference_area(const std::vector<const Footprint*>& a, const std::vector<const Footprint*>& b) {
-  auto union_of = [](const std::vector<const Footprint*>& fs) {
+// Area of the symmetric difference between the unions of two sets of polygons, and of the first union.
+struct SymmetricDifference {
+  double area = 0;
+  double first_area = 0;
+};
+
+inline SymmetricDifference symmetric_difference(std::vector<std::unique_ptr<OGRPolygon>> a,
+                                                std::vector<std::unique_ptr<OGRPolygon>> b) {
+  auto union_of = [](std::vector<std::unique_ptr<OGRPolygon>>& ps) {
     OGRMultiPolygon all;
-    for (const Footprint* f : fs) all.addGeometryDirectly(ogr_polygon(*f).release());
+    for (auto& p : ps) all.addGeometryDirectly(p.release());
     return std::unique_ptr<OGRGeometry>(all.UnionCascaded());
   };
   auto ua = union_of(a), ub = union_of(b);
+  if (!ua || !ub) return {NAN, NAN};
   std::unique_ptr<OGRGeometry> both(ua->Intersection(ub.get()));
-  return geometry_area(ua.get()) + geometry_area(ub.get()) - 2 * geometry_area(both.get());
+  const double first = geometry_area(ua.get());
+  return {first + geometry_area(ub.get()) - 2 * geometry_area(both.get()), first};
+}
+
+inline double symmetric_difference_area(const std::vector<const Footprint*>& a, const std::vector<const Footprint*>& b) {
+  auto polygons = [](const std::vector<const Footprint*>& fs) {
+    std::vector<std::unique_ptr<OGRPolygon>> out;
+    for (const Footprint* f : fs) out.push_back(ogr_polygon(*f));
+    return out;
+  };
+  return symmetric_difference(polygons(a), polygons(b)).area;
 }
 
 }  // namespace citymorph::test

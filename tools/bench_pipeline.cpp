@@ -91,17 +91,8 @@ std::vector<std::unique_ptr<OGRPolygon>> read_polygons(const fs::path& path) {
 }
 
 double symmetric_difference_ratio(const fs::path& reference, const fs::path& result) {
-  auto a = read_polygons(reference), b = read_polygons(result);
-  auto union_of = [](std::vector<std::unique_ptr<OGRPolygon>>& ps) {
-    OGRMultiPolygon all;
-    for (auto& p : ps) all.addGeometryDirectly(p.release());
-    return std::unique_ptr<OGRGeometry>(all.UnionCascaded());
-  };
-  auto ua = union_of(a), ub = union_of(b);
-  if (!ua || !ub) return NAN;
-  std::unique_ptr<OGRGeometry> both(ua->Intersection(ub.get()));
-  const double area = citymorph::test::geometry_area(ua.get());
-  return (area + citymorph::test::geometry_area(ub.get()) - 2 * citymorph::test::geometry_area(both.get())) / area;
+  const auto d = citymorph::test::symmetric_difference(read_polygons(reference), read_polygons(result));
+  return d.area / d.first_area;
 }
 
 Result run(const fs::path& data, const fs::path& out, const Dataset& d, const std::string& method,

@@ -5,9 +5,6 @@
 #include <BRepGProp.hxx>
 #include <BRep_Tool.hxx>
 #include <GProp_GProps.hxx>
-#include <Interface_Static.hxx>
-#include <IGESControl_Reader.hxx>
-#include <STEPControl_Reader.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Shape.hxx>
@@ -20,6 +17,7 @@
 #include <iterator>
 
 #include "core/geometry_stats.h"
+#include "io/cad_shape.h"
 #include "core/suppress.h"
 #include "raster/simplify_stage.h"
 #include "io/ogr_reader.h"
@@ -35,23 +33,9 @@ struct ReadBack {
   std::vector<double> volumes;
 };
 
-// OpenCASCADE converts lengths to its session unit: set it to metres, so that volumes read back equal
-// area x height only if the file really declares metres.
-TopoDS_Shape read_cad(const std::string& path) {
-  std::unique_ptr<XSControl_Reader> reader;
-  if (path.ends_with(".igs"))
-    reader = std::make_unique<IGESControl_Reader>();
-  else
-    reader = std::make_unique<STEPControl_Reader>();
-  Interface_Static::SetCVal("xstep.cascade.unit", "M");  // after the reader: its controller resets the statics
-  if (reader->ReadFile(path.c_str()) != IFSelect_RetDone) return TopoDS_Shape();
-  reader->TransferRoots();
-  return reader->OneShape();
-}
-
 ReadBack read_back(const std::string& path) {
   ReadBack r;
-  const TopoDS_Shape shape = read_cad(path);
+  const TopoDS_Shape shape = read_cad_shape(path);
   for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next()) {
     ++r.solids;
     const TopoDS_Solid& solid = TopoDS::Solid(ex.Current());
