@@ -1,6 +1,8 @@
 // The model every stage reads and returns: buildings in a local metric frame.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -13,6 +15,10 @@ struct SourceRef {
   std::string feature;  // "<layer>:<fid>", unique over all inputs
   int part = 0;         // polygon index inside a MultiPolygon, 0 otherwise
 };
+
+// Heights are kept to the millimetre (read and merged ones alike), so two roofs are either level or at least
+// 1 mm apart: no wall is split into a sliver face by a neighbour whose top differs by a rounding error.
+inline double round_height(double metres) { return metres > 0 ? std::max(0.001, std::round(metres * 1000) / 1000) : metres; }
 
 struct Building {
   int id = 0;                      // stable: assigned in reading order

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <set>
+#include <sstream>
+#include <tuple>
 
 namespace citymorph {
 namespace {
@@ -105,6 +108,245 @@ Solid extrude(const Building& building, const WallSplits* splits) {
     }
   }
   return s;
+}
+
+namespace {
+
+using Edge = std::pair<Point, Point>;  // directed
+
+// The clockwise angle at v from the ray towards `back` to the ray towards w, as a half and an order within it.
+int clockwise_half(const Point& v, const Point& back, const Point& w) {
+  switch (CGAL::orientation(v, back, w)) {
+    case CGAL::RIGHT_TURN: return 0;  // (0, pi)
+    case CGAL::LEFT_TURN: return 2;   // (pi, 2 pi)
+    default: return CGAL::angle(back, v, w) == CGAL::OBTUSE ? 1 : 3;  // pi; straight back last
+  }
+}
+
+// Whether a comes before b turning clockwise at v from the way back towards `back`.
+bool clockwise_before(const Point& v, const Point& back, const Point& a, const Point& b) {
+  const int ha = clockwise_half(v, back, a), hb = clockwise_half(v, back, b);
+  if (ha != hb) return ha < hb;
+  return CGAL::orientation(v, a, b) == CGAL::RIGHT_TURN;
+}
+
+// Directed edges with the interior on their left, chained into closed loops. Where parts of the region meet at
+// a vertex, the next edge is the first clockwise from the way back, so each part gets a loop of its own.
+std::vector<std::vector<Point>> boundary_loops(std::vector<Edge> edges, std::string* problem) {
+  std::sort(edges.begin(), edges.end());
+  std::map<Point, std::vector<Point>> out;
+  for (const Edge& e : edges) out[e.first].push_back(e.second);
+  std::set<Edge> used;
+  std::vector<std::vector<Point>> loops;
+  for (const Edge& start : edges) {
+    if (used.count(start)) continue;
+    std::vector<Point> loop;
+    Edge e = start;
+    while (true) {
+      used.insert(e);
+      loop.push_back(e.first);
+      const Point &u = e.first, &v = e.second;
+      const std::vector<Point>& next = out[v];
+      Point best = next.front();
+      for (const Point& w : next)
+        if (clockwise_before(v, u, w, best)) best = w;
+      const Edge chosen{v, best};
+      if (chosen == start) break;
+      if (used.count(chosen)) {
+        if (problem) *problem = "the boundary does not close into loops";
+        break;
+      }
+      e = chosen;
+    }
+    loops.push_back(std::move(loop));
+  }
+  return loops;
+}
+
+// Loops (interior on the left) as faces: each counter-clockwise loop an outer bound, each clockwise one a hole of
+// the smallest outer bound around it.
+std::vector<std::vector<std::vector<Point>>> faces_of(const std::vector<std::vector<Point>>& loops,
+                                                      std::string* problem) {
+  std::vector<std::vector<std::vector<Point>>> faces;
+  std::vector<Ring> outers;
+  std::vector<const std::vector<Point>*> holes;
+  for (const auto& loop : loops) {
+    const bool outer = loop.size() >= 3 && CGAL::is_simple_2(loop.begin(), loop.end(), Kernel()) &&
+                       CGAL::orientation_2(loop.begin(), loop.end(), Kernel()) == CGAL::COUNTERCLOCKWISE;
+    if (outer) {
+      faces.push_back({loop});
+      outers.emplace_back(loop.begin(), loop.end());
+    } else {
+      holes.push_back(&loop);
+    }
+  }
+  for (const auto* hole : holes) {
+    std::optional<std::size_t> home;
+    for (std::size_t f = 0; f < outers.size(); ++f) {
+      auto side = CGAL::ON_BOUNDARY;
+      for (const Point& p : *hole)
+        if ((side = outers[f].bounded_side(p)) != CGAL::ON_BOUNDARY) break;
+      if (side == CGAL::ON_BOUNDED_SIDE && (!home || std::abs(outers[f].area()) < std::abs(outers[*home].area())))
+        home = f;
+    }
+    if (home) {
+      faces[*home].push_back(*hole);
+    } else if (problem) {
+      *problem = "a loop is neither an outer bound nor inside one";
+    }
+  }
+  return faces;
+}
+
+Solid build_group(const CityModel& model, const std::vector<std::size_t>& members, std::string* problem) {
+  Solid s;
+  const Building& first = model.buildings[members.front()];
+  s.building = first.id;
+  s.group = true;
+  s.name = "group_" + std::to_string(first.id);
+  const double base = first.base;
+
+  std::map<Edge, std::size_t> owner;  // directed footprint edge -> member
+  for (std::size_t m = 0; m < members.size(); ++m)
+    for_each_edge(model.buildings[members[m]].footprint, [&](const Point& p, const Point& q) { owner[{p, q}] = m; });
+  auto top_of = [&](std::size_t m) { return model.buildings[members[m]].base + model.buildings[members[m]].height; };
+
+  std::vector<Edge> floor;
+  std::map<double, std::vector<Edge>> roofs;  // roof level -> its boundary edges
+  struct Wall {
+    Point p, q;
+    double lo, hi;
+  };
+  std::vector<Wall> walls;
+  std::map<Point, std::set<double>> column;  // the heights at which each vertex's vertical edges break
+  for (std::size_t m = 0; m < members.size(); ++m) {
+    const double top = top_of(m);
+    for_each_edge(model.buildings[members[m]].footprint, [&](const Point& p, const Point& q) {
+      auto other = owner.find({q, p});
+      const double beyond = other == owner.end() ? base : top_of(other->second);
+      if (other == owner.end()) floor.push_back({p, q});
+      if (beyond != top) roofs[top].push_back({p, q});
+      if (beyond < top) {
+        walls.push_back({p, q, beyond, top});
+        for (const Point* v : {&p, &q}) column[*v].insert({beyond, top});
+      }
+    });
+  }
+
+  std::map<std::tuple<double, double, double>, std::size_t> index;
+  auto vertex = [&](const Point& p, double z) {
+    auto [it, fresh] = index.try_emplace({p.x(), p.y(), z}, s.vertices.size());
+    if (fresh) s.vertices.push_back({p.x(), p.y(), z});
+    return it->second;
+  };
+  auto horizontal = [&](const std::vector<Edge>& edges, double z, bool downwards) {
+    for (const auto& face : faces_of(boundary_loops(edges, problem), problem)) {
+      PlanarFace f{{}, {0, 0, downwards ? -1.0 : 1.0}};
+      for (const auto& loop : face) {
+        std::vector<std::size_t> ids;
+        for (const Point& p : loop) ids.push_back(vertex(p, z));
+        if (downwards) std::reverse(ids.begin(), ids.end());  // seen from below
+        f.loops.push_back(std::move(ids));
+      }
+      s.faces.push_back(std::move(f));
+    }
+  };
+  horizontal(floor, base, true);
+  for (const auto& [z, edges] : roofs) horizontal(edges, z, false);
+  // Each wall as in extrude: a@lo, b@lo, up the b side to b@hi, a@hi, down the a side, taking every break of the
+  // two vertical edges inside its height range.
+  for (const Wall& w : walls) {
+    const double dx = w.q.x() - w.p.x(), dy = w.q.y() - w.p.y(), len = std::hypot(dx, dy);
+    std::vector<std::size_t> loop{vertex(w.p, w.lo), vertex(w.q, w.lo)};
+    const std::set<double>& up = column.at(w.q);
+    for (auto it = up.upper_bound(w.lo); it != up.end() && *it <= w.hi; ++it) loop.push_back(vertex(w.q, *it));
+    const std::set<double>& down = column.at(w.p);
+    for (auto it = std::make_reverse_iterator(down.upper_bound(w.hi)); it != down.rend() && *it > w.lo; ++it)
+      loop.push_back(vertex(w.p, *it));
+    s.faces.push_back(PlanarFace{{std::move(loop)}, {dy / len, -dx / len, 0}});
+  }
+  return s;
+}
+
+std::string where(const std::array<double, 3>& v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << '(' << v[0] << ", " << v[1] << ", " << v[2] << ')';
+  return os.str();
+}
+
+}  // namespace
+
+std::vector<std::vector<std::size_t>> wall_groups(const CityModel& model) {
+  const std::size_t n = model.buildings.size();
+  std::vector<std::size_t> parent(n);
+  for (std::size_t i = 0; i < n; ++i) parent[i] = i;
+  auto find = [&](std::size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  std::map<std::pair<Point, Point>, std::size_t> first_owner;  // undirected edge -> building
+  for (std::size_t i = 0; i < n; ++i)
+    for_each_edge(model.buildings[i].footprint, [&](const Point& p, const Point& q) {
+      auto [it, fresh] = first_owner.try_emplace(undirected(p, q), i);
+      if (!fresh && model.buildings[it->second].base == model.buildings[i].base) {
+        const std::size_t a = find(it->second), b = find(i);
+        parent[std::max(a, b)] = std::min(a, b);
+      }
+    });
+  std::vector<std::vector<std::size_t>> groups;
+  std::map<std::size_t, std::size_t> group_of_root;
+  for (std::size_t i = 0; i < n; ++i) {
+    auto [it, fresh] = group_of_root.try_emplace(find(i), groups.size());
+    if (fresh) groups.emplace_back();
+    groups[it->second].push_back(i);
+  }
+  return groups;
+}
+
+Solid extrude_group(const CityModel& model, const std::vector<std::size_t>& members) {
+  return build_group(model, members, nullptr);
+}
+
+std::optional<std::string> solid_problem(const Solid& solid) {
+  std::map<std::pair<std::size_t, std::size_t>, int> uses;  // directed edge -> faces using it
+  for (const PlanarFace& f : solid.faces) {
+    std::set<std::size_t> on_face;
+    for (const auto& loop : f.loops) {
+      if (loop.size() < 3) return "a face loop has fewer than three vertices";
+      for (std::size_t i = 0; i < loop.size(); ++i) {
+        if (!on_face.insert(loop[i]).second) return "vertex " + where(solid.vertices[loop[i]]) + " twice on one face";
+        ++uses[{loop[i], loop[(i + 1) % loop.size()]}];
+      }
+    }
+  }
+  for (const auto& [edge, n] : uses) {
+    auto back = uses.find({edge.second, edge.first});
+    if (n != 1 || back == uses.end() || back->second != 1)
+      return "the edge from " + where(solid.vertices[edge.first]) + " to " + where(solid.vertices[edge.second]) +
+             " is not shared by exactly two faces";
+  }
+  return std::nullopt;
+}
+
+std::vector<SolidUnit> plan_solids(const CityModel& model, bool grouped, std::vector<SplitGroup>* split) {
+  std::vector<SolidUnit> plan;
+  if (!grouped) {
+    for (std::size_t i = 0; i < model.buildings.size(); ++i) plan.push_back({{i}, false});
+    return plan;
+  }
+  for (auto& members : wall_groups(model)) {
+    if (members.size() == 1) {
+      plan.push_back({std::move(members), false});
+      continue;
+    }
+    std::string problem;
+    const Solid solid = build_group(model, members, &problem);
+    if (problem.empty()) problem = solid_problem(solid).value_or("");
+    if (!problem.empty() && split) split->push_back({members, problem});
+    plan.push_back({std::move(members), problem.empty()});
+  }
+  return plan;
 }
 
 std::vector<SolidEdge> solid_edges(const Solid& solid) {

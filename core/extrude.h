@@ -3,6 +3,7 @@
 
 #include <array>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -19,8 +20,9 @@ struct PlanarFace {
 // A closed shell of planar faces. Loops run counter-clockwise seen from outside, so every edge is used
 // once in each direction by the two faces that share it.
 struct Solid {
-  int building = 0;
-  std::string name;                             // "building_<id>"
+  int building = 0;                             // the building's id; of a group, its first building's
+  bool group = false;                           // one solid of several buildings (--solids group)
+  std::string name;                             // "building_<id>", "group_<id>"
   std::vector<std::array<double, 3>> vertices;  // local metric coordinates
   std::vector<PlanarFace> faces;                // bottom, top, then the walls
 };
@@ -39,6 +41,44 @@ class WallSplits {
 };
 
 Solid extrude(const Building& building, const WallSplits* splits = nullptr);
+
+// --solids group: buildings that share wall edges (and stand on the same base) become one solid. Its floor is
+// their union, each roof level one face per connected part, and the walls between them only where the
+// heights differ (the step from the lower roof up to the taller one).
+struct SolidUnit {
+  std::vector<std::size_t> buildings;  // indices into the model's buildings, ascending
+  bool grouped = false;                // one solid of them all; otherwise one solid per building
+};
+
+// Groups of buildings connected by shared edges with the same base, in the order of their first building.
+std::vector<std::vector<std::size_t>> wall_groups(const CityModel& model);
+
+// The solid of a group (two or more buildings). Not checked: see solid_problem.
+Solid extrude_group(const CityModel& model, const std::vector<std::size_t>& members);
+
+// Why the faces are not one closed 2-manifold shell (an edge not used once in each direction, a vertex twice
+// on one face, a loop of fewer than three vertices); nullopt when they are.
+std::optional<std::string> solid_problem(const Solid& solid);
+
+// One unit per building, or (grouped) one per wall group; a group whose solid has a problem (taller buildings
+// meeting only along a vertical edge over lower ones) stays one solid per building, its problem in `split`.
+struct SplitGroup {
+  std::vector<std::size_t> buildings;
+  std::string problem;
+};
+std::vector<SolidUnit> plan_solids(const CityModel& model, bool grouped, std::vector<SplitGroup>* split = nullptr);
+
+// Calls fn with every solid of the plan, in order (building units extruded with the wall splits).
+template <typename F>
+void for_each_solid(const CityModel& model, const std::vector<SolidUnit>& plan, const WallSplits* splits, F fn) {
+  for (const SolidUnit& unit : plan) {
+    if (unit.grouped) {
+      fn(extrude_group(model, unit.buildings));
+    } else {
+      for (std::size_t i : unit.buildings) fn(extrude(model.buildings[i], splits));
+    }
+  }
+}
 
 // Faces and shared edges of a solid, for writers that need each edge once.
 struct SolidEdge {

@@ -32,6 +32,8 @@ constexpr std::array kCodes = {
     CodeInfo{Code::solid_non_manifold_edge, "solid_non_manifold_edge", error,
              "an edge is not shared by exactly two faces of the solid"},
     CodeInfo{Code::solid_inside_out, "solid_inside_out", error, "the solid's faces are oriented inwards"},
+    CodeInfo{Code::solid_group_split, "solid_group_split", warning,
+             "buildings sharing walls cannot be one manifold solid (--solids group); written one solid per building"},
     CodeInfo{Code::input_unreadable, "input_unreadable", error, "file, layer or feature cannot be read"},
     CodeInfo{Code::input_unsupported_geometry, "input_unsupported_geometry", error,
              "feature geometry is not a polygon or multipolygon"},

@@ -32,6 +32,7 @@ enum class Code : int {
   solid_not_closed = 402,        // a shell of the solid is open
   solid_non_manifold_edge = 403,  // an edge not shared by exactly two faces of the solid
   solid_inside_out = 404,        // the solid's volume is negative: faces oriented inwards
+  solid_group_split = 405,       // --solids group: a group cannot be one manifold solid; one per building
   // 9xx input
   input_unreadable = 901,        // file or layer cannot be opened or read
   input_unsupported_geometry = 902,

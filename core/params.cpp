@@ -63,6 +63,10 @@ const std::array kSpecs = {
     ParamSpec{"walls", "", "export", "",
               "conforming: split a wall at a lower neighbour's top so solids meet face to face; plain: one face per wall",
               &Params::walls},
+    ParamSpec{"solids", "", "export", "",
+              "building: one solid per building; group: one per group of buildings sharing walls (stepped roofs, "
+              "no walls inside)",
+              &Params::solids},
 };
 
 std::string format_number(double v) {

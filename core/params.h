@@ -42,6 +42,7 @@ struct Params {
   // export
   std::string step_schema = "ap214";
   std::string walls = "conforming";
+  std::string solids = "building";
 };
 
 struct ParamSpec {

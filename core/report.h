@@ -64,6 +64,12 @@ struct StageRecord {
   std::vector<std::map<std::string, double>> parts;  // the same per part of the work (simplify: per cluster)
 };
 
+// A solid written for several buildings (--solids group).
+struct SolidRecord {
+  std::string name;
+  std::vector<int> buildings;
+};
+
 class Report {
  public:
   Params params;
@@ -71,6 +77,7 @@ class Report {
   Frame frame;
   std::vector<StageRecord> stages;
   std::vector<Finding> findings;
+  std::vector<SolidRecord> solids;
 
   SourceRecord& add_source(std::string id, std::string file, long long fid);
   SourceRecord& source(const std::string& id);

@@ -75,7 +75,7 @@ class StepWriter {
 
   void header(const std::string& name) {
     const bool ap214 = schema_ == StepSchema::ap214;
-    out_ << "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION(('citymorph buildings, one solid per building'),'2;1');\n"
+    out_ << "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION(('citymorph buildings as manifold solid B-reps'),'2;1');\n"
          << "FILE_NAME('" << name << "','2000-01-01T00:00:00',(''),(''),'citymorph','citymorph','');\n"
          << "FILE_SCHEMA(('" << (ap214 ? "AUTOMOTIVE_DESIGN { 1 0 10303 214 1 1 1 1 }" : "CONFIG_CONTROL_DESIGN")
          << "'));\nENDSEC;\nDATA;\n";
@@ -248,13 +248,13 @@ class IgesWriter {
     add(shell_de);
     add(1);
     add(0);
-    entity(186, 0, /*independent=*/true, "BUILDING", s.building);
+    entity(186, 0, /*independent=*/true, s.group ? "GROUP" : "BUILDING", s.building);
   }
 
   // Ends the counting pass: writes the start, global and directory sections. The solids then go through
   // solid() again, in the same order, for the parameter data.
   void start_parameters(const std::string& name, double max_coordinate) {
-    std::vector<std::string> start{"citymorph: one manifold solid B-rep (entity 186) per building; metres"};
+    std::vector<std::string> start{"citymorph: buildings as manifold solid B-reps (entity 186); metres"};
     for (const std::string& line : start) record(line, 'S', ++s_);
     auto hollerith = [](const std::string& t) { return std::to_string(t.size()) + "H" + t; };
     const std::vector<std::string> global = {
@@ -404,25 +404,35 @@ struct Mesh {
   std::vector<std::array<std::size_t, 3>> triangles;  // counter-clockwise seen from outside
 };
 
-Mesh mesh_of(const Building& b, const WallSplits* splits) {
-  const Solid s = extrude(b, splits);
+Mesh mesh_of(const Solid& s) {
   Mesh m{s.vertices, {}};
-  std::map<std::pair<double, double>, std::size_t> bottom_index, top_index;
-  for (std::size_t i = 0; i < s.vertices.size(); ++i)
-    (s.vertices[i][2] == b.base ? bottom_index : top_index)[{s.vertices[i][0], s.vertices[i][1]}] = i;
-  for (const auto& t : triangulate(b.footprint)) {
-    std::array<std::size_t, 3> up, down;
-    for (int k = 0; k < 3; ++k) {
-      up[k] = top_index.at({t[k].x(), t[k].y()});
-      down[2 - k] = bottom_index.at({t[k].x(), t[k].y()});
+  for (const PlanarFace& face : s.faces) {
+    if (face.normal[2] == 0) continue;
+    // A floor or roof: its loops as a footprint seen from above (a floor's run the other way), triangulated.
+    const bool downwards = face.normal[2] < 0;
+    std::map<std::pair<double, double>, std::size_t> index;
+    std::vector<Ring> rings;
+    for (const auto& loop : face.loops) {
+      Ring ring;
+      for (std::size_t v : loop) {
+        ring.push_back(Point(m.vertices[v][0], m.vertices[v][1]));
+        index[{m.vertices[v][0], m.vertices[v][1]}] = v;
+      }
+      if (downwards) ring.reverse_orientation();
+      rings.push_back(std::move(ring));
     }
-    m.triangles.push_back(up);
-    m.triangles.push_back(down);
+    const Footprint footprint(rings.front(), rings.begin() + 1, rings.end());
+    for (const auto& t : triangulate(footprint)) {
+      std::array<std::size_t, 3> tri;
+      for (int k = 0; k < 3; ++k) tri[downwards ? 2 - k : k] = index.at({t[k].x(), t[k].y()});
+      m.triangles.push_back(tri);
+    }
   }
   // Walls: the loop is a@lo, b@lo, up the b side to b@hi, a@hi, down the a side. Triangulate as a ladder
   // between the two sides, so split vertical edges stay shared with the neighbouring walls.
-  for (std::size_t f = 2; f < s.faces.size(); ++f) {
-    const auto& q = s.faces[f].loops[0];
+  for (const PlanarFace& face : s.faces) {
+    if (face.normal[2] != 0) continue;
+    const auto& q = face.loops[0];
     const double xa = m.vertices[q[0]][0], ya = m.vertices[q[0]][1];
     std::vector<std::size_t> right, left{q[0]};
     std::size_t k = 1;
@@ -444,10 +454,11 @@ Mesh mesh_of(const Building& b, const WallSplits* splits) {
   return m;
 }
 
-void write_stl(std::ostream& out, const CityModel& model, const WallSplits* splits) {
-  for (const Building& b : model.buildings) {
-    const Mesh m = mesh_of(b, splits);
-    out << "solid building_" << b.id << '\n';
+void write_stl(std::ostream& out, const CityModel& model, const std::vector<SolidUnit>& plan,
+               const WallSplits* splits) {
+  for_each_solid(model, plan, splits, [&](const Solid& s) {
+    const Mesh m = mesh_of(s);
+    out << "solid " << s.name << '\n';
     for (const auto& t : m.triangles) {
       const auto &p = m.vertices[t[0]], &q = m.vertices[t[1]], &r = m.vertices[t[2]];
       const double ux = q[0] - p[0], uy = q[1] - p[1], uz = q[2] - p[2];
@@ -460,20 +471,21 @@ void write_stl(std::ostream& out, const CityModel& model, const WallSplits* spli
         out << "   vertex " << real((*v)[0]) << ' ' << real((*v)[1]) << ' ' << real((*v)[2]) << '\n';
       out << "  endloop\n endfacet\n";
     }
-    out << "endsolid building_" << b.id << '\n';
-  }
+    out << "endsolid " << s.name << '\n';
+  });
 }
 
-void write_obj(std::ostream& out, const CityModel& model, const WallSplits* splits) {
-  out << "# citymorph: one object per building, metres, local frame\n";
+void write_obj(std::ostream& out, const CityModel& model, const std::vector<SolidUnit>& plan,
+               const WallSplits* splits) {
+  out << "# citymorph: one object per solid, metres, local frame\n";
   std::size_t offset = 1;
-  for (const Building& b : model.buildings) {
-    const Mesh m = mesh_of(b, splits);
-    out << "o building_" << b.id << '\n';
+  for_each_solid(model, plan, splits, [&](const Solid& s) {
+    const Mesh m = mesh_of(s);
+    out << "o " << s.name << '\n';
     for (const auto& v : m.vertices) out << "v " << real(v[0]) << ' ' << real(v[1]) << ' ' << real(v[2]) << '\n';
     for (const auto& t : m.triangles) out << "f " << t[0] + offset << ' ' << t[1] + offset << ' ' << t[2] + offset << '\n';
     offset += m.vertices.size();
-  }
+  });
 }
 
 }  // namespace
@@ -483,7 +495,8 @@ bool is_cad_output(const std::string& path) {
   return ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges" || ext == ".stl" || ext == ".obj";
 }
 
-void write_cad(const CityModel& model, const std::string& path, StepSchema schema, Walls walls) {
+void write_cad(const CityModel& model, const std::vector<SolidUnit>& plan, const std::string& path,
+               StepSchema schema, Walls walls) {
   const std::string ext = lower_extension(path);
   std::optional<WallSplits> split_walls;
   if (walls == Walls::conforming) split_walls.emplace(model);
@@ -492,28 +505,31 @@ void write_cad(const CityModel& model, const std::string& path, StepSchema schem
   if (ext == ".step" || ext == ".stp") {
     StepWriter w(out.stream(), schema);
     w.header(std::filesystem::path(path).stem().string());
-    for (const Building& b : model.buildings) w.solid(extrude(b, splits));
+    for_each_solid(model, plan, splits, [&](const Solid& s) { w.solid(s); });
     w.footer();
   } else if (ext == ".igs" || ext == ".iges") {
     IgesWriter w(out.stream());
     double max_coordinate = 0;
-    for (const Building& b : model.buildings) {
-      const Solid s = extrude(b, splits);
+    for_each_solid(model, plan, splits, [&](const Solid& s) {
       for (const auto& v : s.vertices)
         for (double c : v) max_coordinate = std::max(max_coordinate, std::abs(c));
       w.solid(s);
-    }
+    });
     w.start_parameters(std::filesystem::path(path).stem().string(), max_coordinate);
-    for (const Building& b : model.buildings) w.solid(extrude(b, splits));
+    for_each_solid(model, plan, splits, [&](const Solid& s) { w.solid(s); });
     w.finish();
   } else if (ext == ".stl") {
-    write_stl(out.stream(), model, splits);
+    write_stl(out.stream(), model, plan, splits);
   } else if (ext == ".obj") {
-    write_obj(out.stream(), model, splits);
+    write_obj(out.stream(), model, plan, splits);
   } else {
     throw std::runtime_error(path + ": unknown CAD format");
   }
   out.close();
+}
+
+void write_cad(const CityModel& model, const std::string& path, StepSchema schema, Walls walls) {
+  write_cad(model, plan_solids(model, false), path, schema, walls);
 }
 
 }  // namespace citymorph::io

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/city_model.h"
+#include "core/extrude.h"
 
 namespace citymorph::io {
 
@@ -21,7 +22,11 @@ bool is_cad_output(const std::string& path);
 // The file's extension in lower case, with its dot (".igs").
 std::string lower_extension(const std::string& path);
 
-// Writes the model by extension; throws std::runtime_error naming the file on failure.
+// Writes the model's solids by extension, one per unit of the plan (core/extrude.h: plan_solids); throws
+// std::runtime_error naming the file on failure.
+void write_cad(const CityModel& model, const std::vector<SolidUnit>& plan, const std::string& path,
+               StepSchema schema = StepSchema::ap214, Walls walls = Walls::conforming);
+// One solid per building.
 void write_cad(const CityModel& model, const std::string& path, StepSchema schema = StepSchema::ap214,
                Walls walls = Walls::conforming);
 

@@ -453,7 +453,7 @@ CityModel read_footprints(const std::vector<std::string>& paths, const Params& p
         std::vector<Ring> holes;
         for (std::size_t h = 1; h < rings.size(); ++h) holes.push_back(to_ring(rings[h], tf, false));
         b.footprint = Footprint(std::move(outer), holes.begin(), holes.end());
-        b.height = f.height;
+        b.height = round_height(f.height);
         PartFate& fate = report.fate(b.sources.front());
         fate.kind = FateKind::kept;
         fate.building = b.id;

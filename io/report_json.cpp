@@ -126,6 +126,11 @@ std::string report_json(const Report& report, const RunInfo& run) {
   Json findings = Json::array();
   for (const Finding& f : report.findings) findings.push_back(finding_json(f));
   j["findings"] = findings;
+  if (!report.solids.empty()) {
+    Json solids = Json::array();
+    for (const SolidRecord& s : report.solids) solids.push_back({{"name", s.name}, {"buildings", s.buildings}});
+    j["solids"] = solids;
+  }
   Json sources = Json::array();
   for (const SourceRecord& s : report.sources()) sources.push_back(source_json(s));
   j["sources"] = sources;

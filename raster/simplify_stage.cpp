@@ -105,7 +105,7 @@ void SimplifyStage::run(CityModel& model, Report& report, StageRecord& record) {
       const Building& rep = member(group.representative);
       Building b;
       b.id = rep.id;
-      b.height = group.height;
+      b.height = round_height(group.height);
       b.base = rep.base;
       for (int m : group.members) b.sources.insert(b.sources.end(), member(m).sources.begin(), member(m).sources.end());
       group_id[g] = b.id;

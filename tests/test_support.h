@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <random>
 #include <filesystem>
 #include <string>
 
@@ -14,6 +16,14 @@ inline std::string shared_data(const std::string& relative) {
   const std::string path = std::string(CITYMORPH_SHARED_DATA) + "/" + relative;
   if (!std::filesystem::exists(path)) ADD_FAILURE() << "missing shared dataset " << path;
   return path;
+}
+
+// The seed of a randomized test: CITYMORPH_SEED when set (to replay a failure), else a fresh one; printed.
+inline unsigned random_seed() {
+  const char* replay = std::getenv("CITYMORPH_SEED");
+  const unsigned seed = replay ? static_cast<unsigned>(std::stoul(replay)) : std::random_device{}();
+  std::printf("seed %u (replay: CITYMORPH_SEED=%u)\n", seed, seed);
+  return seed;
 }
 
 // A fresh, empty folder for one test's files.

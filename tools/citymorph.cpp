@@ -142,6 +142,34 @@ int validate(const CommandLine& cl, const Params& params, Report& report) {
   return errors ? exit_invalid : exit_ok;
 }
 
+// The solids to write: one per building, or (--solids group) one per group sharing walls. A group that cannot be
+// one manifold solid is written per building, with a warning naming its buildings and the reason.
+std::vector<SolidUnit> plan_solids(const CityModel& model, const Params& params, Report& report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<SplitGroup> split;
+  std::vector<SolidUnit> plan = citymorph::plan_solids(model, params.solids == "group", &split);
+  StageRecord record{"solids", 0, model_stats(model), {}};
+  double solids = 0, grouped = 0, in_groups = 0;
+  for (const SolidUnit& unit : plan) {
+    solids += unit.grouped ? 1 : unit.buildings.size();
+    if (!unit.grouped) continue;
+    ++grouped;
+    in_groups += unit.buildings.size();
+    SolidRecord solid{"group_" + std::to_string(model.buildings[unit.buildings.front()].id), {}};
+    for (std::size_t i : unit.buildings) solid.buildings.push_back(model.buildings[i].id);
+    report.solids.push_back(std::move(solid));
+  }
+  for (const SplitGroup& g : split) {
+    Finding& f = report.add(Code::solid_group_split, "written one solid per building: " + g.problem);
+    for (std::size_t i : g.buildings) f.buildings.push_back(model.buildings[i].id);
+  }
+  record.counts = {{"solids", solids}, {"group_solids", grouped}, {"buildings_in_groups", in_groups},
+                   {"groups_split", static_cast<double>(split.size())}};
+  record.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report.stages.push_back(record);
+  return plan;
+}
+
 int convert(const CommandLine& cl, const Params& params, Report& report) {
   const auto start = std::chrono::steady_clock::now();
   if (cl.outputs.empty()) throw ParamError("convert needs at least one -o OUT");
@@ -152,6 +180,8 @@ int convert(const CommandLine& cl, const Params& params, Report& report) {
     throw ParamError("--step-schema: '" + params.step_schema + "' is not ap214 or ap203");
   if (params.walls != "conforming" && params.walls != "plain")
     throw ParamError("--walls: '" + params.walls + "' is not conforming or plain");
+  if (params.solids != "building" && params.solids != "group")
+    throw ParamError("--solids: '" + params.solids + "' is not building or group");
   if (params.simplify != "raster" && params.simplify != "dp" && params.simplify != "none")
     throw ParamError("--simplify: '" + params.simplify + "' is not raster, dp or none");
 
@@ -181,6 +211,9 @@ int convert(const CommandLine& cl, const Params& params, Report& report) {
   // Footprints are always written (to inspect in a GIS); solids only from a clean model, unless --force.
   const double remaining = report.stages.back().counts["errors"];
   std::vector<std::string> written;
+  std::vector<SolidUnit> plan;
+  const std::size_t solids_stage = report.stages.size();
+  if (std::any_of(cl.outputs.begin(), cl.outputs.end(), io::is_cad_output)) plan = plan_solids(model, params, report);
   for (const std::string& out : cl.outputs) {
     if (io::is_cad_output(out)) {
       if (remaining > 0 && !cl.force) {
@@ -188,7 +221,7 @@ int convert(const CommandLine& cl, const Params& params, Report& report) {
         continue;
       }
       const auto t0 = std::chrono::steady_clock::now();
-      io::write_cad(model, out, params.step_schema == "ap203" ? io::StepSchema::ap203 : io::StepSchema::ap214,
+      io::write_cad(model, plan, out, params.step_schema == "ap203" ? io::StepSchema::ap203 : io::StepSchema::ap214,
                     params.walls == "plain" ? io::Walls::plain : io::Walls::conforming);
       StageRecord w{"write " + out, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
                     model_stats(model), {}};
@@ -198,7 +231,11 @@ int convert(const CommandLine& cl, const Params& params, Report& report) {
       io::write_footprints(model, out);
     }
     written.push_back(out);
-    std::printf("wrote %s (%zu buildings)\n", out.c_str(), model.buildings.size());
+    if (io::is_cad_output(out) && params.solids == "group")
+      std::printf("wrote %s (%zu buildings, %.0f solids)\n", out.c_str(), model.buildings.size(),
+                  report.stages[solids_stage].counts["solids"]);
+    else
+      std::printf("wrote %s (%zu buildings)\n", out.c_str(), model.buildings.size());
   }
   write_report_if_asked(cl, report, {"convert", written, 0}, start);
   if (!cl.report_path.empty()) std::printf("wrote %s\n", cl.report_path.c_str());

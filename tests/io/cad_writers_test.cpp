@@ -181,5 +181,35 @@ TEST(CadWriters, NycOsmFullPipelineReadsBackAndShrinksTheIges) {
   EXPECT_LT(size, raw_size);
 }
 
+// --solids group: one solid per group of buildings sharing walls, each holding exactly its buildings' prisms.
+TEST(CadWriters, NycOsmWallGroupsReadBackAsOneValidSolidEach) {
+  const CityModel m = nyc_pipeline("raster");
+  std::vector<SplitGroup> split;
+  const std::vector<SolidUnit> plan = plan_solids(m, true, &split);
+  std::vector<double> expected;  // per solid, in the order written
+  std::size_t grouped = 0;
+  for (const SolidUnit& unit : plan) {
+    double v = 0;
+    for (std::size_t i : unit.buildings) {
+      const double prism = footprint_area(m.buildings[i].footprint) * m.buildings[i].height;
+      if (unit.grouped) v += prism; else expected.push_back(prism);
+    }
+    if (unit.grouped) expected.push_back(v), ++grouped;
+  }
+  ASSERT_GT(grouped, 0u);
+  const auto dir = test::scratch_dir();
+  for (const char* name : {"nyc.igs", "nyc.step"}) {
+    const std::string path = (dir / name).string();
+    write_cad(m, plan, path);
+    const ReadBack r = read_back(path);
+    ASSERT_EQ(r.solids, static_cast<int>(expected.size())) << path;
+    EXPECT_EQ(r.invalid, 0) << path;
+    EXPECT_EQ(r.open_shells, 0) << path;
+    for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(r.volumes[i], expected[i], 1e-6 * expected[i]) << path;
+  }
+  std::printf("nyc-osm: %zu buildings as %zu solids (%zu wall groups, %zu groups written per building)\n",
+              m.buildings.size(), expected.size(), grouped, split.size());
+}
+
 }  // namespace
 }  // namespace citymorph::io

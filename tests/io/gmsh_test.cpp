@@ -24,11 +24,33 @@ std::string run(const std::string& cmd) {
   return out;
 }
 
-TEST(Gmsh, FragmentsAndMeshesTheSampleWithoutOverlapsOrErrors) {
+// gmsh on one written file: BooleanFragments of all its volumes, then a 3D mesh (mesh3d) or none.
+struct Fragments {
+  std::size_t before = 0, after = 0, surfaces = 0;
+  std::string output;
+};
+Fragments fragment(const std::filesystem::path& dir, const std::string& name, bool mesh3d) {
+  std::ofstream(dir / "frag.geo") << "SetFactory(\"OpenCASCADE\");\nMerge \"" << name << "\";\nv() = Volume{:};\n"
+                                  << "BooleanFragments{ Volume{:}; Delete; }{}\nw() = Volume{:};\ns() = Surface{:};\n"
+                                  << "Printf(\"volumes before %g after %g surfaces %g\", #v(), #w(), #s());\n";
+  Fragments f;
+  f.output = run("cd " + dir.string() + (mesh3d ? " && gmsh -3 frag.geo -o mesh.msh" : " && gmsh -0 frag.geo"));
+  std::smatch match;
+  if (std::regex_search(f.output, match, std::regex("volumes before (\\d+) after (\\d+) surfaces (\\d+)")))
+    f.before = std::stoul(match[1]), f.after = std::stoul(match[2]), f.surfaces = std::stoul(match[3]);
+  return f;
+}
+
+CityModel repaired_sample() {
   Report report;
   CityModel m = read_footprints({CITYMORPH_SAMPLE}, report.params, report);
   repair::sanitize(m, report);
   repair::snap_buildings(m, report, 1.5);
+  return m;
+}
+
+TEST(Gmsh, FragmentsAndMeshesTheSampleWithoutOverlapsOrErrors) {
+  const CityModel m = repaired_sample();
   // Expected: every face of every solid, less one for each wall two solids share.
   const WallSplits splits(m);
   std::size_t faces = 0;
@@ -49,19 +71,36 @@ TEST(Gmsh, FragmentsAndMeshesTheSampleWithoutOverlapsOrErrors) {
   for (const char* name : {"city.step", "city.igs"}) {
     SCOPED_TRACE(name);
     write_cad(m, (dir / name).string());
-    std::ofstream(dir / "frag.geo") << "SetFactory(\"OpenCASCADE\");\nMerge \"" << name << "\";\nv() = Volume{:};\n"
-                                    << "BooleanFragments{ Volume{:}; Delete; }{}\nw() = Volume{:};\ns() = Surface{:};\n"
-                                    << "Printf(\"volumes before %g after %g surfaces %g\", #v(), #w(), #s());\n";
-    const std::string out = run("cd " + dir.string() + " && gmsh -3 frag.geo -o mesh.msh");
-    std::smatch match;
-    ASSERT_TRUE(std::regex_search(out, match, std::regex("volumes before (\\d+) after (\\d+) surfaces (\\d+)"))) << out;
-    EXPECT_EQ(std::stoul(match[1]), m.buildings.size());
-    EXPECT_EQ(std::stoul(match[2]), m.buildings.size());  // fragments added no volume: no overlaps
-    EXPECT_EQ(std::stoul(match[3]), faces - shared);      // each shared wall is one face
-    EXPECT_EQ(out.find("Error"), std::string::npos) << out.substr(0, 2000);
-    EXPECT_NE(out.find("Done meshing 3D"), std::string::npos);
+    const Fragments f = fragment(dir, name, true);
+    EXPECT_EQ(f.before, m.buildings.size()) << f.output;
+    EXPECT_EQ(f.after, m.buildings.size());  // fragments added no volume: no overlaps
+    EXPECT_EQ(f.surfaces, faces - shared);   // each shared wall is one face
+    EXPECT_EQ(f.output.find("Error"), std::string::npos) << f.output.substr(0, 2000);
+    EXPECT_NE(f.output.find("Done meshing 3D"), std::string::npos);
     std::printf("%s: %zu solids, %zu faces, %zu shared walls, gmsh fragments and meshes them\n", name,
                 m.buildings.size(), faces, shared);
+  }
+}
+
+// --solids group on the sample: each terrace one solid, no face shared between solids, and gmsh meshes them.
+TEST(Gmsh, MeshesTheSampleAsOneSolidPerTerrace) {
+  const CityModel m = repaired_sample();
+  const std::vector<SolidUnit> plan = plan_solids(m, true);
+  std::size_t solids = 0, faces = 0;
+  for_each_solid(m, plan, nullptr, [&](const Solid& s) { ++solids, faces += s.faces.size(); });
+  ASSERT_LT(solids, m.buildings.size());  // the terraces became one solid each
+  const auto dir = test::scratch_dir();
+  for (const char* name : {"city.step", "city.igs"}) {
+    SCOPED_TRACE(name);
+    write_cad(m, plan, (dir / name).string());
+    const Fragments f = fragment(dir, name, true);
+    EXPECT_EQ(f.before, solids) << f.output;
+    EXPECT_EQ(f.after, solids);
+    EXPECT_EQ(f.surfaces, faces);  // no face shared between two solids
+    EXPECT_EQ(f.output.find("Error"), std::string::npos) << f.output.substr(0, 2000);
+    EXPECT_NE(f.output.find("Done meshing 3D"), std::string::npos);
+    std::printf("%s: %zu buildings as %zu solids, %zu faces, gmsh fragments and meshes them\n", name,
+                m.buildings.size(), solids, faces);
   }
 }
 
@@ -82,17 +121,20 @@ TEST(Gmsh, FragmentsTheSimplifiedNycOsmWithoutOverlaps) {
   StageRecord record;
   raster::SimplifyStage(raster::raster_options(p)).run(m, report, record);
   const auto dir = test::scratch_dir();
-  write_cad(m, (dir / "nyc.step").string());
-  std::ofstream(dir / "frag.geo") << "SetFactory(\"OpenCASCADE\");\nMerge \"nyc.step\";\nv() = Volume{:};\n"
-                                  << "BooleanFragments{ Volume{:}; Delete; }{}\nw() = Volume{:};\n"
-                                  << "Printf(\"volumes before %g after %g\", #v(), #w());\n";
-  const std::string out = run("cd " + dir.string() + " && gmsh -0 frag.geo");
-  std::smatch match;
-  ASSERT_TRUE(std::regex_search(out, match, std::regex("volumes before (\\d+) after (\\d+)"))) << out;
-  EXPECT_EQ(std::stoul(match[1]), m.buildings.size());
-  EXPECT_EQ(std::stoul(match[2]), m.buildings.size());
-  EXPECT_EQ(out.find("Error"), std::string::npos) << out.substr(0, 2000);
-  std::printf("nyc-osm STEP: %zu solids, gmsh fragments keep %s volumes\n", m.buildings.size(), match[2].str().c_str());
+  for (bool grouped : {false, true}) {
+    SCOPED_TRACE(grouped ? "--solids group" : "--solids building");
+    const std::vector<SolidUnit> plan = plan_solids(m, grouped);
+    std::size_t solids = 0;
+    for_each_solid(m, plan, nullptr, [&](const Solid&) { ++solids; });
+    if (grouped) EXPECT_LT(solids, m.buildings.size());
+    write_cad(m, plan, (dir / "nyc.step").string());
+    const Fragments f = fragment(dir, "nyc.step", false);
+    EXPECT_EQ(f.before, solids) << f.output;
+    EXPECT_EQ(f.after, solids);
+    EXPECT_EQ(f.output.find("Error"), std::string::npos) << f.output.substr(0, 2000);
+    std::printf("nyc-osm STEP, %s: %zu solids, gmsh fragments keep %zu volumes\n",
+                grouped ? "one per wall group" : "one per building", solids, f.after);
+  }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "core/geometry_stats.h"
+#include "tests/test_support.h"
 #include "raster/labels.h"
 #include "repair/validate_footprint.h"
 #include "repair/validate_partition.h"
@@ -77,9 +78,7 @@ TEST(Labels, CornerOnlyContactsAreResolved) {
 // every polygon valid, no overlaps, T-joints or corner-only contacts. Replay a failure with the printed seed:
 // CITYMORPH_SEED=<seed> test_raster --gtest_filter=Polygonize.Random*
 TEST(Polygonize, RandomLabelImagesGiveAConformingPartition) {
-  const char* replay = std::getenv("CITYMORPH_SEED");
-  const unsigned seed = replay ? static_cast<unsigned>(std::stoul(replay)) : std::random_device{}();
-  std::printf("random label images: seed %u\n", seed);
+  const unsigned seed = test::random_seed();
   std::mt19937 rng(seed);
   for (int trial = 0; trial < 40; ++trial) {
     SCOPED_TRACE("seed " + std::to_string(seed) + " trial " + std::to_string(trial));

@@ -8,6 +8,7 @@
 #include "repair/validate_model.h"
 #include "repair/validate_partition.h"
 #include "tests/repair/repair_fixtures.h"
+#include "tests/test_support.h"
 
 namespace citymorph::repair {
 namespace {
@@ -79,10 +80,8 @@ TEST(Snap, CornerOnlyContactIsOpened) {
 
 // Perturbed rows of touching rectangles, replayable from the printed seed.
 TEST(Snap, RandomPerturbedTerracesRepairClean) {
-  const unsigned seed = std::random_device{}();
-  std::printf("seed %u (replay: CITYMORPH_SEED=%u)\n", seed, seed);
-  const char* forced = std::getenv("CITYMORPH_SEED");
-  std::mt19937 rng(forced ? static_cast<unsigned>(std::stoul(forced)) : seed);
+  const unsigned seed = citymorph::test::random_seed();
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> misfit(-0.4, 0.4), height(6, 30);
   int clean = 0;
   const int trials = 20;

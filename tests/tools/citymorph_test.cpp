@@ -190,6 +190,37 @@ TEST(Cli, SolidsAreWrittenOnlyFromACleanModelUnlessForced) {
   EXPECT_TRUE(std::filesystem::exists(dir / "n.step"));
 }
 
+// The TU Delft campus (city4cfd) through the whole pipeline: the STEP and IGES, one solid per building and one
+// per wall group, validate clean when read back (merged heights once differed by 1e-15 m and split walls into
+// sliver faces that OpenCASCADE rejects).
+TEST(Cli, CampusSolidsValidateCleanPerBuildingAndPerGroup) {
+  const auto dir = test::scratch_dir();
+  for (const char* mode : {"building", "group"}) {
+    SCOPED_TRACE(mode);
+    const auto step = dir / (std::string(mode) + ".step"), igs = dir / (std::string(mode) + ".igs");
+    const auto r = run_citymorph("convert " + test::shared_data("city4cfd/tudcampus.geojson") +
+                                 " --default-height 10 --solids " + mode + " -o " + step.string() + " -o " +
+                                 igs.string() + " --report " + (dir / "r.json").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto j = read_json(dir / "r.json");
+    double solids = -1;
+    for (const auto& s : j["stages"])
+      if (s["name"] == "solids") solids = s["counts"]["solids"];
+    const auto v = run_citymorph("validate " + step.string() + " " + igs.string());
+    EXPECT_EQ(v.exit_code, 0) << v.output;
+    EXPECT_NE(v.output.find(std::to_string(static_cast<int>(2 * solids)) + " solids, 0 findings"), std::string::npos)
+        << v.output;
+    if (std::string(mode) == "group") {
+      std::set<int> in_groups;
+      for (const auto& g : j["solids"])
+        for (int id : g["buildings"]) EXPECT_TRUE(in_groups.insert(id).second) << id << " in two solids";
+      const double buildings = j["stages"].back()["after"]["buildings"];
+      EXPECT_EQ(solids, buildings - static_cast<double>(in_groups.size()) + static_cast<double>(j["solids"].size()));
+      EXPECT_GT(j["solids"].size(), 0u);
+    }
+  }
+}
+
 TEST(Cli, ListErrorsPrintsEveryCode) {
   const auto r = run_citymorph("validate --list-errors");
   EXPECT_EQ(r.exit_code, 0);
