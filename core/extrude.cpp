@@ -23,6 +23,13 @@ void for_each_edge(const Footprint& f, F fn) {
 
 }  // namespace
 
+std::size_t WallSplits::EdgeHash::operator()(const std::pair<Point, Point>& e) const {
+  std::size_t h = 0;
+  for (double c : {e.first.x(), e.first.y(), e.second.x(), e.second.y()})
+    h = h * 1000003u ^ std::hash<double>{}(c);
+  return h;
+}
+
 WallSplits::WallSplits(const CityModel& model) {
   for (const Building& b : model.buildings)
     for_each_edge(b.footprint, [&](const Point& p, const Point& q) {

@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -37,7 +38,11 @@ class WallSplits {
   std::vector<double> at(const Point& a, const Point& b, const Building& building) const;
 
  private:
-  std::map<std::pair<Point, Point>, std::vector<std::pair<int, double>>> tops_;  // edge -> (building id, top)
+  struct EdgeHash {
+    std::size_t operator()(const std::pair<Point, Point>& e) const;
+  };
+  // undirected edge -> (building id, top); hashed: looked up for every wall of every solid written
+  std::unordered_map<std::pair<Point, Point>, std::vector<std::pair<int, double>>, EdgeHash> tops_;
 };
 
 Solid extrude(const Building& building, const WallSplits* splits = nullptr);

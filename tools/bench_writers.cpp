@@ -1,5 +1,7 @@
 // Writer speed: N octagonal prisms to IGES and STEP, for N = 2,500 ... 20,000; prints time per size and the
-// fitted exponent of time against N (1 means linear). Usage: citymorph-bench-writers [OUT_DIR]
+// fitted exponent of time against N (1 means linear). Each time is the fastest of three runs (this kind of machine
+// is shared: single runs vary by up to 1.5x). Usage: citymorph-bench-writers [OUT_DIR]
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -38,9 +40,12 @@ int main(int argc, char** argv) {
     const char* names[2] = {"bench.igs", "bench.step"};
     for (int k = 0; k < 2; ++k) {
       const auto path = (dir / names[k]).string();
-      const auto start = std::chrono::steady_clock::now();
-      io::write_cad(m, path);
-      t[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      t[k] = 1e300;
+      for (int run = 0; run < 3; ++run) {
+        const auto start = std::chrono::steady_clock::now();
+        io::write_cad(m, path);
+        t[k] = std::min(t[k], std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      }
       size[k] = std::filesystem::file_size(path);
       std::filesystem::remove(path);
     }
