@@ -33,6 +33,30 @@ TEST(Extrude, PrismHasBottomTopAndOneWallPerEdge) {
   EXPECT_EQ(solid_edges(s).size(), 12u);  // closed: V - E + F = 8 - 12 + 6 = 2
 }
 
+// Vertices of `a` that lie on a face of `b` (inside it or on its boundary) without being a vertex of that face:
+// where an edge of one solid ends in the interior of a face (or an edge) of the other.
+int vertices_inside_faces(const Solid& a, const Solid& b) {
+  int bad = 0;
+  for (const PlanarFace& f : b.faces) {
+    const int drop = std::abs(f.normal[2]) > 0.5 ? 2 : std::abs(f.normal[0]) > 0.5 ? 0 : 1;  // project along it
+    const int u = drop == 0 ? 1 : 0, v = drop == 2 ? 1 : 2;
+    const auto& origin = b.vertices[f.loops[0][0]];
+    Ring outline;
+    std::set<std::array<double, 3>> corners;
+    for (std::size_t i : f.loops[0]) {
+      outline.push_back(Point(b.vertices[i][u], b.vertices[i][v]));
+      corners.insert(b.vertices[i]);
+    }
+    for (const auto& p : a.vertices) {
+      const double off_plane = (p[0] - origin[0]) * f.normal[0] + (p[1] - origin[1]) * f.normal[1] +
+                               (p[2] - origin[2]) * f.normal[2];
+      if (std::abs(off_plane) > 1e-9 || corners.count(p)) continue;
+      bad += outline.bounded_side(Point(p[u], p[v])) != CGAL::ON_UNBOUNDED_SIDE;
+    }
+  }
+  return bad;
+}
+
 TEST(Extrude, ConformingWallsMeetFaceToFace) {
   CityModel m;
   m.buildings = {box(1, 0, 10, 10), box(2, 10, 20, 25)};  // they share the wall x = 10
@@ -56,8 +80,14 @@ TEST(Extrude, ConformingWallsMeetFaceToFace) {
     EXPECT_EQ(n, 1);
     EXPECT_EQ(uses.count({e.second, e.first}), 1u) << "open edge";
   }
-  // Plain walls: one face per wall.
-  EXPECT_EQ(extrude(m.buildings[1]).faces.size(), 6u);
+  // No edge of one ends inside a face of the other.
+  EXPECT_EQ(vertices_inside_faces(low, high), 0);
+  EXPECT_EQ(vertices_inside_faces(high, low), 0);
+  // Plain walls: one face per wall, and the low building's two roof corners then lie on the tall one's shared
+  // wall and on the side wall's edge, corners of neither.
+  const Solid plain = extrude(m.buildings[1]);
+  EXPECT_EQ(plain.faces.size(), 6u);
+  EXPECT_EQ(vertices_inside_faces(low, plain), 4);
 }
 
 // --solids group.

@@ -2,6 +2,7 @@
 // (no overlaps) and merges exactly the shared wall faces; the 3D mesh finishes without an error.
 #include <fstream>
 #include <regex>
+#include <tuple>
 
 #include "core/extrude.h"
 #include "core/suppress.h"
@@ -80,6 +81,29 @@ TEST(Gmsh, FragmentsAndMeshesTheSampleWithoutOverlapsOrErrors) {
     std::printf("%s: %zu solids, %zu faces, %zu shared walls, gmsh fragments and meshes them\n", name,
                 m.buildings.size(), faces, shared);
   }
+}
+
+// A 10 m and a 25 m building sharing a wall: with conforming walls gmsh's fragments share exactly one face (the
+// low building's wall, 6 + 7 - 1 surfaces); with plain walls the tall wall has to be cut by the fragments.
+TEST(Gmsh, ConformingWallsShareExactlyOneFace) {
+  CityModel m;
+  for (auto [id, x0, h] : {std::tuple{1, 0.0, 10.0}, {2, 10.0, 25.0}}) {
+    Ring r;
+    for (auto [x, y] : {std::pair{x0, 0.0}, {x0 + 10, 0.0}, {x0 + 10, 10.0}, {x0, 10.0}}) r.push_back(Point(x, y));
+    m.buildings.push_back(Building{id, {}, Footprint(r), h});
+  }
+  const auto dir = test::scratch_dir();
+  write_cad(m, (dir / "pair.step").string());
+  const Fragments conforming = fragment(dir, "pair.step", true);
+  EXPECT_EQ(conforming.before, 2u) << conforming.output;
+  EXPECT_EQ(conforming.after, 2u);
+  EXPECT_EQ(conforming.surfaces, 6u + 7u - 1u);
+  EXPECT_EQ(conforming.output.find("Error"), std::string::npos) << conforming.output.substr(0, 2000);
+  write_cad(m, (dir / "pair.step").string(), StepSchema::ap214, Walls::plain);
+  const Fragments plain = fragment(dir, "pair.step", false);
+  EXPECT_EQ(plain.after, 2u);
+  std::printf("10 m + 25 m sharing a wall: %zu surfaces after fragments (conforming), %zu (plain walls)\n",
+              conforming.surfaces, plain.surfaces);
 }
 
 // --solids group on the sample: each terrace one solid, no face shared between solids, and gmsh meshes them.
