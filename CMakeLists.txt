@@ -17,6 +17,7 @@ find_package(GDAL CONFIG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenCASCADE CONFIG REQUIRED)  # reading STEP/IGES back (validate, tests)
 find_library(GEOGRAPHICLIB_LIBRARY GeographicLib REQUIRED)
+find_library(GEOS_C_LIBRARY geos_c REQUIRED)  # tests and benchmark: the independent oracle (tests/geos_oracle.h)
 find_path(GEOGRAPHICLIB_INCLUDE_DIR GeographicLib/TransverseMercator.hpp REQUIRED)
 
 # Where the shared real-data sets live (tests and benchmarks read them; they are never copied in).

@@ -495,21 +495,15 @@ std::set<int> buildings_in_error(const CityModel& model, double tolerance) {
   return ids;
 }
 
-}  // namespace
-
-void SnapStage::run(CityModel& model, Report& report, StageRecord& record) {
-  // Snapping moves vertices that are close but already right (a wall's vertices 1 m apart), so it runs only
-  // where something is wrong: on the buildings in an error and the neighbours within reach of them. The
-  // others stay as they are (a partition with nothing to repair is left untouched).
-  const std::set<int> wrong = buildings_in_error(model, tolerance_);
-  record.counts["buildings_in_error"] = static_cast<double>(wrong.size());
-  if (wrong.empty()) return;
+// One repair of the buildings in `wrong` and their neighbours within reach; the others are left as they are.
+SnapCounts repair_around(CityModel& model, Report& report, const std::set<int>& wrong, double tolerance,
+                         std::size_t& repaired) {
   std::vector<CGAL::Bbox_2> reach;
   for (const Building& b : model.buildings)
     if (wrong.count(b.id)) {
       const CGAL::Bbox_2 box = b.footprint.outer_boundary().bbox();
-      reach.emplace_back(box.xmin() - tolerance_, box.ymin() - tolerance_, box.xmax() + tolerance_,
-                         box.ymax() + tolerance_);
+      reach.emplace_back(box.xmin() - tolerance, box.ymin() - tolerance, box.xmax() + tolerance,
+                         box.ymax() + tolerance);
     }
   CityModel part;
   part.frame = model.frame;
@@ -520,8 +514,8 @@ void SnapStage::run(CityModel& model, Report& report, StageRecord& record) {
       near = CGAL::do_overlap(reach[k], b.footprint.outer_boundary().bbox());
     (near ? part.buildings : rest).push_back(std::move(b));
   }
-  record.counts["buildings_repaired"] = static_cast<double>(part.buildings.size());
-  SnapCounts n = snap_buildings(part, report, tolerance_);
+  repaired += part.buildings.size();
+  SnapCounts n = snap_buildings(part, report, tolerance);
   // Pieces split off in the repaired part may have taken ids of untouched buildings: give them fresh ones.
   std::set<int> taken;
   for (const Building& b : rest) taken.insert(b.id);
@@ -533,6 +527,33 @@ void SnapStage::run(CityModel& model, Report& report, StageRecord& record) {
   }
   std::stable_sort(model.buildings.begin(), model.buildings.end(),
                    [](const Building& a, const Building& b) { return a.id < b.id; });
+  return n;
+}
+
+void add_counts(SnapCounts& total, const SnapCounts& n) {
+  total.vertex_clusters += n.vertex_clusters, total.vertices_moved += n.vertices_moved;
+  total.edge_snaps += n.edge_snaps, total.t_joints += n.t_joints, total.refused += n.refused;
+  total.reverted += n.reverted, total.split += n.split, total.overlaps += n.overlaps;
+  total.corner_contacts += n.corner_contacts, total.repaired += n.repaired, total.absorbed += n.absorbed;
+}
+
+}  // namespace
+
+void SnapStage::run(CityModel& model, Report& report, StageRecord& record) {
+  // Snapping moves vertices that are close but already right (a wall's vertices 1 m apart), so it runs only
+  // where something is wrong: on the buildings in an error and the neighbours within reach of them. The
+  // others stay as they are (a partition with nothing to repair is left untouched). A repair can leave a new
+  // problem with a building just outside its reach: up to three rounds, each on what is still wrong.
+  std::set<int> wrong = buildings_in_error(model, tolerance_);
+  record.counts["buildings_in_error"] = static_cast<double>(wrong.size());
+  SnapCounts n;
+  std::size_t repaired = 0, rounds = 0;
+  for (; rounds < 6 && !wrong.empty(); ++rounds) {
+    add_counts(n, repair_around(model, report, wrong, tolerance_, repaired));
+    wrong = buildings_in_error(model, tolerance_);
+  }
+  record.counts["rounds"] = static_cast<double>(rounds);
+  record.counts["buildings_repaired"] = static_cast<double>(repaired);
   record.counts["vertex_clusters"] = static_cast<double>(n.vertex_clusters);
   record.counts["vertices_moved"] = static_cast<double>(n.vertices_moved);
   record.counts["edge_snaps"] = static_cast<double>(n.edge_snaps);

@@ -71,6 +71,30 @@ void find_t_joints(const std::vector<Segment>& from, const std::vector<Segment>&
   }
 }
 
+
+// The point of segment s nearest to p.
+Point nearest_on(const Segment& s, const Point& p) {
+  if (CGAL::squared_distance(p, s) == CGAL::squared_distance(p, s.source())) return s.source();
+  if (CGAL::squared_distance(p, s) == CGAL::squared_distance(p, s.target())) return s.target();
+  return s.supporting_line().projection(p);
+}
+
+// From each end point of s and of t, the shortest segment to the other, where shorter than `limit`.
+void add_approaches(const Segment& s, const Segment& t, double limit, std::vector<Segment>& out) {
+  for (const Segment& candidate : {Segment(s.source(), nearest_on(t, s.source())),
+                                   Segment(s.target(), nearest_on(t, s.target())),
+                                   Segment(nearest_on(s, t.source()), t.source()),
+                                   Segment(nearest_on(s, t.target()), t.target())})
+    if (CGAL::to_double(candidate.squared_length()) < limit * limit) out.push_back(candidate);
+}
+
+bool inside_or_on(const Footprint& f, const Point& p) {
+  if (f.outer_boundary().bounded_side(p) == CGAL::ON_UNBOUNDED_SIDE) return false;
+  for (const Ring& h : f.holes())
+    if (h.bounded_side(p) == CGAL::ON_BOUNDED_SIDE) return false;
+  return true;
+}
+
 }  // namespace
 
 PairContact pair_contact(const Footprint& a, const Footprint& b, double near_distance) {
@@ -92,6 +116,7 @@ PairContact pair_contact(const Footprint& a, const Footprint& b, double near_dis
       if (!boxes_near) continue;
       if (!CGAL::do_intersect(s, t)) {
         const double d2 = CGAL::to_double(CGAL::squared_distance(s, t));
+        if (d2 < near_distance * near_distance) add_approaches(s, t, near_distance, c.approaches);
         if (d2 < best2) best2 = d2, c.where = CGAL::midpoint(s.source(), t.source());
         continue;
       }
@@ -146,6 +171,20 @@ std::vector<Finding> validate_partition(const CityModel& model, double gap_toler
   // Sorted: the same order of findings every run.
   const std::vector<std::pair<std::size_t, std::size_t>> pairs = box_pairs(model.buildings, gap_tolerance / 2);
 
+  std::vector<std::vector<std::size_t>> neighbours(model.buildings.size());
+  for (auto [i, j] : pairs) neighbours[i].push_back(j), neighbours[j].push_back(i);
+  // The midpoint of the first approach between i and j that no other building covers: the empty space.
+  auto empty_between = [&](std::size_t i, std::size_t j, const std::vector<Segment>& approaches) -> std::optional<Point> {
+    for (const Segment& way : approaches) {
+      const Point p = CGAL::midpoint(way.source(), way.target());
+      bool covered = false;
+      for (std::size_t side : {i, j})
+        for (std::size_t k : neighbours[side])
+          if (!covered && k != i && k != j) covered = inside_or_on(model.buildings[k].footprint, p);
+      if (!covered) return p;
+    }
+    return std::nullopt;
+  };
   std::vector<Finding> findings;
   auto add = [&](Code code, const Building& a, const Building& b, std::optional<Point> where,
                  std::optional<double> measured, std::optional<double> tolerance, std::string message) {
@@ -169,7 +208,8 @@ std::vector<Finding> validate_partition(const CityModel& model, double gap_toler
       for (const Point& t : c.t_joints)
         add(Code::partition_t_joint, a, b, t, std::nullopt, kOnEdge, who + ": a vertex lies on the other's edge");
     } else if (c.distance < gap_tolerance) {
-      add(Code::partition_narrow_gap, a, b, c.where, c.distance, gap_tolerance, who + " are closer than T_gap");
+      if (const auto empty = empty_between(i, j, c.approaches))
+        add(Code::partition_narrow_gap, a, b, empty, c.distance, gap_tolerance, who + " are closer than T_gap");
     }
   }
   return findings;

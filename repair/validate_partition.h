@@ -18,6 +18,9 @@ struct PairContact {
   std::size_t touch_points = 0;  // points where boundaries meet without sharing a segment
   std::optional<Point> where;    // a point of the contact (overlap, touch or nearest approach)
   double distance = 0;           // boundary distance when they do not meet
+  // When they do not meet: from each vertex of one, the shortest segment to each edge of the other, where it is
+  // shorter than near_distance (the ways across the space between them).
+  std::vector<Segment> approaches;
   std::vector<Point> t_joints;   // vertices of one lying inside an edge of the other
 };
 
@@ -25,7 +28,9 @@ inline constexpr double kOnEdge = 1e-3;  // metres: a vertex this close to an ed
 
 PairContact pair_contact(const Footprint& a, const Footprint& b, double near_distance);
 
-// Findings for every offending pair; `gap_tolerance` is T_gap.
+// Findings for every offending pair; `gap_tolerance` is T_gap. Two buildings closer than T_gap are a narrow
+// gap only where the space between them is empty: where the midpoint of one of their approaches is covered by
+// no other building (a building filling the slot, or a short wall of two neighbours between them, is no gap).
 std::vector<Finding> validate_partition(const CityModel& model, double gap_tolerance);
 
 }  // namespace citymorph::repair

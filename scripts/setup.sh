@@ -9,6 +9,7 @@ PACKAGES=(
   libcgal-dev libgmp-dev libmpfr-dev           # exact geometry
   libgeographiclib-dev                         # projection to a local metric frame
   libgdal-dev                                  # OGR vector I/O
+  libgeos-dev                                  # tests and benchmark: GEOS as an independent validity oracle
   libopencv-core-dev libopencv-imgproc-dev     # raster simplification (morphology)
   nlohmann-json3-dev                           # config and report JSON
   libocct-data-exchange-dev libocct-modeling-algorithms-dev  # tests read STEP/IGES back with OpenCASCADE

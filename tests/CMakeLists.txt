@@ -6,7 +6,7 @@ function(citymorph_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE citymorph_io citymorph_raster citymorph_repair citymorph_core GDAL::GDAL
-                        nlohmann_json::nlohmann_json GTest::gtest_main)
+                        ${GEOS_C_LIBRARY} nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     CITYMORPH_SHARED_DATA="${CITYMORPH_SHARED_DATA}"
     CITYMORPH_BINARY="$<TARGET_FILE:citymorph>"

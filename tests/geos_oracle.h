@@ -2,11 +2,13 @@
 // validator. Candidate pairs come from a sweep over envelopes.
 #pragma once
 
+#include <geos_c.h>
 #include <ogr_geometry.h>
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/city_model.h"
@@ -30,7 +32,8 @@ struct OracleCounts {
   std::size_t invalid = 0;
   std::size_t overlaps = 0;         // intersection with area above 1e-6 m2
   std::size_t corner_contacts = 0;  // boundaries meet in points only
-  std::size_t narrow_gaps = 0;      // apart by less than the gap tolerance
+  std::size_t narrow_gaps = 0;      // apart by less than the gap tolerance, with empty space between them
+  std::vector<std::string> gap_details;  // "buildings A and B: d m apart, e m2 empty between them"
 };
 
 // The highest dimension of the parts of a geometry (-1 when empty).
@@ -57,6 +60,8 @@ inline double geometry_area(const OGRGeometry* g) {
 
 inline OracleCounts geos_check(const CityModel& model, double gap) {
   OracleCounts n;
+  const std::unique_ptr<GEOSContextHandle_HS, void (*)(GEOSContextHandle_t)> context(GEOS_init_r(), GEOS_finish_r);
+  GEOSContextHandle_t geos = context.get();
   std::vector<std::unique_ptr<OGRPolygon>> polys;
   std::vector<OGREnvelope> env(model.buildings.size());
   for (std::size_t i = 0; i < model.buildings.size(); ++i) {
@@ -76,8 +81,40 @@ inline OracleCounts geos_check(const CityModel& model, double gap) {
         std::unique_ptr<OGRGeometry> x(polys[i]->Intersection(polys[j].get()));
         if (geometry_area(x.get()) > 1e-6) ++n.overlaps;
         else if (geometry_dimension(x.get()) == 0) ++n.corner_contacts;
-      } else if (polys[i]->Distance(polys[j].get()) < gap) {
-        ++n.narrow_gaps;
+      } else if (const double d = polys[i]->Distance(polys[j].get()); d < gap) {
+        // A gap only where the space between them is empty: from each vertex of one, GEOS's shortest line to
+        // the other; a gap where the midpoint of one of them that is shorter than `gap` lies in no other building.
+        GEOSGeometry* gi = polys[i]->exportToGEOS(geos);
+        GEOSGeometry* gj = polys[j]->exportToGEOS(geos);
+        bool filled = true;
+        double x0 = 0, y0 = 0;
+        for (auto [from, to] : {std::pair{i, gj}, std::pair{j, gi}}) {
+          const Ring& outer = model.buildings[from].footprint.outer_boundary();
+          for (std::size_t v = 0; v < outer.size() && filled; ++v) {
+            GEOSGeometry* vertex = GEOSGeom_createPointFromXY_r(geos, outer[v].x(), outer[v].y());
+            GEOSCoordSequence* line = GEOSNearestPoints_r(geos, vertex, to);
+            double x1 = 0, y1 = 0;
+            GEOSCoordSeq_getXY_r(geos, line, 0, &x0, &y0);
+            GEOSCoordSeq_getXY_r(geos, line, 1, &x1, &y1);
+            GEOSCoordSeq_destroy_r(geos, line);
+            GEOSGeom_destroy_r(geos, vertex);
+            if (std::hypot(x1 - x0, y1 - y0) >= gap) continue;
+            OGRPoint probe((x0 + x1) / 2, (y0 + y1) / 2);
+            bool covered = false;
+            for (std::size_t k = 0; k < polys.size() && !covered; ++k)
+              covered = k != i && k != j && probe.getX() >= env[k].MinX && probe.getX() <= env[k].MaxX &&
+                        probe.getY() >= env[k].MinY && probe.getY() <= env[k].MaxY && polys[k]->Intersects(&probe);
+            filled = covered;
+          }
+        }
+        GEOSGeom_destroy_r(geos, gi);
+        GEOSGeom_destroy_r(geos, gj);
+        if (!filled) {
+          ++n.narrow_gaps;
+          n.gap_details.push_back("buildings " + std::to_string(model.buildings[i].id) + " and " +
+                                  std::to_string(model.buildings[j].id) + ": " + std::to_string(d) + " m apart near (" +
+                                  std::to_string(x0) + ", " + std::to_string(y0) + ")");
+        }
       }
     }
   }

@@ -21,6 +21,6 @@ set_target_properties(citymorph-bench-writers PROPERTIES RUNTIME_OUTPUT_DIRECTOR
 
 add_executable(citymorph-bench bench_pipeline.cpp)
 target_include_directories(citymorph-bench PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(citymorph-bench PRIVATE citymorph_core GDAL::GDAL nlohmann_json::nlohmann_json)
+target_link_libraries(citymorph-bench PRIVATE citymorph_core GDAL::GDAL ${GEOS_C_LIBRARY} nlohmann_json::nlohmann_json)
 add_dependencies(citymorph-bench citymorph)
 set_target_properties(citymorph-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

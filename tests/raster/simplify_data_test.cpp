@@ -23,10 +23,10 @@ struct Converted {
   ModelStats read, out;
 };
 
-Converted convert(const std::string& path, const Params& p) {
+Converted convert(const std::vector<std::string>& paths, const Params& p) {
   Converted r;
   std::vector<std::unique_ptr<Stage>> stages;
-  stages.push_back(std::make_unique<io::ReadStage>(std::vector<std::string>{path}, p));
+  stages.push_back(std::make_unique<io::ReadStage>(paths, p));
   stages.push_back(std::make_unique<repair::SanitizeStage>());
   stages.push_back(std::make_unique<SuppressStage>(p));
   stages.push_back(std::make_unique<SimplifyStage>(raster_options(p)));
@@ -38,14 +38,8 @@ Converted convert(const std::string& path, const Params& p) {
   return r;
 }
 
-void expect_simplified_and_clean(const Converted& r, const std::string& name) {
-  const double edges = 1 - double(r.out.edges) / double(r.read.edges);
-  const double shorts = 1 - double(r.out.short_edges) / double(r.read.short_edges);
-  std::printf("%s: %zu -> %zu buildings, edges %zu -> %zu (-%.1f%%), edges < 5 m %zu -> %zu (-%.1f%%)\n",
-              name.c_str(), r.read.buildings, r.out.buildings, r.read.edges, r.out.edges, 100 * edges,
-              r.read.short_edges, r.out.short_edges, 100 * shorts);
-  EXPECT_GE(edges, 0.70);
-  EXPECT_GE(shorts, 0.90);
+// The result validates clean (project validator and GEOS) and every source is accounted for.
+void expect_clean(const Converted& r, const std::string& name) {
   // The project's validator on the result (the report also holds the input's own errors: rejected features).
   Report check;
   for (const SourceRecord& s : r.report.sources()) check.add_source(s.id, s.file, s.fid);
@@ -60,6 +54,7 @@ void expect_simplified_and_clean(const Converted& r, const std::string& name) {
   EXPECT_EQ(g.overlaps, 0u);
   EXPECT_EQ(g.corner_contacts, 0u);
   EXPECT_EQ(g.narrow_gaps, 0u);
+  for (const std::string& gap : g.gap_details) ADD_FAILURE() << "GEOS narrow gap: " << gap;
   // Every source accounted for.
   for (const SourceRecord& s : r.report.sources())
     for (const PartFate& f : s.parts) {
@@ -74,10 +69,21 @@ void expect_simplified_and_clean(const Converted& r, const std::string& name) {
     }
 }
 
+void expect_simplified_and_clean(const Converted& r, const std::string& name) {
+  const double edges = 1 - double(r.out.edges) / double(r.read.edges);
+  const double shorts = 1 - double(r.out.short_edges) / double(r.read.short_edges);
+  std::printf("%s: %zu -> %zu buildings, edges %zu -> %zu (-%.1f%%), edges < 5 m %zu -> %zu (-%.1f%%)\n",
+              name.c_str(), r.read.buildings, r.out.buildings, r.read.edges, r.out.edges, 100 * edges,
+              r.read.short_edges, r.out.short_edges, 100 * shorts);
+  EXPECT_GE(edges, 0.70);
+  EXPECT_GE(shorts, 0.90);
+  expect_clean(r, name);
+}
+
 TEST(SimplifyData, NycOsmClusteredReducesEdgesAndStaysConforming) {
   Params p;
   p.height_field = "height_m";
-  const Converted r = convert(test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp"), p);
+  const Converted r = convert({test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp")}, p);
   expect_simplified_and_clean(r, "nyc-osm");
 }
 
@@ -86,8 +92,38 @@ TEST(SimplifyData, BostonClusteredReducesEdgesAndStaysConforming) {
   p.where = "STORY_HT_ > 0";
   p.floors_field = "STORY_HT_";
   p.floor_height = 3;
-  const Converted r = convert(test::shared_data("boston-osgearth/boston_buildings_utm19.shp"), p);
+  const Converted r = convert({test::shared_data("boston-osgearth/boston_buildings_utm19.shp")}, p);
   expect_simplified_and_clean(r, "boston");
+}
+
+// The other datasets of ../shared/data through the same pipeline: each result validates clean.
+TEST(SimplifyData, EveryOtherDatasetComesOutClean) {
+  struct Case {
+    const char* name;
+    std::vector<std::string> files;
+    Params params;
+  };
+  std::vector<Case> cases(4);
+  cases[0] = {"nyc-lower-manhattan", {"nyc-lower-manhattan/buildings.shp"}, {}};
+  cases[0].params.where = "type='building'";
+  cases[0].params.height_field = "height";
+  cases[1] = {"swellendam", {"swellendam-qgis/training_data.gpkg"}, {}};
+  cases[1].params.layer = "buildings";
+  cases[1].params.floors_field = "building:levels";
+  cases[1].params.default_height = 6;
+  cases[2] = {"city4cfd", {"city4cfd/tudcampus.geojson"}, {}};
+  cases[2].params.default_height = 10;
+  cases[3] = {"hancock", {}, {}};
+  for (const char* tile : {"ne", "nw", "se", "sw"}) cases[3].files.push_back(std::string("hancock-ms/footprints_") + tile + ".shp");
+  cases[3].params.default_height = 8;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    std::vector<std::string> paths;
+    for (const std::string& f : c.files) paths.push_back(test::shared_data(f));
+    const Converted r = convert(paths, c.params);
+    std::printf("%s: %zu buildings, %zu edges\n", c.name, r.model.buildings.size(), model_stats(r.model).edges);
+    expect_clean(r, c.name);
+  }
 }
 
 // Without clustering, against the buildings that survive suppression, measured with GEOS.

@@ -29,6 +29,15 @@ TEST(ValidatePartition, ConformingWallIsClean) {
   EXPECT_TRUE(partition_codes({rect(0, 0, 10, 10), rect(20, 0, 30, 10)}).empty());  // 10 m apart
 }
 
+// Two buildings 1 m apart are a narrow gap only when the space between them is empty: a 1 m strip of a third
+// building between them (a row of three) is not, a strip covering half the slot still leaves one (and its two
+// upper corners are T-joints on the walls beside it).
+TEST(ValidatePartition, AGapFilledByAnotherBuildingIsNoGap) {
+  EXPECT_TRUE(partition_codes({rect(0, 0, 10, 10), rect(11, 0, 20, 10), rect(10, 0, 11, 10)}).empty());
+  EXPECT_EQ(partition_codes({rect(0, 0, 10, 10), rect(11, 0, 20, 10), rect(10, 0, 11, 5)}),
+            (std::vector<Code>{Code::partition_narrow_gap, Code::partition_t_joint, Code::partition_t_joint}));
+}
+
 TEST(ValidatePartition, EachCode) {
   EXPECT_EQ(partition_codes({rect(0, 0, 10, 10), rect(9, 0, 20, 10)}), std::vector<Code>{Code::partition_overlap});
   EXPECT_EQ(partition_codes({rect(0, 0, 10, 10), rect(10.5, 0, 20, 10)}),
