@@ -4,6 +4,9 @@
 #include "io/cad_writers.h"
 
 #include <BRepCheck_Analyzer.hxx>
+#include <BRepTools.hxx>
+#include <BRepTools_WireExplorer.hxx>
+#include <Geom_Plane.hxx>
 #include <BRepGProp.hxx>
 #include <BRep_Tool.hxx>
 #include <GProp_GProps.hxx>
@@ -14,11 +17,14 @@
 #include <TopExp_Explorer.hxx>
 #include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
 #include <TopoDS.hxx>
+#include <TopoDS_Face.hxx>
 #include <TopoDS_Solid.hxx>
+#include <TopoDS_Wire.hxx>
 
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 namespace citymorph::io {
@@ -43,6 +49,49 @@ TopoDS_Shape read_cad_shape(const std::string& path) {
   reader->TransferRoots();
   return reader->OneShape();
 }
+
+namespace {
+
+// The lowest face of the solid whose outward normal points down, as a footprint (outer counter-clockwise).
+std::optional<Building> floor_of(const TopoDS_Solid& solid, int number) {
+  std::optional<TopoDS_Face> lowest;
+  double base = 0;
+  for (TopExp_Explorer ex(solid, TopAbs_FACE); ex.More(); ex.Next()) {
+    const TopoDS_Face& face = TopoDS::Face(ex.Current());
+    const Handle(Geom_Plane) plane = Handle(Geom_Plane)::DownCast(BRep_Tool::Surface(face));
+    if (plane.IsNull()) continue;
+    gp_Dir normal = plane->Axis().Direction();
+    if (face.Orientation() == TopAbs_REVERSED) normal.Reverse();
+    const double z = plane->Location().Z();
+    if (normal.Z() < -0.999 && (!lowest || z < base)) lowest = face, base = z;
+  }
+  if (!lowest) return std::nullopt;
+  const TopoDS_Wire outer_wire = BRepTools::OuterWire(*lowest);
+  Ring outer;
+  std::vector<Ring> holes;
+  for (TopExp_Explorer w(*lowest, TopAbs_WIRE); w.More(); w.Next()) {
+    Ring ring;
+    for (BRepTools_WireExplorer e(TopoDS::Wire(w.Current()), *lowest); e.More(); e.Next()) {
+      const gp_Pnt p = BRep_Tool::Pnt(e.CurrentVertex());
+      ring.push_back(Point(p.X(), p.Y()));
+    }
+    if (ring.size() < 3) continue;
+    const bool is_outer = w.Current().IsSame(outer_wire);
+    if (ring.is_simple() && (ring.orientation() == CGAL::CLOCKWISE) == is_outer) ring.reverse_orientation();
+    (is_outer ? outer : holes.emplace_back()) = std::move(ring);
+  }
+  double top = base;
+  for (TopExp_Explorer v(solid, TopAbs_VERTEX); v.More(); v.Next())
+    top = std::max(top, BRep_Tool::Pnt(TopoDS::Vertex(v.Current())).Z());
+  Building b;
+  b.id = number;
+  b.footprint = Footprint(outer, holes.begin(), holes.end());
+  b.base = base;
+  b.height = top - base;
+  return b;
+}
+
+}  // namespace
 
 CadCheck check_cad_file(const std::string& path) {
   const TopoDS_Shape shape = read_cad_shape(path);
@@ -72,6 +121,7 @@ CadCheck check_cad_file(const std::string& path) {
     BRepGProp::VolumeProperties(solid, props);
     check.volume += props.Mass();
     if (props.Mass() < 0) add(Code::solid_inside_out, n, props.Mass(), "negative volume: faces point inwards");
+    if (auto floor = floor_of(solid, static_cast<int>(n))) check.floors.push_back(std::move(*floor));
   }
   // A solid whose shell does not close may come back as a bare shell: count it as a solid that is open.
   for (TopExp_Explorer ex(shape, TopAbs_SHELL, TopAbs_SOLID); ex.More(); ex.Next())

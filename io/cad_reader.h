@@ -15,6 +15,9 @@ struct CadCheck {
   std::size_t solids = 0;
   double volume = 0;  // m3, all solids
   std::vector<Finding> findings;
+  // Each solid's floor (its lowest downward face) as a footprint, id = the solid's number, base and height
+  // from its z range: for checking the contacts between solids as a partition (overlaps, T-joints, ...).
+  std::vector<Building> floors;
 };
 
 // Throws std::runtime_error naming the file when OpenCASCADE cannot read it.

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <regex>
 
 #include "core/command_line.h"
 #include "core/suppress.h"
@@ -21,6 +22,7 @@
 #include "repair/sanitize.h"
 #include "repair/snap.h"
 #include "repair/validate_model.h"
+#include "repair/validate_partition.h"
 
 using namespace citymorph;
 
@@ -101,8 +103,9 @@ void list_errors() {
                 std::string(severity_name(c.severity)).c_str(), std::string(c.description).c_str());
 }
 
-// STEP/IGES files: the solids read back with OpenCASCADE and checked (4xx).
-int validate_cad(const CommandLine& cl, Report& report, std::chrono::steady_clock::time_point start) {
+// STEP/IGES files: the solids read back with OpenCASCADE and checked (4xx), and the contacts between them (3xx).
+int validate_cad(const CommandLine& cl, const Params& params, Report& report,
+                 std::chrono::steady_clock::time_point start) {
   std::size_t solids = 0;
   for (const std::string& path : cl.inputs) {
     io::CadCheck check;
@@ -115,6 +118,15 @@ int validate_cad(const CommandLine& cl, Report& report, std::chrono::steady_cloc
     std::printf("%s: %zu solids, %.6g m3\n", path.c_str(), check.solids, check.volume);
     solids += check.solids;
     for (Finding& f : check.findings) report.findings.push_back(std::move(f));
+    // Between solids: their floors as a partition (overlapping solids, T-joints and corner-only contacts between
+    // walls, narrow gaps), the numbers being the solids' in the file.
+    CityModel floors;
+    floors.buildings = std::move(check.floors);
+    for (Finding& f : repair::validate_partition(floors, params.snap_tolerance)) {
+      f.file = path;
+      f.message = path + ": " + std::regex_replace(f.message, std::regex("^buildings"), "solids");
+      report.findings.push_back(std::move(f));
+    }
   }
   const std::size_t errors = report.error_count();
   std::printf("%zu solids, %zu findings, %zu errors\n", solids, report.findings.size(), errors);
@@ -127,7 +139,7 @@ int validate_cad(const CommandLine& cl, Report& report, std::chrono::steady_cloc
 int validate(const CommandLine& cl, const Params& params, Report& report) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t cad = static_cast<std::size_t>(std::count_if(cl.inputs.begin(), cl.inputs.end(), io::is_cad_input));
-  if (cad == cl.inputs.size() && cad > 0) return validate_cad(cl, report, start);
+  if (cad == cl.inputs.size() && cad > 0) return validate_cad(cl, params, report, start);
   if (cad > 0) throw ParamError("validate: give either footprint files or STEP/IGES files, not both");
   std::vector<std::unique_ptr<Stage>> stages;
   stages.push_back(std::make_unique<io::ReadStage>(cl.inputs, params, io::HeightPolicy::optional));

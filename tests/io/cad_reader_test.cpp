@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "core/geometry_stats.h"
 #include "io/cad_writers.h"
 #include "io/ogr_reader.h"
 #include "repair/sanitize.h"
@@ -38,6 +39,34 @@ TEST(CadReader, WrittenSampleSolidsAreClean) {
   const auto r = test::run_citymorph("validate " + (dir / "s.step").string() + " " + (dir / "s.igs").string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("VALID"), std::string::npos);
+}
+
+// Contacts between solids: their floors read back equal the footprints written, so overlapping solids and a
+// wall that does not conform (a T-joint) are found; `citymorph validate` names the solids.
+TEST(CadReader, OverlappingAndNonConformingSolidsAreFlagged) {
+  auto box = [](int id, double x0, double y0, double x1, double y1) {
+    Ring r;
+    for (auto [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}) r.push_back(Point(x, y));
+    return Building{id, {}, Footprint(r), 12.0};
+  };
+  CityModel m;
+  m.buildings = {box(1, 0, 0, 10, 10), box(2, 8, 0, 18, 10), box(3, 0, 10, 5, 15)};  // 1-2 overlap; 3 on 1's wall
+  const auto dir = test::scratch_dir();
+  for (const char* name : {"bad.step", "bad.igs"}) {
+    SCOPED_TRACE(name);
+    const std::string path = (dir / name).string();
+    write_cad(m, path);
+    const CadCheck c = check_cad_file(path);
+    ASSERT_EQ(c.floors.size(), 3u);
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_NEAR(footprint_area(c.floors[i].footprint), footprint_area(m.buildings[i].footprint), 1e-9);
+      EXPECT_NEAR(c.floors[i].height, 12.0, 1e-9);
+    }
+    const auto r = test::run_citymorph("validate " + path);
+    EXPECT_EQ(r.exit_code, 5) << r.output;
+    EXPECT_NE(r.output.find("solids 1 and 2 overlap"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("solids 1 and 3: a vertex lies on the other's edge"), std::string::npos) << r.output;
+  }
 }
 
 TEST(CadReader, OpenShellIsFlagged) {
