@@ -433,6 +433,54 @@ std::set<int> insert_near_t_joints(std::vector<Building>& buildings, SnapCounts&
   return changed;
 }
 
+// Vertices of different buildings closer than `tol` (noding and rounding leave them a millimetre or two apart:
+// a wall then ends 1 mm short of the junction it belongs to) become one: each moves to the nearby point used by
+// the most buildings (then the smallest). A ring this would make invalid keeps its vertices.
+void merge_near_vertices(std::vector<Building>& buildings, double tol, SnapCounts& n) {
+  Rings r = unpack(buildings);
+  const auto uses = point_uses(r);
+  std::vector<const std::pair<const Point, PointUse>*> points;
+  Grid grid(1.0);
+  for (const auto& entry : uses) {
+    grid.add(entry.first, static_cast<std::uint32_t>(points.size()));
+    points.push_back(&entry);
+  }
+  auto better = [](const std::pair<const Point, PointUse>* a, const std::pair<const Point, PointUse>* b) {
+    if (a->second.buildings.size() != b->second.buildings.size())
+      return a->second.buildings.size() > b->second.buildings.size();
+    return a->first < b->first;
+  };
+  std::map<Point, Point> target;
+  for (const auto* entry : points) {
+    const auto* best = entry;
+    grid.visit(CGAL::Bbox_2(entry->first.bbox()), tol, [&](std::uint32_t id) {
+      const auto* other = points[id];
+      if (other == entry || CGAL::to_double(CGAL::squared_distance(other->first, entry->first)) >= tol * tol) return;
+      bool shared = false;  // of the same building only: not a mismatch between neighbours
+      for (std::size_t b : other->second.buildings) shared = shared || entry->second.has(b);
+      if (!shared && better(other, best)) best = other;
+    });
+    if (best != entry && better(best, entry)) target.emplace(entry->first, best->first);
+  }
+  if (target.empty()) return;
+  auto final_target = [&](Point p) {  // follow a chain of moves (each strictly to a better point) to its end
+    for (auto it = target.find(p); it != target.end(); it = target.find(p)) p = it->second;
+    return p;
+  };
+  for (std::uint32_t i = 0; i < r.pts.size(); ++i) {
+    std::vector<Point> moved;
+    for (const Point& p : r.pts[i]) {
+      const Point q = final_target(p);
+      if (moved.empty() || moved.back() != q) moved.push_back(q);
+    }
+    while (moved.size() > 1 && moved.front() == moved.back()) moved.pop_back();
+    if (moved == r.pts[i] || validate_ring(Ring(moved.begin(), moved.end()))) continue;
+    for (const Point& p : r.pts[i]) n.micro_merged += target.count(p);
+    r.pts[i] = std::move(moved);
+  }
+  pack(r, buildings);
+}
+
 // Buildings that snapping made invalid go back to their shape before it.
 void revert_invalid(std::vector<Building>& buildings, const std::vector<Footprint>& before, Report& report,
                     SnapCounts& n) {
@@ -474,6 +522,10 @@ SnapCounts snap_buildings(CityModel& model, Report& report, double tolerance) {
     if (changed.empty()) break;
     add(build_partition(model, report, &changed));
   }
+  // Vertices left a millimetre or two apart by the noding become one; the vertices this puts on other walls are
+  // inserted there.
+  merge_near_vertices(model.buildings, 10 * kOnEdge, n);
+  insert_near_t_joints(model.buildings, n);
   n.overlaps = p.overlaps;
   n.absorbed += p.absorbed;
   n.split = p.split;
@@ -535,6 +587,7 @@ void add_counts(SnapCounts& total, const SnapCounts& n) {
   total.edge_snaps += n.edge_snaps, total.t_joints += n.t_joints, total.refused += n.refused;
   total.reverted += n.reverted, total.split += n.split, total.overlaps += n.overlaps;
   total.corner_contacts += n.corner_contacts, total.repaired += n.repaired, total.absorbed += n.absorbed;
+  total.micro_merged += n.micro_merged;
 }
 
 }  // namespace
@@ -565,6 +618,7 @@ void SnapStage::run(CityModel& model, Report& report, StageRecord& record) {
   record.counts["corner_contacts_opened"] = static_cast<double>(n.corner_contacts);
   record.counts["repaired_after_snapping"] = static_cast<double>(n.repaired);
   record.counts["absorbed"] = static_cast<double>(n.absorbed);
+  record.counts["near_vertices_merged"] = static_cast<double>(n.micro_merged);
 }
 
 }  // namespace citymorph::repair

@@ -22,6 +22,7 @@ struct SnapCounts {
   std::size_t corner_contacts = 0;   // corner-only contacts opened
   std::size_t repaired = 0;          // buildings that rounding made invalid, repaired
   std::size_t absorbed = 0;          // buildings entirely inside a taller one, merged into it
+  std::size_t micro_merged = 0;      // vertices moved onto another building's vertex within 1 cm after noding
 };
 
 SnapCounts snap_buildings(CityModel& model, Report& report, double tolerance);

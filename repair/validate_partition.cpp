@@ -199,7 +199,7 @@ std::vector<Finding> validate_partition(const CityModel& model, double gap_toler
     const std::string who = "buildings " + std::to_string(a.id) + " and " + std::to_string(b.id);
     if (c.duplicate) {
       add(Code::partition_duplicate, a, b, c.where, footprint_area(a.footprint), std::nullopt, who + " are duplicates");
-    } else if (const double area = c.overlap ? intersection_area(a.footprint, b.footprint) : 0; area > 0) {
+    } else if (const double area = c.overlap ? intersection_area(a.footprint, b.footprint) : 0; area > kSliverArea) {
       add(Code::partition_overlap, a, b, c.where, area, 0.0, who + " overlap");
     } else if (c.shared_length > 0 || c.touch_points > 0) {
       if (c.shared_length == 0)

@@ -25,6 +25,10 @@ struct PairContact {
 };
 
 inline constexpr double kOnEdge = 1e-3;  // metres: a vertex this close to an edge is on it
+// m2: two buildings whose interiors share less than this do not overlap: the sliver a vertex inserted into a
+// wall leaves when it is off the wall's line by rounding (a 1 m wall moved by a nanometre; at 1 cm, 0.1 um, the
+// length tolerance of OpenCASCADE).
+inline constexpr double kSliverArea = 1e-9;
 
 PairContact pair_contact(const Footprint& a, const Footprint& b, double near_distance);
 
