@@ -201,6 +201,19 @@ std::map<Point, PointUse> point_uses(const Rings& r) {
   return uses;
 }
 
+// Every distinct point of the rings with its uses, in a grid of 1 m cells.
+struct PointIndex {
+  std::map<Point, PointUse> uses;
+  std::vector<const std::pair<const Point, PointUse>*> points;
+  Grid grid{1.0};
+  explicit PointIndex(const Rings& r) : uses(point_uses(r)) {
+    for (const auto& entry : uses) {
+      grid.add(entry.first, static_cast<std::uint32_t>(points.size()));
+      points.push_back(&entry);
+    }
+  }
+};
+
 // Vertex-to-edge: a vertex within `tol` of another building's edge moves to its projection, which is
 // inserted into that edge. Rounds repeat until nothing moves; within a round, an edge that receives a
 // vertex keeps its ends, and a moved vertex is no edge's end.
@@ -385,13 +398,9 @@ void drop_collapsed(CityModel& model, Report& report) {
 // whose edges received vertices.
 std::set<int> insert_near_t_joints(std::vector<Building>& buildings, SnapCounts& n) {
   Rings r = unpack(buildings);
-  const auto uses = point_uses(r);
-  std::vector<const std::pair<const Point, PointUse>*> points;
-  Grid grid(1.0);
-  for (const auto& entry : uses) {
-    grid.add(entry.first, static_cast<std::uint32_t>(points.size()));
-    points.push_back(&entry);
-  }
+  PointIndex index(r);
+  const auto& points = index.points;
+  Grid& grid = index.grid;
   const double eps2 = kOnEdge * kOnEdge;
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<Point>> inserts;
   for (std::uint32_t i = 0; i < r.pts.size(); ++i)
@@ -438,13 +447,9 @@ std::set<int> insert_near_t_joints(std::vector<Building>& buildings, SnapCounts&
 // the most buildings (then the smallest). A ring this would make invalid keeps its vertices.
 void merge_near_vertices(std::vector<Building>& buildings, double tol, SnapCounts& n) {
   Rings r = unpack(buildings);
-  const auto uses = point_uses(r);
-  std::vector<const std::pair<const Point, PointUse>*> points;
-  Grid grid(1.0);
-  for (const auto& entry : uses) {
-    grid.add(entry.first, static_cast<std::uint32_t>(points.size()));
-    points.push_back(&entry);
-  }
+  PointIndex index(r);
+  const auto& points = index.points;
+  Grid& grid = index.grid;
   auto better = [](const std::pair<const Point, PointUse>* a, const std::pair<const Point, PointUse>* b) {
     if (a->second.buildings.size() != b->second.buildings.size())
       return a->second.buildings.size() > b->second.buildings.size();
