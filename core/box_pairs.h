@@ -14,6 +14,9 @@ namespace citymorph {
 // so that what is done with them comes out in the same order every run.
 std::vector<std::pair<std::size_t, std::size_t>> box_pairs(const std::vector<Building>& buildings, double margin);
 
+// The groups of 0..n-1 that `links` join transitively; each group sorted, groups ordered by their first index.
+std::vector<std::vector<std::size_t>> linked_groups(std::size_t n, const std::vector<std::pair<std::size_t, std::size_t>>& links);
+
 // The groups those pairs join transitively (two boxes within 2 x margin of each other); indices into
 // `buildings`, each group sorted, groups ordered by their first index.
 std::vector<std::vector<std::size_t>> box_groups(const std::vector<Building>& buildings, double margin);

@@ -1,5 +1,7 @@
 #include "core/extrude.h"
 
+#include "core/box_pairs.h"
+
 #include <algorithm>
 #include <cmath>
 #include <iterator>
@@ -285,30 +287,14 @@ std::string where(const std::array<double, 3>& v) {
 }  // namespace
 
 std::vector<std::vector<std::size_t>> wall_groups(const CityModel& model) {
-  const std::size_t n = model.buildings.size();
-  std::vector<std::size_t> parent(n);
-  for (std::size_t i = 0; i < n; ++i) parent[i] = i;
-  auto find = [&](std::size_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
   std::map<std::pair<Point, Point>, std::size_t> first_owner;  // undirected edge -> building
-  for (std::size_t i = 0; i < n; ++i)
+  std::vector<std::pair<std::size_t, std::size_t>> shared;      // buildings with a common edge and base
+  for (std::size_t i = 0; i < model.buildings.size(); ++i)
     for_each_edge(model.buildings[i].footprint, [&](const Point& p, const Point& q) {
       auto [it, fresh] = first_owner.try_emplace(undirected(p, q), i);
-      if (!fresh && model.buildings[it->second].base == model.buildings[i].base) {
-        const std::size_t a = find(it->second), b = find(i);
-        parent[std::max(a, b)] = std::min(a, b);
-      }
+      if (!fresh && model.buildings[it->second].base == model.buildings[i].base) shared.emplace_back(it->second, i);
     });
-  std::vector<std::vector<std::size_t>> groups;
-  std::map<std::size_t, std::size_t> group_of_root;
-  for (std::size_t i = 0; i < n; ++i) {
-    auto [it, fresh] = group_of_root.try_emplace(find(i), groups.size());
-    if (fresh) groups.emplace_back();
-    groups[it->second].push_back(i);
-  }
-  return groups;
+  return linked_groups(model.buildings.size(), shared);
 }
 
 Solid extrude_group(const CityModel& model, const std::vector<std::size_t>& members) {

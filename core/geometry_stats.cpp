@@ -44,4 +44,15 @@ ModelStats model_stats(const CityModel& model) {
   return s;
 }
 
+CGAL::Bounded_side footprint_side(const Footprint& f, const Point& p) {
+  const auto outer = f.outer_boundary().bounded_side(p);
+  if (outer != CGAL::ON_BOUNDED_SIDE) return outer;
+  for (const Ring& h : f.holes()) {
+    const auto s = h.bounded_side(p);
+    if (s == CGAL::ON_BOUNDED_SIDE) return CGAL::ON_UNBOUNDED_SIDE;
+    if (s == CGAL::ON_BOUNDARY) return CGAL::ON_BOUNDARY;
+  }
+  return CGAL::ON_BOUNDED_SIDE;
+}
+
 }  // namespace citymorph

@@ -1,4 +1,4 @@
-// Counts the paper's tables use: buildings, edges, edges shorter than a length, area.
+// Counts the paper's tables use: buildings, edges, edges shorter than a length, area; where a point lies.
 #pragma once
 
 #include <cstddef>
@@ -17,6 +17,8 @@ struct ModelStats {
 };
 
 double footprint_area(const Footprint& f);  // outer minus holes
+// Where p lies: inside the footprint, on its boundary (outer ring or a hole's), or outside (a hole's inside too).
+CGAL::Bounded_side footprint_side(const Footprint& f, const Point& p);
 std::size_t edge_count(const Footprint& f);
 std::size_t short_edge_count(const Footprint& f, double shorter_than = kShortEdge);
 ModelStats model_stats(const CityModel& model);

@@ -564,18 +564,8 @@ std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const G
     // Simplification can carry an arc past a small ring without crossing it: a hole that left its shell, a
     // region that ended up inside another. One vertex off the other's boundary tells which side a ring is on.
     auto inside = [](const Ring& ring, const Footprint& f) -> std::optional<bool> {
-      for (const Point& p : ring.container()) {
-        const auto outer = f.outer_boundary().bounded_side(p);
-        if (outer == CGAL::ON_BOUNDARY) continue;
-        bool on_hole = false, in_hole = false;
-        for (const Ring& h : f.holes()) {
-          const auto side = h.bounded_side(p);
-          on_hole = on_hole || side == CGAL::ON_BOUNDARY;
-          in_hole = in_hole || side == CGAL::ON_BOUNDED_SIDE;
-        }
-        if (on_hole) continue;
-        return outer == CGAL::ON_BOUNDED_SIDE && !in_hole;
-      }
+      for (const Point& p : ring.container())
+        if (const auto side = footprint_side(f, p); side != CGAL::ON_BOUNDARY) return side == CGAL::ON_BOUNDED_SIDE;
       return std::nullopt;
     };
     std::vector<bool> bad_region(static_cast<std::size_t>(n_regions) + 1, false);

@@ -13,11 +13,13 @@
 namespace citymorph {
 namespace {
 
-Building box(int id, double x0, double x1, double height) {
+Building rect(int id, double x0, double y0, double x1, double y1, double height) {
   Ring r;
-  for (auto [x, y] : {std::pair{x0, 0.0}, {x1, 0.0}, {x1, 10.0}, {x0, 10.0}}) r.push_back(Point(x, y));
+  for (auto [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}) r.push_back(Point(x, y));
   return Building{id, {}, Footprint(r), height};
 }
+
+Building box(int id, double x0, double x1, double height) { return rect(id, x0, 0, x1, 10, height); }
 
 std::set<std::array<double, 3>> face_points(const Solid& s, const PlanarFace& f) {
   std::set<std::array<double, 3>> pts;
@@ -31,6 +33,19 @@ TEST(Extrude, PrismHasBottomTopAndOneWallPerEdge) {
   EXPECT_EQ(s.faces.size(), 6u);
   EXPECT_EQ(s.vertices.size(), 8u);
   EXPECT_EQ(solid_edges(s).size(), 12u);  // closed: V - E + F = 8 - 12 + 6 = 2
+}
+
+// Each directed edge once and its reverse once (a closed, consistently oriented shell).
+bool closed(const Solid& s) {
+  std::map<std::pair<std::size_t, std::size_t>, int> uses;
+  for (const PlanarFace& f : s.faces)
+    for (const auto& loop : f.loops)
+      for (std::size_t i = 0; i < loop.size(); ++i) ++uses[{loop[i], loop[(i + 1) % loop.size()]}];
+  for (const auto& [e, n] : uses) {
+    auto back = uses.find({e.second, e.first});
+    if (n != 1 || back == uses.end() || back->second != 1) return false;
+  }
+  return true;
 }
 
 // Vertices of `a` that lie on a face of `b` (inside it or on its boundary) without being a vertex of that face:
@@ -72,14 +87,7 @@ TEST(Extrude, ConformingWallsMeetFaceToFace) {
   EXPECT_EQ(in_low, 1);
   EXPECT_EQ(in_high, 1);
   // Every edge of the tall solid is used by exactly two of its faces: still a closed shell.
-  std::map<std::pair<std::size_t, std::size_t>, int> uses;
-  for (const PlanarFace& f : high.faces)
-    for (const auto& loop : f.loops)
-      for (std::size_t i = 0; i < loop.size(); ++i) ++uses[{loop[i], loop[(i + 1) % loop.size()]}];
-  for (const auto& [e, n] : uses) {
-    EXPECT_EQ(n, 1);
-    EXPECT_EQ(uses.count({e.second, e.first}), 1u) << "open edge";
-  }
+  EXPECT_TRUE(closed(high));
   // No edge of one ends inside a face of the other.
   EXPECT_EQ(vertices_inside_faces(low, high), 0);
   EXPECT_EQ(vertices_inside_faces(high, low), 0);
@@ -92,24 +100,6 @@ TEST(Extrude, ConformingWallsMeetFaceToFace) {
 
 // --solids group.
 
-Building rect(int id, double x0, double y0, double x1, double y1, double height) {
-  Ring r;
-  for (auto [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}) r.push_back(Point(x, y));
-  return Building{id, {}, Footprint(r), height};
-}
-
-// Each directed edge once and its reverse once (a closed, consistently oriented shell).
-bool closed(const Solid& s) {
-  std::map<std::pair<std::size_t, std::size_t>, int> uses;
-  for (const PlanarFace& f : s.faces)
-    for (const auto& loop : f.loops)
-      for (std::size_t i = 0; i < loop.size(); ++i) ++uses[{loop[i], loop[(i + 1) % loop.size()]}];
-  for (const auto& [e, n] : uses) {
-    auto back = uses.find({e.second, e.first});
-    if (n != 1 || back == uses.end() || back->second != 1) return false;
-  }
-  return true;
-}
 
 // Volume by the divergence theorem: each face's area vector (Newell, holes included) against one of its points;
 // also checks that each face's loops give the area vector its normal says.
