@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/box_pairs.h"
+#include "core/geometry_stats.h"
 #include "repair/polygon_ops.h"
 
 namespace citymorph::repair {
@@ -22,17 +23,6 @@ std::vector<Segment> oriented_edges(const Footprint& f) {
   add(f.outer_boundary(), true);
   for (const Ring& h : f.holes()) add(h, false);
   return out;
-}
-
-CGAL::Bounded_side side_of(const Footprint& f, const Point& p) {
-  const auto outer = f.outer_boundary().bounded_side(p);
-  if (outer != CGAL::ON_BOUNDED_SIDE) return outer;
-  for (const Ring& h : f.holes()) {
-    const auto s = h.bounded_side(p);
-    if (s == CGAL::ON_BOUNDED_SIDE) return CGAL::ON_UNBOUNDED_SIDE;
-    if (s == CGAL::ON_BOUNDARY) return CGAL::ON_BOUNDARY;
-  }
-  return CGAL::ON_BOUNDED_SIDE;
 }
 
 bool same_cycle(const Ring& a, const Ring& b) {
@@ -71,7 +61,6 @@ void find_t_joints(const std::vector<Segment>& from, const std::vector<Segment>&
   }
 }
 
-
 // The point of segment s nearest to p.
 Point nearest_on(const Segment& s, const Point& p) {
   if (CGAL::squared_distance(p, s) == CGAL::squared_distance(p, s.source())) return s.source();
@@ -88,13 +77,6 @@ void add_approaches(const Segment& s, const Segment& t, double limit, std::vecto
     if (CGAL::to_double(candidate.squared_length()) < limit * limit) out.push_back(candidate);
 }
 
-bool inside_or_on(const Footprint& f, const Point& p) {
-  if (f.outer_boundary().bounded_side(p) == CGAL::ON_UNBOUNDED_SIDE) return false;
-  for (const Ring& h : f.holes())
-    if (h.bounded_side(p) == CGAL::ON_BOUNDED_SIDE) return false;
-  return true;
-}
-
 }  // namespace
 
 PairContact pair_contact(const Footprint& a, const Footprint& b, double near_distance) {
@@ -106,6 +88,7 @@ PairContact pair_contact(const Footprint& a, const Footprint& b, double near_dis
   }
   const std::vector<Segment> ea = oriented_edges(a), eb = oriented_edges(b);
   std::set<Point> touches;
+  std::vector<std::pair<const Segment*, const Segment*>> near_edges;  // apart, but closer than near_distance
   double best2 = near_distance * near_distance;
   for (const Segment& s : ea) {
     const auto bs = s.bbox();
@@ -116,7 +99,7 @@ PairContact pair_contact(const Footprint& a, const Footprint& b, double near_dis
       if (!boxes_near) continue;
       if (!CGAL::do_intersect(s, t)) {
         const double d2 = CGAL::to_double(CGAL::squared_distance(s, t));
-        if (d2 < near_distance * near_distance) add_approaches(s, t, near_distance, c.approaches);
+        if (d2 < near_distance * near_distance) near_edges.emplace_back(&s, &t);
         if (d2 < best2) best2 = d2, c.where = CGAL::midpoint(s.source(), t.source());
         continue;
       }
@@ -150,13 +133,15 @@ PairContact pair_contact(const Footprint& a, const Footprint& b, double near_dis
     auto inside = [&](const std::vector<Segment>& edges, const Footprint& other) -> std::optional<Point> {
       for (const Segment& s : edges)
         for (const Point& p : {s.source(), midpoint(s)})
-          if (side_of(other, p) == CGAL::ON_BOUNDED_SIDE) return p;
+          if (footprint_side(other, p) == CGAL::ON_BOUNDED_SIDE) return p;
       return std::nullopt;
     };
     if (auto p = inside(ea, b)) c.overlap = true, c.where = p;
     else if (auto q = inside(eb, a)) c.overlap = true, c.where = q;
   }
   c.distance = std::sqrt(best2);
+  if (c.shared_length == 0 && touches.empty())  // the ways across matter only to a pair that does not touch
+    for (auto [s, t] : near_edges) add_approaches(*s, *t, near_distance, c.approaches);
   if (c.shared_length > 0 || !touches.empty()) {
     find_t_joints(ea, eb, c.t_joints);
     find_t_joints(eb, ea, c.t_joints);
@@ -180,7 +165,7 @@ std::vector<Finding> validate_partition(const CityModel& model, double gap_toler
       bool covered = false;
       for (std::size_t side : {i, j})
         for (std::size_t k : neighbours[side])
-          if (!covered && k != i && k != j) covered = inside_or_on(model.buildings[k].footprint, p);
+          if (!covered && k != i && k != j) covered = footprint_side(model.buildings[k].footprint, p) != CGAL::ON_UNBOUNDED_SIDE;
       if (!covered) return p;
     }
     return std::nullopt;

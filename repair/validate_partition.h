@@ -18,8 +18,8 @@ struct PairContact {
   std::size_t touch_points = 0;  // points where boundaries meet without sharing a segment
   std::optional<Point> where;    // a point of the contact (overlap, touch or nearest approach)
   double distance = 0;           // boundary distance when they do not meet
-  // When they do not meet: from each vertex of one, the shortest segment to each edge of the other, where it is
-  // shorter than near_distance (the ways across the space between them).
+  // When they do not touch: from each vertex of one, the shortest segment to each edge of the other, where it is
+  // shorter than near_distance and the two edges do not meet (the ways across the space between them).
   std::vector<Segment> approaches;
   std::vector<Point> t_joints;   // vertices of one lying inside an edge of the other
 };
