@@ -15,6 +15,9 @@
 namespace citymorph::repair {
 namespace {
 
+constexpr std::size_t kRepairRounds = 6;
+constexpr double kNearVertex = 0.01;  // metres: vertices of two buildings this close after noding become one
+
 using EPoint = ExactKernel::Point_2;
 using Cell = std::pair<long long, long long>;
 
@@ -529,7 +532,7 @@ SnapCounts snap_buildings(CityModel& model, Report& report, double tolerance) {
   }
   // Vertices left a millimetre or two apart by the noding become one; the vertices this puts on other walls are
   // inserted there.
-  merge_near_vertices(model.buildings, 10 * kOnEdge, n);
+  merge_near_vertices(model.buildings, kNearVertex, n);
   insert_near_t_joints(model.buildings, n);
   n.overlaps = p.overlaps;
   n.absorbed += p.absorbed;
@@ -601,12 +604,12 @@ void SnapStage::run(CityModel& model, Report& report, StageRecord& record) {
   // Snapping moves vertices that are close but already right (a wall's vertices 1 m apart), so it runs only
   // where something is wrong: on the buildings in an error and the neighbours within reach of them. The
   // others stay as they are (a partition with nothing to repair is left untouched). A repair can leave a new
-  // problem with a building just outside its reach: up to three rounds, each on what is still wrong.
+  // problem with a building just outside its reach: up to kRepairRounds rounds, each on what is still wrong.
   std::set<int> wrong = buildings_in_error(model, tolerance_);
   record.counts["buildings_in_error"] = static_cast<double>(wrong.size());
   SnapCounts n;
   std::size_t repaired = 0, rounds = 0;
-  for (; rounds < 6 && !wrong.empty(); ++rounds) {
+  for (; rounds < kRepairRounds && !wrong.empty(); ++rounds) {
     add_counts(n, repair_around(model, report, wrong, tolerance_, repaired));
     wrong = buildings_in_error(model, tolerance_);
   }

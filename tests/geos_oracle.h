@@ -33,7 +33,7 @@ struct OracleCounts {
   std::size_t overlaps = 0;         // intersection with area above 1e-6 m2
   std::size_t corner_contacts = 0;  // boundaries meet in points only
   std::size_t narrow_gaps = 0;      // apart by less than the gap tolerance, with empty space between them
-  std::vector<std::string> gap_details;  // "buildings A and B: d m apart, e m2 empty between them"
+  std::vector<std::string> gap_details;  // "buildings A and B: d m apart near (x, y)"
 };
 
 // The highest dimension of the parts of a geometry (-1 when empty).

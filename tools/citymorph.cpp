@@ -156,10 +156,10 @@ int validate(const CommandLine& cl, const Params& params, Report& report) {
 
 // The solids to write: one per building, or (--solids group) one per group sharing walls. A group that cannot be
 // one manifold solid is written per building, with a warning naming its buildings and the reason.
-std::vector<SolidUnit> plan_solids(const CityModel& model, const Params& params, Report& report) {
+std::vector<SolidUnit> plan_and_record_solids(const CityModel& model, const Params& params, Report& report) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<SplitGroup> split;
-  std::vector<SolidUnit> plan = citymorph::plan_solids(model, params.solids == "group", &split);
+  std::vector<SolidUnit> plan = plan_solids(model, params.solids == "group", &split);
   StageRecord record{"solids", 0, model_stats(model), {}};
   double solids = 0, grouped = 0, in_groups = 0;
   for (const SolidUnit& unit : plan) {
@@ -225,7 +225,7 @@ int convert(const CommandLine& cl, const Params& params, Report& report) {
   std::vector<std::string> written;
   std::vector<SolidUnit> plan;
   const std::size_t solids_stage = report.stages.size();
-  if (std::any_of(cl.outputs.begin(), cl.outputs.end(), io::is_cad_output)) plan = plan_solids(model, params, report);
+  if (std::any_of(cl.outputs.begin(), cl.outputs.end(), io::is_cad_output)) plan = plan_and_record_solids(model, params, report);
   for (const std::string& out : cl.outputs) {
     if (io::is_cad_output(out)) {
       if (remaining > 0 && !cl.force) {
