@@ -65,7 +65,14 @@ void write_footprints(const CityModel& model, const std::string& path) {
   if (!model.frame.source_crs_wkt.empty()) srs.importFromWkt(model.frame.source_crs_wkt.c_str());
   srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   const char* shp_options[] = {"DBF_DATE_LAST_UPDATE=2000-01-01", "ENCODING=UTF-8", nullptr};
-  char** layer_options = std::string(driver_name) == "ESRI Shapefile" ? const_cast<char**>(shp_options) : nullptr;
+  // GeoJSON names a CRS only by an authority code; without one the CRS would be lost and the file read as lon/lat.
+  // Such a file is written as RFC 7946 GeoJSON instead: WGS 84 lon/lat, reprojected by GDAL, all digits kept.
+  const char* lonlat_options[] = {"RFC7946=YES", "COORDINATE_PRECISION=15", nullptr};
+  char** layer_options = nullptr;
+  if (std::string(driver_name) == "ESRI Shapefile") layer_options = const_cast<char**>(shp_options);
+  if (std::string(driver_name) == "GeoJSON" && !model.frame.source_crs_wkt.empty() &&
+      !srs.GetAuthorityCode(nullptr) && srs.AutoIdentifyEPSG() != OGRERR_NONE)
+    layer_options = const_cast<char**>(lonlat_options);
   OGRLayer* layer = ds->CreateLayer(fs::path(path).stem().string().c_str(),
                                     model.frame.source_crs_wkt.empty() ? nullptr : &srs, wkbPolygon, layer_options);
   if (!layer) fail(path, "cannot create the layer", messages);

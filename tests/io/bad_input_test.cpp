@@ -288,6 +288,17 @@ TEST(BadInput, NoCrsOutsideLonLatNeedsAssumeCrs) {
   EXPECT_NEAR(footprint_area(m.buildings[0].footprint), 100.0, 1e-9);
 }
 
+TEST(BadInput, GeoJsonWithoutItsProjectedCrsIsNotReadAsLonLat) {
+  // A GeoJSON file without a "crs" member is lon/lat by definition; these numbers are UTM metres.
+  const fs::path path = test::scratch_dir() / "lost_crs.geojson";
+  write_text(path, R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":{"height":9},)"
+                   R"("geometry":{"type":"Polygon","coordinates":[[[332131,4692761],[332128,4692756],)"
+                   R"([332135,4692751],[332131,4692761]]]}}]})");
+  const std::string msg = input_error(path.string());
+  EXPECT_NE(msg.find(path.string()), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not lon/lat"), std::string::npos) << msg;
+}
+
 TEST(BadInput, NoCrsInsideLonLatIsGeographicWithAWarning) {
   const std::string path = shapefile_without_crs(test::scratch_dir(), 10.0, 50.0);  // a 10 degree "square"
   Report r;

@@ -117,6 +117,50 @@ TEST(FootprintWriter, ProjectedInputInEveryFormatIsDeterministic) {
   EXPECT_LT(max_shift_from_input(m, CITYMORPH_SAMPLE), 1e-6);
 }
 
+TEST(FootprintWriter, ACrsWithoutAnAuthorityCodeGoesToGeoJsonAsLonLat) {
+  Report r;
+  CityModel m = read_footprints({CITYMORPH_SAMPLE}, Params{}, r);
+  // A transverse Mercator no registry knows: GeoJSON could not name it.
+  OGRSpatialReference custom;
+  custom.SetProjCS("a local grid");
+  custom.SetWellKnownGeogCS("WGS84");
+  custom.SetTM(0, 15.123, 0.9999, 500000, 0);
+  custom.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  ASSERT_NE(custom.AutoIdentifyEPSG(), OGRERR_NONE);
+  char* wkt = nullptr;
+  custom.exportToWkt(&wkt);
+  m.frame.source_crs_wkt = wkt;
+  CPLFree(wkt);
+  const std::string out = (test::scratch_dir() / "custom.geojson").string();
+  write_footprints(m, out);
+
+  auto ds = open(out);
+  OGRLayer* layer = ds->GetLayer(0);
+  ASSERT_TRUE(layer->GetSpatialRef());
+  ASSERT_TRUE(layer->GetSpatialRef()->IsGeographic());
+  std::unique_ptr<OGRCoordinateTransformation> back(OGRCreateCoordinateTransformation(layer->GetSpatialRef(), &custom));
+  ASSERT_TRUE(back);
+  const FrameTransform tf(m.frame);
+  double worst = 0;
+  for (const Building& b : m.buildings) {
+    OGRFeatureUniquePtr f(layer->GetNextFeature());
+    ASSERT_TRUE(f);
+    const OGRLinearRing* ring = f->GetGeometryRef()->toPolygon()->getExteriorRing();
+    for (int i = 0; i + 1 < ring->getNumPoints(); ++i) {
+      double x = ring->getX(i), y = ring->getY(i), sx, sy;
+      ASSERT_TRUE(back->Transform(1, &x, &y));
+      double best = 1e300;  // RFC 7946 may turn rings around: match the nearest vertex
+      for (const Point& p : b.footprint.outer_boundary()) {
+        tf.to_source(p, sx, sy);
+        best = std::min(best, std::hypot(x - sx, y - sy));
+      }
+      worst = std::max(worst, best);
+    }
+  }
+  std::printf("custom CRS through lon/lat GeoJSON: largest vertex shift %.3g m\n", worst);
+  EXPECT_LT(worst, 1e-6);
+}
+
 TEST(FootprintWriter, RefusesUnknownFormats) {
   EXPECT_FALSE(is_footprint_output("city.dxf"));
   EXPECT_TRUE(is_footprint_output("city.GeoJSON"));
