@@ -59,6 +59,10 @@ const std::array kSpecs = {
     ParamSpec{"dp-tolerance", "", "simplify", "m", "tolerance of --simplify dp", &Params::dp_tolerance, 0.0},
     ParamSpec{"snap-tolerance", "T_gap", "repair", "m",
               "gaps narrower than this between buildings are closed (validate: reported)", &Params::snap_tolerance, 0.0},
+    ParamSpec{"repair", "", "repair", "",
+              "snap: snapping, noding, opening of gaps and corner contacts, 1 mm grid; none: footprints as they are "
+              "(validated, solids only with --force when errors remain)",
+              &Params::repair},
     ParamSpec{"step-schema", "", "export", "", "STEP schema: ap214 or ap203", &Params::step_schema},
     ParamSpec{"walls", "", "export", "",
               "conforming: split a wall at a lower neighbour's top so solids meet face to face; plain: one face per wall",

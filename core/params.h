@@ -39,6 +39,7 @@ struct Params {
   double dp_tolerance = 1.0;
   // repair and validation (paper: T_gap)
   double snap_tolerance = 1.5;
+  std::string repair = "snap";
   // export
   std::string step_schema = "ap214";
   std::string walls = "conforming";

@@ -3,6 +3,7 @@ add_library(citymorph_repair
   validate_footprint.cpp
   polygon_ops.cpp
   sanitize.cpp
+  grid_round.cpp
   snap.cpp
   partition.cpp
   validate_partition.cpp

@@ -6,7 +6,9 @@
 #include <CGAL/Arr_extended_dcel.h>
 #include <CGAL/Arr_segment_traits_2.h>
 #include <CGAL/Arrangement_2.h>
+#include <CGAL/minkowski_sum_2.h>
 
+#include <cmath>
 #include <deque>
 #include <map>
 
@@ -112,6 +114,41 @@ double intersection_area(const Footprint& a, const Footprint& b) {
   for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
     if (!f->is_unbounded() && f->data() == 3) area += faces::face_area(f);
   return CGAL::to_double(area);
+}
+
+std::vector<Footprint> intersect(const Footprint& a, const Footprint& b) {
+  std::vector<Traits::Curve_2> curves;
+  add_footprint(a, curves, 1);
+  add_footprint(b, curves, 2);
+  return regions(curves, [](int owners) { return owners == 3; });
+}
+
+Footprint grow(const Footprint& f, double distance) {
+  using EPolygon = CGAL::Polygon_2<ExactKernel>;
+  auto exact = [](const Ring& r) {
+    EPolygon p;
+    for (const Point& v : r) p.push_back(EPoint(v.x(), v.y()));
+    return p;
+  };
+  std::vector<EPolygon> holes;
+  for (const Ring& h : f.holes()) holes.push_back(exact(h));
+  const CGAL::Polygon_with_holes_2<ExactKernel> shape(exact(f.outer_boundary()), holes.begin(), holes.end());
+  constexpr int kSides = 16;
+  const double circumradius = distance / std::cos(M_PI / kSides);
+  EPolygon disc;
+  for (int k = 0; k < kSides; ++k) {
+    const double angle = 2 * M_PI * (k + 0.5) / kSides;
+    disc.push_back(EPoint(circumradius * std::cos(angle), circumradius * std::sin(angle)));
+  }
+  const auto sum = CGAL::minkowski_sum_2(shape, disc);
+  auto rounded = [](const EPolygon& p) {
+    Ring r;
+    for (const EPoint& v : p) r.push_back(Point(CGAL::to_double(v.x()), CGAL::to_double(v.y())));
+    return r;
+  };
+  std::vector<Ring> out_holes;
+  for (auto h = sum.holes_begin(); h != sum.holes_end(); ++h) out_holes.push_back(rounded(*h));
+  return Footprint(rounded(sum.outer_boundary()), out_holes.begin(), out_holes.end());
 }
 
 }  // namespace citymorph::repair

@@ -1,5 +1,5 @@
 // Exact polygon operations on a CGAL Arrangement_2 (EPECK): even-odd repair (as CGAL's Polygon_repair
-// defines it; CGAL 5.5 does not ship that package), difference and intersection area.
+// defines it; CGAL 5.5 does not ship that package), difference, intersection and growing by a distance.
 // Results are valid polygons (OGC rules); new intersection points are rounded to doubles.
 #pragma once
 
@@ -20,5 +20,12 @@ std::vector<Footprint> subtract(const Footprint& a, const Footprint& b);
 
 // The area two valid footprints share.
 double intersection_area(const Footprint& a, const Footprint& b);
+
+// The parts two valid footprints share.
+std::vector<Footprint> intersect(const Footprint& a, const Footprint& b);
+
+// Valid `f` grown by `distance`: its Minkowski sum with a regular 16-gon whose inscribed circle has that radius,
+// so it holds every point within `distance` of `f` (and some up to 2% farther, near convex corners).
+Footprint grow(const Footprint& f, double distance);
 
 }  // namespace citymorph::repair

@@ -6,7 +6,9 @@
 #include <set>
 
 #include "core/box_pairs.h"
+#include "core/geometry_stats.h"
 #include "core/pieces.h"
+#include "repair/grid_round.h"
 #include "repair/partition.h"
 #include "repair/polygon_ops.h"
 #include "repair/validate_footprint.h"
@@ -16,7 +18,9 @@ namespace citymorph::repair {
 namespace {
 
 constexpr std::size_t kRepairRounds = 6;
+constexpr std::size_t kCutRounds = 3;
 constexpr double kNearVertex = 0.01;  // metres: vertices of two buildings this close after noding become one
+constexpr double kCutMargin = 2 * kGrid;  // metres: what rounding both sides to the grid can take off a gap
 
 using EPoint = ExactKernel::Point_2;
 using Cell = std::pair<long long, long long>;
@@ -330,29 +334,48 @@ Footprint square(const Point& c, double half) {
   return Footprint(r);
 }
 
-// A corner-only contact is opened by cutting a square of half-size `tol` around the contact point out of
-// the lower building (ties: the higher id). Returns whether anything was cut.
-bool open_corner_contacts(CityModel& model, Report& report, double tol, int& next_id, SnapCounts& n) {
+// A contact to open between buildings i and j near `where`: a corner-only contact, or a gap narrower than T_gap.
+struct Opening {
+  std::size_t i, j;
+  Point where;
+  Code code;
+};
+
+// Each opening cuts out of the lower building (ties: the higher id) everything within `tol` (and the grid's
+// rounding) of the higher building near the contact. Returns whether anything was cut.
+bool open_between(CityModel& model, Report& report, const std::vector<Opening>& openings, double tol, int& next_id,
+                  SnapCounts& n) {
   std::vector<Building>& bs = model.buildings;
-  const std::vector<std::pair<std::size_t, std::size_t>> pairs = box_pairs(bs, 1e-6);
   std::vector<char> gone(bs.size(), 0);
   std::vector<Building> extra;  // pieces cut off, appended at the end
   bool cut = false;
-  for (auto [i, j] : pairs) {
+  for (auto [i, j, where, code] : openings) {
     if (gone[i] || gone[j] || bs[i].footprint.outer_boundary().is_empty() || bs[j].footprint.outer_boundary().is_empty())
       continue;
-    const PairContact c = pair_contact(bs[i].footprint, bs[j].footprint, 0);
-    if (c.overlap || c.shared_length > 0 || c.touch_points == 0) continue;
+    if (code == Code::partition_corner_contact) {  // an earlier cut may have changed the contact
+      const PairContact c = pair_contact(bs[i].footprint, bs[j].footprint, 0);
+      if (c.overlap || c.shared_length > 0 || c.touch_points == 0) continue;
+      where = *c.where;
+    }
     const bool i_lower = bs[i].height < bs[j].height || (bs[i].height == bs[j].height && bs[i].id > bs[j].id);
     const std::size_t lo = i_lower ? i : j, hi = i_lower ? j : i;
     Building &lower = bs[lo], &higher = bs[hi];
-    const Footprint cutter = square(*c.where, tol);
-    const double lost = intersection_area(lower.footprint, cutter);
-    std::vector<Footprint> pieces = subtract(lower.footprint, cutter);
+    std::vector<Footprint> pieces{lower.footprint};
+    for (const Footprint& near : intersect(higher.footprint, square(where, 3 * tol))) {
+      const Footprint cutter = grow(near, tol + kCutMargin);
+      std::vector<Footprint> left;
+      for (const Footprint& piece : pieces)
+        for (Footprint& f : subtract(piece, cutter)) left.push_back(std::move(f));
+      pieces = std::move(left);
+    }
     std::erase_if(pieces, [](const Footprint& f) { return !is_valid(validate_footprint(f)); });
-    std::string message = "corner-only contact with building " + std::to_string(higher.id) +
-                          " opened: a square of half-size T_gap cut from building " + std::to_string(lower.id);
-    ++n.corner_contacts;
+    double lost = footprint_area(lower.footprint);
+    for (const Footprint& f : pieces) lost -= footprint_area(f);
+    const bool corner = code == Code::partition_corner_contact;
+    std::string message = (corner ? "corner-only contact with building " : "gap narrower than T_gap to building ") +
+                          std::to_string(higher.id) + (corner ? " opened" : " widened") +
+                          ": what lies within T_gap of it cut from building " + std::to_string(lower.id);
+    ++(corner ? n.corner_contacts : n.gaps_widened);
     cut = true;
     if (pieces.empty()) {
       gone[lo] = 1;
@@ -362,7 +385,7 @@ bool open_corner_contacts(CityModel& model, Report& report, double tol, int& nex
         PartFate& f = report.fate(s);
         f.kind = FateKind::suppressed;
         f.building = std::nullopt;
-        f.rule = "corner-contact";
+        f.rule = corner ? "corner-contact" : "narrow-gap";
         f.value = lost;
         f.threshold = tol;
         f.reason = message;
@@ -370,12 +393,12 @@ bool open_corner_contacts(CityModel& model, Report& report, double tol, int& nex
     } else {
       keep_largest_piece(lower, std::move(pieces), next_id, extra);
     }
-    Finding& w = report.add(Code::partition_corner_contact, message);
+    Finding& w = report.add(code, message);
     w.severity = Severity::warning;
     w.sources = lower.source_ids();
     for (const std::string& s : higher.source_ids()) w.sources.push_back(s);
     w.buildings = {lower.id, higher.id};
-    w.location = c.where;
+    w.location = where;
     w.measured = lost;
   }
   std::vector<Building> kept;
@@ -386,12 +409,39 @@ bool open_corner_contacts(CityModel& model, Report& report, double tol, int& nex
   return cut;
 }
 
+bool open_corner_contacts(CityModel& model, Report& report, double tol, int& next_id, SnapCounts& n) {
+  std::vector<Opening> openings;
+  for (auto [i, j] : box_pairs(model.buildings, 1e-6))
+    openings.push_back({i, j, Point(0, 0), Code::partition_corner_contact});  // each checked when its turn comes
+  return open_between(model, report, openings, tol, next_id, n);
+}
+
+// The source parts that one of `buildings` holds, other than the building with id `except`.
+std::set<std::pair<std::string, int>> held_parts(const std::vector<Building>& buildings, int except) {
+  std::set<std::pair<std::string, int>> held;
+  for (const Building& b : buildings)
+    if (b.id != except && !b.footprint.outer_boundary().is_empty())
+      for (const SourceRef& s : b.sources) held.emplace(s.feature, s.part);
+  return held;
+}
+
+// Buildings snapping collapsed are dropped: their source parts are rejected, unless another piece of them lives on.
 void drop_collapsed(CityModel& model, Report& report) {
   std::erase_if(model.buildings, [&](const Building& b) {
     if (!b.footprint.outer_boundary().is_empty()) return false;
+    const auto held = held_parts(model.buildings, b.id);
+    std::vector<SourceRef> lost;
+    for (const SourceRef& s : b.sources)
+      if (!held.count({s.feature, s.part})) lost.push_back(s);
     Finding f{Code::ring_too_few_points, Severity::error, {}, b.source_ids(), {b.id}, std::nullopt, std::nullopt,
               std::nullopt, "nothing is left of building " + std::to_string(b.id) + " after snapping"};
-    report.reject_parts(b.sources, f);
+    if (lost.empty()) {  // a piece split off a building that is still there
+      f.severity = Severity::warning;
+      f.message += "; it was a piece of a footprint that other buildings still hold";
+      report.findings.push_back(std::move(f));
+    } else {
+      report.reject_parts(lost, f);
+    }
     return true;
   });
 }
@@ -489,6 +539,15 @@ void merge_near_vertices(std::vector<Building>& buildings, double tol, SnapCount
   pack(r, buildings);
 }
 
+// Rounds every building to the output grid; a ring rounding makes touch itself is repaired by the even-odd rule,
+// a building it collapses is dropped with a finding.
+void round_and_repair(CityModel& model, Report& report, int& next_id, SnapCounts& n) {
+  const GridCounts g = round_to_grid(model.buildings);
+  n.grid_inserted += g.vertices_inserted;
+  revalidate(model.buildings, report, next_id, n);
+  drop_collapsed(model, report);
+}
+
 // Buildings that snapping made invalid go back to their shape before it.
 void revert_invalid(std::vector<Building>& buildings, const std::vector<Footprint>& before, Report& report,
                     SnapCounts& n) {
@@ -530,16 +589,13 @@ SnapCounts snap_buildings(CityModel& model, Report& report, double tolerance) {
     if (changed.empty()) break;
     add(build_partition(model, report, &changed));
   }
-  // Vertices left a millimetre or two apart by the noding become one; the vertices this puts on other walls are
-  // inserted there.
+  // Vertices left a millimetre or two apart by the noding become one; rounding to the output grid then puts
+  // every vertex near a wall into that wall.
   merge_near_vertices(model.buildings, kNearVertex, n);
-  insert_near_t_joints(model.buildings, n);
   n.overlaps = p.overlaps;
   n.absorbed += p.absorbed;
   n.split = p.split;
-  // Rounding the arrangement's new points to doubles can, rarely, break a ring: repair it.
-  revalidate(model.buildings, report, next_id, n);
-  drop_collapsed(model, report);
+  round_and_repair(model, report, next_id, n);
   return n;
 }
 
@@ -590,12 +646,30 @@ SnapCounts repair_around(CityModel& model, Report& report, const std::set<int>& 
   return n;
 }
 
+// The repair splits, renumbers and absorbs buildings: each kept or merged source part is pointed at the largest
+// building that holds it.
+void relink_fates(const CityModel& model, Report& report) {
+  std::map<std::pair<std::string, int>, std::pair<double, int>> holder;  // part -> (area, building id)
+  for (const Building& b : model.buildings) {
+    const double area = footprint_area(b.footprint);
+    for (const SourceRef& s : b.sources) {
+      auto [it, fresh] = holder.try_emplace({s.feature, s.part}, area, b.id);
+      if (!fresh && area > it->second.first) it->second = {area, b.id};
+    }
+  }
+  for (const auto& [part, by] : holder) {
+    PartFate& f = report.fate(SourceRef{part.first, part.second});
+    if (f.kind == FateKind::kept || f.kind == FateKind::merged) f.building = by.second;
+  }
+}
+
 void add_counts(SnapCounts& total, const SnapCounts& n) {
   total.vertex_clusters += n.vertex_clusters, total.vertices_moved += n.vertices_moved;
   total.edge_snaps += n.edge_snaps, total.t_joints += n.t_joints, total.refused += n.refused;
   total.reverted += n.reverted, total.split += n.split, total.overlaps += n.overlaps;
-  total.corner_contacts += n.corner_contacts, total.repaired += n.repaired, total.absorbed += n.absorbed;
-  total.micro_merged += n.micro_merged;
+  total.corner_contacts += n.corner_contacts, total.gaps_widened += n.gaps_widened;
+  total.repaired += n.repaired, total.absorbed += n.absorbed;
+  total.micro_merged += n.micro_merged, total.grid_inserted += n.grid_inserted;
 }
 
 }  // namespace
@@ -605,14 +679,31 @@ void SnapStage::run(CityModel& model, Report& report, StageRecord& record) {
   // where something is wrong: on the buildings in an error and the neighbours within reach of them. The
   // others stay as they are (a partition with nothing to repair is left untouched). A repair can leave a new
   // problem with a building just outside its reach: up to kRepairRounds rounds, each on what is still wrong.
+  SnapCounts n;
+  int next_id = next_building_id(model.buildings);
+  round_and_repair(model, report, next_id, n);  // the whole model on the output grid, then repair what is wrong
   std::set<int> wrong = buildings_in_error(model, tolerance_);
   record.counts["buildings_in_error"] = static_cast<double>(wrong.size());
-  SnapCounts n;
   std::size_t repaired = 0, rounds = 0;
   for (; rounds < kRepairRounds && !wrong.empty(); ++rounds) {
     add_counts(n, repair_around(model, report, wrong, tolerance_, repaired));
     wrong = buildings_in_error(model, tolerance_);
   }
+  // The snapping of one round can narrow a gap another round widened. Gaps still narrower than T_gap, and corner
+  // contacts, are opened by a cut (no snapping), and the model rounded again.
+  for (std::size_t cut = 0; cut < kCutRounds && !wrong.empty(); ++cut) {
+    std::map<int, std::size_t> index;
+    for (std::size_t k = 0; k < model.buildings.size(); ++k) index[model.buildings[k].id] = k;
+    std::vector<Opening> openings;
+    for (const Finding& f : validate_partition(model, tolerance_))
+      if (f.severity == Severity::error && f.buildings.size() == 2 && f.location &&
+          (f.code == Code::partition_narrow_gap || f.code == Code::partition_corner_contact))
+        openings.push_back({index.at(f.buildings[0]), index.at(f.buildings[1]), *f.location, f.code});
+    if (!open_between(model, report, openings, tolerance_, next_id, n)) break;
+    round_and_repair(model, report, next_id, n);
+    wrong = buildings_in_error(model, tolerance_);
+  }
+  relink_fates(model, report);
   record.counts["rounds"] = static_cast<double>(rounds);
   record.counts["buildings_repaired"] = static_cast<double>(repaired);
   record.counts["vertex_clusters"] = static_cast<double>(n.vertex_clusters);
@@ -624,9 +715,11 @@ void SnapStage::run(CityModel& model, Report& report, StageRecord& record) {
   record.counts["split_pieces"] = static_cast<double>(n.split);
   record.counts["overlaps_resolved"] = static_cast<double>(n.overlaps);
   record.counts["corner_contacts_opened"] = static_cast<double>(n.corner_contacts);
+  record.counts["gaps_widened"] = static_cast<double>(n.gaps_widened);
   record.counts["repaired_after_snapping"] = static_cast<double>(n.repaired);
   record.counts["absorbed"] = static_cast<double>(n.absorbed);
   record.counts["near_vertices_merged"] = static_cast<double>(n.micro_merged);
+  record.counts["grid_vertices_inserted"] = static_cast<double>(n.grid_inserted);
 }
 
 }  // namespace citymorph::repair

@@ -20,9 +20,11 @@ struct SnapCounts {
   std::size_t split = 0;             // extra buildings from footprints cut in pieces
   std::size_t overlaps = 0;          // overlapping pairs resolved
   std::size_t corner_contacts = 0;   // corner-only contacts opened
+  std::size_t gaps_widened = 0;      // gaps narrower than T_gap the snapping left, widened by a cut
   std::size_t repaired = 0;          // buildings that rounding made invalid, repaired
   std::size_t absorbed = 0;          // buildings entirely inside a taller one, merged into it
   std::size_t micro_merged = 0;      // vertices moved onto another building's vertex within 1 cm after noding
+  std::size_t grid_inserted = 0;     // vertices rounding to the output grid inserted into another building's edge
 };
 
 SnapCounts snap_buildings(CityModel& model, Report& report, double tolerance);

@@ -196,6 +196,8 @@ int convert(const CommandLine& cl, const Params& params, Report& report) {
     throw ParamError("--solids: '" + params.solids + "' is not building or group");
   if (params.simplify != "raster" && params.simplify != "dp" && params.simplify != "none")
     throw ParamError("--simplify: '" + params.simplify + "' is not raster, dp or none");
+  if (params.repair != "snap" && params.repair != "none")
+    throw ParamError("--repair: '" + params.repair + "' is not snap or none");
 
   std::vector<std::unique_ptr<Stage>> stages;
   stages.push_back(std::make_unique<io::ReadStage>(cl.inputs, params));
@@ -203,7 +205,7 @@ int convert(const CommandLine& cl, const Params& params, Report& report) {
   stages.push_back(std::make_unique<SuppressStage>(params));
   if (params.simplify == "raster") stages.push_back(std::make_unique<raster::SimplifyStage>(raster::raster_options(params)));
   if (params.simplify == "dp") stages.push_back(std::make_unique<repair::DpStage>(params.dp_tolerance));
-  stages.push_back(std::make_unique<repair::SnapStage>(params.snap_tolerance));
+  if (params.repair == "snap") stages.push_back(std::make_unique<repair::SnapStage>(params.snap_tolerance));
   stages.push_back(std::make_unique<repair::ValidateStage>(params.snap_tolerance));
   CityModel model;
   run_pipeline(stages, model, report);

@@ -175,10 +175,10 @@ TEST(Cli, SolidsAreWrittenOnlyFromACleanModelUnlessForced) {
                                 (dir / "d.obj").string());
   ASSERT_EQ(ok.exit_code, 0) << ok.output;
   for (const char* f : {"d.step", "d.igs", "d.stl", "d.obj"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
-  // nyc-osm without simplification still has validation errors after repair: footprints yes, solids only
-  // with --force.
-  const std::string nyc =
-      test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp") + " --height-field height_m --simplify none";
+  // nyc-osm as it is (no simplification, no repair) has validation errors: footprints yes, solids only with
+  // --force.
+  const std::string nyc = test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp") +
+                          " --height-field height_m --simplify none --repair none";
   const auto refused = run_citymorph("convert " + nyc + " -o " + (dir / "n.step").string() + " -o " +
                                      (dir / "n.geojson").string());
   EXPECT_EQ(refused.exit_code, 5);
