@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <unordered_map>
+
+#include <CGAL/intersections.h>
 
 namespace citymorph::repair {
 namespace {
@@ -11,7 +14,7 @@ namespace {
 using Int = long long;
 using Wide = __int128;
 constexpr Int kUnitsPerMetre = 1000;  // 1 / kGrid
-constexpr Int kCell = 1000;           // grid units per cell of the point index (1 m)
+constexpr double kCell = 1000;        // grid units per cell of the point index (1 m)
 
 struct GridPoint {
   Int x, y;
@@ -33,15 +36,6 @@ Wide dot(const GridPoint& a, const GridPoint& b, const GridPoint& c) {  // (b - 
   return Wide(b.x - a.x) * (c.x - a.x) + Wide(b.y - a.y) * (c.y - a.y);
 }
 
-// Whether p lies within one grid step (and a hair more, so that the validator's 1 mm test in doubles can never
-// see a vertex this rule left out) of the inside of edge ab.
-bool near_inside(const GridPoint& a, const GridPoint& b, const GridPoint& p) {
-  const Wide len2 = dot(a, b, b), t = dot(a, b, p);
-  if (t <= 0 || t >= len2) return false;
-  const Wide c = cross(a, b, p);
-  return Wide(100) * c * c <= Wide(101) * len2;  // distance² <= 1.01 grid steps²
-}
-
 struct Cell {
   Int x, y;
   bool operator==(const Cell&) const = default;
@@ -49,26 +43,45 @@ struct Cell {
 struct CellHash {
   std::size_t operator()(const Cell& c) const { return std::hash<Int>()(c.x * 1000003 + c.y); }
 };
-Int cell_of(Int v) { return v >= 0 ? v / kCell : -((-v + kCell - 1) / kCell); }
+Int cell_of(double v) { return static_cast<Int>(std::floor(v / kCell)); }
 
-// Every distinct rounded point, found by cell.
-class PointIndex {
+// The rounded vertices (hot points), found by cell. A segment, in grid units, passes a hot point when it meets the
+// square of half-size one grid step around it: then it is within a grid step of it in x and y, so farther than a
+// step (the validator's 1 mm) from every hot point it does not pass.
+class HotPoints {
  public:
-  void add(const GridPoint& p) {
-    if (points_.insert(p).second) cells_[{cell_of(p.x), cell_of(p.y)}].push_back(p);
+  // The rounded vertices; those within one grid step in x and y of a smaller one become that one (each the first
+  // unclaimed point in order claims its unclaimed neighbours), so no two hot points are that close.
+  explicit HotPoints(const std::set<GridPoint>& rounded) {
+    for (const GridPoint& p : rounded) {
+      if (claimed_.count(p)) continue;
+      claimed_[p] = p;
+      for (Int dx = -1; dx <= 1; ++dx)
+        for (Int dy = -1; dy <= 1; ++dy) {
+          const GridPoint q{p.x + dx, p.y + dy};
+          if (rounded.count(q) && !claimed_.count(q)) claimed_[q] = p;
+        }
+      cells_[{cell_of(static_cast<double>(p.x)), cell_of(static_cast<double>(p.y))}].push_back(p);
+    }
   }
-  // Points near the inside of edge ab, in order from a to b. The ring's own vertices count too: one within a
-  // grid step of its own edge makes the ring touch itself (repaired by the caller) or, next to it, a spike.
-  std::vector<GridPoint> near_edge(const GridPoint& a, const GridPoint& b) const {
-    std::vector<std::pair<Wide, GridPoint>> found;
-    const Int x0 = cell_of(std::min(a.x, b.x) - 2), x1 = cell_of(std::max(a.x, b.x) + 2);
-    const Int y0 = cell_of(std::min(a.y, b.y) - 2), y1 = cell_of(std::max(a.y, b.y) + 2);
+  // The hot point a rounded vertex became.
+  GridPoint of(const GridPoint& rounded) const { return claimed_.at(rounded); }
+  // The hot points segment ab passes, other than `ends`, in order from a to b.
+  std::vector<GridPoint> passed(const Point& a, const Point& b, const GridPoint& end_a, const GridPoint& end_b) const {
+    std::vector<std::pair<double, GridPoint>> found;
+    const Segment s(a, b);
+    const Int x0 = cell_of(std::min(a.x(), b.x()) - 2), x1 = cell_of(std::max(a.x(), b.x()) + 2);
+    const Int y0 = cell_of(std::min(a.y(), b.y()) - 2), y1 = cell_of(std::max(a.y(), b.y()) + 2);
     for (Int i = x0; i <= x1; ++i)
       for (Int j = y0; j <= y1; ++j) {
         auto it = cells_.find({i, j});
         if (it == cells_.end()) continue;
-        for (const GridPoint& p : it->second)
-          if (near_inside(a, b, p)) found.emplace_back(dot(a, b, p), p);
+        for (const GridPoint& p : it->second) {
+          if (p == end_a || p == end_b) continue;
+          const double px = static_cast<double>(p.x), py = static_cast<double>(p.y);
+          if (!CGAL::do_intersect(s, Kernel::Iso_rectangle_2(px - 1, py - 1, px + 1, py + 1))) continue;
+          found.emplace_back((px - a.x()) * (b.x() - a.x()) + (py - a.y()) * (b.y() - a.y()), p);
+        }
       }
     std::sort(found.begin(), found.end());
     std::vector<GridPoint> out;
@@ -78,9 +91,11 @@ class PointIndex {
   }
 
  private:
-  std::set<GridPoint> points_;
+  std::map<GridPoint, GridPoint> claimed_;
   std::unordered_map<Cell, std::vector<GridPoint>, CellHash> cells_;
 };
+
+Point as_point(const GridPoint& p) { return Point(static_cast<double>(p.x), static_cast<double>(p.y)); }
 
 using GridRing = std::vector<GridPoint>;
 
@@ -110,65 +125,76 @@ void remove_degeneracies(GridRing& r) {
   if (r.size() < 3) r.clear();
 }
 
-// Inserts the near points into the ring's edges, and into the pieces that makes, until none is near.
-std::size_t insert_near_points(GridRing& r, const PointIndex& index) {
-  std::size_t inserted = 0;
+// A ring rounded by iterated snap rounding: each edge becomes the hot points it passes (its ends rounded, the
+// others in order along it), and each piece of that path is checked again, until no piece passes a hot point.
+// `scaled` is the ring in grid units before rounding.
+GridRing snap_round(const std::vector<Point>& scaled, const HotPoints& hot, std::size_t& inserted) {
+  GridRing path;
+  const std::size_t n = scaled.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Point &a = scaled[k], &b = scaled[(k + 1) % n];
+    const GridPoint ga = hot.of({std::llround(a.x()), std::llround(a.y())});
+    const GridPoint gb = hot.of({std::llround(b.x()), std::llround(b.y())});
+    path.push_back(ga);
+    if (ga == gb) continue;
+    for (const GridPoint& p : hot.passed(a, b, ga, gb)) path.push_back(p), ++inserted;
+  }
   for (int pass = 0; pass < 8; ++pass) {
     GridRing out;
     std::size_t added = 0;
-    for (std::size_t k = 0; k < r.size(); ++k) {
-      const GridPoint &a = r[k], &b = r[(k + 1) % r.size()];
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      const GridPoint &a = path[k], &b = path[(k + 1) % path.size()];
       out.push_back(a);
-      for (const GridPoint& p : index.near_edge(a, b)) out.push_back(p), ++added;
+      if (a == b) continue;
+      for (const GridPoint& p : hot.passed(as_point(a), as_point(b), a, b)) out.push_back(p), ++added;
     }
-    r = std::move(out);
+    path = std::move(out);
     inserted += added;
     if (added == 0) break;
   }
-  return inserted;
+  return path;
 }
 
 }  // namespace
 
 GridCounts round_to_grid(std::vector<Building>& buildings) {
   GridCounts n;
-  std::vector<std::vector<GridRing>> rings(buildings.size());
-  PointIndex index;
-  for (std::size_t b = 0; b < buildings.size(); ++b) {
-    const Footprint& f = buildings[b].footprint;
-    if (f.outer_boundary().is_empty()) continue;
-    auto add = [&](const Ring& ring) {
-      GridRing g;
-      for (const Point& p : ring) {
-        g.push_back(to_grid(p));
-        n.vertices_moved += from_grid(g.back()) != p;
-      }
-      remove_degeneracies(g);
-      for (const GridPoint& p : g) index.add(p);
-      rings[b].push_back(std::move(g));
-    };
-    add(f.outer_boundary());
-    for (const Ring& h : f.holes()) add(h);
+  auto scale = [](const Ring& ring) {
+    std::vector<Point> out;
+    for (const Point& p : ring) out.push_back(Point(p.x() * kUnitsPerMetre, p.y() * kUnitsPerMetre));
+    return out;
+  };
+  std::set<GridPoint> rounded;
+  auto add = [&](const Ring& ring) {
+    for (const Point& p : ring) rounded.insert(to_grid(p)), n.vertices_moved += from_grid(to_grid(p)) != p;
+  };
+  for (const Building& b : buildings) {
+    if (b.footprint.outer_boundary().is_empty()) continue;
+    add(b.footprint.outer_boundary());
+    for (const Ring& h : b.footprint.holes()) add(h);
   }
-  for (std::size_t b = 0; b < buildings.size(); ++b) {
-    if (rings[b].empty()) continue;
-    std::vector<Ring> out;
-    for (GridRing& g : rings[b]) {
-      n.vertices_inserted += insert_near_points(g, index);
+  const HotPoints hot(rounded);
+  for (Building& b : buildings) {
+    if (b.footprint.outer_boundary().is_empty()) continue;
+    std::vector<Ring> rings;
+    auto round_ring = [&](const Ring& ring) {
+      GridRing g = snap_round(scale(ring), hot, n.vertices_inserted);
       remove_degeneracies(g);
       Ring r;
       for (const GridPoint& p : g) r.push_back(from_grid(p));
       if (r.is_empty()) ++n.rings_collapsed;
-      out.push_back(std::move(r));
-    }
-    if (out.front().is_empty()) {
-      buildings[b].footprint = Footprint();
+      rings.push_back(std::move(r));
+    };
+    round_ring(b.footprint.outer_boundary());
+    for (const Ring& h : b.footprint.holes()) round_ring(h);
+    if (rings.front().is_empty()) {
+      b.footprint = Footprint();
       continue;
     }
     std::vector<Ring> holes;
-    for (std::size_t h = 1; h < out.size(); ++h)
-      if (!out[h].is_empty()) holes.push_back(std::move(out[h]));
-    buildings[b].footprint = Footprint(std::move(out.front()), holes.begin(), holes.end());
+    for (std::size_t h = 1; h < rings.size(); ++h)
+      if (!rings[h].is_empty()) holes.push_back(std::move(rings[h]));
+    b.footprint = Footprint(std::move(rings.front()), holes.begin(), holes.end());
   }
   return n;
 }

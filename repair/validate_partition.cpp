@@ -158,6 +158,19 @@ std::vector<Finding> validate_partition(const CityModel& model, double gap_toler
 
   std::vector<std::vector<std::size_t>> neighbours(model.buildings.size());
   for (auto [i, j] : pairs) neighbours[i].push_back(j), neighbours[j].push_back(i);
+  // Whether another building holds p, or has its boundary within kOnEdge of it (an approach along a wall).
+  auto held = [&](const Footprint& f, const Point& p) {
+    if (footprint_side(f, p) != CGAL::ON_UNBOUNDED_SIDE) return true;
+    auto near = [&](const Ring& r) {
+      for (auto e = r.edges_begin(); e != r.edges_end(); ++e)
+        if (CGAL::to_double(CGAL::squared_distance(p, *e)) <= kOnEdge * kOnEdge) return true;
+      return false;
+    };
+    if (near(f.outer_boundary())) return true;
+    for (const Ring& h : f.holes())
+      if (near(h)) return true;
+    return false;
+  };
   // The midpoint of the first approach between i and j that no other building covers: the empty space.
   auto empty_between = [&](std::size_t i, std::size_t j, const std::vector<Segment>& approaches) -> std::optional<Point> {
     for (const Segment& way : approaches) {
@@ -165,7 +178,7 @@ std::vector<Finding> validate_partition(const CityModel& model, double gap_toler
       bool covered = false;
       for (std::size_t side : {i, j})
         for (std::size_t k : neighbours[side])
-          if (!covered && k != i && k != j) covered = footprint_side(model.buildings[k].footprint, p) != CGAL::ON_UNBOUNDED_SIDE;
+          if (!covered && k != i && k != j) covered = held(model.buildings[k].footprint, p);
       if (!covered) return p;
     }
     return std::nullopt;

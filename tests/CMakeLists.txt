@@ -24,6 +24,7 @@ target_include_directories(test_io PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(test_io PRIVATE TKSTEP TKIGES TKXSBase TKTopAlgo TKBRep TKGeomBase TKG3d TKMath TKernel)
 citymorph_test(test_repair repair/check_footprints_test.cpp repair/polygon_ops_test.cpp
                repair/validate_footprint_suite_test.cpp repair/validate_partition_test.cpp repair/snap_test.cpp
+               repair/grid_round_test.cpp repair/repair_data_test.cpp
                repair/sanitize_test.cpp)
 citymorph_test(test_tools tools/citymorph_test.cpp)
 citymorph_test(test_raster raster/simplify_test.cpp raster/polygonize_test.cpp raster/simplify_data_test.cpp)

@@ -83,7 +83,8 @@ inline OracleCounts geos_check(const CityModel& model, double gap) {
         else if (geometry_dimension(x.get()) == 0) ++n.corner_contacts;
       } else if (const double d = polys[i]->Distance(polys[j].get()); d < gap) {
         // A gap only where the space between them is empty: from each vertex of one, GEOS's shortest line to
-        // the other; a gap where the midpoint of one of them that is shorter than `gap` lies in no other building.
+        // the other; a gap where the midpoint of one of them that is shorter than `gap` lies in no other building
+        // and more than 1 mm from every other one.
         GEOSGeometry* gi = polys[i]->exportToGEOS(geos);
         GEOSGeometry* gj = polys[j]->exportToGEOS(geos);
         bool filled = true;
@@ -100,10 +101,11 @@ inline OracleCounts geos_check(const CityModel& model, double gap) {
             GEOSGeom_destroy_r(geos, vertex);
             if (std::hypot(x1 - x0, y1 - y0) >= gap) continue;
             OGRPoint probe((x0 + x1) / 2, (y0 + y1) / 2);
-            bool covered = false;
+            bool covered = false;  // by another building, or its boundary within 1 mm (a way along a wall)
             for (std::size_t k = 0; k < polys.size() && !covered; ++k)
-              covered = k != i && k != j && probe.getX() >= env[k].MinX && probe.getX() <= env[k].MaxX &&
-                        probe.getY() >= env[k].MinY && probe.getY() <= env[k].MaxY && polys[k]->Intersects(&probe);
+              covered = k != i && k != j && probe.getX() >= env[k].MinX - 1e-3 && probe.getX() <= env[k].MaxX + 1e-3 &&
+                        probe.getY() >= env[k].MinY - 1e-3 && probe.getY() <= env[k].MaxY + 1e-3 &&
+                        polys[k]->Distance(&probe) <= 1e-3;
             filled = covered;
           }
         }

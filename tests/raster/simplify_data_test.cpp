@@ -4,70 +4,16 @@
 #include <gtest/gtest.h>
 
 #include "core/geometry_stats.h"
-#include "core/suppress.h"
-#include "io/ogr_reader.h"
-#include "raster/simplify_stage.h"
-#include "repair/sanitize.h"
-#include "repair/snap.h"
 #include "repair/validate_footprint.h"
-#include "repair/validate_model.h"
-#include "tests/geos_oracle.h"
+#include "tests/pipeline_check.h"
 #include "tests/test_support.h"
 
 namespace citymorph::raster {
 namespace {
 
-struct Converted {
-  CityModel model;
-  Report report;
-  ModelStats read, out;
-};
-
-Converted convert(const std::vector<std::string>& paths, const Params& p) {
-  Converted r;
-  std::vector<std::unique_ptr<Stage>> stages;
-  stages.push_back(std::make_unique<io::ReadStage>(paths, p));
-  stages.push_back(std::make_unique<repair::SanitizeStage>());
-  stages.push_back(std::make_unique<SuppressStage>(p));
-  stages.push_back(std::make_unique<SimplifyStage>(raster_options(p)));
-  stages.push_back(std::make_unique<repair::SnapStage>(p.snap_tolerance));
-  stages.push_back(std::make_unique<repair::ValidateStage>(p.snap_tolerance));
-  run_pipeline(stages, r.model, r.report);
-  r.read = r.report.stages.front().after;
-  r.out = r.report.stages.back().after;
-  return r;
-}
-
-// The result validates clean (project validator and GEOS) and every source is accounted for.
-void expect_clean(const Converted& r, const std::string& name) {
-  // The project's validator on the result (the report also holds the input's own errors: rejected features).
-  Report check;
-  for (const SourceRecord& s : r.report.sources()) check.add_source(s.id, s.file, s.fid);
-  EXPECT_EQ(repair::validate_model(r.model, check, 1.5), 0u);
-  for (const Finding& f : check.findings)
-    if (f.severity == Severity::error) ADD_FAILURE() << f.message;
-  // GEOS.
-  const test::OracleCounts g = test::geos_check(r.model, 1.5);
-  std::printf("%s GEOS: %zu invalid, %zu overlaps, %zu corner contacts, %zu gaps < 1.5 m\n", name.c_str(), g.invalid,
-              g.overlaps, g.corner_contacts, g.narrow_gaps);
-  EXPECT_EQ(g.invalid, 0u);
-  EXPECT_EQ(g.overlaps, 0u);
-  EXPECT_EQ(g.corner_contacts, 0u);
-  EXPECT_EQ(g.narrow_gaps, 0u);
-  for (const std::string& gap : g.gap_details) ADD_FAILURE() << "GEOS narrow gap: " << gap;
-  // Every source accounted for.
-  for (const SourceRecord& s : r.report.sources())
-    for (const PartFate& f : s.parts) {
-      if (f.kind == FateKind::kept || f.kind == FateKind::merged) {
-        ASSERT_TRUE(f.building) << s.id;
-        bool found = false;
-        for (const Building& b : r.model.buildings) found = found || b.id == *f.building;
-        EXPECT_TRUE(found) << s.id << " points at building " << *f.building;
-      } else {
-        EXPECT_FALSE(f.reason.empty()) << s.id;
-      }
-    }
-}
+using test::Converted;
+using test::convert;
+using test::expect_clean;
 
 void expect_simplified_and_clean(const Converted& r, const std::string& name) {
   const double edges = 1 - double(r.out.edges) / double(r.read.edges);
@@ -98,31 +44,12 @@ TEST(SimplifyData, BostonClusteredReducesEdgesAndStaysConforming) {
 
 // The other datasets of ../shared/data through the same pipeline: each result validates clean.
 TEST(SimplifyData, EveryOtherDatasetComesOutClean) {
-  struct Case {
-    const char* name;
-    std::vector<std::string> files;
-    Params params;
-  };
-  std::vector<Case> cases(4);
-  cases[0] = {"nyc-lower-manhattan", {"nyc-lower-manhattan/buildings.shp"}, {}};
-  cases[0].params.where = "type='building'";
-  cases[0].params.height_field = "height";
-  cases[1] = {"swellendam", {"swellendam-qgis/training_data.gpkg"}, {}};
-  cases[1].params.layer = "buildings";
-  cases[1].params.floors_field = "building:levels";
-  cases[1].params.default_height = 6;
-  cases[2] = {"city4cfd", {"city4cfd/tudcampus.geojson"}, {}};
-  cases[2].params.default_height = 10;
-  cases[3] = {"hancock", {}, {}};
-  for (const char* tile : {"ne", "nw", "se", "sw"}) cases[3].files.push_back(std::string("hancock-ms/footprints_") + tile + ".shp");
-  cases[3].params.default_height = 8;
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.name);
-    std::vector<std::string> paths;
-    for (const std::string& f : c.files) paths.push_back(test::shared_data(f));
-    const Converted r = convert(paths, c.params);
-    std::printf("%s: %zu buildings, %zu edges\n", c.name, r.model.buildings.size(), model_stats(r.model).edges);
-    expect_clean(r, c.name);
+  for (const test::Dataset& d : test::shared_datasets()) {
+    if (d.name == "nyc-osm" || d.name == "boston") continue;  // above, with their reductions
+    SCOPED_TRACE(d.name);
+    const Converted r = convert(d.paths, d.params);
+    std::printf("%s: %zu buildings, %zu edges\n", d.name.c_str(), r.model.buildings.size(), model_stats(r.model).edges);
+    expect_clean(r, d.name);
   }
 }
 
