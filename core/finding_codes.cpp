@@ -34,6 +34,8 @@ constexpr std::array kCodes = {
     CodeInfo{Code::solid_inside_out, "solid_inside_out", error, "the solid's faces are oriented inwards"},
     CodeInfo{Code::solid_group_split, "solid_group_split", warning,
              "buildings sharing walls cannot be one manifold solid (--solids group); written one solid per building"},
+    CodeInfo{Code::solid_non_conforming, "solid_non_conforming", error,
+             "a vertex of one solid lies in a face of a touching solid that has no corner there (not face to face)"},
     CodeInfo{Code::input_unreadable, "input_unreadable", error, "file, layer or feature cannot be read"},
     CodeInfo{Code::input_unsupported_geometry, "input_unsupported_geometry", error,
              "feature geometry is not a polygon or multipolygon"},

@@ -33,6 +33,7 @@ enum class Code : int {
   solid_non_manifold_edge = 403,  // an edge not shared by exactly two faces of the solid
   solid_inside_out = 404,        // the solid's volume is negative: faces oriented inwards
   solid_group_split = 405,       // --solids group: a group cannot be one manifold solid; one per building
+  solid_non_conforming = 406,    // a vertex of one solid lies in a face of another without a corner there
   // 9xx input
   input_unreadable = 901,        // file or layer cannot be opened or read
   input_unsupported_geometry = 902,

@@ -3,6 +3,8 @@
 #include "io/cad_shape.h"
 #include "io/cad_writers.h"
 
+#include "core/box_pairs.h"
+
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepGProp.hxx>
 #include <BRepTools.hxx>
@@ -16,12 +18,16 @@
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Solid.hxx>
 #include <TopoDS_Wire.hxx>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <set>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -91,6 +97,78 @@ std::optional<Building> floor_of(const TopoDS_Solid& solid, int number) {
   return b;
 }
 
+constexpr double kOnFace = 1e-6;  // metres: a vertex this close to a face's plane, or to a corner, is on it
+
+// A planar face of a solid read back: its plane, and its loops projected along the axis nearest its normal.
+struct FlatFace {
+  gp_Pnt origin;
+  gp_Dir normal;
+  int u = 0, v = 1;
+  std::vector<Ring> loops;  // outer first
+  std::vector<gp_Pnt> corners;
+};
+
+struct SolidFaces {
+  std::vector<gp_Pnt> vertices;
+  std::vector<FlatFace> faces;
+};
+
+SolidFaces faces_of(const TopoDS_Solid& solid) {
+  SolidFaces out;
+  TopTools_IndexedMapOfShape vertices;  // each vertex once (an explorer visits it once per edge)
+  TopExp::MapShapes(solid, TopAbs_VERTEX, vertices);
+  for (int i = 1; i <= vertices.Extent(); ++i) out.vertices.push_back(BRep_Tool::Pnt(TopoDS::Vertex(vertices(i))));
+  for (TopExp_Explorer ex(solid, TopAbs_FACE); ex.More(); ex.Next()) {
+    const TopoDS_Face& face = TopoDS::Face(ex.Current());
+    const Handle(Geom_Plane) plane = Handle(Geom_Plane)::DownCast(BRep_Tool::Surface(face));
+    if (plane.IsNull()) continue;
+    FlatFace f;
+    f.origin = plane->Location();
+    f.normal = plane->Axis().Direction();
+    const std::array<double, 3> n{std::abs(f.normal.X()), std::abs(f.normal.Y()), std::abs(f.normal.Z())};
+    const int drop = n[2] >= n[0] && n[2] >= n[1] ? 2 : n[0] >= n[1] ? 0 : 1;
+    f.u = drop == 0 ? 1 : 0;
+    f.v = drop == 2 ? 1 : 2;
+    const TopoDS_Wire outer = BRepTools::OuterWire(face);
+    for (TopExp_Explorer w(face, TopAbs_WIRE); w.More(); w.Next()) {
+      Ring loop;
+      for (BRepTools_WireExplorer e(TopoDS::Wire(w.Current()), face); e.More(); e.Next()) {
+        const gp_Pnt p = BRep_Tool::Pnt(e.CurrentVertex());
+        loop.push_back(Point(p.Coord(f.u + 1), p.Coord(f.v + 1)));
+        f.corners.push_back(p);
+      }
+      if (loop.size() < 3 || !loop.is_simple()) continue;
+      if (w.Current().IsSame(outer)) f.loops.insert(f.loops.begin(), std::move(loop));
+      else f.loops.push_back(std::move(loop));
+    }
+    if (!f.loops.empty()) out.faces.push_back(std::move(f));
+  }
+  return out;
+}
+
+// The vertices of `a` that lie in a face of `b`, inside it or on its edges, without being a corner of it: there
+// the two solids do not meet face to face (a wall of one ends in the middle of the other's wall).
+std::vector<gp_Pnt> vertices_inside_faces(const SolidFaces& a, const SolidFaces& b) {
+  std::vector<gp_Pnt> out;
+  for (const gp_Pnt& p : a.vertices) {
+    bool inside = false;
+    for (const FlatFace& f : b.faces) {
+      if (std::abs(gp_Vec(f.origin, p).Dot(gp_Vec(f.normal))) > kOnFace) continue;
+      bool corner = false;
+      for (const gp_Pnt& c : f.corners) corner = corner || c.Distance(p) <= kOnFace;
+      if (corner) continue;
+      const Point q(p.Coord(f.u + 1), p.Coord(f.v + 1));
+      if (f.loops[0].bounded_side(q) == CGAL::ON_UNBOUNDED_SIDE) continue;
+      bool in_hole = false;
+      for (std::size_t h = 1; h < f.loops.size(); ++h) in_hole = in_hole || f.loops[h].bounded_side(q) == CGAL::ON_BOUNDED_SIDE;
+      if (!in_hole) inside = true;
+      if (inside) break;
+    }
+    if (inside) out.push_back(p);
+  }
+  return out;
+}
+
 }  // namespace
 
 CadCheck check_cad_file(const std::string& path) {
@@ -102,6 +180,7 @@ CadCheck check_cad_file(const std::string& path) {
               "solid " + std::to_string(solid) + ": " + what};
     check.findings.push_back(std::move(f));
   };
+  std::vector<SolidFaces> faces;  // of the solids with a floor, in the order of check.floors
   for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next()) {
     const std::size_t n = ++check.solids;
     const TopoDS_Solid& solid = TopoDS::Solid(ex.Current());
@@ -121,7 +200,25 @@ CadCheck check_cad_file(const std::string& path) {
     BRepGProp::VolumeProperties(solid, props);
     check.volume += props.Mass();
     if (props.Mass() < 0) add(Code::solid_inside_out, n, props.Mass(), "negative volume: faces point inwards");
-    if (auto floor = floor_of(solid, static_cast<int>(n))) check.floors.push_back(std::move(*floor));
+    if (auto floor = floor_of(solid, static_cast<int>(n))) {
+      check.floors.push_back(std::move(*floor));
+      faces.push_back(faces_of(solid));
+    }
+  }
+  // Between touching solids (their floors' boxes meet): every vertex of one on the other's faces is a corner there.
+  for (auto [i, j] : box_pairs(check.floors, kOnFace)) {
+    for (auto [from, to] : {std::pair{i, j}, std::pair{j, i}}) {
+      const std::vector<gp_Pnt> bad = vertices_inside_faces(faces[from], faces[to]);
+      if (bad.empty()) continue;
+      const int a = check.floors[from].id, b = check.floors[to].id;
+      Finding f{Code::solid_non_conforming, code_info(Code::solid_non_conforming).severity, path, {}, {a, b},
+                Point(bad[0].X(), bad[0].Y()), static_cast<double>(bad.size()), kOnFace,
+                "solids " + std::to_string(a) + " and " + std::to_string(b) + ": " + std::to_string(bad.size()) +
+                    " vertices of solid " + std::to_string(a) + " lie in a face of solid " + std::to_string(b) +
+                    " that has no corner there (first at z " + std::to_string(bad[0].Z()) +
+                    "); the solids do not meet face to face"};
+      check.findings.push_back(std::move(f));
+    }
   }
   // A solid whose shell does not close may come back as a bare shell: count it as a solid that is open.
   for (TopExp_Explorer ex(shape, TopAbs_SHELL, TopAbs_SOLID); ex.More(); ex.Next())

@@ -69,6 +69,40 @@ TEST(CadReader, OverlappingAndNonConformingSolidsAreFlagged) {
   }
 }
 
+// A 10 m and a 25 m building sharing a wall: with the wall split at 10 m (conforming) the solids meet face to face;
+// with one face per wall (plain) the low one's roof corners lie in the tall one's wall and on its edge: code 406,
+// and only that code.
+TEST(CadReader, PlainWallsBetweenTwoHeightsDoNotMeetFaceToFace) {
+  auto box = [](int id, double x0, double x1, double height) {
+    Ring r;
+    for (auto [x, y] : {std::pair{x0, 0.0}, {x1, 0.0}, {x1, 10.0}, {x0, 10.0}}) r.push_back(Point(x, y));
+    return Building{id, {}, Footprint(r), height};
+  };
+  CityModel m;
+  m.buildings = {box(1, 0, 10, 10), box(2, 10, 20, 25)};
+  const auto dir = test::scratch_dir();
+  for (Walls walls : {Walls::conforming, Walls::plain}) {
+    for (const char* name : {"pair.step", "pair.igs"}) {
+      SCOPED_TRACE(std::string(name) + (walls == Walls::plain ? " plain" : " conforming"));
+      const std::string path = (dir / name).string();
+      write_cad(m, path, StepSchema::ap214, walls);
+      const CadCheck c = check_cad_file(path);
+      std::vector<Code> codes;
+      for (const Finding& f : c.findings) codes.push_back(f.code);
+      if (walls == Walls::conforming) {
+        EXPECT_TRUE(codes.empty());
+        continue;
+      }
+      ASSERT_EQ(codes, std::vector<Code>{Code::solid_non_conforming});
+      EXPECT_EQ(c.findings[0].buildings, (std::vector<int>{1, 2}));
+      EXPECT_EQ(c.findings[0].measured, 2.0);  // the low roof's two corners on the shared wall
+      const auto r = test::run_citymorph("validate " + path);
+      EXPECT_EQ(r.exit_code, 5) << r.output;
+      EXPECT_NE(r.output.find("406"), std::string::npos) << r.output;
+    }
+  }
+}
+
 TEST(CadReader, OpenShellIsFlagged) {
   CityModel m;
   Ring ring;
