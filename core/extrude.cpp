@@ -36,8 +36,11 @@ WallSplits::WallSplits(const CityModel& model) {
   for (const Building& b : model.buildings)
     for_each_edge(b.footprint, [&](const Point& p, const Point& q) {
       tops_[undirected(p, q)].emplace_back(b.id, b.base + b.height);
+      tops_[{p, p}].emplace_back(b.id, b.base + b.height);
     });
 }
+
+std::vector<double> WallSplits::at(const Point& p, const Building& building) const { return at(p, p, building); }
 
 std::vector<double> WallSplits::at(const Point& a, const Point& b, const Building& building) const {
   std::vector<double> out;
@@ -73,6 +76,8 @@ Solid extrude(const Building& building, const WallSplits* splits) {
       std::set<double> zs{z0, z1};
       zs.insert(edge_splits[r][i].begin(), edge_splits[r][i].end());
       zs.insert(edge_splits[r][(i + n - 1) % n].begin(), edge_splits[r][(i + n - 1) % n].end());
+      if (splits)
+        for (double z : splits->at(ring[i], building)) zs.insert(z);
       for (double z : zs) {
         column[r][i][z] = s.vertices.size();
         s.vertices.push_back({ring[i].x(), ring[i].y(), z});

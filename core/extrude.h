@@ -30,18 +30,22 @@ struct Solid {
 
 // Conforming walls: for every footprint edge shared by two buildings (the same two points), the top of the
 // lower building. A taller building's wall over that edge is split there, so that the two solids meet face to
-// face and edge to edge.
+// face and edge to edge. Likewise at every footprint vertex shared by two buildings (also where they share no
+// wall there), the taller one's vertical edge gets a vertex at the lower one's top.
 class WallSplits {
  public:
   explicit WallSplits(const CityModel& model);
   // Heights strictly between the building's base and top at which its wall a-b is split.
   std::vector<double> at(const Point& a, const Point& b, const Building& building) const;
+  // Heights strictly between the building's base and top at which its vertical edge at p is split.
+  std::vector<double> at(const Point& p, const Building& building) const;
 
  private:
   struct EdgeHash {
     std::size_t operator()(const std::pair<Point, Point>& e) const;
   };
-  // undirected edge -> (building id, top); hashed: looked up for every wall of every solid written
+  // undirected edge (a vertex: both ends the same) -> (building id, top); hashed: looked up for every wall and
+  // vertex of every solid written
   std::unordered_map<std::pair<Point, Point>, std::vector<std::pair<int, double>>, EdgeHash> tops_;
 };
 

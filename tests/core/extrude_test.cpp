@@ -98,6 +98,22 @@ TEST(Extrude, ConformingWallsMeetFaceToFace) {
   EXPECT_EQ(vertices_inside_faces(low, plain), 4);
 }
 
+// Two buildings meeting at two corners with a sliver of gap between (no wall in common): the taller one's
+// vertical edges there still get a vertex at the lower one's top, so the lower roof's corners are corners of it.
+TEST(Extrude, AVertexSharedWithoutAWallSplitsTheTallerColumn) {
+  CityModel m;
+  m.buildings = {box(1, 0, 10, 10), box(2, 10, 20, 25)};
+  Ring bent;  // the tall one's side bulges 5 cm away from the shared line, between the shared corners
+  for (auto [x, y] : {std::pair{10.0, 0.0}, {20.0, 0.0}, {20.0, 10.0}, {10.0, 10.0}, {10.05, 5.0}}) bent.push_back(Point(x, y));
+  m.buildings[1].footprint = Footprint(bent);
+  const WallSplits splits(m);
+  const Solid low = extrude(m.buildings[0], &splits), high = extrude(m.buildings[1], &splits);
+  EXPECT_TRUE(closed(high));
+  EXPECT_EQ(vertices_inside_faces(low, high), 0);
+  // Unsplit: the two roof corners, each on the two faces of a vertical edge.
+  EXPECT_EQ(vertices_inside_faces(low, extrude(m.buildings[1])), 4);
+}
+
 // --solids group.
 
 
