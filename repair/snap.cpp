@@ -692,6 +692,7 @@ void SnapStage::run(CityModel& model, Report& report, StageRecord& record) {
   // The snapping of one round can narrow a gap another round widened. Gaps still narrower than T_gap, and corner
   // contacts, are opened by a cut (no snapping), and the model rounded again.
   for (std::size_t cut = 0; cut < kCutRounds && !wrong.empty(); ++cut) {
+    next_id = next_building_id(model.buildings);  // the rounds have made new buildings
     std::map<int, std::size_t> index;
     for (std::size_t k = 0; k < model.buildings.size(); ++k) index[model.buildings[k].id] = k;
     std::vector<Opening> openings;

@@ -1,9 +1,10 @@
 // Repair between buildings (the paper's vector stage): vertex-to-vertex snapping to the cluster centroid,
 // vertex-to-edge snapping by projection with vertex insertion, then noding in one arrangement
 // (repair/partition.h) so shared walls have the same vertices on both sides and overlaps go to the taller
-// building, and corner-only contacts opened to a gap of T_gap. Constructed points (centroids, projections,
-// intersections) are exact (EPECK) and rounded once to doubles. A building that snapping would make invalid
-// keeps its shape before snapping.
+// building, and corner-only contacts opened to a gap of T_gap (and so are gaps narrower than T_gap that the
+// snapping rounds leave). Constructed points (centroids, projections, intersections) are exact (EPECK); the
+// result is rounded to the 1 mm output grid without new T-joints (repair/grid_round.h). A building that snapping
+// would make invalid keeps its shape before snapping.
 #pragma once
 
 #include "core/pipeline.h"
