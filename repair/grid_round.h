@@ -1,10 +1,11 @@
-// The output grid: every footprint vertex is rounded to the nearest multiple of kGrid (1 mm); then, as in iterated
-// snap rounding, every rounded vertex within one grid step of the inside of an edge (of any ring, its own
-// included) is inserted into that edge, and the new pieces of edge are checked again, until none is left. Rounding
-// therefore leaves no vertex near a wall without the same vertex on both sides of the wall (plain rounding leaves
-// T-joints and hairline slivers). The arithmetic is on integer grid coordinates, so every test is exact. Repeated
-// vertices and spikes rounding makes are removed; a ring that collapses is left empty, and a ring rounding makes
-// touch itself is left for the caller to repair.
+// The output grid: every footprint vertex is rounded to the nearest multiple of kGrid (1 mm), rounded vertices a
+// grid step apart (in x and y) become one, and then, as in iterated snap rounding, every edge is made to pass
+// through each rounded vertex within a grid step of it in x and y, in order along it: first the edge as it was,
+// then each straight piece between rounded vertices, until no piece passes one it does not go through. So no
+// vertex is left within 1 mm of a wall without being a vertex of that wall on every side (rounding each vertex
+// alone leaves T-joints and hairline slivers). Tests on rounded points are exact (integers). Repeated vertices and
+// spikes rounding makes are removed; a ring that collapses is left empty, and a ring rounding makes touch itself
+// is left for the caller to repair.
 #pragma once
 
 #include <vector>
