@@ -140,9 +140,9 @@ PairContact pair_contact(const Footprint& a, const Footprint& b, double near_dis
     else if (auto q = inside(eb, a)) c.overlap = true, c.where = q;
   }
   c.distance = std::sqrt(best2);
-  if (c.shared_length == 0 && touches.empty())  // the ways across matter only to a pair that does not touch
+  if (c.shared_length == 0 && touches.empty() && !c.overlap)  // the ways across matter only to a pair apart
     for (auto [s, t] : near_edges) add_approaches(*s, *t, near_distance, c.approaches);
-  if (c.shared_length > 0 || !touches.empty()) {
+  if (c.shared_length > 0 || !touches.empty() || c.overlap) {
     find_t_joints(ea, eb, c.t_joints);
     find_t_joints(eb, ea, c.t_joints);
   }
@@ -199,10 +199,11 @@ std::vector<Finding> validate_partition(const CityModel& model, double gap_toler
       add(Code::partition_duplicate, a, b, c.where, footprint_area(a.footprint), std::nullopt, who + " are duplicates");
     } else if (const double area = c.overlap ? intersection_area(a.footprint, b.footprint) : 0; area > kSliverArea) {
       add(Code::partition_overlap, a, b, c.where, area, 0.0, who + " overlap");
-    } else if (c.shared_length > 0 || c.touch_points > 0) {
+    } else if (c.shared_length > 0 || c.touch_points > 0 || c.overlap) {
+      // In contact (boundaries that cross with no more overlap than the rounding sliver meet at a point).
       if (c.shared_length == 0)
-        add(Code::partition_corner_contact, a, b, c.where, static_cast<double>(c.touch_points), std::nullopt,
-            who + " touch at points only");
+        add(Code::partition_corner_contact, a, b, c.where, static_cast<double>(std::max<std::size_t>(c.touch_points, 1)),
+            std::nullopt, who + " touch at points only");
       for (const Point& t : c.t_joints)
         add(Code::partition_t_joint, a, b, t, std::nullopt, kOnEdge, who + ": a vertex lies on the other's edge");
     } else if (c.distance < gap_tolerance) {

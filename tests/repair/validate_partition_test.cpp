@@ -50,6 +50,13 @@ TEST(ValidatePartition, EachCode) {
   EXPECT_EQ(partition_codes({rect(0, 0, 10, 10), rect(0, 0, 10, 10)}), std::vector<Code>{Code::partition_duplicate});
 }
 
+// A corner that pokes a nanometre into its neighbour overlaps by less than the rounding sliver: the two meet at a
+// point, a corner contact (it was once reported as a narrow gap of 0 m).
+TEST(ValidatePartition, ACornerPokingANanometreInIsACornerContact) {
+  EXPECT_EQ(partition_codes({rect(0, 0, 10, 10), rect(10 - 1e-9, 10 - 1e-9, 20, 20)}),
+            std::vector<Code>{Code::partition_corner_contact});
+}
+
 TEST(ValidatePartition, OverlapAreaIsMeasured) {
   CityModel m;
   for (int i = 0; i < 2; ++i) m.buildings.push_back(Building{i + 1, {}, rect(i * 9.0, 0, i * 9.0 + 10, 10), 10});
