@@ -409,15 +409,15 @@ CityModel read_footprints(const std::vector<std::string>& paths, const Params& p
     if (!inputs.back().srs) {
       assume_crs(inputs.back(), params, report);
       assumed = true;
-    } else if (inputs.back().srs->IsGeographic() && !bounds_of(inputs.back()).empty() &&
-               !inside_lonlat(bounds_of(inputs.back()))) {
+    } else if (inputs.back().srs->IsGeographic()) {
       // A GeoJSON file without a "crs" member is lon/lat by definition, whatever its numbers are.
-      const Bounds b = bounds_of(inputs.back());
-      std::ostringstream os;
-      os << "its CRS is geographic (" << inputs.back().srs->GetName() << ") but its coordinates, x " << b.min_x
-         << ".." << b.max_x << " and y " << b.min_y << ".." << b.max_y
-         << ", are not lon/lat degrees; the file has lost its projected CRS";
-      throw InputError(p, os.str());
+      if (const Bounds b = bounds_of(inputs.back()); !b.empty() && !inside_lonlat(b)) {
+        std::ostringstream os;
+        os << "its CRS is geographic (" << inputs.back().srs->GetName() << ") but its coordinates, x " << b.min_x
+           << ".." << b.max_x << " and y " << b.min_y << ".." << b.max_y
+           << ", are not lon/lat degrees; the file has lost its projected CRS";
+        throw InputError(p, os.str());
+      }
     }
     if (inputs.size() > 1 && !inputs.back().srs->IsSame(inputs.front().srs.get()))
       transform_to(inputs.back(), *inputs.front().srs);
