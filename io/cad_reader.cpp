@@ -58,53 +58,17 @@ TopoDS_Shape read_cad_shape(const std::string& path) {
 
 namespace {
 
-// The lowest face of the solid whose outward normal points down, as a footprint (outer counter-clockwise).
-std::optional<Building> floor_of(const TopoDS_Solid& solid, int number) {
-  std::optional<TopoDS_Face> lowest;
-  double base = 0;
-  for (TopExp_Explorer ex(solid, TopAbs_FACE); ex.More(); ex.Next()) {
-    const TopoDS_Face& face = TopoDS::Face(ex.Current());
-    const Handle(Geom_Plane) plane = Handle(Geom_Plane)::DownCast(BRep_Tool::Surface(face));
-    if (plane.IsNull()) continue;
-    gp_Dir normal = plane->Axis().Direction();
-    if (face.Orientation() == TopAbs_REVERSED) normal.Reverse();
-    const double z = plane->Location().Z();
-    if (normal.Z() < -0.999 && (!lowest || z < base)) lowest = face, base = z;
-  }
-  if (!lowest) return std::nullopt;
-  const TopoDS_Wire outer_wire = BRepTools::OuterWire(*lowest);
-  Ring outer;
-  std::vector<Ring> holes;
-  for (TopExp_Explorer w(*lowest, TopAbs_WIRE); w.More(); w.Next()) {
-    Ring ring;
-    for (BRepTools_WireExplorer e(TopoDS::Wire(w.Current()), *lowest); e.More(); e.Next()) {
-      const gp_Pnt p = BRep_Tool::Pnt(e.CurrentVertex());
-      ring.push_back(Point(p.X(), p.Y()));
-    }
-    if (ring.size() < 3) continue;
-    const bool is_outer = w.Current().IsSame(outer_wire);
-    if (ring.is_simple() && (ring.orientation() == CGAL::CLOCKWISE) == is_outer) ring.reverse_orientation();
-    (is_outer ? outer : holes.emplace_back()) = std::move(ring);
-  }
-  double top = base;
-  for (TopExp_Explorer v(solid, TopAbs_VERTEX); v.More(); v.Next())
-    top = std::max(top, BRep_Tool::Pnt(TopoDS::Vertex(v.Current())).Z());
-  Building b;
-  b.id = number;
-  b.footprint = Footprint(outer, holes.begin(), holes.end());
-  b.base = base;
-  b.height = top - base;
-  return b;
-}
-
 constexpr double kOnFace = 1e-6;  // metres: a vertex this close to a face's plane, or to a corner, is on it
 
-// A planar face of a solid read back: its plane, and its loops projected along the axis nearest its normal.
+// A planar face of a solid read back: its plane with the outward normal, its rings projected along the axis
+// nearest the normal (rings of fewer than three vertices left out), and its corners.
 struct FlatFace {
   gp_Pnt origin;
   gp_Dir normal;
   int u = 0, v = 1;
-  std::vector<Ring> loops;  // outer first
+  Ring outer;
+  std::vector<Ring> holes;
+  bool simple = false;  // every ring simple, the outer one there
   std::vector<gp_Pnt> corners;
 };
 
@@ -125,47 +89,76 @@ SolidFaces faces_of(const TopoDS_Solid& solid) {
     FlatFace f;
     f.origin = plane->Location();
     f.normal = plane->Axis().Direction();
+    if (face.Orientation() == TopAbs_REVERSED) f.normal.Reverse();
     const std::array<double, 3> n{std::abs(f.normal.X()), std::abs(f.normal.Y()), std::abs(f.normal.Z())};
     const int drop = n[2] >= n[0] && n[2] >= n[1] ? 2 : n[0] >= n[1] ? 0 : 1;
     f.u = drop == 0 ? 1 : 0;
     f.v = drop == 2 ? 1 : 2;
     const TopoDS_Wire outer = BRepTools::OuterWire(face);
+    f.simple = true;
+    bool has_outer = false;
     for (TopExp_Explorer w(face, TopAbs_WIRE); w.More(); w.Next()) {
-      Ring loop;
+      Ring ring;
       for (BRepTools_WireExplorer e(TopoDS::Wire(w.Current()), face); e.More(); e.Next()) {
         const gp_Pnt p = BRep_Tool::Pnt(e.CurrentVertex());
-        loop.push_back(Point(p.Coord(f.u + 1), p.Coord(f.v + 1)));
+        ring.push_back(Point(p.Coord(f.u + 1), p.Coord(f.v + 1)));
         f.corners.push_back(p);
       }
-      if (loop.size() < 3 || !loop.is_simple()) continue;
-      if (w.Current().IsSame(outer)) f.loops.insert(f.loops.begin(), std::move(loop));
-      else f.loops.push_back(std::move(loop));
+      if (ring.size() < 3) continue;
+      f.simple = f.simple && ring.is_simple();
+      const bool is_outer = w.Current().IsSame(outer);
+      has_outer = has_outer || is_outer;
+      (is_outer ? f.outer : f.holes.emplace_back()) = std::move(ring);
     }
-    if (!f.loops.empty()) out.faces.push_back(std::move(f));
+    f.simple = f.simple && has_outer;
+    out.faces.push_back(std::move(f));
   }
   return out;
 }
 
-// The vertices of `a` that lie in a face of `b`, inside it or on its edges, without being a corner of it: there
-// the two solids do not meet face to face (a wall of one ends in the middle of the other's wall).
+// The lowest face of the solid whose outward normal points down, as a footprint (outer counter-clockwise).
+std::optional<Building> floor_of(const SolidFaces& solid, int number) {
+  const FlatFace* lowest = nullptr;
+  for (const FlatFace& f : solid.faces)
+    if (f.normal.Z() < -0.999 && (!lowest || f.origin.Z() < lowest->origin.Z())) lowest = &f;
+  if (!lowest) return std::nullopt;
+  auto oriented = [](Ring ring, bool outer) {  // a ring that is not simple stays as it is, for the validator
+    if (ring.size() >= 3 && ring.is_simple() && (ring.orientation() == CGAL::CLOCKWISE) == outer)
+      ring.reverse_orientation();
+    return ring;
+  };
+  std::vector<Ring> holes;
+  for (const Ring& h : lowest->holes) holes.push_back(oriented(h, false));
+  const double base = lowest->origin.Z();
+  double top = base;
+  for (const gp_Pnt& p : solid.vertices) top = std::max(top, p.Z());
+  Building b;
+  b.id = number;
+  b.footprint = Footprint(oriented(lowest->outer, true), holes.begin(), holes.end());
+  b.base = base;
+  b.height = top - base;
+  return b;
+}
+
+// Whether p lies in face f, inside it or on its edges, without being one of its corners.
+bool inside_face(const FlatFace& f, const gp_Pnt& p) {
+  if (!f.simple || std::abs(gp_Vec(f.origin, p).Dot(gp_Vec(f.normal))) > kOnFace) return false;
+  for (const gp_Pnt& c : f.corners)
+    if (c.Distance(p) <= kOnFace) return false;
+  const Point q(p.Coord(f.u + 1), p.Coord(f.v + 1));
+  if (f.outer.bounded_side(q) == CGAL::ON_UNBOUNDED_SIDE) return false;
+  for (const Ring& h : f.holes)
+    if (h.bounded_side(q) == CGAL::ON_BOUNDED_SIDE) return false;
+  return true;
+}
+
+// The vertices of `a` that lie in a face of `b` without being a corner of it: there the two solids do not meet
+// face to face (a wall of one ends in the middle of the other's wall).
 std::vector<gp_Pnt> vertices_inside_faces(const SolidFaces& a, const SolidFaces& b) {
   std::vector<gp_Pnt> out;
-  for (const gp_Pnt& p : a.vertices) {
-    bool inside = false;
-    for (const FlatFace& f : b.faces) {
-      if (std::abs(gp_Vec(f.origin, p).Dot(gp_Vec(f.normal))) > kOnFace) continue;
-      bool corner = false;
-      for (const gp_Pnt& c : f.corners) corner = corner || c.Distance(p) <= kOnFace;
-      if (corner) continue;
-      const Point q(p.Coord(f.u + 1), p.Coord(f.v + 1));
-      if (f.loops[0].bounded_side(q) == CGAL::ON_UNBOUNDED_SIDE) continue;
-      bool in_hole = false;
-      for (std::size_t h = 1; h < f.loops.size(); ++h) in_hole = in_hole || f.loops[h].bounded_side(q) == CGAL::ON_BOUNDED_SIDE;
-      if (!in_hole) inside = true;
-      if (inside) break;
-    }
-    if (inside) out.push_back(p);
-  }
+  for (const gp_Pnt& p : a.vertices)
+    if (std::any_of(b.faces.begin(), b.faces.end(), [&](const FlatFace& f) { return inside_face(f, p); }))
+      out.push_back(p);
   return out;
 }
 
@@ -200,9 +193,10 @@ CadCheck check_cad_file(const std::string& path) {
     BRepGProp::VolumeProperties(solid, props);
     check.volume += props.Mass();
     if (props.Mass() < 0) add(Code::solid_inside_out, n, props.Mass(), "negative volume: faces point inwards");
-    if (auto floor = floor_of(solid, static_cast<int>(n))) {
+    SolidFaces shape = faces_of(solid);
+    if (auto floor = floor_of(shape, static_cast<int>(n))) {
       check.floors.push_back(std::move(*floor));
-      faces.push_back(faces_of(solid));
+      faces.push_back(std::move(shape));
     }
   }
   // Between touching solids (their floors' boxes meet): every vertex of one on the other's faces is a corner there.
