@@ -1,10 +1,11 @@
 #include "repair/grid_round.h"
 
+#include "repair/cell_grid.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
-#include <unordered_map>
 
 #include <CGAL/intersections.h>
 
@@ -14,7 +15,7 @@ namespace {
 using Int = long long;
 using Wide = __int128;
 constexpr Int kUnitsPerMetre = 1000;  // 1 / kGrid
-constexpr double kCell = 1000;        // grid units per cell of the point index (1 m)
+constexpr double kCell = 1000;        // grid units per cell of the hot points' index (1 m)
 
 struct GridPoint {
   Int x, y;
@@ -36,14 +37,7 @@ Wide dot(const GridPoint& a, const GridPoint& b, const GridPoint& c) {  // (b - 
   return Wide(b.x - a.x) * (c.x - a.x) + Wide(b.y - a.y) * (c.y - a.y);
 }
 
-struct Cell {
-  Int x, y;
-  bool operator==(const Cell&) const = default;
-};
-struct CellHash {
-  std::size_t operator()(const Cell& c) const { return std::hash<Int>()(c.x * 1000003 + c.y); }
-};
-Int cell_of(double v) { return static_cast<Int>(std::floor(v / kCell)); }
+Point as_point(const GridPoint& p) { return Point(static_cast<double>(p.x), static_cast<double>(p.y)); }
 
 // The rounded vertices (hot points), found by cell. A segment, in grid units, passes a hot point when it meets the
 // square of half-size one grid step around it: then it is within a grid step of it in x and y, so farther than a
@@ -61,8 +55,10 @@ class HotPoints {
           const GridPoint q{p.x + dx, p.y + dy};
           if (rounded.count(q) && !claimed_.count(q)) claimed_[q] = p;
         }
-      cells_[{cell_of(static_cast<double>(p.x)), cell_of(static_cast<double>(p.y))}].push_back(p);
+      cells_.add(as_point(p), static_cast<std::uint32_t>(points_.size()));
+      points_.push_back(p);
     }
+    cells_.sort();
   }
   // The hot point a rounded vertex became.
   GridPoint of(const GridPoint& rounded) const { return claimed_.at(rounded); }
@@ -70,19 +66,13 @@ class HotPoints {
   std::vector<GridPoint> passed(const Point& a, const Point& b, const GridPoint& end_a, const GridPoint& end_b) const {
     std::vector<std::pair<double, GridPoint>> found;
     const Segment s(a, b);
-    const Int x0 = cell_of(std::min(a.x(), b.x()) - 2), x1 = cell_of(std::max(a.x(), b.x()) + 2);
-    const Int y0 = cell_of(std::min(a.y(), b.y()) - 2), y1 = cell_of(std::max(a.y(), b.y()) + 2);
-    for (Int i = x0; i <= x1; ++i)
-      for (Int j = y0; j <= y1; ++j) {
-        auto it = cells_.find({i, j});
-        if (it == cells_.end()) continue;
-        for (const GridPoint& p : it->second) {
-          if (p == end_a || p == end_b) continue;
-          const double px = static_cast<double>(p.x), py = static_cast<double>(p.y);
-          if (!CGAL::do_intersect(s, Kernel::Iso_rectangle_2(px - 1, py - 1, px + 1, py + 1))) continue;
-          found.emplace_back((px - a.x()) * (b.x() - a.x()) + (py - a.y()) * (b.y() - a.y()), p);
-        }
-      }
+    cells_.visit(s.bbox(), 2, [&](std::uint32_t id) {
+      const GridPoint& p = points_[id];
+      if (p == end_a || p == end_b) return;
+      const double px = static_cast<double>(p.x), py = static_cast<double>(p.y);
+      if (!CGAL::do_intersect(s, Kernel::Iso_rectangle_2(px - 1, py - 1, px + 1, py + 1))) return;
+      found.emplace_back((px - a.x()) * (b.x() - a.x()) + (py - a.y()) * (b.y() - a.y()), p);
+    });
     std::sort(found.begin(), found.end());
     std::vector<GridPoint> out;
     for (const auto& [t, p] : found)
@@ -92,10 +82,9 @@ class HotPoints {
 
  private:
   std::map<GridPoint, GridPoint> claimed_;
-  std::unordered_map<Cell, std::vector<GridPoint>, CellHash> cells_;
+  std::vector<GridPoint> points_;  // the hot points, by id in cells_
+  Grid cells_{kCell};
 };
-
-Point as_point(const GridPoint& p) { return Point(static_cast<double>(p.x), static_cast<double>(p.y)); }
 
 using GridRing = std::vector<GridPoint>;
 

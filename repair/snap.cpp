@@ -8,6 +8,7 @@
 #include "core/box_pairs.h"
 #include "core/geometry_stats.h"
 #include "core/pieces.h"
+#include "repair/cell_grid.h"
 #include "repair/grid_round.h"
 #include "repair/partition.h"
 #include "repair/polygon_ops.h"
@@ -23,51 +24,6 @@ constexpr double kNearVertex = 0.01;  // metres: vertices of two buildings this 
 constexpr double kCutMargin = 2 * kGrid;  // metres: what rounding both sides to the grid can take off a gap
 
 using EPoint = ExactKernel::Point_2;
-using Cell = std::pair<long long, long long>;
-
-// A uniform grid of ids: the spatial index for vertex and edge candidates. Entries are (cell, id) pairs kept
-// in one sorted vector, which is much kinder to the cache than a tree of cells.
-class Grid {
- public:
-  // Cells are at least 1 m so that long edges of a fine search do not fill millions of cells.
-  explicit Grid(double cell) : cell_(std::max(cell, 1.0)) {}
-  Cell key(double x, double y) const {
-    return {static_cast<long long>(std::floor(x / cell_)), static_cast<long long>(std::floor(y / cell_))};
-  }
-  void add(const Point& p, std::uint32_t id) {
-    entries_.push_back({key(p.x(), p.y()), id});
-    sorted_ = false;
-  }
-  void add(const CGAL::Bbox_2& box, double grow, std::uint32_t id) {
-    const Cell lo = key(box.xmin() - grow, box.ymin() - grow), hi = key(box.xmax() + grow, box.ymax() + grow);
-    for (long long i = lo.first; i <= hi.first; ++i)
-      for (long long j = lo.second; j <= hi.second; ++j) entries_.push_back({{i, j}, id});
-    sorted_ = false;
-  }
-  // Calls f(id) for the ids in the cells a box overlaps (an id may come more than once), in id order per cell.
-  template <typename F>
-  void visit(const CGAL::Bbox_2& box, double grow, F f) {
-    if (!sorted_) std::sort(entries_.begin(), entries_.end()), sorted_ = true;
-    const Cell lo = key(box.xmin() - grow, box.ymin() - grow), hi = key(box.xmax() + grow, box.ymax() + grow);
-    for (long long i = lo.first; i <= hi.first; ++i)
-      for (long long j = lo.second; j <= hi.second; ++j) {
-        const Cell c{i, j};
-        auto it = std::lower_bound(entries_.begin(), entries_.end(), Entry{c, 0});
-        for (; it != entries_.end() && it->cell == c; ++it) f(it->id);
-      }
-  }
-
- private:
-  struct Entry {
-    Cell cell;
-    std::uint32_t id;
-    bool operator<(const Entry& o) const { return cell < o.cell || (cell == o.cell && id < o.id); }
-  };
-  double cell_;
-  std::vector<Entry> entries_;
-  bool sorted_ = true;
-};
-
 // Every ring of every building as a plain vertex list.
 struct Rings {
   std::vector<std::vector<Point>> pts;
@@ -602,12 +558,17 @@ SnapCounts snap_buildings(CityModel& model, Report& report, double tolerance) {
 namespace {
 
 // Ids of the buildings in an error: invalid ones and both sides of every partition error.
-std::set<int> buildings_in_error(const CityModel& model, double tolerance) {
+// The partition's errors, found on the way, go to `errors`.
+std::set<int> buildings_in_error(const CityModel& model, double tolerance, std::vector<Finding>& errors) {
+  errors.clear();
   std::set<int> ids;
   for (const Building& b : model.buildings)
     if (!is_valid(validate_footprint(b.footprint))) ids.insert(b.id);
-  for (const Finding& f : validate_partition(model, tolerance))
-    if (f.severity == Severity::error) ids.insert(f.buildings.begin(), f.buildings.end());
+  for (Finding& f : validate_partition(model, tolerance))
+    if (f.severity == Severity::error) {
+      ids.insert(f.buildings.begin(), f.buildings.end());
+      errors.push_back(std::move(f));
+    }
   return ids;
 }
 
@@ -682,12 +643,13 @@ void SnapStage::run(CityModel& model, Report& report, StageRecord& record) {
   SnapCounts n;
   int next_id = next_building_id(model.buildings);
   round_and_repair(model, report, next_id, n);  // the whole model on the output grid, then repair what is wrong
-  std::set<int> wrong = buildings_in_error(model, tolerance_);
+  std::vector<Finding> errors;  // of the partition, as the last check found them
+  std::set<int> wrong = buildings_in_error(model, tolerance_, errors);
   record.counts["buildings_in_error"] = static_cast<double>(wrong.size());
   std::size_t repaired = 0, rounds = 0;
   for (; rounds < kRepairRounds && !wrong.empty(); ++rounds) {
     add_counts(n, repair_around(model, report, wrong, tolerance_, repaired));
-    wrong = buildings_in_error(model, tolerance_);
+    wrong = buildings_in_error(model, tolerance_, errors);
   }
   // The snapping of one round can narrow a gap another round widened. Gaps still narrower than T_gap, and corner
   // contacts, are opened by a cut (no snapping), and the model rounded again.
@@ -696,13 +658,13 @@ void SnapStage::run(CityModel& model, Report& report, StageRecord& record) {
     std::map<int, std::size_t> index;
     for (std::size_t k = 0; k < model.buildings.size(); ++k) index[model.buildings[k].id] = k;
     std::vector<Opening> openings;
-    for (const Finding& f : validate_partition(model, tolerance_))
-      if (f.severity == Severity::error && f.buildings.size() == 2 && f.location &&
+    for (const Finding& f : errors)
+      if (f.buildings.size() == 2 && f.location &&
           (f.code == Code::partition_narrow_gap || f.code == Code::partition_corner_contact))
         openings.push_back({index.at(f.buildings[0]), index.at(f.buildings[1]), *f.location, f.code});
     if (!open_between(model, report, openings, tolerance_, next_id, n)) break;
     round_and_repair(model, report, next_id, n);
-    wrong = buildings_in_error(model, tolerance_);
+    wrong = buildings_in_error(model, tolerance_, errors);
   }
   relink_fates(model, report);
   record.counts["rounds"] = static_cast<double>(rounds);
