@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Proves a refactor: converts the same inputs with the citymorph of an earlier revision and with the current build,
+# and compares every output byte for byte (STEP, IGES, STL, OBJ, GeoJSON), and the reports' accounting (sources,
+# findings, counts; timings differ by nature). Exit 0 when everything is identical.
+#   usage: scripts/same-outputs.sh BASE_REV [quick]    (quick: the sample and nyc-osm only, no boston)
+# The base revision is built in a temporary git worktree (only the `citymorph` and `sample` targets).
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+base_rev="${1:?usage: scripts/same-outputs.sh BASE_REV [quick]}"
+quick="${2:-}"
+data="${CITYMORPH_SHARED_DATA:-$here/../shared/data}"
+work="$(mktemp -d /tmp/citymorph-same.XXXXXX)"
+trap 'git -C "$here" worktree remove --force "$work/src" >/dev/null 2>&1 || true' EXIT
+
+git -C "$here" worktree add --detach "$work/src" "$base_rev" >/dev/null
+echo "building $base_rev in $work/build"
+cmake -S "$work/src" -B "$work/build" -DCMAKE_BUILD_TYPE=Release >"$work/build.log" 2>&1
+cmake --build "$work/build" -j "$(nproc)" --target citymorph sample >>"$work/build.log" 2>&1 ||
+  { tail -20 "$work/build.log"; exit 2; }
+old="$work/build/citymorph"
+new="$here/build/citymorph"
+sample="$here/build/sample/district.shp"
+nyc="$data/nyc-osm-valhalla/derived/nyc_osm_buildings.shp"
+boston="$data/boston-osgearth/boston_buildings_utm19.shp"
+
+# name | inputs and options (the outputs are added below)
+cases=(
+  "sample|$sample"
+  "sample-raw-group|$sample --simplify none --solids group"
+  "nyc|$nyc --height-field height_m"
+  "nyc-group|$nyc --height-field height_m --solids group"
+  "nyc-dp|$nyc --height-field height_m --simplify dp"
+  "nyc-plain|$nyc --height-field height_m --walls plain --step-schema ap203"
+)
+if [ "$quick" != quick ]; then
+  cases+=(
+    "boston|$boston --where STORY_HT_>0 --floors-field STORY_HT_ --floor-height 3"
+    "boston-raw|$boston --where STORY_HT_>0 --floors-field STORY_HT_ --floor-height 3 --simplify none"
+  )
+fi
+
+# The report without what differs by nature: timings, memory, the stage list.
+accounting() { jq -S '{counts, frame, findings, sources, solids}' "$1"; }
+
+status=0
+for c in "${cases[@]}"; do
+  name="${c%%|*}"
+  args="${c#*|}"
+  for side in old new; do
+    dir="$work/$side/$name"
+    mkdir -p "$dir"
+    bin="$old"; [ "$side" = new ] && bin="$new"
+    # shellcheck disable=SC2086
+    "$bin" convert $args -o "$dir/city.step" -o "$dir/city.igs" -o "$dir/city.stl" -o "$dir/city.obj" \
+      -o "$dir/city.geojson" --force --report "$dir/report.json" >"$dir/stdout" 2>&1 || echo "$name ($side): exit $?" >>"$dir/stdout"
+  done
+  for f in city.step city.igs city.stl city.obj city.geojson; do
+    if cmp -s "$work/old/$name/$f" "$work/new/$name/$f"; then
+      echo "same      $name/$f ($(stat -c %s "$work/new/$name/$f") bytes)"
+    else
+      echo "DIFFERENT $name/$f"
+      status=1
+    fi
+  done
+  if diff <(accounting "$work/old/$name/report.json") <(accounting "$work/new/$name/report.json") >"$work/$name.report.diff"; then
+    echo "same      $name/report accounting"
+  else
+    echo "DIFFERENT $name/report accounting: $work/$name.report.diff"
+    status=1
+  fi
+done
+echo "outputs in $work"
+exit $status
