@@ -1,5 +1,4 @@
 add_library(citymorph_core
-  extrude.cpp
   finding_codes.cpp
   geometry_stats.cpp
   params.cpp
@@ -7,10 +6,11 @@ add_library(citymorph_core
   report.cpp
   summary.cpp
   suppress.cpp
-  triangulate.cpp
   command_line.cpp
   douglas_peucker.cpp
   box_pairs.cpp
 )
 target_include_directories(citymorph_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(citymorph_core PUBLIC CGAL::CGAL citymorph_flags)
+
+add_subdirectory(solids)

@@ -1,4 +1,4 @@
-// The model every stage reads and returns: buildings in a local metric frame.
+// The model every stage reads and returns: buildings in a local metric frame, and the solids made of them.
 #pragma once
 
 #include <algorithm>
@@ -50,9 +50,18 @@ struct Frame {
   double origin_x = 0, origin_y = 0;  // local = projected - origin
 };
 
+// Buildings that become one solid together, or each its own (core/solids/solids_stage.h plans them).
+struct SolidUnit {
+  std::vector<std::size_t> buildings;  // indices into the model's buildings, ascending
+  bool grouped = false;                // one solid of them all (--solids group); otherwise one solid per building
+};
+
+// What flows from stage to stage: the buildings in their frame, and once the solids stage has run, how they
+// become solids (the writers of STEP, IGES, STL and OBJ follow that plan).
 struct CityModel {
   Frame frame;
   std::vector<Building> buildings;
+  std::vector<SolidUnit> solids;  // empty until the solids stage runs; indices into `buildings`
 };
 
 }  // namespace citymorph

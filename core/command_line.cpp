@@ -115,6 +115,7 @@ std::string usage(const std::string& command) {
       }
       std::string placeholder = is_numeric(spec) ? std::string(spec.unit) : "TEXT";
       std::transform(placeholder.begin(), placeholder.end(), placeholder.begin(), ::toupper);
+      if (!spec.choices.empty()) placeholder = spec.choices;
       std::string flag = "  --" + std::string(spec.name) + " " + placeholder;
       os << flag << std::string(flag.size() < 25 ? 25 - flag.size() : 1, ' ') << spec.help;
       std::string def = param_text(defaults, spec);

@@ -5,19 +5,10 @@
 #include <utility>
 #include <vector>
 
+#include "core/errors.h"
 #include "core/params.h"
 
 namespace citymorph {
-
-// Documented exit codes of the `citymorph` tool.
-enum ExitCode : int {
-  exit_ok = 0,
-  exit_internal = 1,  // a bug: please report it
-  exit_usage = 2,     // bad command, flag, parameter value or config file
-  exit_input = 3,     // an input cannot be read, or no building in it is usable
-  exit_output = 4,    // an output or the report cannot be written
-  exit_invalid = 5,   // validation found errors that remain
-};
 
 struct CommandLine {
   std::string command;  // "convert", "info", "help", "version"

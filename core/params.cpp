@@ -1,10 +1,12 @@
 #include "core/params.h"
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 namespace citymorph {
 namespace {
@@ -32,9 +34,9 @@ const std::array kSpecs = {
               "keep a building lower than B_h when its area is at least this (off by default)",
               &Params::keep_low_area, 0.0},
     ParamSpec{"simplify", "", "simplify", "", "raster (the paper's morphology), dp (Douglas-Peucker per polygon) or none",
-              &Params::simplify},
+              &Params::simplify, std::nullopt, false, "raster|dp|none"},
     ParamSpec{"cluster", "", "simplify", "", "on: closing and height merging cluster neighbours; off: opening only",
-              &Params::cluster},
+              &Params::cluster, std::nullopt, false, "on|off"},
     ParamSpec{"pixel-size", "PPA", "simplify", "m", "raster pixel size", &Params::pixel_size, 0.0, true},
     ParamSpec{"cluster-gap", "T_c", "simplify", "m", "gaps narrower than this between buildings are filled (closing)",
               &Params::cluster_gap, 0.0},
@@ -62,15 +64,16 @@ const std::array kSpecs = {
     ParamSpec{"repair", "", "repair", "",
               "snap: snapping, noding, opening of gaps and corner contacts, 1 mm grid; none: footprints as they are "
               "(validated, solids only with --force when errors remain)",
-              &Params::repair},
-    ParamSpec{"step-schema", "", "export", "", "STEP schema: ap214 or ap203", &Params::step_schema},
+              &Params::repair, std::nullopt, false, "snap|none"},
+    ParamSpec{"step-schema", "", "export", "", "STEP schema: ap214 or ap203", &Params::step_schema, std::nullopt, false,
+              "ap214|ap203"},
     ParamSpec{"walls", "", "export", "",
               "conforming: split a wall at a lower neighbour's top so solids meet face to face; plain: one face per wall",
-              &Params::walls},
+              &Params::walls, std::nullopt, false, "conforming|plain"},
     ParamSpec{"solids", "", "export", "",
               "building: one solid per building; group: one per group of buildings sharing walls (stepped roofs, "
               "no walls inside)",
-              &Params::solids},
+              &Params::solids, std::nullopt, false, "building|group"},
 };
 
 std::string format_number(double v) {
@@ -85,6 +88,26 @@ void check_minimum(const ParamSpec& spec, double v) {
   if (v < *spec.minimum || (spec.minimum_exclusive && v == *spec.minimum))
     throw ParamError("--" + std::string(spec.name) + ": " + format_number(v) + " must be " +
                      (spec.minimum_exclusive ? "greater than " : "at least ") + format_number(*spec.minimum));
+}
+
+// The choices of a text parameter, in the order declared.
+std::vector<std::string_view> choices_of(const ParamSpec& spec) {
+  std::vector<std::string_view> out;
+  for (std::string_view rest = spec.choices; !rest.empty();) {
+    const std::size_t bar = rest.find('|');
+    out.push_back(rest.substr(0, bar));
+    rest = bar == std::string_view::npos ? std::string_view() : rest.substr(bar + 1);
+  }
+  return out;
+}
+
+void check_choice(const ParamSpec& spec, std::string_view value) {
+  const std::vector<std::string_view> choices = choices_of(spec);
+  if (choices.empty() || std::find(choices.begin(), choices.end(), value) != choices.end()) return;
+  std::string list;
+  for (std::size_t i = 0; i < choices.size(); ++i)
+    list += std::string(i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + std::string(choices[i]);
+  throw ParamError("--" + std::string(spec.name) + ": '" + std::string(value) + "' is not " + list);
 }
 
 }  // namespace
@@ -120,6 +143,7 @@ void set_param(Params& params, const ParamSpec& spec, double value) {
 
 void set_param(Params& params, const ParamSpec& spec, std::string_view text) {
   if (auto m = std::get_if<std::string Params::*>(&spec.field)) {
+    check_choice(spec, text);
     params.*(*m) = std::string(text);
     return;
   }
@@ -132,10 +156,32 @@ void set_param(Params& params, const ParamSpec& spec, std::string_view text) {
   set_param(params, spec, *v);
 }
 
+void check_params(const Params& params) {
+  for (const ParamSpec& spec : kSpecs) {
+    if (auto m = std::get_if<std::string Params::*>(&spec.field)) check_choice(spec, params.*(*m));
+    if (auto v = param_number(params, spec)) {
+      if (!std::isfinite(*v)) throw ParamError("--" + std::string(spec.name) + ": not a finite number");
+      check_minimum(spec, *v);
+    }
+  }
+}
+
 std::string param_text(const Params& params, const ParamSpec& spec) {
   if (auto m = std::get_if<std::string Params::*>(&spec.field)) return params.*(*m);
   auto v = param_number(params, spec);
   return v ? format_number(*v) : "";
+}
+
+std::vector<std::string> param_args(const Params& params) {
+  const Params defaults;
+  std::vector<std::string> args;
+  for (const ParamSpec& spec : kSpecs) {
+    const std::string value = param_text(params, spec);
+    if (value == param_text(defaults, spec)) continue;
+    args.push_back("--" + std::string(spec.name));
+    args.push_back(value.empty() && is_numeric(spec) ? "off" : value);
+  }
+  return args;
 }
 
 std::optional<double> param_number(const Params& params, const ParamSpec& spec) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 #include <variant>
+#include <vector>
 
 namespace citymorph {
 
@@ -55,6 +56,7 @@ struct ParamSpec {
   std::variant<double Params::*, std::optional<double> Params::*, std::string Params::*> field;
   std::optional<double> minimum;  // numbers below are refused
   bool minimum_exclusive = false;
+  std::string_view choices;       // a text parameter's allowed values, '|'-separated; empty: any text
 };
 
 class ParamError : public std::runtime_error {
@@ -65,14 +67,23 @@ class ParamError : public std::runtime_error {
 std::span<const ParamSpec> param_specs();
 const ParamSpec* find_param(std::string_view name);
 
-// Sets a parameter from its text form (a flag's argument); throws ParamError naming the parameter.
+// Sets a parameter from its text form (a flag's argument); throws ParamError naming the parameter (also for a
+// value that is not one of its choices).
 void set_param(Params& params, const ParamSpec& spec, std::string_view text);
 // Sets a numeric parameter from a number (a JSON config value).
 void set_param(Params& params, const ParamSpec& spec, double value);
 bool is_numeric(const ParamSpec& spec);
 
+// Checks every parameter's value against the table (choices, minimum), as set_param does for one; throws
+// ParamError naming the first parameter that is wrong. For parameters set in code rather than from text.
+void check_params(const Params& params);
+
 // The current value as text; empty optional and empty string give "".
 std::string param_text(const Params& params, const ParamSpec& spec);
+// The command-line flags that give `params` from the defaults ("--min-area", "20", ...), in table order; an unset
+// optional parameter whose default is set gives "off".
+std::vector<std::string> param_args(const Params& params);
+
 // The value as a number, for numeric parameters that are set.
 std::optional<double> param_number(const Params& params, const ParamSpec& spec);
 

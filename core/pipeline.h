@@ -1,4 +1,7 @@
-// The stage runner: every stage reads and returns the CityModel and appends to the Report.
+// The stage runner. A stage has one lifecycle: its options are checked before any stage runs, then it runs
+// (reading and changing the CityModel, appending to the Report) and records its counts. The runner times every
+// stage and records the model's statistics after it. Which stages a command runs, in which order, is declared in
+// one place: the pipeline facade (tools/pipeline/convert_pipeline.h).
 #pragma once
 
 #include <memory>
@@ -6,25 +9,43 @@
 #include <vector>
 
 #include "core/city_model.h"
+#include "core/errors.h"
 #include "core/report.h"
 
 namespace citymorph {
+
+// What a stage does decides the exit code of an error leaving it: an input stage's is an input error (3), an
+// output stage's an output error (4), any other stage's an internal error (1). A ParamError is a usage error (2)
+// and an InputError an input error wherever they come from; a std::logic_error is always a bug (1).
+enum class StageRole { input, work, output };
 
 class Stage {
  public:
   virtual ~Stage() = default;
   virtual std::string name() const = 0;
-  // Does the stage's work; may add stage-specific counts to `record`.
+  virtual StageRole role() const { return StageRole::work; }
+  // What only this stage can check before anything runs (an output's format, an input list); the parameter
+  // table checks every parameter's value and choices. Throws ParamError naming the option.
+  virtual void check() const {}
+  // Does the stage's work; adds stage-specific counts to `record`.
   virtual void run(CityModel& model, Report& report, StageRecord& record) = 0;
 };
 
-// An error that stops the run; the message starts with the stage name.
-class StageError : public std::runtime_error {
+class Pipeline {
  public:
-  StageError(const std::string& stage, const std::string& what) : std::runtime_error(stage + ": " + what) {}
-};
+  explicit Pipeline(Params params) : params_(std::move(params)) {}
+  Pipeline& add(std::unique_ptr<Stage> stage);
+  const Params& params() const { return params_; }
+  std::vector<std::string> stage_names() const;
 
-// Runs the stages in order, timing each and recording the model's statistics after it.
-void run_pipeline(const std::vector<std::unique_ptr<Stage>>& stages, CityModel& model, Report& report);
+  // Checks the parameters (their ranges and choices) and every stage's options, throwing ParamError before any
+  // stage runs; then runs the stages in order. `report.params` becomes the pipeline's parameters. An exception
+  // leaving a stage is rethrown as a StageError that names the stage, with the exit code of its role.
+  void run(CityModel& model, Report& report) const;
+
+ private:
+  Params params_;
+  std::vector<std::unique_ptr<Stage>> stages_;
+};
 
 }  // namespace citymorph

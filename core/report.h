@@ -2,6 +2,7 @@
 // Plain data; io/report_json writes it.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -64,6 +65,15 @@ struct StageRecord {
   std::vector<std::map<std::string, double>> parts;  // the same per part of the work (simplify: per cluster)
 };
 
+// One output file asked for: whether it was written, and if not, why.
+struct OutputRecord {
+  std::string path;
+  bool written = false;
+  std::uintmax_t bytes = 0;
+  std::size_t solids = 0;  // solids in it (STEP, IGES, STL, OBJ)
+  std::string note;        // why it was not written
+};
+
 // A solid written for several buildings (--solids group).
 struct SolidRecord {
   std::string name;
@@ -78,6 +88,9 @@ class Report {
   std::vector<StageRecord> stages;
   std::vector<Finding> findings;
   std::vector<SolidRecord> solids;
+  std::vector<OutputRecord> outputs;
+  // Errors the validate stage found in the result; unset until it runs. Solids are written only when it is 0.
+  std::optional<std::size_t> validation_errors;
 
   SourceRecord& add_source(std::string id, std::string file, long long fid);
   SourceRecord& source(const std::string& id);

@@ -50,6 +50,7 @@ TopoDS_Shape read_cad_shape(const std::string& path) {
   // OpenCASCADE converts lengths to its session unit; in metres, volumes read back equal area x height only
   // if the file really declares metres. Set after the reader: its controller resets the statics.
   Interface_Static::SetCVal("xstep.cascade.unit", "M");
+
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
   if (reader->ReadFile(path.c_str()) != IFSelect_RetDone) throw std::runtime_error(path + ": OpenCASCADE cannot read it");
   reader->TransferRoots();
@@ -164,6 +165,31 @@ std::vector<gp_Pnt> vertices_inside_faces(const SolidFaces& a, const SolidFaces&
 
 }  // namespace
 
+SolidCheck check_solid(const TopoDS_Solid& solid, const std::string& path, std::size_t number) {
+  SolidCheck check;
+  auto add = [&](Code code, std::optional<double> measured, const std::string& what) {
+    check.findings.push_back(Finding{code, code_info(code).severity, path, {}, {}, std::nullopt, measured,
+                                     std::nullopt, "solid " + std::to_string(number) + ": " + what});
+  };
+  if (!BRepCheck_Analyzer(solid).IsValid()) add(Code::solid_invalid, std::nullopt, "BRepCheck_Analyzer rejects it");
+  for (TopExp_Explorer sh(solid, TopAbs_SHELL); sh.More(); sh.Next())
+    if (!BRep_Tool::IsClosed(sh.Current())) add(Code::solid_not_closed, std::nullopt, "a shell is open");
+  TopTools_IndexedDataMapOfShapeListOfShape faces_of_edge;
+  TopExp::MapShapesAndAncestors(solid, TopAbs_EDGE, TopAbs_FACE, faces_of_edge);
+  std::size_t bad_edges = 0;
+  for (int i = 1; i <= faces_of_edge.Extent(); ++i)
+    if (!BRep_Tool::Degenerated(TopoDS::Edge(faces_of_edge.FindKey(i))) && faces_of_edge(i).Extent() != 2)
+      ++bad_edges;
+  if (bad_edges)
+    add(Code::solid_non_manifold_edge, static_cast<double>(bad_edges),
+        std::to_string(bad_edges) + " edges not shared by exactly two faces");
+  GProp_GProps props;
+  BRepGProp::VolumeProperties(solid, props);
+  check.volume = props.Mass();
+  if (props.Mass() < 0) add(Code::solid_inside_out, props.Mass(), "negative volume: faces point inwards");
+  return check;
+}
+
 CadCheck check_cad_file(const std::string& path) {
   const TopoDS_Shape shape = read_cad_shape(path);
 
@@ -177,22 +203,9 @@ CadCheck check_cad_file(const std::string& path) {
   for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next()) {
     const std::size_t n = ++check.solids;
     const TopoDS_Solid& solid = TopoDS::Solid(ex.Current());
-    if (!BRepCheck_Analyzer(solid).IsValid()) add(Code::solid_invalid, n, std::nullopt, "BRepCheck_Analyzer rejects it");
-    for (TopExp_Explorer sh(solid, TopAbs_SHELL); sh.More(); sh.Next())
-      if (!BRep_Tool::IsClosed(sh.Current())) add(Code::solid_not_closed, n, std::nullopt, "a shell is open");
-    TopTools_IndexedDataMapOfShapeListOfShape faces_of_edge;
-    TopExp::MapShapesAndAncestors(solid, TopAbs_EDGE, TopAbs_FACE, faces_of_edge);
-    std::size_t bad_edges = 0;
-    for (int i = 1; i <= faces_of_edge.Extent(); ++i)
-      if (!BRep_Tool::Degenerated(TopoDS::Edge(faces_of_edge.FindKey(i))) && faces_of_edge(i).Extent() != 2)
-        ++bad_edges;
-    if (bad_edges)
-      add(Code::solid_non_manifold_edge, n, static_cast<double>(bad_edges),
-          std::to_string(bad_edges) + " edges not shared by exactly two faces");
-    GProp_GProps props;
-    BRepGProp::VolumeProperties(solid, props);
-    check.volume += props.Mass();
-    if (props.Mass() < 0) add(Code::solid_inside_out, n, props.Mass(), "negative volume: faces point inwards");
+    SolidCheck one = check_solid(solid, path, n);
+    check.volume += one.volume;
+    for (Finding& f : one.findings) check.findings.push_back(std::move(f));
     SolidFaces shape = faces_of(solid);
     if (auto floor = floor_of(shape, static_cast<int>(n))) {
       check.floors.push_back(std::move(*floor));

@@ -11,10 +11,16 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/extrude.h"
-#include "core/triangulate.h"
+#include "core/solids/extrude.h"
+#include "core/solids/triangulate.h"
 
 namespace citymorph::io {
+
+using solids::for_each_solid;
+using solids::PlanarFace;
+using solids::Solid;
+using solids::SolidEdge;
+using solids::WallSplits;
 
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -422,7 +428,7 @@ Mesh mesh_of(const Solid& s) {
       rings.push_back(std::move(ring));
     }
     const Footprint footprint(rings.front(), rings.begin() + 1, rings.end());
-    for (const auto& t : triangulate(footprint)) {
+    for (const auto& t : solids::triangulate(footprint)) {
       std::array<std::size_t, 3> tri;
       for (int k = 0; k < 3; ++k) tri[downwards ? 2 - k : k] = index.at({t[k].x(), t[k].y()});
       m.triangles.push_back(tri);
@@ -529,7 +535,7 @@ void write_cad(const CityModel& model, const std::vector<SolidUnit>& plan, const
 }
 
 void write_cad(const CityModel& model, const std::string& path, StepSchema schema, Walls walls) {
-  write_cad(model, plan_solids(model, false), path, schema, walls);
+  write_cad(model, solids::plan_solids(model, false), path, schema, walls);
 }
 
 }  // namespace citymorph::io

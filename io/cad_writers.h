@@ -6,7 +6,7 @@
 #include <string>
 
 #include "core/city_model.h"
-#include "core/extrude.h"
+#include "core/solids/extrude.h"
 
 namespace citymorph::io {
 
@@ -22,7 +22,7 @@ bool is_cad_output(const std::string& path);
 // The file's extension in lower case, with its dot (".igs").
 std::string lower_extension(const std::string& path);
 
-// Writes the model's solids by extension, one per unit of the plan (core/extrude.h: plan_solids); throws
+// Writes the model's solids by extension, one per unit of the plan (core/solids/extrude.h: plan_solids); throws
 // std::runtime_error naming the file on failure.
 void write_cad(const CityModel& model, const std::vector<SolidUnit>& plan, const std::string& path,
                StepSchema schema = StepSchema::ap214, Walls walls = Walls::conforming);

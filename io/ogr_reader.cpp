@@ -240,73 +240,86 @@ Finding input_finding(Code code, const std::string& path, const std::string& mes
   return Finding{code, code_info(code).severity, path, {}, {}, {}, {}, {}, message};
 }
 
-RawInput read_input(const std::string& path, const Params& params, Report& report, HeightPolicy heights,
-                    std::set<std::string>& layer_names) {
+// The dataset at `path`, opened for reading vector data; a missing file or shapefile sidecar is an input error.
+std::unique_ptr<GDALDataset> open_input(const std::string& path, GdalMessages& messages) {
   if (!fs::exists(path)) throw InputError(path, "no such file or directory");
   if (lower(fs::path(path).extension().string()) == ".shp") check_shapefile_sidecars(path);
-
-  GdalMessages messages;
   std::unique_ptr<GDALDataset> ds(
       GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR));
   if (!ds) {
     std::string why = messages.take();
     throw InputError(path, "cannot be opened as vector data" + (why.empty() ? "" : ": " + why));
   }
-  OGRLayer* layer = choose_layer(*ds, path, params.layer);
+  return ds;
+}
+
+// The layer to read (--layer, or the one that holds buildings), checked to hold polygons, with --where applied.
+OGRLayer& building_layer(GDALDataset& ds, const std::string& path, const Params& params, GdalMessages& messages) {
+  OGRLayer* layer = choose_layer(ds, path, params.layer);
   if (!may_hold_polygons(layer->GetGeomType()))
     throw InputError(path, std::string("layer '") + layer->GetName() + "' holds " +
                                OGRGeometryTypeToName(layer->GetGeomType()) +
                                " geometries; building footprints must be polygons");
   if (!params.where.empty() && layer->SetAttributeFilter(params.where.c_str()) != OGRERR_NONE)
     throw InputError(path, "--where \"" + params.where + "\" is not a valid filter: " + messages.take());
+  return *layer;
+}
 
+HeightFields height_fields(OGRLayer& layer, const std::string& path, const Params& params) {
   HeightFields fields;
-  if (!params.height_field.empty()) fields.height = find_field(*layer, path, params.height_field, "--height-field");
-  if (!params.floors_field.empty()) fields.floors = find_field(*layer, path, params.floors_field, "--floors-field");
-  if (fields.height < 0 && fields.floors < 0) fields.height = guess_height_field(*layer);
+  if (!params.height_field.empty()) fields.height = find_field(layer, path, params.height_field, "--height-field");
+  if (!params.floors_field.empty()) fields.floors = find_field(layer, path, params.floors_field, "--floors-field");
+  if (fields.height < 0 && fields.floors < 0) fields.height = guess_height_field(layer);
+  return fields;
+}
 
-  RawInput in;
-  in.path = path;
-  if (const OGRSpatialReference* srs = layer->GetSpatialRef()) {
-    in.srs.reset(srs->Clone());
-    in.srs->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  }
-
-  // Source ids are "<layer>:<fid>"; a layer name met twice gets "#<n>" so ids stay unique.
-  std::string prefix = layer->GetName();
-  for (int n = 2; layer_names.count(prefix); ++n) prefix = std::string(layer->GetName()) + "#" + std::to_string(n);
+// Source ids are "<layer>:<fid>"; a layer name met twice gets "#<n>" so ids stay unique.
+std::string source_prefix(OGRLayer& layer, std::set<std::string>& layer_names) {
+  const std::string name = layer.GetName();
+  std::string prefix = name;
+  for (int n = 2; layer_names.count(prefix); ++n) prefix = name + "#" + std::to_string(n);
   layer_names.insert(prefix);
+  return prefix;
+}
 
-  const bool has_height_field = fields.height >= 0 || fields.floors >= 0;
-  long long defaulted = 0;
-  messages.take();
-  layer->ResetReading();
-  long long count = 0;
-  for (OGRFeatureUniquePtr f(layer->GetNextFeature()); f; f.reset(layer->GetNextFeature())) {
-    ++count;
+// How one input's features are read: its file, the height fields, and what the features said.
+struct FeatureReader {
+  const std::string& path;
+  const Params& params;
+  HeightPolicy heights;
+  HeightFields fields;
+  std::string prefix;
+  long long defaulted = 0;  // features given --default-height when the input has no height field at all
+
+  // Records the feature in the report and returns it, or nullopt when it is rejected (its finding recorded).
+  std::optional<RawFeature> read(OGRFeature& f, Report& report, GdalMessages& messages) {
     RawFeature raw;
-    raw.id = prefix + ":" + std::to_string(f->GetFID());
-    report.add_source(raw.id, path, f->GetFID());
-    GeometryResult g = read_geometry(f->GetGeometryRef());
+    raw.id = prefix + ":" + std::to_string(f.GetFID());
+    report.add_source(raw.id, path, f.GetFID());
+    GeometryResult g = read_geometry(f.GetGeometryRef());
     const std::string driver_said = messages.take();
     if (g.error) {
       // A geometry the driver failed to read is unreadable, not empty.
       const Code code = *g.error == Code::input_empty_geometry && !driver_said.empty() ? Code::input_unreadable : *g.error;
       const std::string why = code == Code::input_unreadable ? "geometry cannot be read" : g.reason;
       report.reject_feature(raw.id, input_finding(code, path, why + (driver_said.empty() ? "" : ": " + driver_said)));
-      continue;
+      return std::nullopt;
     }
     if (!driver_said.empty()) {
-      Finding& w = report.add(Code::input_reader_message, driver_said);
+      // Drivers may read ahead (GeoJSON parses the next features in chunks): the message came while this feature was
+      // read, but it can be about a later one.
+      Finding& w = report.add(Code::input_reader_message, "GDAL, reading feature " + raw.id +
+                                                              " (drivers may read ahead, so it may concern a later "
+                                                              "one): " + driver_said);
       w.file = path;
       w.sources = {raw.id};
     }
-    HeightResult h = read_height(*f, fields, params);
+    HeightResult h = read_height(f, fields, params);
     if (h.metres) {
       raw.height = *h.metres;
     } else if (params.default_height) {
       raw.height = *params.default_height;
-      if (has_height_field) {  // without any height field, one finding for the file says it all
+      if (fields.height >= 0 || fields.floors >= 0) {  // without any height field, one finding for the file says it all
         Finding& w = report.add(Code::input_height_defaulted, h.reason + "; --default-height used");
         w.file = path;
         w.sources = {raw.id};
@@ -316,26 +329,49 @@ RawInput read_input(const std::string& path, const Params& params, Report& repor
       }
     } else if (heights == HeightPolicy::required) {
       report.reject_feature(raw.id, input_finding(h.code, path, h.reason));
-      continue;
+      return std::nullopt;
     }
     report.source(raw.id).parts.resize(g.parts.size());
     raw.parts = std::move(g.parts);
-    in.features.push_back(std::move(raw));
+    return raw;
+  }
+};
+
+// One input: its layer's features (those rejected recorded in the report) and its CRS. A file that cannot be
+// used, or that GDAL stops reading part way, is an InputError.
+RawInput read_input(const std::string& path, const Params& params, Report& report, HeightPolicy heights,
+                    std::set<std::string>& layer_names) {
+  GdalMessages messages;
+  const std::unique_ptr<GDALDataset> ds = open_input(path, messages);
+  OGRLayer& layer = building_layer(*ds, path, params, messages);
+  FeatureReader reader{path, params, heights, height_fields(layer, path, params), source_prefix(layer, layer_names)};
+
+  RawInput in;
+  in.path = path;
+  if (const OGRSpatialReference* srs = layer.GetSpatialRef()) {
+    in.srs.reset(srs->Clone());
+    in.srs->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  }
+  messages.take();
+  layer.ResetReading();
+  long long count = 0;
+  for (OGRFeatureUniquePtr f(layer.GetNextFeature()); f; f.reset(layer.GetNextFeature())) {
+    ++count;
+    if (std::optional<RawFeature> raw = reader.read(*f, report, messages)) in.features.push_back(std::move(*raw));
   }
   const std::string driver_said = messages.take();
   if (!driver_said.empty())
     throw InputError(path, "reading stopped after " + std::to_string(count) + " features: " + driver_said);
   if (count == 0)
-    throw InputError(path, std::string("layer '") + layer->GetName() + "' has no features" +
+    throw InputError(path, std::string("layer '") + layer.GetName() + "' has no features" +
                                (params.where.empty() ? "" : " matching --where \"" + params.where + "\""));
-
-  if (defaulted) {
-    Finding& w = report.add(Code::input_height_defaulted,
-                            "no height field; --default-height used for all " + std::to_string(defaulted) + " features");
+  if (reader.defaulted) {
+    Finding& w = report.add(Code::input_height_defaulted, "no height field; --default-height used for all " +
+                                                              std::to_string(reader.defaulted) + " features");
     w.file = path;
     w.measured = *params.default_height;
   }
-  report.inputs.push_back(InputRecord{path, layer->GetName(), ds->GetDriver()->GetDescription(), count,
+  report.inputs.push_back(InputRecord{path, layer.GetName(), ds->GetDriver()->GetDescription(), count,
                                       in.srs ? in.srs->GetName() : ""});
   return in;
 }
@@ -472,6 +508,10 @@ CityModel read_footprints(const std::vector<std::string>& paths, const Params& p
   }
   report.frame = model.frame;
   return model;
+}
+
+void ReadStage::check() const {
+  if (paths_.empty()) throw ParamError("give at least one input file");
 }
 
 void ReadStage::run(CityModel& model, Report& report, StageRecord& record) {

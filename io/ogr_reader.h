@@ -1,7 +1,6 @@
 // Reads building footprints from any OGR vector source into a CityModel in a local metric frame.
 #pragma once
 
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -9,20 +8,13 @@
 
 namespace citymorph::io {
 
-// A whole input cannot be used (missing file or sidecar, no polygon layer, absent field...).
-// The message names the file and the reason.
-class InputError : public std::runtime_error {
- public:
-  InputError(const std::string& path, const std::string& reason) : std::runtime_error(path + ": " + reason) {}
-};
-
 enum class HeightPolicy {
   required,  // a building without a usable height is rejected (unless --default-height)
   optional,  // heights are read where usable, nothing is rejected for lack of one (`info`)
 };
 
 // Reads every input into one model. Per-feature problems become findings and rejected fates in
-// `report`; problems with a whole input throw InputError.
+// `report`; problems with a whole input throw InputError (core/errors.h).
 CityModel read_footprints(const std::vector<std::string>& paths, const Params& params, Report& report,
                           HeightPolicy heights = HeightPolicy::required);
 
@@ -31,6 +23,8 @@ class ReadStage : public Stage {
   ReadStage(std::vector<std::string> paths, Params params, HeightPolicy heights = HeightPolicy::required)
       : paths_(std::move(paths)), params_(std::move(params)), heights_(heights) {}
   std::string name() const override { return "read"; }
+  StageRole role() const override { return StageRole::input; }
+  void check() const override;
   void run(CityModel& model, Report& report, StageRecord& record) override;
 
  private:

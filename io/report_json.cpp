@@ -97,7 +97,11 @@ std::string report_json(const Report& report, const RunInfo& run) {
     inputs.push_back({{"path", in.path}, {"layer", in.layer}, {"driver", in.driver}, {"features", in.features},
                       {"crs", in.crs_name}});
   j["inputs"] = inputs;
-  j["outputs"] = run.outputs;
+  Json written = Json::array(), not_written = Json::array();
+  for (const OutputRecord& out : report.outputs)
+    (out.written ? written : not_written).push_back(out.written ? Json(out.path) : Json{{"path", out.path}, {"why", out.note}});
+  j["outputs"] = written;
+  if (!not_written.empty()) j["not_written"] = not_written;
   j["parameters"] = parameters(report.params);
   j["frame"] = frame_json(report.frame);
   j["counts"] = {{"source_features", report.sources().size()},

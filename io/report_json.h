@@ -9,8 +9,7 @@
 namespace citymorph::io {
 
 struct RunInfo {
-  std::string command;               // "convert", "info"
-  std::vector<std::string> outputs;  // files written
+  std::string command;               // "convert", "info", "validate"
   double seconds = 0;                // wall time of the whole run
   double peak_memory_mb = 0;         // peak resident memory of the process so far (0: unknown)
 };

@@ -425,26 +425,17 @@ std::vector<bool> conflicting_arcs(const std::vector<Arc>& arcs, const std::vect
   return bad;
 }
 
-}  // namespace
+// Each arc's points at its level of simplification: Douglas-Peucker on the traced cracks (half the tolerance at
+// level 1, none at level 0), source vertices recovered (level 2 and up) unless that makes a new short wall, jogs
+// removed (level 3).
+class ArcShaper {
+ public:
+  ArcShaper(const std::vector<Vertex>& vertices, const SourceIndex& index, const PolygonizeOptions& options)
+      : vertices_(vertices), index_(index), options_(options) {}
 
-std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const Grid& grid,
-                                  const std::vector<Point>& sources, const PolygonizeOptions& options,
-                                  PolygonizeCounts& counts) {
-  Network net(regions, grid);
-  net.split_for_simplification();
-  std::vector<Vertex>& vertices = net.vertices;
-  std::vector<Arc>& arcs = net.arcs;
-  counts.arcs = arcs.size();
-
-  const SourceIndex index(sources, options.recover_distance);
-  for (Vertex& v : vertices)
-    if (v.node)
-      if (auto p = index.nearest(v.raw)) v.pos = *p, v.recovered = true;
-
-  long fresh_id = -1;
-  auto shape = [&](Arc& arc) {
+  void shape(Arc& arc) {
     std::vector<Point> raw;
-    for (int id : arc.raw) raw.push_back(vertices[id].node ? vertices[id].pos : vertices[id].raw);
+    for (int id : arc.raw) raw.push_back(vertices_[id].node ? vertices_[id].pos : vertices_[id].raw);
     arc.pts.clear();
     arc.ids.clear();
     arc.jogs = 0;
@@ -454,7 +445,7 @@ std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const G
       drop_collinear(arc.pts, arc.ids);
       return;
     }
-    const double tolerance = arc.level == 1 ? options.arc_tolerance / 2 : options.arc_tolerance;
+    const double tolerance = arc.level == 1 ? options_.arc_tolerance / 2 : options_.arc_tolerance;
     for (std::size_t k : douglas_peucker(raw, tolerance)) {
       arc.pts.push_back(raw[k]);
       arc.ids.push_back(arc.raw[k]);
@@ -465,155 +456,185 @@ std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const G
     };
     if (arc.level >= 2)
       for (std::size_t k = 1; k + 1 < arc.pts.size(); ++k)
-        if (auto p = index.nearest(arc.pts[k]);
+        if (auto p = index_.nearest(arc.pts[k]);
             p && !shortens(arc.pts[k - 1], arc.pts[k], *p) && !shortens(arc.pts[k + 1], arc.pts[k], *p))
           arc.pts[k] = *p;
-    if (arc.level >= 3 && options.jog_tolerance > 0)
-      arc.jogs = remove_jogs(arc.pts, arc.ids, options.jog_tolerance, fresh_id);
+    if (arc.level >= 3 && options_.jog_tolerance > 0)
+      arc.jogs = remove_jogs(arc.pts, arc.ids, options_.jog_tolerance, fresh_id_);
     drop_collinear(arc.pts, arc.ids);
-  };
-
-  // Regions whose rings are not simple after simplification get raw arcs; a second check confirms.
-  std::vector<Footprint> out;
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    for (int round = 0; round < 16; ++round) {
-      ++counts.rounds;
-      for (Arc& arc : arcs) shape(arc);
-      const std::vector<bool> bad = conflicting_arcs(arcs, vertices, options.clearance);
-      bool any = false;
-      for (std::size_t i = 0; i < arcs.size(); ++i) {
-        if (!bad[i]) continue;
-        any = true;
-        if (arcs[i].level > 0) {
-          --arcs[i].level;
-        } else {
-          for (int end : {arcs[i].raw.front(), arcs[i].raw.back()})
-            if (vertices[end].recovered) vertices[end].pos = vertices[end].raw, vertices[end].recovered = false;
-        }
-      }
-      if (!any) break;
-    }
-
-    // Rings per region: arcs with the region on their left as they are, the others reversed, so outer rings
-    // run counter-clockwise and holes clockwise.
-    std::vector<std::vector<std::pair<std::size_t, bool>>> sides(static_cast<std::size_t>(n_regions) + 1);
-    for (std::size_t i = 0; i < arcs.size(); ++i) {
-      if (arcs[i].left > 0) sides[arcs[i].left].emplace_back(i, false);
-      if (arcs[i].right > 0) sides[arcs[i].right].emplace_back(i, true);
-    }
-    out.assign(static_cast<std::size_t>(n_regions) + 1, Footprint());
-    std::vector<int> failed;
-    for (int region = 1; region <= n_regions; ++region) {
-      std::unordered_map<long, std::size_t> starting;  // start vertex -> position in sides[region]
-      const auto& mine = sides[region];
-      auto start_of = [&](std::size_t k) {
-        const Arc& a = arcs[mine[k].first];
-        return mine[k].second ? a.ids.back() : a.ids.front();
-      };
-      auto end_of = [&](std::size_t k) {
-        const Arc& a = arcs[mine[k].first];
-        return mine[k].second ? a.ids.front() : a.ids.back();
-      };
-      for (std::size_t k = 0; k < mine.size(); ++k) starting.emplace(start_of(k), k);
-      std::vector<bool> used(mine.size(), false);
-      std::vector<Ring> rings;
-      bool ok = !mine.empty();
-      for (std::size_t first = 0; first < mine.size() && ok; ++first) {
-        if (used[first]) continue;
-        Ring ring;
-        std::size_t k = first;
-        while (!used[k]) {
-          used[k] = true;
-          const Arc& a = arcs[mine[k].first];
-          const std::size_t n = a.pts.size();
-          for (std::size_t j = 0; j + 1 < n; ++j) ring.push_back(mine[k].second ? a.pts[n - 1 - j] : a.pts[j]);
-          auto next = starting.find(end_of(k));
-          if (next == starting.end()) {
-            ok = false;
-            break;
-          }
-          k = next->second;
-        }
-        if (k != first) ok = false;
-        rings.push_back(std::move(ring));
-      }
-      for (const Ring& ring : rings) ok = ok && ring.size() >= 3 && ring.is_simple();
-      if (!ok) {
-        failed.push_back(region);
-        continue;
-      }
-      std::size_t outer = 0;
-      for (std::size_t k = 1; k < rings.size(); ++k)
-        if (std::abs(rings[k].area()) > std::abs(rings[outer].area())) outer = k;
-      if (rings[outer].orientation() != CGAL::COUNTERCLOCKWISE) {
-        failed.push_back(region);
-        continue;
-      }
-      Footprint f(rings[outer]);
-      for (std::size_t k = 0; k < rings.size(); ++k) {
-        if (k == outer) continue;
-        if (rings[k].orientation() != CGAL::CLOCKWISE) ok = false;
-        f.add_hole(rings[k]);
-      }
-      if (!ok) {
-        failed.push_back(region);
-        continue;
-      }
-      out[region] = std::move(f);
-    }
-    // Simplification can carry an arc past a small ring without crossing it: a hole that left its shell, a
-    // region that ended up inside another. One vertex off the other's boundary tells which side a ring is on.
-    auto inside = [](const Ring& ring, const Footprint& f) -> std::optional<bool> {
-      for (const Point& p : ring.container())
-        if (const auto side = footprint_side(f, p); side != CGAL::ON_BOUNDARY) return side == CGAL::ON_BOUNDED_SIDE;
-      return std::nullopt;
-    };
-    std::vector<bool> bad_region(static_cast<std::size_t>(n_regions) + 1, false);
-    for (int region : failed) bad_region[region] = true;
-    for (int region = 1; region <= n_regions; ++region) {
-      const Footprint& f = out[region];
-      if (bad_region[region] || f.outer_boundary().is_empty()) continue;
-      for (const Ring& h : f.holes()) {
-        Footprint shell(f.outer_boundary());
-        if (inside(h, shell) == false) bad_region[region] = true;
-      }
-    }
-    {
-      using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, std::size_t,
-                                                               CGAL::Box_intersection_d::ID_EXPLICIT>;
-      std::vector<Box> boxes;
-      for (int region = 1; region <= n_regions; ++region) {
-        if (out[region].outer_boundary().is_empty()) continue;
-        const CGAL::Bbox_2 b = out[region].outer_boundary().bbox();
-        double lo[2] = {b.xmin(), b.ymin()}, hi[2] = {b.xmax(), b.ymax()};
-        boxes.emplace_back(Box(lo, hi, static_cast<std::size_t>(region)));
-      }
-      CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& x, const Box& y) {
-        const int a = static_cast<int>(x.handle()), b = static_cast<int>(y.handle());
-        if (inside(out[a].outer_boundary(), out[b]) == true || inside(out[b].outer_boundary(), out[a]) == true)
-          bad_region[a] = bad_region[b] = true;
-      });
-    }
-    failed.clear();
-    for (int region = 1; region <= n_regions; ++region)
-      if (bad_region[region]) failed.push_back(region);
-    if (failed.empty()) break;
-    for (int region : failed)
-      for (const auto& [i, reversed] : sides[region]) {
-        arcs[i].level = 0;
-        for (int end : {arcs[i].raw.front(), arcs[i].raw.back()})
-          if (vertices[end].recovered) vertices[end].pos = vertices[end].raw, vertices[end].recovered = false;
-      }
   }
 
-  for (const Arc& arc : arcs) {
+ private:
+  const std::vector<Vertex>& vertices_;
+  const SourceIndex& index_;
+  const PolygonizeOptions& options_;
+  long fresh_id_ = -1;  // ids of points built by regularisation
+};
+
+// An arc end goes back to its traced position.
+void unrecover(Vertex& v) {
+  if (v.recovered) v.pos = v.raw, v.recovered = false;
+}
+
+// Shapes every arc, then lowers the level of the arcs that conflict (cross, touch, come too close) and shapes again,
+// until none does: an arc already raw gives up its recovered ends instead. At most 16 rounds.
+void settle_arcs(Network& net, ArcShaper& shaper, double clearance, PolygonizeCounts& counts) {
+  for (int round = 0; round < 16; ++round) {
+    ++counts.rounds;
+    for (Arc& arc : net.arcs) shaper.shape(arc);
+    const std::vector<bool> bad = conflicting_arcs(net.arcs, net.vertices, clearance);
+    bool any = false;
+    for (std::size_t i = 0; i < net.arcs.size(); ++i) {
+      if (!bad[i]) continue;
+      any = true;
+      if (net.arcs[i].level > 0) {
+        --net.arcs[i].level;
+      } else {
+        for (int end : {net.arcs[i].raw.front(), net.arcs[i].raw.back()}) unrecover(net.vertices[end]);
+      }
+    }
+    if (!any) break;
+  }
+}
+
+// The arcs bounding each region, and whether each runs against it (reversed): arcs with the region on their left
+// as they are, the others reversed, so outer rings run counter-clockwise and holes clockwise.
+using Sides = std::vector<std::vector<std::pair<std::size_t, bool>>>;
+Sides region_sides(const std::vector<Arc>& arcs, int n_regions) {
+  Sides sides(static_cast<std::size_t>(n_regions) + 1);
+  for (std::size_t i = 0; i < arcs.size(); ++i) {
+    if (arcs[i].left > 0) sides[arcs[i].left].emplace_back(i, false);
+    if (arcs[i].right > 0) sides[arcs[i].right].emplace_back(i, true);
+  }
+  return sides;
+}
+
+// The region's footprint chained from its arcs: the largest ring counter-clockwise the shell, the others clockwise
+// holes; nullopt when the arcs do not close into simple rings of that orientation.
+std::optional<Footprint> region_footprint(const std::vector<Arc>& arcs, const std::vector<std::pair<std::size_t, bool>>& mine) {
+  std::unordered_map<long, std::size_t> starting;  // start vertex -> position in `mine`
+  auto start_of = [&](std::size_t k) {
+    const Arc& a = arcs[mine[k].first];
+    return mine[k].second ? a.ids.back() : a.ids.front();
+  };
+  auto end_of = [&](std::size_t k) {
+    const Arc& a = arcs[mine[k].first];
+    return mine[k].second ? a.ids.front() : a.ids.back();
+  };
+  for (std::size_t k = 0; k < mine.size(); ++k) starting.emplace(start_of(k), k);
+  std::vector<bool> used(mine.size(), false);
+  std::vector<Ring> rings;
+  if (mine.empty()) return std::nullopt;
+  for (std::size_t first = 0; first < mine.size(); ++first) {
+    if (used[first]) continue;
+    Ring ring;
+    std::size_t k = first;
+    while (!used[k]) {
+      used[k] = true;
+      const Arc& a = arcs[mine[k].first];
+      const std::size_t n = a.pts.size();
+      for (std::size_t j = 0; j + 1 < n; ++j) ring.push_back(mine[k].second ? a.pts[n - 1 - j] : a.pts[j]);
+      auto next = starting.find(end_of(k));
+      if (next == starting.end()) return std::nullopt;
+      k = next->second;
+    }
+    if (k != first) return std::nullopt;
+    rings.push_back(std::move(ring));
+  }
+  for (const Ring& ring : rings)
+    if (ring.size() < 3 || !ring.is_simple()) return std::nullopt;
+  std::size_t outer = 0;
+  for (std::size_t k = 1; k < rings.size(); ++k)
+    if (std::abs(rings[k].area()) > std::abs(rings[outer].area())) outer = k;
+  if (rings[outer].orientation() != CGAL::COUNTERCLOCKWISE) return std::nullopt;
+  Footprint f(rings[outer]);
+  for (std::size_t k = 0; k < rings.size(); ++k) {
+    if (k == outer) continue;
+    if (rings[k].orientation() != CGAL::CLOCKWISE) return std::nullopt;
+    f.add_hole(rings[k]);
+  }
+  return f;
+}
+
+// Simplification can carry an arc past a small ring without crossing it: a hole that left its shell, a region that
+// ended up inside another. One vertex off the other's boundary tells which side a ring is on. Marks such regions.
+void mark_misplaced_rings(const std::vector<Footprint>& out, int n_regions, std::vector<bool>& bad_region) {
+  auto inside = [](const Ring& ring, const Footprint& f) -> std::optional<bool> {
+    for (const Point& p : ring.container())
+      if (const auto side = footprint_side(f, p); side != CGAL::ON_BOUNDARY) return side == CGAL::ON_BOUNDED_SIDE;
+    return std::nullopt;
+  };
+  for (int region = 1; region <= n_regions; ++region) {
+    const Footprint& f = out[region];
+    if (bad_region[region] || f.outer_boundary().is_empty()) continue;
+    for (const Ring& h : f.holes()) {
+      Footprint shell(f.outer_boundary());
+      if (inside(h, shell) == false) bad_region[region] = true;
+    }
+  }
+  using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, std::size_t, CGAL::Box_intersection_d::ID_EXPLICIT>;
+  std::vector<Box> boxes;
+  for (int region = 1; region <= n_regions; ++region) {
+    if (out[region].outer_boundary().is_empty()) continue;
+    const CGAL::Bbox_2 b = out[region].outer_boundary().bbox();
+    double lo[2] = {b.xmin(), b.ymin()}, hi[2] = {b.xmax(), b.ymax()};
+    boxes.emplace_back(Box(lo, hi, static_cast<std::size_t>(region)));
+  }
+  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& x, const Box& y) {
+    const int a = static_cast<int>(x.handle()), b = static_cast<int>(y.handle());
+    if (inside(out[a].outer_boundary(), out[b]) == true || inside(out[b].outer_boundary(), out[a]) == true)
+      bad_region[a] = bad_region[b] = true;
+  });
+}
+
+void count_arcs(const Network& net, PolygonizeCounts& counts) {
+  for (const Arc& arc : net.arcs) {
     counts.arcs_lowered += arc.level > 0 && arc.level < 3;
     counts.arcs_raw += arc.level == 0;
     counts.jogs_removed += arc.jogs;
     for (std::size_t k = 1; k + 1 < arc.pts.size(); ++k)
-      counts.recovered += arc.ids[k] >= 0 && arc.pts[k] != vertices[arc.ids[k]].raw;
+      counts.recovered += arc.ids[k] >= 0 && arc.pts[k] != net.vertices[arc.ids[k]].raw;
   }
-  for (const Vertex& v : vertices) counts.recovered += v.node && v.recovered;
+  for (const Vertex& v : net.vertices) counts.recovered += v.node && v.recovered;
+}
+
+}  // namespace
+
+std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const Grid& grid,
+                                  const std::vector<Point>& sources, const PolygonizeOptions& options,
+                                  PolygonizeCounts& counts) {
+  Network net(regions, grid);
+  net.split_for_simplification();
+  counts.arcs = net.arcs.size();
+  // Nodes take the nearest source vertex first; arcs are simplified between them.
+  const SourceIndex index(sources, options.recover_distance);
+  for (Vertex& v : net.vertices)
+    if (v.node)
+      if (auto p = index.nearest(v.raw)) v.pos = *p, v.recovered = true;
+  ArcShaper shaper(net.vertices, index, options);
+  const Sides sides = region_sides(net.arcs, n_regions);
+
+  // Regions whose rings are not simple, or not where they belong, after simplification get raw arcs; up to two
+  // more attempts confirm.
+  std::vector<Footprint> out;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    settle_arcs(net, shaper, options.clearance, counts);
+    out.assign(static_cast<std::size_t>(n_regions) + 1, Footprint());
+    std::vector<bool> bad_region(static_cast<std::size_t>(n_regions) + 1, false);
+    for (int region = 1; region <= n_regions; ++region) {
+      if (std::optional<Footprint> f = region_footprint(net.arcs, sides[region])) out[region] = std::move(*f);
+      else bad_region[region] = true;
+    }
+    mark_misplaced_rings(out, n_regions, bad_region);
+    if (std::find(bad_region.begin(), bad_region.end(), true) == bad_region.end()) break;
+    for (int region = 1; region <= n_regions; ++region)
+      if (bad_region[region])
+        for (const auto& [i, reversed] : sides[region]) {
+          net.arcs[i].level = 0;
+          for (int end : {net.arcs[i].raw.front(), net.arcs[i].raw.back()}) unrecover(net.vertices[end]);
+        }
+  }
+  count_arcs(net, counts);
   return out;
 }
 

@@ -96,53 +96,35 @@ ClusterMetrics compare(const std::vector<const Building*>& inputs, const std::ve
   return m;
 }
 
-}  // namespace
-
-ClusterResult simplify_cluster(const std::vector<const Building*>& buildings, const RasterOptions& o) {
-  ClusterResult result;
-  const int n = static_cast<int>(buildings.size());
-  auto t = Clock::now();
-
-  const int pad = static_cast<int>(std::ceil(std::max(o.cluster_gap, o.feature_size) / o.pixel)) + 3;
-  const Grid grid = grid_around(box_of(buildings), o.pixel, pad);
+// The label image of the cluster: where footprints overlap the taller building takes the pixel, then the earlier.
+cv::Mat rasterize(const std::vector<const Building*>& buildings, const Grid& grid) {
   cv::Mat labels = cv::Mat::zeros(grid.rows, grid.cols, CV_32S);
-  std::vector<double> area(n);
-  for (int k = 0; k < n; ++k) {
-    area[k] = footprint_area(buildings[k]->footprint);
-    // Where footprints overlap the taller building takes the pixel, then the earlier one.
+  for (std::size_t k = 0; k < buildings.size(); ++k)
     scan_footprint(buildings[k]->footprint, grid, [&](int r, int c) {
       int& l = labels.at<int>(r, c);
-      if (!l || buildings[l - 1]->height < buildings[k]->height) l = k + 1;
+      if (!l || buildings[l - 1]->height < buildings[k]->height) l = static_cast<int>(k) + 1;
     });
-  }
-  const cv::Mat source = labels.clone();
-  result.pixels = static_cast<std::size_t>(cv::countNonZero(labels));
-  result.seconds_rasterize = since(t);
+  return labels;
+}
 
-  // Morphology.
-  t = Clock::now();
+// Closing (clustering on), the two openings, small courtyards filled.
+void morphology(cv::Mat& labels, const std::vector<const Building*>& buildings, const RasterOptions& o,
+                ClusterResult& result) {
   if (o.cluster) result.closed_pixels = close_labels(labels, disc(o.cluster_gap, o.pixel));
-  std::vector<bool> keep(n + 1, false);
-  for (int k = 0; k < n; ++k) keep[k + 1] = o.keep_tall && buildings[k]->height >= *o.keep_tall;
+  std::vector<bool> keep(buildings.size() + 1, false);
+  for (std::size_t k = 0; k < buildings.size(); ++k) keep[k + 1] = o.keep_tall && buildings[k]->height >= *o.keep_tall;
   const OpeningCounts opening = open_labels(labels, disc(o.feature_size, o.pixel), kCrumbDepth / o.pixel, keep);
   result.kept_tall = opening.kept_tall;
   result.crumbs_restored = opening.crumbs_restored;
   result.holes_filled = fill_small_holes(labels, static_cast<int>(std::floor(o.fill_holes / (o.pixel * o.pixel))));
-  result.seconds_morphology = since(t);
+}
 
-  // Merging.
-  t = Clock::now();
-  const std::vector<int> pixels = label_areas(labels, n);
-  std::vector<MergeGroup> groups;
-  if (o.cluster) {
-    std::vector<MergeItem> items(n);
-    for (int k = 0; k < n; ++k) items[k] = {buildings[k]->id, area[k], buildings[k]->height};
-    groups = merge_by_height(items, label_contacts(labels), o.merge_tolerance);
-  } else {
-    for (int k = 0; k < n; ++k) groups.push_back({{k}, buildings[k]->height});
-  }
-  // Labels left without pixels are gone: absorbed by whoever holds most of their ground, or removed.
-  std::vector<int> group_of(n + 1, 0);  // label -> output group + 1
+// The merge groups whose members still have pixels, as output groups: the members left, their area-weighted
+// height (again without the members that vanished), and the representative whose id the output keeps (largest
+// area, then smallest id). `group_of[label]` becomes the output group + 1 of every surviving label.
+void output_groups(const std::vector<MergeGroup>& groups, const std::vector<int>& pixels,
+                   const std::vector<const Building*>& buildings, const std::vector<double>& area,
+                   std::vector<int>& group_of, ClusterResult& result) {
   for (const MergeGroup& g : groups) {
     std::vector<int> alive;
     for (int m : g.members)
@@ -151,7 +133,7 @@ ClusterResult simplify_cluster(const std::vector<const Building*>& buildings, co
     ClusterResult::Group out;
     out.members = alive;
     out.height = g.height;
-    if (alive.size() != g.members.size()) {  // recompute without the members that vanished
+    if (alive.size() != g.members.size()) {
       double a = 0, ah = 0;
       for (int m : alive) a += area[m], ah += area[m] * buildings[m]->height;
       out.height = a > 0 ? ah / a : buildings[alive.front()]->height;
@@ -165,9 +147,16 @@ ClusterResult simplify_cluster(const std::vector<const Building*>& buildings, co
     for (int m : alive) group_of[m + 1] = static_cast<int>(result.groups.size()) + 1;
     result.groups.push_back(std::move(out));
   }
+}
+
+// Labels left without pixels are gone: absorbed by the group that holds most of their ground, or removed; each
+// with its width (twice the largest distance from inside its source pixels to their outline).
+void record_gone(const cv::Mat& source, const cv::Mat& labels, const std::vector<int>& pixels,
+                 const std::vector<int>& group_of, double pixel, ClusterResult& result) {
+  const int n = static_cast<int>(pixels.size()) - 1;
   std::vector<std::map<int, int>> takers(n + 1);  // vanished label -> group -> pixels of its ground
-  for (int r = 0; r < grid.rows; ++r)
-    for (int c = 0; c < grid.cols; ++c)
+  for (int r = 0; r < source.rows; ++r)
+    for (int c = 0; c < source.cols; ++c)
       if (const int k = source.at<int>(r, c); k && !pixels[k])
         if (const int l = labels.at<int>(r, c)) ++takers[k][group_of[l] - 1];
   const std::vector<cv::Rect> source_boxes = label_boxes(source, n);
@@ -180,22 +169,42 @@ ClusterResult simplify_cluster(const std::vector<const Building*>& buildings, co
       cv::distanceTransform(own, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
       double most_inside = 0;
       cv::minMaxLoc(inside, nullptr, &most_inside);
-      gone.width = 2 * most_inside * o.pixel;
+      gone.width = 2 * most_inside * pixel;
     }
     int most = 0;
     for (const auto& [g, count] : takers[k + 1])
       if (count > most) gone.absorbed_by = g, most = count;
     result.gone.push_back(gone);
   }
-  for (int r = 0; r < grid.rows; ++r)
-    for (int c = 0; c < grid.cols; ++c) {
+}
+
+// Merging by height (clustering on; otherwise every building its own group), then the image relabelled by group.
+void merge(cv::Mat& labels, const cv::Mat& source, const std::vector<const Building*>& buildings,
+           const std::vector<double>& area, const RasterOptions& o, ClusterResult& result) {
+  const int n = static_cast<int>(buildings.size());
+  const std::vector<int> pixels = label_areas(labels, n);
+  std::vector<MergeGroup> groups;
+  if (o.cluster) {
+    std::vector<MergeItem> items(n);
+    for (int k = 0; k < n; ++k) items[k] = {buildings[k]->id, area[k], buildings[k]->height};
+    groups = merge_by_height(items, label_contacts(labels), o.merge_tolerance);
+  } else {
+    for (int k = 0; k < n; ++k) groups.push_back({{k}, buildings[k]->height});
+  }
+  std::vector<int> group_of(n + 1, 0);
+  output_groups(groups, pixels, buildings, area, group_of, result);
+  record_gone(source, labels, pixels, group_of, o.pixel, result);
+  for (int r = 0; r < labels.rows; ++r)
+    for (int c = 0; c < labels.cols; ++c) {
       int& l = labels.at<int>(r, c);
       l = group_of[l];
     }
-  result.seconds_merge = since(t);
+}
 
-  // Polygonize.
-  t = Clock::now();
+// Clean-up that makes the groups polygonizable (corner contacts, small pieces, narrow slots), then the
+// polygons traced on the pixel cracks, each piece to its group.
+void polygonize_groups(cv::Mat& labels, const Grid& grid, const std::vector<const Building*>& buildings,
+                       const RasterOptions& o, ClusterResult& result) {
   const int min_pixels = static_cast<int>(std::ceil(o.min_area / (o.pixel * o.pixel)));
   for (int pass = 0; pass < 4; ++pass) {
     result.corner_fixes += resolve_corner_contacts(labels);
@@ -225,6 +234,32 @@ ClusterResult simplify_cluster(const std::vector<const Building*>& buildings, co
   for (int r = 1; r <= n_regions; ++r)
     if (!footprints[r].outer_boundary().is_empty())
       result.groups[region_group[r] - 1].pieces.push_back(std::move(footprints[r]));
+}
+
+}  // namespace
+
+ClusterResult simplify_cluster(const std::vector<const Building*>& buildings, const RasterOptions& o) {
+  ClusterResult result;
+  auto t = Clock::now();
+  const int pad = static_cast<int>(std::ceil(std::max(o.cluster_gap, o.feature_size) / o.pixel)) + 3;
+  const Grid grid = grid_around(box_of(buildings), o.pixel, pad);
+  cv::Mat labels = rasterize(buildings, grid);
+  const cv::Mat source = labels.clone();
+  std::vector<double> area;
+  for (const Building* b : buildings) area.push_back(footprint_area(b->footprint));
+  result.pixels = static_cast<std::size_t>(cv::countNonZero(labels));
+  result.seconds_rasterize = since(t);
+
+  t = Clock::now();
+  morphology(labels, buildings, o, result);
+  result.seconds_morphology = since(t);
+
+  t = Clock::now();
+  merge(labels, source, buildings, area, o, result);
+  result.seconds_merge = since(t);
+
+  t = Clock::now();
+  polygonize_groups(labels, grid, buildings, o, result);
   result.seconds_polygonize = since(t);
 
   t = Clock::now();

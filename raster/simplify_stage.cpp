@@ -34,8 +34,6 @@ struct Tally {
 }  // namespace
 
 RasterOptions raster_options(const Params& p) {
-  if (p.cluster != "on" && p.cluster != "off")
-    throw ParamError("--cluster: '" + p.cluster + "' is not on or off");
   RasterOptions o;
   o.pixel = p.pixel_size;
   o.cluster = p.cluster == "on";
@@ -56,13 +54,12 @@ RasterOptions raster_options(const Params& p) {
   return o;
 }
 
-void SimplifyStage::run(CityModel& model, Report& report, StageRecord& record) {
-  const double reach = (options_.cluster ? options_.cluster_gap : 0) + 2 * options_.pixel;
-  // Clusters of reach: buildings whose boxes come within `reach` of each other, transitively; each is
-  // rasterized on its own, so memory follows the built area and not the extent of the map.
-  const std::vector<std::vector<std::size_t>> clusters = box_groups(model.buildings, reach / 2);
+namespace {
 
-  // Clusters in parallel; each result lands in its own slot, so the outcome does not depend on scheduling.
+// Every cluster simplified on its own, in parallel; each result lands in its own slot, so the outcome does not
+// depend on scheduling. The first exception of any cluster is rethrown once all threads are done.
+std::vector<ClusterResult> simplify_clusters(const CityModel& model, const std::vector<std::vector<std::size_t>>& clusters,
+                                             const RasterOptions& options, unsigned threads) {
   std::vector<ClusterResult> results(clusters.size());
   std::atomic<std::size_t> next{0};
   std::exception_ptr failure;
@@ -72,105 +69,144 @@ void SimplifyStage::run(CityModel& model, Report& report, StageRecord& record) {
       try {
         std::vector<const Building*> members;
         for (std::size_t k : clusters[i]) members.push_back(&model.buildings[k]);
-        results[i] = simplify_cluster(members, options_);
+        results[i] = simplify_cluster(members, options);
       } catch (...) {
         std::lock_guard lock(failure_mutex);
         if (!failure) failure = std::current_exception();
       }
     }
   };
-  unsigned threads = threads_ ? threads_ : std::max(1u, std::thread::hardware_concurrency());
+  threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
   threads = static_cast<unsigned>(std::min<std::size_t>(threads, clusters.size()));
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  return results;
+}
 
-  // One model again, cluster by cluster, with the fate of every source.
-  std::vector<Building> out;
-  int next_id = next_building_id(model.buildings);
-  std::size_t merged = 0, absorbed = 0, removed = 0, split = 0, lost = 0, largest = 0;
-  double area_in = 0, area_out = 0, symdiff = 0, hausdorff = 0;
-  std::vector<float> errors;
-  std::map<std::string, double> seconds;
-  for (std::size_t i = 0; i < clusters.size(); ++i) {
-    const ClusterResult& res = results[i];
-    auto member = [&](int m) -> const Building& { return model.buildings[clusters[i][m]]; };
+// The clusters' results as one model again, cluster by cluster, with the fate of every source and the stage's
+// totals.
+class Assembly {
+ public:
+  Assembly(const CityModel& model, Report& report, const RasterOptions& options)
+      : model_(model), report_(report), options_(options), next_id_(next_building_id(model.buildings)) {}
+
+  void add(const std::vector<std::size_t>& cluster, const ClusterResult& res, std::size_t index, StageRecord& record) {
     Tally before, after;
-    for (std::size_t k : clusters[i]) before.add(model.buildings[k].footprint);
+    for (std::size_t k : cluster) before.add(model_.buildings[k].footprint);
     std::vector<int> group_id(res.groups.size(), 0);
-    for (std::size_t g = 0; g < res.groups.size(); ++g) {
-      const ClusterResult::Group& group = res.groups[g];
-      const Building& rep = member(group.representative);
-      Building b;
-      b.id = rep.id;
-      b.height = round_height(group.height);
-      b.base = rep.base;
-      for (int m : group.members) b.sources.insert(b.sources.end(), member(m).sources.begin(), member(m).sources.end());
-      group_id[g] = b.id;
-      if (group.pieces.empty()) {  // never seen; accounted for all the same
-        ++lost;
-        for (const SourceRef& ref : b.sources) {
-          PartFate& f = report.fate(ref);
-          f = PartFate{FateKind::suppressed, std::nullopt, "simplify", std::nullopt, std::nullopt,
-                       "no polygon could be traced from its pixels"};
-        }
-        continue;
-      }
-      std::vector<Building> extra;
-      split += keep_largest_piece(b, group.pieces, next_id, extra);
-      for (int m : group.members) {
-        const Building& src = member(m);
-        for (const SourceRef& ref : src.sources) {
-          PartFate& f = report.fate(ref);
-          f.building = b.id;
-          if (m == group.representative) continue;
-          f.kind = FateKind::merged;
-          f.rule = "merge-tolerance";
-          f.value = std::abs(src.height - group.height);
-          f.threshold = options_.merge_tolerance;
-          f.reason = "touches building " + std::to_string(b.id) + " within T_m = " + metres(options_.merge_tolerance) +
-                     " of height (" + metres(src.height) + "); merged into it, height " + metres(group.height);
-        }
-        merged += m != group.representative;
-      }
-      after.add(b.footprint);
-      for (const Building& e : extra) after.add(e.footprint);
-      out.push_back(std::move(b));
-      for (Building& e : extra) out.push_back(std::move(e));
-    }
-    for (const ClusterResult::Gone& gone : res.gone) {
-      const Building& src = member(gone.member);
-      for (const SourceRef& ref : src.sources) {
-        PartFate& f = report.fate(ref);
-        f.rule = "feature-size";
-        f.value = gone.width;
-        f.threshold = options_.feature_size;
-        if (gone.absorbed_by >= 0 && !res.groups[gone.absorbed_by].pieces.empty()) {
-          f.kind = FateKind::merged;
-          f.building = group_id[gone.absorbed_by];
-          f.reason = "narrower than T_f = " + metres(options_.feature_size) + " between neighbours; its ground went to building " +
-                     std::to_string(group_id[gone.absorbed_by]);
-        } else {
-          f.kind = FateKind::suppressed;
-          f.building.reset();
-          f.reason = "narrower than T_f = " + metres(options_.feature_size) + ": removed by the opening";
-        }
-      }
-      (gone.absorbed_by >= 0 ? absorbed : removed) += 1;
-    }
+    for (std::size_t g = 0; g < res.groups.size(); ++g) group_id[g] = add_group(cluster, res.groups[g], after);
+    for (const ClusterResult::Gone& gone : res.gone) record_gone(cluster, res, gone, group_id);
+    add_metrics(cluster, res, index, before, after, record);
+  }
 
+  // The stage's counts, and the buildings that replace the model's.
+  std::vector<Building> finish(StageRecord& record) {
+    double p95 = 0;
+    if (!errors_.empty()) {
+      auto at = errors_.begin() + static_cast<long>(0.95 * static_cast<double>(errors_.size() - 1));
+      std::nth_element(errors_.begin(), at, errors_.end());
+      p95 = *at;
+    }
+    auto& c = record.counts;
+    c["largest_cluster"] = static_cast<double>(largest_);
+    c["merged"] = static_cast<double>(merged_);
+    c["absorbed"] = static_cast<double>(absorbed_);
+    c["removed_by_opening"] = static_cast<double>(removed_);
+    c["pieces_split"] = static_cast<double>(split_);
+    c["lost"] = static_cast<double>(lost_);
+    c["area_in"] = area_in_;
+    c["area_out"] = area_out_;
+    c["area_ratio"] = area_in_ > 0 ? area_out_ / area_in_ : 0;
+    c["symmetric_difference_ratio"] = area_in_ > 0 ? symdiff_ / area_in_ : 0;
+    c["hausdorff"] = hausdorff_;
+    c["hausdorff_p95"] = p95;
+    for (const auto& [k, v] : seconds_) c[k] = v;
+    return std::move(out_);
+  }
+
+ private:
+  const Building& member(const std::vector<std::size_t>& cluster, int m) const { return model_.buildings[cluster[m]]; }
+
+  // One output group: its building (the representative's id, the members' sources) and pieces split off it;
+  // every member's fate. Returns the group's building id.
+  int add_group(const std::vector<std::size_t>& cluster, const ClusterResult::Group& group, Tally& after) {
+    const Building& rep = member(cluster, group.representative);
+    Building b;
+    b.id = rep.id;
+    b.height = round_height(group.height);
+    b.base = rep.base;
+    for (int m : group.members)
+      b.sources.insert(b.sources.end(), member(cluster, m).sources.begin(), member(cluster, m).sources.end());
+    if (group.pieces.empty()) {  // never seen; accounted for all the same
+      ++lost_;
+      for (const SourceRef& ref : b.sources)
+        report_.fate(ref) = PartFate{FateKind::suppressed, std::nullopt, "simplify", std::nullopt, std::nullopt,
+                                     "no polygon could be traced from its pixels"};
+      return b.id;
+    }
+    std::vector<Building> extra;
+    split_ += keep_largest_piece(b, group.pieces, next_id_, extra);
+    for (int m : group.members) {
+      const Building& src = member(cluster, m);
+      for (const SourceRef& ref : src.sources) {
+        PartFate& f = report_.fate(ref);
+        f.building = b.id;
+        if (m == group.representative) continue;
+        f.kind = FateKind::merged;
+        f.rule = "merge-tolerance";
+        f.value = std::abs(src.height - group.height);
+        f.threshold = options_.merge_tolerance;
+        f.reason = "touches building " + std::to_string(b.id) + " within T_m = " + metres(options_.merge_tolerance) +
+                   " of height (" + metres(src.height) + "); merged into it, height " + metres(group.height);
+      }
+      merged_ += m != group.representative;
+    }
+    const int id = b.id;
+    after.add(b.footprint);
+    for (const Building& e : extra) after.add(e.footprint);
+    out_.push_back(std::move(b));
+    for (Building& e : extra) out_.push_back(std::move(e));
+    return id;
+  }
+
+  // A building the opening erased: absorbed by the group that took most of its ground, or removed.
+  void record_gone(const std::vector<std::size_t>& cluster, const ClusterResult& res, const ClusterResult::Gone& gone,
+                   const std::vector<int>& group_id) {
+    const Building& src = member(cluster, gone.member);
+    for (const SourceRef& ref : src.sources) {
+      PartFate& f = report_.fate(ref);
+      f.rule = "feature-size";
+      f.value = gone.width;
+      f.threshold = options_.feature_size;
+      if (gone.absorbed_by >= 0 && !res.groups[gone.absorbed_by].pieces.empty()) {
+        f.kind = FateKind::merged;
+        f.building = group_id[gone.absorbed_by];
+        f.reason = "narrower than T_f = " + metres(options_.feature_size) +
+                   " between neighbours; its ground went to building " + std::to_string(group_id[gone.absorbed_by]);
+      } else {
+        f.kind = FateKind::suppressed;
+        f.building.reset();
+        f.reason = "narrower than T_f = " + metres(options_.feature_size) + ": removed by the opening";
+      }
+    }
+    (gone.absorbed_by >= 0 ? absorbed_ : removed_) += 1;
+  }
+
+  void add_metrics(const std::vector<std::size_t>& cluster, const ClusterResult& res, std::size_t index,
+                   const Tally& before, const Tally& after, StageRecord& record) {
     const ClusterMetrics& m = res.metrics;
-    area_in += m.area_in, area_out += m.area_out, symdiff += m.symmetric_difference;
-    hausdorff = std::max(hausdorff, m.hausdorff);
-    errors.insert(errors.end(), m.errors.begin(), m.errors.end());
-    largest = std::max(largest, clusters[i].size());
-    seconds["seconds_rasterize"] += res.seconds_rasterize;
-    seconds["seconds_morphology"] += res.seconds_morphology;
-    seconds["seconds_merge"] += res.seconds_merge;
-    seconds["seconds_polygonize"] += res.seconds_polygonize;
-    seconds["seconds_metrics"] += res.seconds_metrics;
+    area_in_ += m.area_in, area_out_ += m.area_out, symdiff_ += m.symmetric_difference;
+    hausdorff_ = std::max(hausdorff_, m.hausdorff);
+    errors_.insert(errors_.end(), m.errors.begin(), m.errors.end());
+    largest_ = std::max(largest_, cluster.size());
+    seconds_["seconds_rasterize"] += res.seconds_rasterize;
+    seconds_["seconds_morphology"] += res.seconds_morphology;
+    seconds_["seconds_merge"] += res.seconds_merge;
+    seconds_["seconds_polygonize"] += res.seconds_polygonize;
+    seconds_["seconds_metrics"] += res.seconds_metrics;
     auto& c = record.counts;
     c["closed_pixels"] += static_cast<double>(res.closed_pixels);
     c["holes_filled"] += static_cast<double>(res.holes_filled);
@@ -184,45 +220,46 @@ void SimplifyStage::run(CityModel& model, Report& report, StageRecord& record) {
     c["arcs_raw"] += static_cast<double>(res.polygonize.arcs_raw);
     c["vertices_recovered"] += static_cast<double>(res.polygonize.recovered);
     c["jogs_removed"] += static_cast<double>(res.polygonize.jogs_removed);
-    if (clusters[i].size() >= 2)
-      record.parts.push_back({{"cluster", static_cast<double>(i)},
-                              {"buildings_in", static_cast<double>(before.buildings)},
-                              {"edges_in", static_cast<double>(before.edges)},
-                              {"short_edges_in", static_cast<double>(before.short_edges)},
-                              {"buildings_out", static_cast<double>(after.buildings)},
-                              {"edges_out", static_cast<double>(after.edges)},
-                              {"short_edges_out", static_cast<double>(after.short_edges)},
-                              {"merged", static_cast<double>(res.merges)},
-                              {"pixels", static_cast<double>(res.pixels)},
-                              {"area_ratio", m.area_in > 0 ? m.area_out / m.area_in : 0},
-                              {"symmetric_difference_ratio", m.area_in > 0 ? m.symmetric_difference / m.area_in : 0},
-                              {"hausdorff", m.hausdorff},
-                              {"seconds", res.seconds_rasterize + res.seconds_morphology + res.seconds_merge +
-                                              res.seconds_polygonize + res.seconds_metrics}});
+    if (cluster.size() < 2) return;
+    record.parts.push_back({{"cluster", static_cast<double>(index)},
+                            {"buildings_in", static_cast<double>(before.buildings)},
+                            {"edges_in", static_cast<double>(before.edges)},
+                            {"short_edges_in", static_cast<double>(before.short_edges)},
+                            {"buildings_out", static_cast<double>(after.buildings)},
+                            {"edges_out", static_cast<double>(after.edges)},
+                            {"short_edges_out", static_cast<double>(after.short_edges)},
+                            {"merged", static_cast<double>(res.merges)},
+                            {"pixels", static_cast<double>(res.pixels)},
+                            {"area_ratio", m.area_in > 0 ? m.area_out / m.area_in : 0},
+                            {"symmetric_difference_ratio", m.area_in > 0 ? m.symmetric_difference / m.area_in : 0},
+                            {"hausdorff", m.hausdorff},
+                            {"seconds", res.seconds_rasterize + res.seconds_morphology + res.seconds_merge +
+                                            res.seconds_polygonize + res.seconds_metrics}});
   }
-  double p95 = 0;
-  if (!errors.empty()) {
-    auto at = errors.begin() + static_cast<long>(0.95 * static_cast<double>(errors.size() - 1));
-    std::nth_element(errors.begin(), at, errors.end());
-    p95 = *at;
-  }
-  model.buildings = std::move(out);
 
-  auto& c = record.counts;
-  c["clusters"] = static_cast<double>(clusters.size());
-  c["largest_cluster"] = static_cast<double>(largest);
-  c["merged"] = static_cast<double>(merged);
-  c["absorbed"] = static_cast<double>(absorbed);
-  c["removed_by_opening"] = static_cast<double>(removed);
-  c["pieces_split"] = static_cast<double>(split);
-  c["lost"] = static_cast<double>(lost);
-  c["area_in"] = area_in;
-  c["area_out"] = area_out;
-  c["area_ratio"] = area_in > 0 ? area_out / area_in : 0;
-  c["symmetric_difference_ratio"] = area_in > 0 ? symdiff / area_in : 0;
-  c["hausdorff"] = hausdorff;
-  c["hausdorff_p95"] = p95;
-  for (const auto& [k, v] : seconds) c[k] = v;
+  const CityModel& model_;
+  Report& report_;
+  const RasterOptions& options_;
+  int next_id_;
+  std::vector<Building> out_;
+  std::size_t merged_ = 0, absorbed_ = 0, removed_ = 0, split_ = 0, lost_ = 0, largest_ = 0;
+  double area_in_ = 0, area_out_ = 0, symdiff_ = 0, hausdorff_ = 0;
+  std::vector<float> errors_;
+  std::map<std::string, double> seconds_;
+};
+
+}  // namespace
+
+void SimplifyStage::run(CityModel& model, Report& report, StageRecord& record) {
+  // Clusters of reach: buildings whose boxes come within `reach` of each other, transitively; each is
+  // rasterized on its own, so memory follows the built area and not the extent of the map.
+  const double reach = (options_.cluster ? options_.cluster_gap : 0) + 2 * options_.pixel;
+  const std::vector<std::vector<std::size_t>> clusters = box_groups(model.buildings, reach / 2);
+  const std::vector<ClusterResult> results = simplify_clusters(model, clusters, options_, threads_);
+  Assembly assembly(model, report, options_);
+  for (std::size_t i = 0; i < clusters.size(); ++i) assembly.add(clusters[i], results[i], i, record);
+  model.buildings = assembly.finish(record);
+  record.counts["clusters"] = static_cast<double>(clusters.size());
 }
 
 }  // namespace citymorph::raster

@@ -4,10 +4,13 @@ add_library(citymorph_repair
   polygon_ops.cpp
   sanitize.cpp
   grid_round.cpp
+  openings.cpp
+  repair_stage.cpp
+  ring_set.cpp
   snap.cpp
+  t_joints.cpp
   partition.cpp
   validate_partition.cpp
   validate_model.cpp
-  dp_simplify.cpp
 )
 target_link_libraries(citymorph_repair PUBLIC citymorph_core)

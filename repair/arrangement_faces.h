@@ -1,6 +1,8 @@
-// Reading faces of an exact CGAL arrangement back as footprints; shared by polygon_ops and partition.
+// Faces of an exact CGAL arrangement: which rings each lies inside (a flood fill from the unbounded face), and
+// reading them back as footprints; shared by polygon_ops and partition.
 #pragma once
 
+#include <deque>
 #include <map>
 #include <optional>
 #include <vector>
@@ -10,6 +12,32 @@
 namespace citymorph::repair::faces {
 
 using EPoint = ExactKernel::Point_2;
+
+// Gives every face its `inside` value (face data with a member `std::optional<Value> inside`), walking out
+// breadth-first from the unbounded face, whose value is `outside`: the face beyond an edge gets
+// `cross(value of this face, the edge's curve data)`.
+template <typename Arrangement, typename Value, typename Cross>
+void flood_faces(Arrangement& arr, const Value& outside, Cross cross) {
+  std::deque<typename Arrangement::Face_handle> todo{arr.unbounded_face()};
+  arr.unbounded_face()->data().inside = outside;
+  auto visit = [&](typename Arrangement::Ccb_halfedge_circulator start, const Value& inside) {
+    auto he = start;
+    do {
+      auto other = he->twin()->face();
+      if (!other->data().inside) {
+        other->data().inside = cross(inside, he->curve().data());
+        todo.push_back(other);
+      }
+    } while (++he != start);
+  };
+  while (!todo.empty()) {
+    auto f = todo.front();
+    todo.pop_front();
+    const Value inside = *f->data().inside;
+    if (!f->is_unbounded()) visit(f->outer_ccb(), inside);
+    for (auto inner = f->inner_ccbs_begin(); inner != f->inner_ccbs_end(); ++inner) visit(*inner, inside);
+  }
+}
 
 // Splits a closed boundary walk at repeated vertices into simple cycles.
 inline std::vector<std::vector<EPoint>> simple_cycles(const std::vector<EPoint>& walk) {

@@ -10,7 +10,7 @@
 #include <CGAL/Arrangement_2.h>
 
 #include <algorithm>
-#include <deque>
+#include <optional>
 #include <map>
 
 namespace citymorph::repair {
@@ -29,17 +29,14 @@ struct FlipOwners {
 };
 
 struct FaceInfo {
-  bool known = false;
-  Owners inside;   // buildings covering the face
-  int label = -1;  // the building the face is given to, -1 for none
+  std::optional<Owners> inside;  // buildings covering the face
+  int label = -1;                // the building the face is given to, -1 for none
 };
 
 using SegmentTraits = CGAL::Arr_segment_traits_2<ExactKernel>;
 using Traits = CGAL::Arr_curve_data_traits_2<SegmentTraits, Owners, FlipOwners>;
 using Arrangement = CGAL::Arrangement_2<Traits, CGAL::Arr_face_extended_dcel<Traits, FaceInfo>>;
 using EPoint = ExactKernel::Point_2;
-
-Owners flip(const Owners& a, const Owners& b) { return FlipOwners()(a, b); }
 
 void add_ring(const Ring& ring, int owner, std::vector<Traits::Curve_2>& curves) {
   const std::size_t n = ring.size();
@@ -49,29 +46,73 @@ void add_ring(const Ring& ring, int owner, std::vector<Traits::Curve_2>& curves)
   }
 }
 
-void mark_faces(Arrangement& arr) {
-  std::deque<Arrangement::Face_handle> todo{arr.unbounded_face()};
-  arr.unbounded_face()->data().known = true;
-  auto visit = [&](Arrangement::Ccb_halfedge_circulator start, const Owners& inside) {
-    auto he = start;
-    do {
-      auto other = he->twin()->face();
-      if (!other->data().known) {
-        other->data().known = true;
-        other->data().inside = flip(inside, he->curve().data());
-        todo.push_back(other);
-      }
-    } while (++he != start);
-  };
-  while (!todo.empty()) {
-    auto f = todo.front();
-    todo.pop_front();
-    const Owners inside = f->data().inside;
-    if (!f->is_unbounded()) visit(f->outer_ccb(), inside);
-    for (auto inner = f->inner_ccbs_begin(); inner != f->inner_ccbs_end(); ++inner) visit(*inner, inside);
+// The group's footprints noded in one arrangement, each face knowing the buildings (group positions) covering it.
+void node_group(const std::vector<Building>& bs, const std::vector<std::size_t>& group, Arrangement& arr) {
+  std::vector<Traits::Curve_2> curves;
+  for (std::size_t k = 0; k < group.size(); ++k) {
+    const Footprint& f = bs[group[k]].footprint;
+    add_ring(f.outer_boundary(), static_cast<int>(k), curves);
+    for (const Ring& h : f.holes()) add_ring(h, static_cast<int>(k), curves);
+  }
+  CGAL::insert(arr, curves.begin(), curves.end());
+  faces::flood_faces(arr, Owners{}, FlipOwners());
+}
+
+// Each face goes to the tallest building covering it (ties: the lowest id). Returns the area each building took from
+// each other one: (taker, loser) -> area.
+std::map<std::pair<int, int>, ExactKernel::FT> label_faces(Arrangement& arr, const std::vector<Building>& bs,
+                                                           const std::vector<std::size_t>& group) {
+  std::map<std::pair<int, int>, ExactKernel::FT> overlap;
+  for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
+    if (f->is_unbounded() || !f->data().inside || f->data().inside->empty()) continue;
+    const Owners& in = *f->data().inside;
+    int best = in.front();
+    for (int k : in) {
+      const Building &a = bs[group[k]], &b = bs[group[best]];
+      if (a.height > b.height || (a.height == b.height && a.id < b.id)) best = k;
+    }
+    f->data().label = best;
+    if (in.size() > 1) {
+      const ExactKernel::FT area = faces::face_area(f);
+      for (int k : in)
+        if (k != best) overlap[{best, k}] += area;
+    }
+  }
+  return overlap;
+}
+
+// Every overlap resolved, as a warning naming both buildings and the area given to the taller.
+void report_overlaps(const std::map<std::pair<int, int>, ExactKernel::FT>& overlap, const std::vector<Building>& bs,
+                     const std::vector<std::size_t>& group, Report& report, PartitionCounts& n) {
+  for (const auto& [pair, area] : overlap) {
+    const Building &taker = bs[group[pair.first]], &loser = bs[group[pair.second]];
+    ++n.overlaps;
+    n.overlap_area += CGAL::to_double(area);
+    Finding& w = report.add(Code::partition_overlap, "overlap of buildings " + std::to_string(loser.id) + " and " +
+                                                         std::to_string(taker.id) + " given to " +
+                                                         std::to_string(taker.id) + ", the taller");
+    w.severity = Severity::warning;
+    for (const Building* b : {&loser, &taker})
+      for (const SourceRef& s : b->sources) w.sources.push_back(s.feature);
+    w.buildings = {loser.id, taker.id};
+    w.measured = CGAL::to_double(area);
   }
 }
 
+// The pieces of each building (group position) from its faces: edges inside one building's region are not boundary.
+std::vector<std::vector<Footprint>> labelled_pieces(Arrangement& arr, std::size_t group_size) {
+  std::vector<Arrangement::Halfedge_handle> inner_edges;
+  for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e)
+    if (e->face()->data().label == e->twin()->face()->data().label) inner_edges.push_back(e);
+  for (auto e : inner_edges) arr.remove_edge(e);
+  std::vector<std::vector<Footprint>> pieces(group_size);
+  for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
+    if (!f->is_unbounded() && f->data().label >= 0) {
+      Footprint fp = faces::face_polygon(f);
+      if (!fp.outer_boundary().is_empty()) pieces[f->data().label].push_back(std::move(fp));
+    }
+  return pieces;
+}
 
 }  // namespace
 
@@ -87,75 +128,27 @@ PartitionCounts build_partition(CityModel& model, Report& report, const std::set
     if (only && std::none_of(group.begin(), group.end(), [&](std::size_t i) { return only->count(bs[i].id); }))
       continue;
     ++n.groups;
-    std::vector<Traits::Curve_2> curves;
-    for (std::size_t k = 0; k < group.size(); ++k) {
-      const Footprint& f = bs[group[k]].footprint;
-      add_ring(f.outer_boundary(), static_cast<int>(k), curves);
-      for (const Ring& h : f.holes()) add_ring(h, static_cast<int>(k), curves);
-    }
     Arrangement arr;
-    CGAL::insert(arr, curves.begin(), curves.end());
-    mark_faces(arr);
-
-    // Each face goes to the tallest building covering it (ties: the lowest id).
-    std::map<std::pair<int, int>, ExactKernel::FT> overlap;  // (taker, loser) -> area
-    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
-      const Owners& in = f->data().inside;
-      if (f->is_unbounded() || in.empty()) continue;
-      int best = in.front();
-      for (int k : in) {
-        const Building &a = bs[group[k]], &b = bs[group[best]];
-        if (a.height > b.height || (a.height == b.height && a.id < b.id)) best = k;
-      }
-      f->data().label = best;
-      if (in.size() > 1) {
-        const ExactKernel::FT area = faces::face_area(f);
-        for (int k : in)
-          if (k != best) overlap[{best, k}] += area;
-      }
-    }
-    for (auto& [pair, area] : overlap) {
-      const Building &taker = bs[group[pair.first]], &loser = bs[group[pair.second]];
-      ++n.overlaps;
-      n.overlap_area += CGAL::to_double(area);
-      Finding& w = report.add(Code::partition_overlap, "overlap of buildings " + std::to_string(loser.id) + " and " +
-                                                           std::to_string(taker.id) + " given to " +
-                                                           std::to_string(taker.id) + ", the taller");
-      w.severity = Severity::warning;
-      for (const Building* b : {&loser, &taker})
-        for (const SourceRef& s : b->sources) w.sources.push_back(s.feature);
-      w.buildings = {loser.id, taker.id};
-      w.measured = CGAL::to_double(area);
-    }
-
-    // Rebuild each building from its faces: edges inside one building's region are not boundary.
-    std::vector<Arrangement::Halfedge_handle> inner_edges;
-    for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e)
-      if (e->face()->data().label == e->twin()->face()->data().label) inner_edges.push_back(e);
-    for (auto e : inner_edges) arr.remove_edge(e);
-    std::vector<std::vector<Footprint>> pieces(group.size());
-    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
-      if (!f->is_unbounded() && f->data().label >= 0) {
-        Footprint fp = faces::face_polygon(f);
-        if (!fp.outer_boundary().is_empty()) pieces[f->data().label].push_back(std::move(fp));
-      }
+    node_group(bs, group, arr);
+    const auto overlap = label_faces(arr, bs, group);
+    report_overlaps(overlap, bs, group, report, n);
+    std::vector<std::vector<Footprint>> pieces = labelled_pieces(arr, group.size());
     for (std::size_t k = 0; k < group.size(); ++k) {
       Building& b = bs[group[k]];
-      auto& mine = pieces[k];
-      if (mine.empty()) {
-        gone[group[k]] = 1;
-        ++n.absorbed;
-        for (const SourceRef& s : b.sources) {
-          PartFate& fate = report.fate(s);
-          fate.kind = FateKind::merged;
-          fate.rule = "overlap";
-          fate.reason = "lies entirely inside taller buildings; merged into them";
-          for (auto& [pair, area] : overlap)
-            if (pair.second == static_cast<int>(k)) fate.building = bs[group[pair.first]].id;
-        }
+      if (!pieces[k].empty()) {
+        n.split += keep_largest_piece(b, std::move(pieces[k]), next_id, extra);
         continue;
       }
-      n.split += keep_largest_piece(b, std::move(mine), next_id, extra);
+      gone[group[k]] = 1;  // nothing of its own left: it lies inside taller buildings
+      ++n.absorbed;
+      for (const SourceRef& s : b.sources) {
+        PartFate& fate = report.fate(s);
+        fate.kind = FateKind::merged;
+        fate.rule = "overlap";
+        fate.reason = "lies entirely inside taller buildings; merged into them";
+        for (const auto& [pair, area] : overlap)
+          if (pair.second == static_cast<int>(k)) fate.building = bs[group[pair.first]].id;
+      }
     }
   }
   std::vector<Building> kept;

@@ -9,7 +9,7 @@
 #include <CGAL/minkowski_sum_2.h>
 
 #include <cmath>
-#include <deque>
+#include <optional>
 #include <map>
 
 namespace citymorph::repair {
@@ -23,7 +23,10 @@ struct FlipOwners {
 
 using SegmentTraits = CGAL::Arr_segment_traits_2<ExactKernel>;
 using Traits = CGAL::Arr_curve_data_traits_2<SegmentTraits, int, FlipOwners>;
-using Dcel = CGAL::Arr_face_extended_dcel<Traits, int>;  // face data: mask of owners inside, -1 unknown
+struct FaceInside {
+  std::optional<int> inside;  // mask of the owners the face is inside of
+};
+using Dcel = CGAL::Arr_face_extended_dcel<Traits, FaceInside>;
 using Arrangement = CGAL::Arrangement_2<Traits, Dcel>;
 using EPoint = ExactKernel::Point_2;
 
@@ -40,44 +43,22 @@ void add_footprint(const Footprint& f, std::vector<Traits::Curve_2>& curves, int
   for (const Ring& h : f.holes()) add_ring(h, curves, owner);
 }
 
-// Which owners each face is inside of, walking out from the unbounded face.
-void mark_parity(Arrangement& arr) {
-  for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) f->set_data(-1);
-  std::deque<Arrangement::Face_handle> todo{arr.unbounded_face()};
-  arr.unbounded_face()->set_data(0);
-  auto visit_ccb = [&](Arrangement::Ccb_halfedge_circulator start, int parity) {
-    auto he = start;
-    do {
-      auto other = he->twin()->face();
-      if (other->data() < 0) {
-        other->set_data(parity ^ he->curve().data());
-        todo.push_back(other);
-      }
-    } while (++he != start);
-  };
-  while (!todo.empty()) {
-    auto f = todo.front();
-    todo.pop_front();
-    if (!f->is_unbounded()) visit_ccb(f->outer_ccb(), f->data());
-    for (auto inner = f->inner_ccbs_begin(); inner != f->inner_ccbs_end(); ++inner) visit_ccb(*inner, f->data());
-  }
-}
-
 // The polygons formed by the faces whose owner mask `keep` accepts, adjacent kept faces merged.
 template <typename Keep>
 std::vector<Footprint> regions(const std::vector<Traits::Curve_2>& curves, Keep keep) {
   Arrangement arr;
   CGAL::insert(arr, curves.begin(), curves.end());
-  mark_parity(arr);
+  faces::flood_faces(arr, 0, FlipOwners());
   // Edges with the same side on both faces (inside-inside, outside-outside, antennas) are not boundary.
   std::vector<Arrangement::Halfedge_handle> redundant;
   for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e)
-    if (keep(e->face()->data()) == keep(e->twin()->face()->data())) redundant.push_back(e);
+    if (keep(e->face()->data().inside.value_or(-1)) == keep(e->twin()->face()->data().inside.value_or(-1)))
+      redundant.push_back(e);
   for (auto e : redundant) arr.remove_edge(e);
 
   std::vector<Footprint> out;
   for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
-    if (f->is_unbounded() || !keep(f->data())) continue;
+    if (f->is_unbounded() || !keep(f->data().inside.value_or(-1))) continue;
     Footprint fp = faces::face_polygon(f);
     if (!fp.outer_boundary().is_empty()) out.push_back(std::move(fp));
   }
@@ -109,10 +90,10 @@ double intersection_area(const Footprint& a, const Footprint& b) {
   add_footprint(b, curves, 2);
   Arrangement arr;
   CGAL::insert(arr, curves.begin(), curves.end());
-  mark_parity(arr);
+  faces::flood_faces(arr, 0, FlipOwners());
   ExactKernel::FT area = 0;
   for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
-    if (!f->is_unbounded() && f->data() == 3) area += faces::face_area(f);
+    if (!f->is_unbounded() && f->data().inside == 3) area += faces::face_area(f);
   return CGAL::to_double(area);
 }
 

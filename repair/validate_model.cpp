@@ -27,7 +27,8 @@ std::size_t validate_model(const CityModel& model, Report& report, double gap_to
 }
 
 void ValidateStage::run(CityModel& model, Report& report, StageRecord& record) {
-  record.counts["errors"] = static_cast<double>(validate_model(model, report, gap_tolerance_));
+  report.validation_errors = validate_model(model, report, gap_tolerance_);
+  record.counts["errors"] = static_cast<double>(*report.validation_errors);
 }
 
 }  // namespace citymorph::repair

@@ -9,6 +9,7 @@ namespace citymorph::repair {
 // Adds one finding per problem; returns the number of error findings added.
 std::size_t validate_model(const CityModel& model, Report& report, double gap_tolerance);
 
+// Records the errors it finds in report.validation_errors: the writers of solids read it.
 class ValidateStage : public Stage {
  public:
   explicit ValidateStage(double gap_tolerance) : gap_tolerance_(gap_tolerance) {}

@@ -1,39 +1,51 @@
-// The convert pipeline as the tool runs it (read, sanitise, suppress, simplify when asked, repair, validate), and
-// the check that its result is clean: the project's validator, GEOS, and every source accounted for.
+// The convert pipeline as the tool runs it (tools/pipeline/convert_pipeline.h), and the check that its result is
+// clean: the project's validator, GEOS, and every source accounted for.
 #pragma once
 
 #include <gtest/gtest.h>
 
-#include "core/suppress.h"
-#include "io/ogr_reader.h"
-#include "raster/simplify_stage.h"
-#include "repair/sanitize.h"
-#include "repair/snap.h"
 #include "repair/validate_model.h"
-#include "tests/geos_oracle.h"
 #include "tests/test_support.h"
+#include "tools/check/datasets.h"
+#include "tools/check/geos_oracle.h"
+#include "tools/pipeline/convert_pipeline.h"
 
 namespace citymorph::test {
 
 struct Converted {
   CityModel model;
   Report report;
-  ModelStats read, out;
+  ModelStats read, out;  // after the read stage, after validation
 };
 
-inline Converted convert(const std::vector<std::string>& paths, const Params& p) {
+// Runs `citymorph convert` on the inputs with the parameters, writing `outputs` (none: up to validation).
+inline Converted convert(const std::vector<std::string>& paths, const Params& p,
+                         const std::vector<std::string>& outputs = {}, bool force = false) {
   Converted r;
-  std::vector<std::unique_ptr<Stage>> stages;
-  stages.push_back(std::make_unique<io::ReadStage>(paths, p));
-  stages.push_back(std::make_unique<repair::SanitizeStage>());
-  stages.push_back(std::make_unique<SuppressStage>(p));
-  if (p.simplify == "raster") stages.push_back(std::make_unique<raster::SimplifyStage>(raster::raster_options(p)));
-  stages.push_back(std::make_unique<repair::SnapStage>(p.snap_tolerance));
-  stages.push_back(std::make_unique<repair::ValidateStage>(p.snap_tolerance));
-  run_pipeline(stages, r.model, r.report);
-  r.read = r.report.stages.front().after;
-  r.out = r.report.stages.back().after;
+  convert_pipeline(p, {paths, outputs, force}).run(r.model, r.report);
+  for (const StageRecord& s : r.report.stages) {
+    if (s.name == "read") r.read = s.after;
+    if (s.name == "validate") r.out = s.after;
+  }
   return r;
+}
+
+// A dataset of ../shared/data through the convert pipeline with its own options, changed by `change`.
+template <typename Change>
+Converted convert_dataset(const std::string& name, Change change, const std::vector<std::string>& outputs = {}) {
+  const check::Dataset& d = check::shared_dataset(name);
+  Params p = d.params;
+  change(p);
+  std::vector<std::string> paths;
+  for (const std::string& in : d.inputs) paths.push_back(shared_data(in));
+  return convert(paths, p, outputs);
+}
+
+// The embedded sample as `citymorph convert --simplify none` makes it: read, sanitised, suppressed, repaired.
+inline CityModel repaired_sample() {
+  Params p;
+  p.simplify = "none";
+  return convert({CITYMORPH_SAMPLE}, p).model;
 }
 
 // The result validates clean (project validator and GEOS) and every source is accounted for.
@@ -45,7 +57,7 @@ inline void expect_clean(const Converted& r, const std::string& name) {
   for (const Finding& f : check.findings)
     if (f.severity == Severity::error) ADD_FAILURE() << f.message;
   // GEOS.
-  const test::OracleCounts g = test::geos_check(r.model, 1.5);
+  const check::OracleCounts g = check::geos_check(r.model, 1.5);
   std::printf("%s GEOS: %zu invalid, %zu overlaps, %zu corner contacts, %zu gaps < 1.5 m\n", name.c_str(), g.invalid,
               g.overlaps, g.corner_contacts, g.narrow_gaps);
   EXPECT_EQ(g.invalid, 0u);
@@ -67,35 +79,17 @@ inline void expect_clean(const Converted& r, const std::string& name) {
     }
 }
 
-// Every footprint dataset in ../shared/data with the options it needs (heights, layer, selection).
-struct Dataset {
-  std::string name;
-  std::vector<std::string> paths;
-  Params params;
-};
-
-inline std::vector<Dataset> shared_datasets() {
-  std::vector<Dataset> d(6);
-  d[0] = {"nyc-osm", {shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp")}, {}};
-  d[0].params.height_field = "height_m";
-  d[1] = {"boston", {shared_data("boston-osgearth/boston_buildings_utm19.shp")}, {}};
-  d[1].params.where = "STORY_HT_ > 0";
-  d[1].params.floors_field = "STORY_HT_";
-  d[1].params.floor_height = 3;
-  d[2] = {"nyc-lower-manhattan", {shared_data("nyc-lower-manhattan/buildings.shp")}, {}};
-  d[2].params.where = "type='building'";
-  d[2].params.height_field = "height";
-  d[3] = {"swellendam", {shared_data("swellendam-qgis/training_data.gpkg")}, {}};
-  d[3].params.layer = "buildings";
-  d[3].params.floors_field = "building:levels";
-  d[3].params.default_height = 6;
-  d[4] = {"city4cfd", {shared_data("city4cfd/tudcampus.geojson")}, {}};
-  d[4].params.default_height = 10;
-  d[5] = {"hancock", {}, {}};
-  for (const char* tile : {"ne", "nw", "se", "sw"})
-    d[5].paths.push_back(shared_data(std::string("hancock-ms/footprints_") + tile + ".shp"));
-  d[5].params.default_height = 8;
-  return d;
+// The names of the shared datasets, as test parameters; `dataset_name` makes a test name of one.
+inline std::vector<std::string> dataset_names() {
+  std::vector<std::string> names;
+  for (const check::Dataset& d : check::shared_datasets()) names.push_back(d.name);
+  return names;
+}
+inline std::string dataset_name(const ::testing::TestParamInfo<std::string>& info) {
+  std::string n = info.param;
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
 }
 
 }  // namespace citymorph::test

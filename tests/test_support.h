@@ -9,13 +9,24 @@
 #include <filesystem>
 #include <string>
 
+#include "core/city_model.h"
+#include "tools/check/datasets.h"
+
 namespace citymorph::test {
 
-// A file of the real datasets beside the repository (../shared/data); a missing one fails the test.
+// A file of the real datasets beside the repository (../shared/data, or $CITYMORPH_SHARED_DATA); a missing one
+// fails the test.
 inline std::string shared_data(const std::string& relative) {
-  const std::string path = std::string(CITYMORPH_SHARED_DATA) + "/" + relative;
+  const std::string path = check::shared_data_dir() + "/" + relative;
   if (!std::filesystem::exists(path)) ADD_FAILURE() << "missing shared dataset " << path;
   return path;
+}
+
+// A building with no source on the rectangle [x0, x1] x [y0, y1] (counter-clockwise), `height` tall.
+inline Building rect_building(int id, double x0, double y0, double x1, double y1, double height) {
+  Ring r;
+  for (auto [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}) r.push_back(Point(x, y));
+  return Building{id, {}, Footprint(r), height};
 }
 
 // The seed of a randomized test: CITYMORPH_SEED when set (to replay a failure), else a fresh one; printed.

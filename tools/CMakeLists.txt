@@ -1,5 +1,10 @@
+# Libraries: the pipeline facade (every command's stages) and the judges the tests and the benchmark share.
+add_subdirectory(pipeline)
+add_subdirectory(check)
+
+# Programs: thin main()s.
 add_executable(citymorph citymorph.cpp)
-target_link_libraries(citymorph PRIVATE citymorph_io citymorph_raster citymorph_repair citymorph_core)
+target_link_libraries(citymorph PRIVATE citymorph_pipeline)
 set_target_properties(citymorph PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_executable(citymorph-sample make_sample.cpp)
@@ -20,7 +25,6 @@ target_link_libraries(citymorph-bench-writers PRIVATE citymorph_io)
 set_target_properties(citymorph-bench-writers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_executable(citymorph-bench bench_pipeline.cpp)
-target_include_directories(citymorph-bench PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(citymorph-bench PRIVATE citymorph_core GDAL::GDAL ${GEOS_C_LIBRARY} nlohmann_json::nlohmann_json)
+target_link_libraries(citymorph-bench PRIVATE citymorph_check nlohmann_json::nlohmann_json)
 add_dependencies(citymorph-bench citymorph)
 set_target_properties(citymorph-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

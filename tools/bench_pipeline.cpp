@@ -21,7 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "tests/geos_oracle.h"  // the same GEOS symmetric difference the tests use
+#include "tools/check/datasets.h"
+#include "tools/check/geos_oracle.h"  // the same GEOS symmetric difference the tests use
 
 extern char** environ;
 
@@ -30,11 +31,7 @@ using Json = nlohmann::json;
 
 namespace {
 
-struct Dataset {
-  std::string name;
-  std::vector<std::string> inputs;  // relative to the data folder
-  std::vector<std::string> args;
-};
+using citymorph::check::Dataset;
 
 struct Result {
   std::string dataset, method;
@@ -91,7 +88,7 @@ std::vector<std::unique_ptr<OGRPolygon>> read_polygons(const fs::path& path) {
 }
 
 double symmetric_difference_ratio(const fs::path& reference, const fs::path& result) {
-  const auto d = citymorph::test::symmetric_difference(read_polygons(reference), read_polygons(result));
+  const auto d = citymorph::check::symmetric_difference(read_polygons(reference), read_polygons(result));
   return d.area / d.first_area;
 }
 
@@ -104,7 +101,8 @@ Result run(const fs::path& data, const fs::path& out, const Dataset& d, const st
   fs::create_directories(dir);
   std::vector<std::string> args{"convert"};
   for (const std::string& in : d.inputs) args.push_back((data / in).string());
-  args.insert(args.end(), d.args.begin(), d.args.end());
+  const std::vector<std::string> options = citymorph::param_args(d.params);
+  args.insert(args.end(), options.begin(), options.end());
   args.insert(args.end(), extra.begin(), extra.end());
   for (const char* f : {"city.geojson", "city.igs", "city.step"}) args.insert(args.end(), {"-o", (dir / f).string()});
   args.insert(args.end(), {"--force", "--report", (dir / "report.json").string()});
@@ -165,13 +163,79 @@ void print_row(const Json& j) {
   std::fflush(stdout);
 }
 
+// The table: each dataset as the input (--simplify none), DP at 1 m and the raster stage with clustering on and off;
+// then, on nyc-osm and boston, DP at the tolerance that matches each raster run's symmetric difference.
+void run_table(const fs::path& data, const fs::path& out, const std::string& only, Json& rows, Json& matched) {
+  for (const Dataset& d : citymorph::check::shared_datasets()) {
+    if (!only.empty() && d.name != only) continue;  // --only scaling: none of them
+    const Result input = run(data, out, d, "input", {"--simplify", "none"}, nullptr);
+    const fs::path reference = out / d.name / "input";
+    std::vector<Result> results{input};
+    results.push_back(run(data, out, d, "dp", {"--simplify", "dp", "--dp-tolerance", "1"}, &reference));
+    results.push_back(run(data, out, d, "raster", {}, &reference));
+    results.push_back(run(data, out, d, "raster-cluster-off", {"--cluster", "off"}, &reference));
+    for (const Result& r : results) {
+      rows.push_back(row(r));
+      print_row(rows.back());
+    }
+    if (d.name != "nyc-osm-valhalla" && d.name != "boston-osgearth") continue;
+    for (std::size_t against : {std::size_t{2}, std::size_t{3}}) {  // bisection on the tolerance
+      const Result& raster = results[against];
+      double lo = 0.25, hi = 12;
+      Result best;
+      for (int step = 0; step < 6; ++step) {
+        const double mid = std::sqrt(lo * hi);
+        char tol[32];
+        std::snprintf(tol, sizeof tol, "%.3f", mid);
+        best = run(data, out, d, std::string("dp-") + tol, {"--simplify", "dp", "--dp-tolerance", tol}, &reference);
+        (best.symdiff < raster.symdiff ? lo : hi) = mid;
+      }
+      Json m = row(best);
+      m["matched_to"] = raster.method;
+      m["raster_symmetric_difference_ratio"] = raster.symdiff;
+      m["raster_edges_lt_5m"] = row(raster)["edges_lt_5m"];
+      matched.push_back(m);
+      print_row(m);
+    }
+  }
+}
+
+// Boston's first N features (1/8, 1/4, 1/2, all) with the raster stage, the faster of two runs each, and the
+// exponent of time ~ buildings^k fitted to them.
+Json run_scaling(const fs::path& data, const fs::path& out) {
+  std::printf("\nscaling on boston (first N features with STORY_HT_ > 0, raster, IGES + STEP, faster of 2 runs)\n");
+  Json scale = Json::array();
+  std::vector<double> xs, ys;
+  for (int part : {8, 4, 2, 1}) {
+    Dataset d = citymorph::check::shared_dataset("boston-osgearth");
+    d.name = "boston-1of" + std::to_string(part);
+    d.params.where = "STORY_HT_ > 0 AND FID < " + std::to_string(22192 / part);
+    // The faster of two runs: the machine's own noise is not the code's scaling.
+    Result r = run(data, out, d, "raster", {}, nullptr);
+    if (const Result again = run(data, out, d, "raster", {}, nullptr); again.seconds < r.seconds) r = again;
+    Json j = row(r);
+    j["fraction"] = 1.0 / part;
+    const Json read = stats_after(r, "read");
+    j["buildings_in"] = read.value("buildings", 0);
+    scale.push_back(j);
+    xs.push_back(std::log(read.value("buildings", 1)));
+    ys.push_back(std::log(r.seconds));
+    std::printf("  1/%d: %d buildings in, %.2f s, %.0f MB\n", part, read.value("buildings", 0), r.seconds, r.peak_mb);
+  }
+  const double n = static_cast<double>(xs.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < xs.size(); ++i) sx += xs[i], sy += ys[i], sxx += xs[i] * xs[i], sxy += xs[i] * ys[i];
+  const double exponent = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  std::printf("  fitted exponent (time ~ buildings^k): k = %.2f\n", exponent);
+  scale.push_back({{"exponent", exponent}});
+  return scale;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  fs::path self = fs::canonical("/proc/self/exe");
-  citymorph_binary = (self.parent_path() / "citymorph").string();
-  fs::path data = self.parent_path() / ".." / ".." / "shared" / "data";
-  if (!fs::exists(data)) data = self.parent_path().parent_path() / ".." / "shared" / "data";
+  citymorph_binary = (fs::canonical("/proc/self/exe").parent_path() / "citymorph").string();
+  fs::path data = citymorph::check::shared_data_dir();
   fs::path out = fs::temp_directory_path() / "citymorph-bench";
   std::string only;
   bool scaling = true;
@@ -187,83 +251,10 @@ int main(int argc, char** argv) {
     }
   }
   GDALAllRegister();
-  const std::vector<Dataset> datasets = {
-      {"nyc-osm-valhalla", {"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"}, {"--height-field", "height_m"}},
-      {"nyc-lower-manhattan", {"nyc-lower-manhattan/buildings.shp"}, {"--where", "type='building'", "--height-field", "height"}},
-      {"boston-osgearth", {"boston-osgearth/boston_buildings_utm19.shp"},
-       {"--where", "STORY_HT_ > 0", "--floors-field", "STORY_HT_", "--floor-height", "3"}},
-      {"swellendam-qgis", {"swellendam-qgis/training_data.gpkg"},
-       {"--layer", "buildings", "--floors-field", "building:levels", "--default-height", "6"}},
-      {"hancock-ms",
-       {"hancock-ms/footprints_ne.shp", "hancock-ms/footprints_nw.shp", "hancock-ms/footprints_se.shp",
-        "hancock-ms/footprints_sw.shp"},
-       {"--default-height", "8"}},
-      {"city4cfd", {"city4cfd/tudcampus.geojson"}, {"--default-height", "10"}},
-  };
   Json rows = Json::array(), matched = Json::array(), scale = Json::array();
   print_header();
-  for (const Dataset& d : datasets) {
-    if (!only.empty() && d.name != only) continue;  // --only scaling: none of them
-    const Result input = run(data, out, d, "input", {"--simplify", "none"}, nullptr);
-    const fs::path reference = out / d.name / "input";
-    std::vector<Result> results{input};
-    results.push_back(run(data, out, d, "dp", {"--simplify", "dp", "--dp-tolerance", "1"}, &reference));
-    results.push_back(run(data, out, d, "raster", {}, &reference));
-    results.push_back(run(data, out, d, "raster-cluster-off", {"--cluster", "off"}, &reference));
-    for (const Result& r : results) {
-      rows.push_back(row(r));
-      print_row(rows.back());
-    }
-    // Douglas-Peucker at the raster results' symmetric differences (bisection on the tolerance).
-    if (d.name == "nyc-osm-valhalla" || d.name == "boston-osgearth") {
-      for (std::size_t against : {std::size_t{2}, std::size_t{3}}) {
-        const Result& raster = results[against];
-        double lo = 0.25, hi = 12;
-        Result best;
-        for (int step = 0; step < 6; ++step) {
-          const double mid = std::sqrt(lo * hi);
-          char tol[32];
-          std::snprintf(tol, sizeof tol, "%.3f", mid);
-          best = run(data, out, d, std::string("dp-") + tol, {"--simplify", "dp", "--dp-tolerance", tol}, &reference);
-          (best.symdiff < raster.symdiff ? lo : hi) = mid;
-        }
-        Json m = row(best);
-        m["matched_to"] = raster.method;
-        m["raster_symmetric_difference_ratio"] = raster.symdiff;
-        m["raster_edges_lt_5m"] = row(raster)["edges_lt_5m"];
-        matched.push_back(m);
-        print_row(m);
-      }
-    }
-  }
-  if (scaling && (only.empty() || only == "boston-osgearth" || only == "scaling")) {
-    std::printf("\nscaling on boston (first N features with STORY_HT_ > 0, raster, IGES + STEP, faster of 2 runs)\n");
-    const Dataset& boston = datasets[2];
-    std::vector<double> xs, ys;
-    for (int part : {8, 4, 2, 1}) {
-      const long fids = 22192 / part;
-      Dataset d = boston;
-      d.name = "boston-1of" + std::to_string(part);
-      d.args[1] = "STORY_HT_ > 0 AND FID < " + std::to_string(fids);
-      // The faster of two runs: the machine's own noise is not the code's scaling.
-      Result r = run(data, out, d, "raster", {}, nullptr);
-      if (const Result again = run(data, out, d, "raster", {}, nullptr); again.seconds < r.seconds) r = again;
-      Json j = row(r);
-      j["fraction"] = 1.0 / part;
-      const Json read = stats_after(r, "read");
-      j["buildings_in"] = read.value("buildings", 0);
-      scale.push_back(j);
-      xs.push_back(std::log(read.value("buildings", 1)));
-      ys.push_back(std::log(r.seconds));
-      std::printf("  1/%d: %d buildings in, %.2f s, %.0f MB\n", part, read.value("buildings", 0), r.seconds, r.peak_mb);
-    }
-    const double n = static_cast<double>(xs.size());
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    for (std::size_t i = 0; i < xs.size(); ++i) sx += xs[i], sy += ys[i], sxx += xs[i] * xs[i], sxy += xs[i] * ys[i];
-    const double exponent = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-    std::printf("  fitted exponent (time ~ buildings^k): k = %.2f\n", exponent);
-    scale.push_back({{"exponent", exponent}});
-  }
+  run_table(data, out, only, rows, matched);
+  if (scaling && (only.empty() || only == "boston-osgearth" || only == "scaling")) scale = run_scaling(data, out);
   const Json all{{"rows", rows}, {"dp_matched_to_raster", matched}, {"scaling_boston", scale},
                  {"cores", std::thread::hardware_concurrency()}};
   fs::create_directories(out);

@@ -1,17 +1,20 @@
 // STEP and IGES read back with OpenCASCADE and checked: what `citymorph validate` does with CAD files.
 #include "io/cad_reader.h"
 
+#include <BRepPrimAPI_MakeBox.hxx>
+#include <BRep_Builder.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Shell.hxx>
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <iterator>
 
 #include "core/geometry_stats.h"
+#include "io/cad_shape.h"
 #include "io/cad_writers.h"
-#include "io/ogr_reader.h"
-#include "repair/sanitize.h"
-#include "repair/snap.h"
-#include "tests/test_support.h"
+#include "tests/pipeline_check.h"
 
 namespace citymorph::io {
 namespace {
@@ -23,14 +26,12 @@ bool has(const CadCheck& c, Code code) {
 }
 
 TEST(CadReader, WrittenSampleSolidsAreClean) {
-  Report report;
-  CityModel m = read_footprints({CITYMORPH_SAMPLE}, report.params, report);
-  repair::sanitize(m, report);
-  repair::snap_buildings(m, report, 1.5);
   const auto dir = test::scratch_dir();
+  Params p;
+  p.simplify = "none";
+  const CityModel m = test::convert({CITYMORPH_SAMPLE}, p, {(dir / "s.step").string(), (dir / "s.igs").string()}).model;
   for (const char* name : {"s.step", "s.igs"}) {
     const std::string path = (dir / name).string();
-    write_cad(m, path);
     const CadCheck c = check_cad_file(path);
     EXPECT_EQ(c.solids, m.buildings.size()) << name;
     EXPECT_TRUE(c.findings.empty()) << name << ": " << c.findings.front().message;
@@ -38,17 +39,14 @@ TEST(CadReader, WrittenSampleSolidsAreClean) {
   }
   const auto r = test::run_citymorph("validate " + (dir / "s.step").string() + " " + (dir / "s.igs").string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("VALID"), std::string::npos);
+  EXPECT_NE(r.output.find("\nVALID\n"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("INVALID"), std::string::npos) << r.output;
 }
 
 // Contacts between solids: their floors read back equal the footprints written, so overlapping solids and a
 // wall that does not conform (a T-joint) are found; `citymorph validate` names the solids.
 TEST(CadReader, OverlappingAndNonConformingSolidsAreFlagged) {
-  auto box = [](int id, double x0, double y0, double x1, double y1) {
-    Ring r;
-    for (auto [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}) r.push_back(Point(x, y));
-    return Building{id, {}, Footprint(r), 12.0};
-  };
+  auto box = [](int id, double x0, double y0, double x1, double y1) { return test::rect_building(id, x0, y0, x1, y1, 12); };
   CityModel m;
   m.buildings = {box(1, 0, 0, 10, 10), box(2, 8, 0, 18, 10), box(3, 0, 10, 5, 15)};  // 1-2 overlap; 3 on 1's wall
   const auto dir = test::scratch_dir();
@@ -73,11 +71,7 @@ TEST(CadReader, OverlappingAndNonConformingSolidsAreFlagged) {
 // with one face per wall (plain) the low one's roof corners lie in the tall one's wall and on its edge: code 406,
 // and only that code.
 TEST(CadReader, PlainWallsBetweenTwoHeightsDoNotMeetFaceToFace) {
-  auto box = [](int id, double x0, double x1, double height) {
-    Ring r;
-    for (auto [x, y] : {std::pair{x0, 0.0}, {x1, 0.0}, {x1, 10.0}, {x0, 10.0}}) r.push_back(Point(x, y));
-    return Building{id, {}, Footprint(r), height};
-  };
+  auto box = [](int id, double x0, double x1, double height) { return test::rect_building(id, x0, 0, x1, 10, height); };
   CityModel m;
   m.buildings = {box(1, 0, 10, 10), box(2, 10, 20, 25)};
   const auto dir = test::scratch_dir();
@@ -105,9 +99,7 @@ TEST(CadReader, PlainWallsBetweenTwoHeightsDoNotMeetFaceToFace) {
 
 TEST(CadReader, OpenShellIsFlagged) {
   CityModel m;
-  Ring ring;
-  for (auto [x, y] : {std::pair{0.0, 0.0}, {10.0, 0.0}, {10.0, 8.0}, {0.0, 8.0}}) ring.push_back(Point(x, y));
-  m.buildings.push_back(Building{1, {}, Footprint(ring), 12.0});
+  m.buildings.push_back(test::rect_building(1, 0, 0, 10, 8, 12));
   const auto dir = test::scratch_dir();
   const std::string path = (dir / "box.step").string();
   write_cad(m, path);
@@ -138,6 +130,48 @@ TEST(CadReader, UnreadableFileNamesIt) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("junk.igs"), std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace citymorph::io
+
+namespace citymorph::io {
+namespace {
+
+std::vector<Code> codes_of(const std::vector<Finding>& findings) {
+  std::vector<Code> out;
+  for (const Finding& f : findings) out.push_back(f.code);
+  return out;
+}
+
+// OpenCASCADE's readers heal on reading (reversed faces, a face off its plane, vertices off their edges all came back
+// valid in our trials), so the solid checks themselves are tested on solids made in memory.
+
+// Code 404: a box turned inside out (every face reversed) has a negative volume.
+TEST(CadReader, ASolidWhoseFacesPointInwardsIsInsideOut404) {
+  const TopoDS_Solid box = BRepPrimAPI_MakeBox(10, 8, 12).Solid();
+  EXPECT_TRUE(check_solid(box, "box", 1).findings.empty());
+  const SolidCheck c = check_solid(TopoDS::Solid(box.Reversed()), "box", 1);
+  EXPECT_EQ(codes_of(c.findings), std::vector<Code>{Code::solid_inside_out});
+  EXPECT_NEAR(c.volume, -960, 1e-9);
+  EXPECT_NE(c.findings.at(0).message.find("solid 1: negative volume"), std::string::npos);
+}
+
+// Code 401: a solid whose only shell lost a face: BRepCheck_Analyzer rejects it (and the shell is open, and the
+// edges around the hole have one face each).
+TEST(CadReader, ASolidWithAFaceMissingIsInvalid401) {
+  const TopoDS_Solid box = BRepPrimAPI_MakeBox(10, 8, 12).Solid();
+  BRep_Builder builder;
+  TopoDS_Shell shell;
+  builder.MakeShell(shell);
+  int faces = 0;
+  for (TopExp_Explorer ex(box, TopAbs_FACE); ex.More(); ex.Next())
+    if (faces++ > 0) builder.Add(shell, ex.Current());  // all but the first
+  TopoDS_Solid solid;
+  builder.MakeSolid(solid);
+  builder.Add(solid, shell);
+  const std::vector<Code> codes = codes_of(check_solid(solid, "box", 3).findings);
+  EXPECT_EQ(codes, (std::vector<Code>{Code::solid_invalid, Code::solid_not_closed, Code::solid_non_manifold_edge}));
 }
 
 }  // namespace

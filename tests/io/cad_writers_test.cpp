@@ -18,12 +18,7 @@
 
 #include "core/geometry_stats.h"
 #include "io/cad_shape.h"
-#include "core/suppress.h"
-#include "raster/simplify_stage.h"
-#include "io/ogr_reader.h"
-#include "repair/sanitize.h"
-#include "repair/snap.h"
-#include "tests/test_support.h"
+#include "tests/pipeline_check.h"
 
 namespace citymorph::io {
 namespace {
@@ -49,13 +44,7 @@ ReadBack read_back(const std::string& path) {
   return r;
 }
 
-CityModel repaired_sample() {
-  Report report;
-  CityModel m = read_footprints({CITYMORPH_SAMPLE}, report.params, report);
-  repair::sanitize(m, report);
-  repair::snap_buildings(m, report, 1.5);
-  return m;
-}
+using test::repaired_sample;
 
 std::string bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -138,31 +127,24 @@ TEST(CadWriters, StlSolidsAreClosedAndOrientedOutwards) {
 namespace citymorph::io {
 namespace {
 
-// nyc-osm through the whole convert pipeline (paper parameters), with or without the raster stage.
-CityModel nyc_pipeline(const std::string& simplify) {
-  Params p;
-  p.height_field = "height_m";
-  p.simplify = simplify;
-  std::vector<std::unique_ptr<Stage>> stages;
-  stages.push_back(std::make_unique<ReadStage>(
-      std::vector<std::string>{test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp")}, p));
-  stages.push_back(std::make_unique<repair::SanitizeStage>());
-  stages.push_back(std::make_unique<SuppressStage>(p));
-  if (simplify == "raster") stages.push_back(std::make_unique<raster::SimplifyStage>(raster::raster_options(p)));
-  stages.push_back(std::make_unique<repair::SnapStage>(p.snap_tolerance));
-  CityModel m;
-  Report report;
-  run_pipeline(stages, m, report);
-  return m;
+// nyc-osm through the whole convert pipeline (paper parameters), with or without the raster stage, writing `outputs`.
+test::Converted nyc_pipeline(const std::string& simplify, const std::vector<std::string>& outputs,
+                             const std::string& solids = "building") {
+  return test::convert_dataset(
+      "nyc-osm-valhalla",
+      [&](Params& p) {
+        p.simplify = simplify;
+        p.solids = solids;
+      },
+      outputs);
 }
 
 TEST(CadWriters, NycOsmFullPipelineReadsBackAndShrinksTheIges) {
-  const CityModel simplified = nyc_pipeline("raster"), raw = nyc_pipeline("none");
   const auto dir = test::scratch_dir();
-  write_cad(raw, (dir / "raw.igs").string());
-  for (const char* name : {"nyc.igs", "nyc.step"}) {
-    const std::string path = (dir / name).string();
-    write_cad(simplified, path);
+  const std::string raw_igs = (dir / "raw.igs").string(), igs = (dir / "nyc.igs").string(),
+                    step = (dir / "nyc.step").string();
+  const CityModel raw = nyc_pipeline("none", {raw_igs}).model, simplified = nyc_pipeline("raster", {igs, step}).model;
+  for (const std::string& path : {igs, step}) {
     const ReadBack r = read_back(path);
     ASSERT_EQ(r.solids, static_cast<int>(simplified.buildings.size())) << path;
     EXPECT_EQ(r.invalid, 0) << path;
@@ -173,8 +155,8 @@ TEST(CadWriters, NycOsmFullPipelineReadsBackAndShrinksTheIges) {
       EXPECT_NEAR(r.volumes[i], expected, 1e-6 * expected) << path << ": building " << b.id;
     }
   }
-  const auto raw_size = std::filesystem::file_size(dir / "raw.igs");
-  const auto size = std::filesystem::file_size(dir / "nyc.igs");
+  const auto raw_size = std::filesystem::file_size(raw_igs);
+  const auto size = std::filesystem::file_size(igs);
   std::printf("nyc-osm IGES: %ju kB unsimplified (%zu solids), %ju kB simplified (%zu solids)\n",
               static_cast<std::uintmax_t>(raw_size / 1024), raw.buildings.size(),
               static_cast<std::uintmax_t>(size / 1024), simplified.buildings.size());
@@ -183,12 +165,13 @@ TEST(CadWriters, NycOsmFullPipelineReadsBackAndShrinksTheIges) {
 
 // --solids group: one solid per group of buildings sharing walls, each holding exactly its buildings' prisms.
 TEST(CadWriters, NycOsmWallGroupsReadBackAsOneValidSolidEach) {
-  const CityModel m = nyc_pipeline("raster");
-  std::vector<SplitGroup> split;
-  const std::vector<SolidUnit> plan = plan_solids(m, true, &split);
+  const auto dir = test::scratch_dir();
+  const std::string igs = (dir / "nyc.igs").string(), step = (dir / "nyc.step").string();
+  const test::Converted c = nyc_pipeline("raster", {igs, step}, "group");
+  const CityModel& m = c.model;
   std::vector<double> expected;  // per solid, in the order written
   std::size_t grouped = 0;
-  for (const SolidUnit& unit : plan) {
+  for (const SolidUnit& unit : m.solids) {
     double v = 0;
     for (std::size_t i : unit.buildings) {
       const double prism = footprint_area(m.buildings[i].footprint) * m.buildings[i].height;
@@ -197,18 +180,17 @@ TEST(CadWriters, NycOsmWallGroupsReadBackAsOneValidSolidEach) {
     if (unit.grouped) expected.push_back(v), ++grouped;
   }
   ASSERT_GT(grouped, 0u);
-  const auto dir = test::scratch_dir();
-  for (const char* name : {"nyc.igs", "nyc.step"}) {
-    const std::string path = (dir / name).string();
-    write_cad(m, plan, path);
+  for (const std::string& path : {igs, step}) {
     const ReadBack r = read_back(path);
     ASSERT_EQ(r.solids, static_cast<int>(expected.size())) << path;
     EXPECT_EQ(r.invalid, 0) << path;
     EXPECT_EQ(r.open_shells, 0) << path;
     for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(r.volumes[i], expected[i], 1e-6 * expected[i]) << path;
   }
+  std::size_t split = 0;
+  for (const Finding& f : c.report.findings) split += f.code == Code::solid_group_split;
   std::printf("nyc-osm: %zu buildings as %zu solids (%zu wall groups, %zu groups written per building)\n",
-              m.buildings.size(), expected.size(), grouped, split.size());
+              m.buildings.size(), expected.size(), grouped, split);
 }
 
 }  // namespace

@@ -3,18 +3,19 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "core/suppress.h"
-#include "io/ogr_reader.h"
-#include "tests/test_support.h"
+#include "tests/pipeline_check.h"
 
 namespace citymorph::io {
 namespace {
 
 TEST(ReportJson, CarriesParametersFrameAndEveryFate) {
-  Report r;
-  CityModel m = read_footprints({CITYMORPH_SAMPLE}, r.params, r);
-  suppress(m, r, r.params);
-  const auto j = nlohmann::json::parse(report_json(r, {"convert", {"x.geojson"}, 1.5}));
+  const std::string out = (test::scratch_dir() / "x.geojson").string();
+  const test::Converted run = test::convert({CITYMORPH_SAMPLE}, Params{}, {out});
+  const Report& r = run.report;
+  const CityModel& m = run.model;
+  const auto j = nlohmann::json::parse(report_json(r, {"convert", 1.5, 0}));
+  EXPECT_EQ(j["outputs"], nlohmann::json::array({out}));
+  EXPECT_FALSE(j.contains("not_written"));
   EXPECT_EQ(j["parameters"]["min-area"]["value"], 10.0);
   EXPECT_EQ(j["parameters"]["min-area"]["symbol"], "B_a");
   EXPECT_EQ(j["frame"]["origin_offset"][0], m.frame.origin_x);

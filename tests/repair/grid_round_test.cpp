@@ -9,7 +9,7 @@
 #include "core/geometry_stats.h"
 #include "repair/validate_footprint.h"
 #include "repair/validate_partition.h"
-#include "tests/geos_oracle.h"
+#include "tools/check/geos_oracle.h"
 #include "tests/repair/repair_fixtures.h"
 #include "tests/test_support.h"
 
@@ -138,7 +138,7 @@ TEST(GridRound, RandomTurnedTerracesBecomeAConformingPartition) {
       for (const Point& p : b.footprint.outer_boundary()) EXPECT_TRUE(on_grid(p.x()) && on_grid(p.y()));
     }
     for (const Finding& e : partition_errors(f.model)) ADD_FAILURE() << e.message;
-    const citymorph::test::OracleCounts g = citymorph::test::geos_check(f.model, 1.5);
+    const check::OracleCounts g = check::geos_check(f.model, 1.5);
     EXPECT_EQ(g.invalid + g.overlaps + g.corner_contacts + g.narrow_gaps, 0u);
   }
   std::printf("%d of %d blocks had partition errors before rounding\n", wrong_before, trials);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "repair/validate_footprint.h"
 #include "tests/repair/repair_fixtures.h"
 
@@ -35,8 +37,10 @@ TEST(Sanitize, RepairsSplitsRejectsAndMergesDuplicates) {
   EXPECT_EQ(f.report.source("t:2").overall(), FateKind::rejected);
   EXPECT_EQ(f.report.source("t:4").overall(), FateKind::merged);
   EXPECT_EQ(f.report.source("t:4").parts[0].building, 4);
-  for (const Building& b : f.model.buildings)
-    if (b.id == 4) EXPECT_EQ(b.height, 14.0);
+  const auto kept = std::find_if(f.model.buildings.begin(), f.model.buildings.end(),
+                                 [](const Building& b) { return b.id == 4; });
+  ASSERT_NE(kept, f.model.buildings.end());
+  EXPECT_EQ(kept->height, 14.0);  // the duplicates merged keep the greater height
   // The bowtie's fix is a warning that names the original problem.
   bool bowtie = false;
   for (const Finding& x : f.report.findings)

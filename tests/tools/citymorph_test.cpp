@@ -3,6 +3,7 @@
 #include <set>
 #include <nlohmann/json.hpp>
 
+#include "core/finding_codes.h"
 #include "tests/test_support.h"
 
 namespace citymorph {
@@ -13,6 +14,14 @@ using test::run_citymorph;
 nlohmann::json read_json(const std::filesystem::path& p) {
   std::ifstream in(p);
   return nlohmann::json::parse(in);
+}
+
+// The record of the report's stage with this name (a failure when there is none).
+nlohmann::json stage(const nlohmann::json& report, const std::string& name) {
+  for (const auto& s : report["stages"])
+    if (s["name"] == name) return s;
+  ADD_FAILURE() << "no stage " << name;
+  return nlohmann::json::object();
 }
 
 TEST(Cli, ConvertsTheSample) {
@@ -26,8 +35,11 @@ TEST(Cli, ConvertsTheSample) {
   EXPECT_EQ(j["command"], "convert");
   std::vector<std::string> stages;
   for (const auto& s : j["stages"]) stages.push_back(s["name"]);
-  EXPECT_EQ(stages, (std::vector<std::string>{"read", "sanitize", "suppress", "simplify", "repair", "validate"}));
-  EXPECT_EQ(j["stages"].back()["counts"]["errors"], 0);  // the repaired sample validates clean
+  EXPECT_EQ(stages, (std::vector<std::string>{"read", "sanitize", "suppress", "simplify", "repair", "validate",
+                                              "write " + (dir / "d.geojson").string(),
+                                              "write " + (dir / "d.gpkg").string()}));
+  EXPECT_EQ(stage(j, "validate")["counts"]["errors"], 0);  // the repaired sample validates clean
+  EXPECT_EQ(j["outputs"].size(), 2u);
   // The sample's sheds are too small, the warehouse too low, one building has no height.
   EXPECT_EQ(j["counts"]["rejected"], 1);
   EXPECT_GE(j["counts"]["suppressed"].get<int>(), 4);
@@ -50,7 +62,7 @@ TEST(Cli, NycSuppressionAccountsForEveryBuilding) {
   // Simplified, repaired and validated clean: exit 0.
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = read_json(dir / "r.json");
-  EXPECT_EQ(r.exit_code == 5, j["stages"].back()["counts"]["errors"].get<int>() > 0);
+  EXPECT_EQ(stage(j, "validate")["counts"]["errors"], 0);
   const auto& c = j["counts"];
   EXPECT_EQ(c["source_features"], 1520);
   EXPECT_EQ(c["kept"].get<int>() + c["merged"].get<int>() + c["suppressed"].get<int>() + c["rejected"].get<int>(),
@@ -86,7 +98,7 @@ TEST(Cli, NycSuppressionAccountsForEveryBuilding) {
   const auto out = read_json(dir / "nyc.geojson");
   std::set<int> written;
   for (const auto& f : out["features"]) written.insert(f["properties"]["id"].get<int>());
-  EXPECT_EQ(written.size(), j["stages"].back()["after"]["buildings"].get<std::size_t>());
+  EXPECT_EQ(written.size(), stage(j, "validate")["after"]["buildings"].get<std::size_t>());
   std::set<int> claimed;
   for (const auto& s : j["sources"])
     for (const auto& p : s["parts"])
@@ -203,9 +215,7 @@ TEST(Cli, CampusSolidsValidateCleanPerBuildingAndPerGroup) {
                                  igs.string() + " --report " + (dir / "r.json").string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const auto j = read_json(dir / "r.json");
-    double solids = -1;
-    for (const auto& s : j["stages"])
-      if (s["name"] == "solids") solids = s["counts"]["solids"];
+    const double solids = stage(j, "solids")["counts"]["solids"];
     const auto v = run_citymorph("validate " + step.string() + " " + igs.string());
     EXPECT_EQ(v.exit_code, 0) << v.output;
     EXPECT_NE(v.output.find(std::to_string(static_cast<int>(2 * solids)) + " solids, 0 findings"), std::string::npos)
@@ -214,7 +224,7 @@ TEST(Cli, CampusSolidsValidateCleanPerBuildingAndPerGroup) {
       std::set<int> in_groups;
       for (const auto& g : j["solids"])
         for (int id : g["buildings"]) EXPECT_TRUE(in_groups.insert(id).second) << id << " in two solids";
-      const double buildings = j["stages"].back()["after"]["buildings"];
+      const double buildings = stage(j, "validate")["after"]["buildings"];
       EXPECT_EQ(solids, buildings - static_cast<double>(in_groups.size()) + static_cast<double>(j["solids"].size()));
       EXPECT_GT(j["solids"].size(), 0u);
     }
@@ -224,7 +234,10 @@ TEST(Cli, CampusSolidsValidateCleanPerBuildingAndPerGroup) {
 TEST(Cli, ListErrorsPrintsEveryCode) {
   const auto r = run_citymorph("validate --list-errors");
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* code : {"101", "105", "204", "301", "305", "909"}) EXPECT_NE(r.output.find(code), std::string::npos);
+  for (const CodeInfo& c : all_codes()) {
+    const std::string line = std::to_string(static_cast<int>(c.code)) + "   " + std::string(c.name);
+    EXPECT_NE(r.output.find(line), std::string::npos) << line << "\n" << r.output;
+  }
 }
 
 TEST(Cli, InfoOnLowerManhattan) {

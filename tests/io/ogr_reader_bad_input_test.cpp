@@ -130,6 +130,29 @@ TEST(BadInput, AbsentHeightFieldNamesTheFields) {
   EXPECT_NE(msg.find("height_m"), std::string::npos) << msg;  // lists what is there
 }
 
+// Code 909: GDAL reads a ring that does not close, but says so; the building is kept (closed) and the driver's
+// message is a warning on the feature being read when it came. The GeoJSON driver parses ahead, so that is the
+// first feature here, and the message says it may concern a later one.
+TEST(BadInput, AReaderMessageAboutAFeatureIsWarning909) {
+  const fs::path dir = test::scratch_dir();
+  const std::string open_ring =
+      R"({"type":"Feature","properties":{"h":9},"geometry":{"type":"Polygon","coordinates":[[[0,0],[10,0],[10,10],[0,10]]]}})";
+  write_text(dir / "open.geojson", feature_collection({square_feature(R"({"h":12})"), open_ring}));
+  Params p;
+  p.height_field = "h";
+  Report r;
+  const CityModel m = read_footprints({(dir / "open.geojson").string()}, p, r);
+  EXPECT_EQ(m.buildings.size(), 2u);
+  ASSERT_EQ(r.findings.size(), 1u);
+  const Finding& f = r.findings[0];
+  EXPECT_EQ(f.code, Code::input_reader_message);
+  EXPECT_EQ(f.severity, Severity::warning);
+  EXPECT_EQ(f.sources.size(), 1u);
+  EXPECT_NE(f.message.find("Non closed ring"), std::string::npos) << f.message;
+  EXPECT_NE(f.message.find("may concern a later one"), std::string::npos) << f.message;
+  EXPECT_EQ(f.file, (dir / "open.geojson").string());
+}
+
 TEST(BadInput, NonNumericAndNegativeHeightsAreFindingsWithTheRawText) {
   const fs::path dir = test::scratch_dir();
   write_text(dir / "text.geojson",

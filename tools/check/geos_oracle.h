@@ -1,5 +1,5 @@
 // An independent check of a partition: GEOS through GDAL's OGR API, sharing no code with the project's
-// validator. Candidate pairs come from a sweep over envelopes.
+// validator (the tests' and the benchmark's judge). Candidate pairs come from a sweep over envelopes.
 #pragma once
 
 #include <geos_c.h>
@@ -13,7 +13,7 @@
 
 #include "core/city_model.h"
 
-namespace citymorph::test {
+namespace citymorph::check {
 
 inline std::unique_ptr<OGRPolygon> ogr_polygon(const Footprint& f) {
   auto poly = std::make_unique<OGRPolygon>();
@@ -152,4 +152,4 @@ inline double symmetric_difference_area(const std::vector<const Footprint*>& a, 
   return symmetric_difference(polygons(a), polygons(b)).area;
 }
 
-}  // namespace citymorph::test
+}  // namespace citymorph::check

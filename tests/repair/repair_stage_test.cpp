@@ -1,5 +1,6 @@
-// Repair between buildings: snapping, noding, overlaps, corner contacts; the result validates clean.
-#include "repair/snap.h"
+// One repair between buildings (repair_buildings, the repair stage's step): snapping, noding, overlaps, corner
+// contacts; the result validates clean.
+#include "repair/repair_stage.h"
 
 #include <gtest/gtest.h>
 
@@ -18,7 +19,7 @@ using test::rect;
 
 // Errors the validator still finds after repair.
 std::vector<Code> errors_after_repair(Fixture& f, double tol = 1.5) {
-  snap_buildings(f.model, f.report, tol);
+  repair_buildings(f.model, f.report, tol);
   Report check;
   for (const SourceRecord& s : f.report.sources()) check.add_source(s.id, s.file, s.fid);
   validate_model(f.model, check, tol);

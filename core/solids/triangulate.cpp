@@ -1,11 +1,11 @@
-#include "core/triangulate.h"
+#include "core/solids/triangulate.h"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 
 #include <deque>
 
-namespace citymorph {
+namespace citymorph::solids {
 namespace {
 
 struct FaceInfo {
@@ -60,4 +60,4 @@ std::vector<std::array<Point, 3>> triangulate(const Footprint& footprint) {
   return out;
 }
 
-}  // namespace citymorph
+}  // namespace citymorph::solids

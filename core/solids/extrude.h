@@ -11,7 +11,7 @@
 
 #include "core/city_model.h"
 
-namespace citymorph {
+namespace citymorph::solids {
 
 struct PlanarFace {
   std::vector<std::vector<std::size_t>> loops;  // vertex indices; loop 0 the outer bound, then holes
@@ -53,12 +53,7 @@ Solid extrude(const Building& building, const WallSplits* splits = nullptr);
 
 // --solids group: buildings that share wall edges (and stand on the same base) become one solid. Its floor is
 // their union, each roof level one face per connected part, and the walls between them only where the
-// heights differ (the step from the lower roof up to the taller one).
-struct SolidUnit {
-  std::vector<std::size_t> buildings;  // indices into the model's buildings, ascending
-  bool grouped = false;                // one solid of them all; otherwise one solid per building
-};
-
+// heights differ (the step from the lower roof up to the taller one). The units are core/city_model.h's SolidUnit.
 // Groups of buildings connected by shared edges with the same base, in the order of their first building.
 std::vector<std::vector<std::size_t>> wall_groups(const CityModel& model);
 
@@ -95,4 +90,4 @@ struct SolidEdge {
 };
 std::vector<SolidEdge> solid_edges(const Solid& solid);
 
-}  // namespace citymorph
+}  // namespace citymorph::solids

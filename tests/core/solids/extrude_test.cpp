@@ -1,4 +1,4 @@
-#include "core/extrude.h"
+#include "core/solids/extrude.h"
 
 #include <gtest/gtest.h>
 
@@ -10,14 +10,10 @@
 #include "core/geometry_stats.h"
 #include "tests/test_support.h"
 
-namespace citymorph {
+namespace citymorph::solids {
 namespace {
 
-Building rect(int id, double x0, double y0, double x1, double y1, double height) {
-  Ring r;
-  for (auto [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}) r.push_back(Point(x, y));
-  return Building{id, {}, Footprint(r), height};
-}
+constexpr auto& rect = test::rect_building;
 
 Building box(int id, double x0, double x1, double height) { return rect(id, x0, 0, x1, 10, height); }
 
@@ -248,4 +244,4 @@ TEST(ExtrudeGroup, RandomBlocksGiveClosedSolidsOfTheRightVolume) {
 }
 
 }  // namespace
-}  // namespace citymorph
+}  // namespace citymorph::solids

@@ -6,9 +6,9 @@
 
 #include "core/kernel.h"
 
-namespace citymorph {
+namespace citymorph::solids {
 
 // Counter-clockwise triangles covering exactly the footprint; vertices are the footprint's own.
 std::vector<std::array<Point, 3>> triangulate(const Footprint& footprint);
 
-}  // namespace citymorph
+}  // namespace citymorph::solids

@@ -1,4 +1,4 @@
-#include "core/extrude.h"
+#include "core/solids/extrude.h"
 
 #include "core/box_pairs.h"
 
@@ -9,7 +9,7 @@
 #include <sstream>
 #include <tuple>
 
-namespace citymorph {
+namespace citymorph::solids {
 namespace {
 
 std::pair<Point, Point> undirected(const Point& a, const Point& b) { return a < b ? std::pair{a, b} : std::pair{b, a}; }
@@ -360,4 +360,4 @@ std::vector<SolidEdge> solid_edges(const Solid& solid) {
   return out;
 }
 
-}  // namespace citymorph
+}  // namespace citymorph::solids

@@ -1,4 +1,4 @@
-// `info` counts and the local frame on every real dataset in ../shared/data.
+// Reading every real dataset in ../shared/data: `info` counts and the local frame.
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
@@ -8,8 +8,8 @@
 
 #include "core/summary.h"
 #include "io/ogr_reader.h"
-#include "repair/check_footprints.h"
 #include "tests/test_support.h"
+#include "tools/pipeline/convert_pipeline.h"
 
 namespace citymorph::io {
 namespace {
@@ -22,10 +22,10 @@ struct Read {
   InputSummary total;
 };
 
+// What `citymorph info` reads and finds.
 Read info(const std::vector<std::string>& paths, Params params = {}) {
   Read r;
-  r.model = read_footprints(paths, params, r.report, HeightPolicy::optional);
-  repair::check_footprints(r.model, r.report);
+  info_pipeline(params, paths).run(r.model, r.report);
   r.total = summarize_inputs(r.model, r.report).back();
   return r;
 }

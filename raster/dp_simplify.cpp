@@ -1,9 +1,13 @@
-#include "repair/dp_simplify.h"
+#include "raster/dp_simplify.h"
 
 #include "core/douglas_peucker.h"
 #include "repair/validate_footprint.h"
 
-namespace citymorph::repair {
+namespace citymorph::raster {
+
+using repair::is_valid;
+using repair::validate_footprint;
+using repair::validate_ring;
 
 std::optional<Ring> simplify_ring(const Ring& ring, double tolerance) {
   const auto& v = ring.container();
@@ -52,4 +56,4 @@ void DpStage::run(CityModel& model, Report&, StageRecord& record) {
   record.counts["left_as_they_were"] = static_cast<double>(kept);  // simplifying would have made them invalid
 }
 
-}  // namespace citymorph::repair
+}  // namespace citymorph::raster

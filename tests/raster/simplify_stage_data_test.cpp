@@ -4,15 +4,14 @@
 #include <gtest/gtest.h>
 
 #include "core/geometry_stats.h"
+#include "raster/simplify_stage.h"
 #include "repair/validate_footprint.h"
 #include "tests/pipeline_check.h"
-#include "tests/test_support.h"
 
 namespace citymorph::raster {
 namespace {
 
 using test::Converted;
-using test::convert;
 using test::expect_clean;
 
 void expect_simplified_and_clean(const Converted& r, const std::string& name) {
@@ -27,55 +26,42 @@ void expect_simplified_and_clean(const Converted& r, const std::string& name) {
 }
 
 TEST(SimplifyData, NycOsmClusteredReducesEdgesAndStaysConforming) {
-  Params p;
-  p.height_field = "height_m";
-  const Converted r = convert({test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp")}, p);
-  expect_simplified_and_clean(r, "nyc-osm");
+  expect_simplified_and_clean(test::convert_dataset("nyc-osm-valhalla", [](Params&) {}), "nyc-osm");
 }
 
 TEST(SimplifyData, BostonClusteredReducesEdgesAndStaysConforming) {
-  Params p;
-  p.where = "STORY_HT_ > 0";
-  p.floors_field = "STORY_HT_";
-  p.floor_height = 3;
-  const Converted r = convert({test::shared_data("boston-osgearth/boston_buildings_utm19.shp")}, p);
-  expect_simplified_and_clean(r, "boston");
+  expect_simplified_and_clean(test::convert_dataset("boston-osgearth", [](Params&) {}), "boston");
 }
 
-// The other datasets of ../shared/data through the same pipeline: each result validates clean.
-TEST(SimplifyData, EveryOtherDatasetComesOutClean) {
-  for (const test::Dataset& d : test::shared_datasets()) {
-    if (d.name == "nyc-osm" || d.name == "boston") continue;  // above, with their reductions
-    SCOPED_TRACE(d.name);
-    const Converted r = convert(d.paths, d.params);
-    std::printf("%s: %zu buildings, %zu edges\n", d.name.c_str(), r.model.buildings.size(), model_stats(r.model).edges);
-    expect_clean(r, d.name);
-  }
+// Every dataset of ../shared/data through the same pipeline (nyc-osm and boston above, with their reductions):
+// each result validates clean.
+class SimplifyEveryDataset : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SimplifyEveryDataset, ComesOutClean) {
+  const Converted r = test::convert_dataset(GetParam(), [](Params&) {});
+  std::printf("%s: %zu buildings, %zu edges\n", GetParam().c_str(), r.model.buildings.size(), r.out.edges);
+  expect_clean(r, GetParam());
 }
+
+INSTANTIATE_TEST_SUITE_P(SimplifyData, SimplifyEveryDataset,
+                         ::testing::Values("nyc-lower-manhattan", "swellendam-qgis", "hancock-ms", "city4cfd"),
+                         test::dataset_name);
 
 // Without clustering, against the buildings that survive suppression, measured with GEOS.
 TEST(SimplifyData, NycOsmUnclusteredApproximationError) {
-  Params p;
-  p.height_field = "height_m";
-  p.cluster = "off";
-  CityModel input;
-  Report report;
-  {
-    std::vector<std::unique_ptr<Stage>> stages;
-    stages.push_back(std::make_unique<io::ReadStage>(
-        std::vector<std::string>{test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp")}, p));
-    stages.push_back(std::make_unique<repair::SanitizeStage>());
-    stages.push_back(std::make_unique<SuppressStage>(p));
-    run_pipeline(stages, input, report);
-  }
+  const Converted input = test::convert_dataset("nyc-osm-valhalla", [](Params& p) {
+    p.cluster = "off";
+    p.simplify = "none";
+    p.repair = "none";
+  });
   std::vector<const Footprint*> in;
   double area = 0;
-  for (const Building& b : input.buildings) in.push_back(&b.footprint), area += footprint_area(b.footprint);
+  for (const Building& b : input.model.buildings) in.push_back(&b.footprint), area += footprint_area(b.footprint);
   auto ratio = [&](std::optional<double> recover) {
-    Params q = p;
+    Params q = input.report.params;
     q.recover_distance = recover;
-    CityModel model = input;
-    Report rep = report;
+    CityModel model = input.model;
+    Report rep = input.report;
     StageRecord record;
     SimplifyStage(raster_options(q)).run(model, rep, record);
     std::vector<const Footprint*> out;
@@ -83,7 +69,7 @@ TEST(SimplifyData, NycOsmUnclusteredApproximationError) {
       EXPECT_TRUE(repair::is_valid(repair::validate_footprint(b.footprint))) << b.id;
       out.push_back(&b.footprint);
     }
-    return test::symmetric_difference_area(in, out) / area;
+    return check::symmetric_difference_area(in, out) / area;
   };
   const double with = ratio(std::nullopt), without = ratio(0.0);
   std::printf("nyc-osm --cluster off: symmetric difference %.2f%% with vertex recovery, %.2f%% without\n",

@@ -1,10 +1,10 @@
-// The vector baseline the paper compares against: every ring of every footprint simplified on its own with
-// Douglas-Peucker. Shared walls are not kept conforming (the repair stage that follows has to mend them).
+// The vector baseline the paper compares against (--simplify dp): every ring of every footprint simplified on its
+// own with Douglas-Peucker. Shared walls are not kept conforming (the repair stage that follows has to mend them).
 #pragma once
 
 #include "core/pipeline.h"
 
-namespace citymorph::repair {
+namespace citymorph::raster {
 
 // The ring simplified with `tolerance`, or nullopt when that would leave it invalid.
 std::optional<Ring> simplify_ring(const Ring& ring, double tolerance);
@@ -19,4 +19,4 @@ class DpStage : public Stage {
   double tolerance_;
 };
 
-}  // namespace citymorph::repair
+}  // namespace citymorph::raster

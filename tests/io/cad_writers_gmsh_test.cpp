@@ -4,17 +4,16 @@
 #include <regex>
 #include <tuple>
 
-#include "core/extrude.h"
-#include "core/suppress.h"
-#include "raster/simplify_stage.h"
+#include "core/solids/extrude.h"
+#include "core/solids/solids_stage.h"
 #include "io/cad_writers.h"
-#include "io/ogr_reader.h"
-#include "repair/sanitize.h"
-#include "repair/snap.h"
-#include "tests/test_support.h"
+#include "tests/pipeline_check.h"
 
 namespace citymorph::io {
 namespace {
+
+using namespace solids;
+using test::repaired_sample;
 
 std::string run(const std::string& cmd) {
   std::string out;
@@ -25,29 +24,27 @@ std::string run(const std::string& cmd) {
   return out;
 }
 
-// gmsh on one written file: BooleanFragments of all its volumes, then a 3D mesh (mesh3d) or none.
+// gmsh on one written file: BooleanFragments of all its volumes, then a 3D mesh (mesh3d) or none. Surfaces are
+// counted before the fragments (the file's faces) and after (faces shared by two solids merged, faces cut where
+// another solid's edge ends in them).
 struct Fragments {
-  std::size_t before = 0, after = 0, surfaces = 0;
+  std::size_t before = 0, after = 0, surfaces_before = 0, surfaces = 0;
   std::string output;
 };
 Fragments fragment(const std::filesystem::path& dir, const std::string& name, bool mesh3d) {
   std::ofstream(dir / "frag.geo") << "SetFactory(\"OpenCASCADE\");\nMerge \"" << name << "\";\nv() = Volume{:};\n"
-                                  << "BooleanFragments{ Volume{:}; Delete; }{}\nw() = Volume{:};\ns() = Surface{:};\n"
-                                  << "Printf(\"volumes before %g after %g surfaces %g\", #v(), #w(), #s());\n";
+                                  << "t() = Surface{:};\nBooleanFragments{ Volume{:}; Delete; }{}\nw() = Volume{:};\n"
+                                  << "s() = Surface{:};\n"
+                                  << "Printf(\"volumes before %g after %g surfaces before %g after %g\", #v(), #w(), "
+                                     "#t(), #s());\n";
   Fragments f;
   f.output = run("cd " + dir.string() + (mesh3d ? " && gmsh -3 frag.geo -o mesh.msh" : " && gmsh -0 frag.geo"));
   std::smatch match;
-  if (std::regex_search(f.output, match, std::regex("volumes before (\\d+) after (\\d+) surfaces (\\d+)")))
-    f.before = std::stoul(match[1]), f.after = std::stoul(match[2]), f.surfaces = std::stoul(match[3]);
+  if (std::regex_search(f.output, match,
+                        std::regex("volumes before (\\d+) after (\\d+) surfaces before (\\d+) after (\\d+)")))
+    f.before = std::stoul(match[1]), f.after = std::stoul(match[2]), f.surfaces_before = std::stoul(match[3]),
+    f.surfaces = std::stoul(match[4]);
   return f;
-}
-
-CityModel repaired_sample() {
-  Report report;
-  CityModel m = read_footprints({CITYMORPH_SAMPLE}, report.params, report);
-  repair::sanitize(m, report);
-  repair::snap_buildings(m, report, 1.5);
-  return m;
 }
 
 TEST(Gmsh, FragmentsAndMeshesTheSampleWithoutOverlapsOrErrors) {
@@ -87,11 +84,7 @@ TEST(Gmsh, FragmentsAndMeshesTheSampleWithoutOverlapsOrErrors) {
 // low building's wall, 6 + 7 - 1 surfaces); with plain walls the tall wall has to be cut by the fragments.
 TEST(Gmsh, ConformingWallsShareExactlyOneFace) {
   CityModel m;
-  for (auto [id, x0, h] : {std::tuple{1, 0.0, 10.0}, {2, 10.0, 25.0}}) {
-    Ring r;
-    for (auto [x, y] : {std::pair{x0, 0.0}, {x0 + 10, 0.0}, {x0 + 10, 10.0}, {x0, 10.0}}) r.push_back(Point(x, y));
-    m.buildings.push_back(Building{id, {}, Footprint(r), h});
-  }
+  m.buildings = {test::rect_building(1, 0, 0, 10, 10, 10), test::rect_building(2, 10, 0, 20, 10, 25)};
   const auto dir = test::scratch_dir();
   write_cad(m, (dir / "pair.step").string());
   const Fragments conforming = fragment(dir, "pair.step", true);
@@ -99,24 +92,30 @@ TEST(Gmsh, ConformingWallsShareExactlyOneFace) {
   EXPECT_EQ(conforming.after, 2u);
   EXPECT_EQ(conforming.surfaces, 6u + 7u - 1u);
   EXPECT_EQ(conforming.output.find("Error"), std::string::npos) << conforming.output.substr(0, 2000);
+  EXPECT_EQ(conforming.surfaces_before, 6u + 7u);  // the fragments only merged the shared face
   write_cad(m, (dir / "pair.step").string(), StepSchema::ap214, Walls::plain);
   const Fragments plain = fragment(dir, "pair.step", false);
   EXPECT_EQ(plain.after, 2u);
+  // Plain walls: the tall wall is one face, so the fragments had to cut it at 10 m (one face more) before the low
+  // wall could be shared (one face less).
+  EXPECT_EQ(plain.surfaces_before, 6u + 6u);
+  EXPECT_EQ(plain.surfaces, 6u + 6u + 1u - 1u);
   std::printf("10 m + 25 m sharing a wall: %zu surfaces after fragments (conforming), %zu (plain walls)\n",
               conforming.surfaces, plain.surfaces);
 }
 
 // --solids group on the sample: each terrace one solid, no face shared between solids, and gmsh meshes them.
 TEST(Gmsh, MeshesTheSampleAsOneSolidPerTerrace) {
-  const CityModel m = repaired_sample();
-  const std::vector<SolidUnit> plan = plan_solids(m, true);
-  std::size_t solids = 0, faces = 0;
-  for_each_solid(m, plan, nullptr, [&](const Solid& s) { ++solids, faces += s.faces.size(); });
-  ASSERT_LT(solids, m.buildings.size());  // the terraces became one solid each
   const auto dir = test::scratch_dir();
+  Params p;
+  p.simplify = "none";
+  p.solids = "group";
+  const CityModel m = test::convert({CITYMORPH_SAMPLE}, p, {(dir / "city.step").string(), (dir / "city.igs").string()}).model;
+  std::size_t solids = 0, faces = 0;
+  for_each_solid(m, m.solids, nullptr, [&](const Solid& s) { ++solids, faces += s.faces.size(); });
+  ASSERT_LT(solids, m.buildings.size());  // the terraces became one solid each
   for (const char* name : {"city.step", "city.igs"}) {
     SCOPED_TRACE(name);
-    write_cad(m, plan, (dir / name).string());
     const Fragments f = fragment(dir, name, true);
     EXPECT_EQ(f.before, solids) << f.output;
     EXPECT_EQ(f.after, solids);
@@ -134,30 +133,27 @@ TEST(Gmsh, MeshesTheSampleAsOneSolidPerTerrace) {
 namespace citymorph::io {
 namespace {
 
-// The simplified nyc-osm district: gmsh fragments its STEP without adding a volume (no two solids overlap).
+// The simplified nyc-osm district, as the raster stage leaves it (no repair): gmsh fragments its STEP without adding
+// a volume (no two solids overlap), one solid per building and one per wall group.
 TEST(Gmsh, FragmentsTheSimplifiedNycOsmWithoutOverlaps) {
-  Params p;
-  p.height_field = "height_m";
-  Report report;
-  CityModel m = read_footprints({test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp")}, p, report);
-  repair::sanitize(m, report);
-  suppress(m, report, p);
-  StageRecord record;
-  raster::SimplifyStage(raster::raster_options(p)).run(m, report, record);
   const auto dir = test::scratch_dir();
-  for (bool grouped : {false, true}) {
-    SCOPED_TRACE(grouped ? "--solids group" : "--solids building");
-    const std::vector<SolidUnit> plan = plan_solids(m, grouped);
-    std::size_t solids = 0;
-    for_each_solid(m, plan, nullptr, [&](const Solid&) { ++solids; });
-    if (grouped) EXPECT_LT(solids, m.buildings.size());
-    write_cad(m, plan, (dir / "nyc.step").string());
+  for (const char* solids : {"building", "group"}) {
+    SCOPED_TRACE(std::string("--solids ") + solids);
+    const test::Converted c = test::convert_dataset(
+        "nyc-osm-valhalla",
+        [&](Params& p) {
+          p.repair = "none";
+          p.solids = solids;
+        },
+        {(dir / "nyc.step").string()});
+    ASSERT_EQ(c.report.validation_errors, 0u);  // the raster stage's own output is clean: the STEP was written
+    const std::size_t count = solid_count(c.model.solids);
+    if (std::string(solids) == "group") EXPECT_LT(count, c.model.buildings.size());
     const Fragments f = fragment(dir, "nyc.step", false);
-    EXPECT_EQ(f.before, solids) << f.output;
-    EXPECT_EQ(f.after, solids);
+    EXPECT_EQ(f.before, count) << f.output;
+    EXPECT_EQ(f.after, count);
     EXPECT_EQ(f.output.find("Error"), std::string::npos) << f.output.substr(0, 2000);
-    std::printf("nyc-osm STEP, %s: %zu solids, gmsh fragments keep %zu volumes\n",
-                grouped ? "one per wall group" : "one per building", solids, f.after);
+    std::printf("nyc-osm STEP, --solids %s: %zu solids, gmsh fragments keep %zu volumes\n", solids, count, f.after);
   }
 }
 

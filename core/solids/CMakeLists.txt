@@ -1,0 +1,8 @@
+# How solids are made: extrusion of footprints (per building or per group sharing walls), triangulation for mesh
+# formats, and the solids stage.
+add_library(citymorph_solids
+  extrude.cpp
+  solids_stage.cpp
+  triangulate.cpp
+)
+target_link_libraries(citymorph_solids PUBLIC citymorph_core)

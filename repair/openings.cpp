@@ -1,0 +1,100 @@
+#include "repair/openings.h"
+
+#include "core/box_pairs.h"
+#include "core/geometry_stats.h"
+#include "core/pieces.h"
+#include "repair/grid_round.h"
+#include "repair/polygon_ops.h"
+#include "repair/validate_footprint.h"
+#include "repair/validate_partition.h"
+
+namespace citymorph::repair {
+namespace {
+
+constexpr double kCutMargin = 2 * kGrid;  // metres: what rounding both sides to the grid can take off a gap
+
+Footprint square(const Point& c, double half) {
+  Ring r;
+  r.push_back(Point(c.x() - half, c.y() - half));
+  r.push_back(Point(c.x() + half, c.y() - half));
+  r.push_back(Point(c.x() + half, c.y() + half));
+  r.push_back(Point(c.x() - half, c.y() + half));
+  return Footprint(r);
+}
+
+}  // namespace
+
+bool open_between(CityModel& model, Report& report, const std::vector<Opening>& openings, double tol, int& next_id,
+                  RepairCounts& n) {
+  std::vector<Building>& bs = model.buildings;
+  std::vector<char> gone(bs.size(), 0);
+  std::vector<Building> extra;  // pieces cut off, appended at the end
+  bool cut = false;
+  for (auto [i, j, where, code] : openings) {
+    if (gone[i] || gone[j] || bs[i].footprint.outer_boundary().is_empty() || bs[j].footprint.outer_boundary().is_empty())
+      continue;
+    if (code == Code::partition_corner_contact) {  // an earlier cut may have changed the contact
+      const PairContact c = pair_contact(bs[i].footprint, bs[j].footprint, 0);
+      if (c.overlap || c.shared_length > 0 || c.touch_points == 0) continue;
+      where = *c.where;
+    }
+    const bool i_lower = bs[i].height < bs[j].height || (bs[i].height == bs[j].height && bs[i].id > bs[j].id);
+    const std::size_t lo = i_lower ? i : j, hi = i_lower ? j : i;
+    Building &lower = bs[lo], &higher = bs[hi];
+    std::vector<Footprint> pieces{lower.footprint};
+    for (const Footprint& near : intersect(higher.footprint, square(where, 3 * tol))) {
+      const Footprint cutter = grow(near, tol + kCutMargin);
+      std::vector<Footprint> left;
+      for (const Footprint& piece : pieces)
+        for (Footprint& f : subtract(piece, cutter)) left.push_back(std::move(f));
+      pieces = std::move(left);
+    }
+    std::erase_if(pieces, [](const Footprint& f) { return !is_valid(validate_footprint(f)); });
+    double lost = footprint_area(lower.footprint);
+    for (const Footprint& f : pieces) lost -= footprint_area(f);
+    const bool corner = code == Code::partition_corner_contact;
+    std::string message = (corner ? "corner-only contact with building " : "gap narrower than T_gap to building ") +
+                          std::to_string(higher.id) + (corner ? " opened" : " widened") +
+                          ": what lies within T_gap of it cut from building " + std::to_string(lower.id);
+    ++(corner ? n.corner_contacts : n.gaps_widened);
+    cut = true;
+    if (pieces.empty()) {
+      gone[lo] = 1;
+      ++n.absorbed;
+      message += "; nothing of building " + std::to_string(lower.id) + " is left";
+      for (const SourceRef& s : lower.sources) {
+        PartFate& f = report.fate(s);
+        f.kind = FateKind::suppressed;
+        f.building = std::nullopt;
+        f.rule = corner ? "corner-contact" : "narrow-gap";
+        f.value = lost;
+        f.threshold = tol;
+        f.reason = message;
+      }
+    } else {
+      keep_largest_piece(lower, std::move(pieces), next_id, extra);
+    }
+    Finding& w = report.add(code, message);
+    w.severity = Severity::warning;
+    w.sources = lower.source_ids();
+    for (const std::string& s : higher.source_ids()) w.sources.push_back(s);
+    w.buildings = {lower.id, higher.id};
+    w.location = where;
+    w.measured = lost;
+  }
+  std::vector<Building> kept;
+  for (std::size_t i = 0; i < bs.size(); ++i)
+    if (!gone[i]) kept.push_back(std::move(bs[i]));
+  for (Building& e : extra) kept.push_back(std::move(e));
+  bs = std::move(kept);
+  return cut;
+}
+
+bool open_corner_contacts(CityModel& model, Report& report, double tol, int& next_id, RepairCounts& n) {
+  std::vector<Opening> openings;
+  for (auto [i, j] : box_pairs(model.buildings, 1e-6))
+    openings.push_back({i, j, Point(0, 0), Code::partition_corner_contact});  // each checked when its turn comes
+  return open_between(model, report, openings, tol, next_id, n);
+}
+
+}  // namespace citymorph::repair

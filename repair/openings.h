@@ -1,0 +1,28 @@
+// Opening a contact between two buildings: a corner-only contact (non-manifold in 3D), or a gap narrower than
+// T_gap, by cutting from the lower building what lies within T_gap of the higher one near the contact (the higher
+// one's nearby part grown by its Minkowski sum with a 16-gon). Each cut is a warning finding.
+#pragma once
+
+#include <vector>
+
+#include "core/report.h"
+#include "repair/repair_counts.h"
+
+namespace citymorph::repair {
+
+// A contact to open between buildings i and j near `where`: a corner-only contact, or a gap narrower than T_gap.
+struct Opening {
+  std::size_t i, j;
+  Point where;
+  Code code;
+};
+
+// Each opening cuts out of the lower building (ties: the higher id) everything within `tol` (and the grid's
+// rounding) of the higher building near the contact. Returns whether anything was cut.
+bool open_between(CityModel& model, Report& report, const std::vector<Opening>& openings, double tol, int& next_id,
+                  RepairCounts& n);
+
+// Opens every corner-only contact of the model. Returns whether anything was cut.
+bool open_corner_contacts(CityModel& model, Report& report, double tol, int& next_id, RepairCounts& n);
+
+}  // namespace citymorph::repair

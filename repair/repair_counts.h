@@ -1,0 +1,25 @@
+// What the repair stage did, counted by its steps (each step adds to the same counts).
+#pragma once
+
+#include <cstddef>
+
+namespace citymorph::repair {
+
+struct RepairCounts {
+  std::size_t vertex_clusters = 0;   // groups of vertices of different buildings snapped together
+  std::size_t vertices_moved = 0;
+  std::size_t edge_snaps = 0;        // vertices projected onto another building's edge
+  std::size_t t_joints = 0;          // vertices within 1 mm of another building's edge inserted into it
+  std::size_t refused = 0;           // snaps not made because a ring would become invalid
+  std::size_t reverted = 0;          // buildings snapping would have made invalid, left unsnapped
+  std::size_t split = 0;             // extra buildings from footprints cut in pieces
+  std::size_t overlaps = 0;          // overlapping pairs resolved
+  std::size_t corner_contacts = 0;   // corner-only contacts opened
+  std::size_t gaps_widened = 0;      // gaps narrower than T_gap the snapping left, widened by a cut
+  std::size_t repaired = 0;          // buildings that rounding made invalid, repaired
+  std::size_t absorbed = 0;          // buildings entirely inside a taller one, merged into it
+  std::size_t micro_merged = 0;      // vertices moved onto another building's vertex within 1 cm after noding
+  std::size_t grid_inserted = 0;     // vertices rounding to the output grid inserted into another building's edge
+};
+
+}  // namespace citymorph::repair

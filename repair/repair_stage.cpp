@@ -1,0 +1,275 @@
+#include "repair/repair_stage.h"
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "core/geometry_stats.h"
+#include "core/pieces.h"
+#include "repair/grid_round.h"
+#include "repair/openings.h"
+#include "repair/partition.h"
+#include "repair/polygon_ops.h"
+#include "repair/ring_set.h"
+#include "repair/snap.h"
+#include "repair/t_joints.h"
+#include "repair/validate_footprint.h"
+#include "repair/validate_partition.h"
+
+namespace citymorph::repair {
+namespace {
+
+constexpr std::size_t kRepairRounds = 6;
+constexpr std::size_t kCutRounds = 3;
+
+// Records a building's problem, already dealt with, as a warning: "<cause> (<problem>); <remedy>".
+void warn_fixed(Report& report, const Building& b, const Problem& problem, const std::string& cause,
+                const std::string& remedy) {
+  Finding& w = report.add(problem.code, cause + " (" + problem.message + "); " + remedy);
+  w.severity = Severity::warning;
+  w.sources = b.source_ids();
+  w.buildings = {b.id};
+  w.location = problem.location;
+}
+
+// Makes every building valid again after its vertices moved: even-odd repair, split pieces become buildings.
+void revalidate(std::vector<Building>& buildings, Report& report, int& next_id, RepairCounts& n) {
+  std::vector<Building> extra;
+  for (Building& b : buildings) {
+    remove_repeated_vertices(b.footprint);
+    const std::vector<Problem> problems = validate_footprint(b.footprint);
+    if (is_valid(problems)) continue;
+    std::vector<Footprint> pieces = repair_even_odd(b.footprint);
+    std::erase_if(pieces, [](const Footprint& f) { return !is_valid(validate_footprint(f)); });
+    ++n.repaired;
+    warn_fixed(report, b, problems.front(), "noding and rounding made the footprint invalid", "repaired by the even-odd rule");
+    if (pieces.empty()) {
+      b.footprint = Footprint();  // collapsed: dropped by the caller
+      continue;
+    }
+    keep_largest_piece(b, std::move(pieces), next_id, extra);
+  }
+  for (Building& e : extra) buildings.push_back(std::move(e));
+}
+
+// The source parts that one of `buildings` holds, other than the building with id `except`.
+std::set<std::pair<std::string, int>> held_parts(const std::vector<Building>& buildings, int except) {
+  std::set<std::pair<std::string, int>> held;
+  for (const Building& b : buildings)
+    if (b.id != except && !b.footprint.outer_boundary().is_empty())
+      for (const SourceRef& s : b.sources) held.emplace(s.feature, s.part);
+  return held;
+}
+
+// Buildings snapping collapsed are dropped: their source parts are rejected, unless another piece of them lives on.
+void drop_collapsed(CityModel& model, Report& report) {
+  std::erase_if(model.buildings, [&](const Building& b) {
+    if (!b.footprint.outer_boundary().is_empty()) return false;
+    const auto held = held_parts(model.buildings, b.id);
+    std::vector<SourceRef> lost;
+    for (const SourceRef& s : b.sources)
+      if (!held.count({s.feature, s.part})) lost.push_back(s);
+    Finding f{Code::ring_too_few_points, Severity::error, {}, b.source_ids(), {b.id}, std::nullopt, std::nullopt,
+              std::nullopt, "nothing is left of building " + std::to_string(b.id) + " after snapping"};
+    if (lost.empty()) {  // a piece split off a building that is still there
+      f.severity = Severity::warning;
+      f.message += "; it was a piece of a footprint that other buildings still hold";
+      report.findings.push_back(std::move(f));
+    } else {
+      report.reject_parts(lost, f);
+    }
+    return true;
+  });
+}
+
+// Rounds every building to the output grid; a ring rounding makes touch itself is repaired by the even-odd rule,
+// a building it collapses is dropped with a finding.
+void round_and_repair(CityModel& model, Report& report, int& next_id, RepairCounts& n) {
+  const GridCounts g = round_to_grid(model.buildings);
+  n.grid_inserted += g.vertices_inserted;
+  revalidate(model.buildings, report, next_id, n);
+  drop_collapsed(model, report);
+}
+
+// Buildings that snapping made invalid go back to their shape before it.
+void revert_invalid(std::vector<Building>& buildings, const std::vector<Footprint>& before, Report& report,
+                    RepairCounts& n) {
+  for (std::size_t i = 0; i < buildings.size(); ++i) {
+    Building& b = buildings[i];
+    remove_repeated_vertices(b.footprint);
+    const std::vector<Problem> problems = validate_footprint(b.footprint);
+    if (is_valid(problems)) continue;
+    b.footprint = before[i];
+    ++n.reverted;
+    warn_fixed(report, b, problems.front(), "snapping would make it invalid", "its shape before snapping is kept");
+  }
+}
+
+}  // namespace
+
+RepairCounts repair_buildings(CityModel& model, Report& report, double tolerance) {
+  RepairCounts n;
+  int next_id = next_building_id(model.buildings);
+  std::vector<Footprint> before;
+  for (const Building& b : model.buildings) before.push_back(b.footprint);
+
+  // The paper's steps: vertex-to-vertex, then vertex-to-edge snapping.
+  Rings r = unpack(model.buildings);
+  snap_vertices(r, tolerance, n);
+  snap_to_edges(r, tolerance, n);
+  pack(r, model.buildings);
+  revert_invalid(model.buildings, before, report, n);
+  // Noding in one arrangement: T-joints get their vertex on both sides, overlaps go to the taller building.
+  PartitionCounts p = build_partition(model, report);
+  auto add = [&](const PartitionCounts& again) {
+    p.overlaps += again.overlaps, p.split += again.split, p.absorbed += again.absorbed;
+  };
+  for (int round = 0; round < 2 && open_corner_contacts(model, report, tolerance, next_id, n); ++round)
+    add(build_partition(model, report));
+  // Near T-joints left by refused snaps, rounding and cuts: insert the vertex, node those groups again.
+  for (int round = 0; round < 2; ++round) {
+    const std::set<int> changed = insert_near_t_joints(model.buildings, n);
+    if (changed.empty()) break;
+    add(build_partition(model, report, &changed));
+  }
+  // Vertices left a millimetre or two apart by the noding become one; rounding to the output grid then puts
+  // every vertex near a wall into that wall.
+  merge_near_vertices(model.buildings, kNearVertex, n);
+  n.overlaps = p.overlaps;
+  n.absorbed += p.absorbed;
+  n.split = p.split;
+  round_and_repair(model, report, next_id, n);
+  return n;
+}
+
+namespace {
+
+// Ids of the buildings in an error: invalid ones and both sides of every partition error.
+// The partition's errors, found on the way, go to `errors`.
+std::set<int> buildings_in_error(const CityModel& model, double tolerance, std::vector<Finding>& errors) {
+  errors.clear();
+  std::set<int> ids;
+  for (const Building& b : model.buildings)
+    if (!is_valid(validate_footprint(b.footprint))) ids.insert(b.id);
+  for (Finding& f : validate_partition(model, tolerance))
+    if (f.severity == Severity::error) {
+      ids.insert(f.buildings.begin(), f.buildings.end());
+      errors.push_back(std::move(f));
+    }
+  return ids;
+}
+
+// One repair of the buildings in `wrong` and their neighbours within reach; the others are left as they are.
+RepairCounts repair_around(CityModel& model, Report& report, const std::set<int>& wrong, double tolerance,
+                         std::size_t& repaired) {
+  std::vector<CGAL::Bbox_2> reach;
+  for (const Building& b : model.buildings)
+    if (wrong.count(b.id)) {
+      const CGAL::Bbox_2 box = b.footprint.outer_boundary().bbox();
+      reach.emplace_back(box.xmin() - tolerance, box.ymin() - tolerance, box.xmax() + tolerance,
+                         box.ymax() + tolerance);
+    }
+  CityModel part;
+  part.frame = model.frame;
+  std::vector<Building> rest;
+  for (Building& b : model.buildings) {
+    bool near = wrong.count(b.id) > 0;
+    for (std::size_t k = 0; k < reach.size() && !near; ++k)
+      near = CGAL::do_overlap(reach[k], b.footprint.outer_boundary().bbox());
+    (near ? part.buildings : rest).push_back(std::move(b));
+  }
+  repaired += part.buildings.size();
+  RepairCounts n = repair_buildings(part, report, tolerance);
+  // Pieces split off in the repaired part may have taken ids of untouched buildings: give them fresh ones.
+  std::set<int> taken;
+  for (const Building& b : rest) taken.insert(b.id);
+  int next_id = std::max(next_building_id(rest), next_building_id(part.buildings));
+  model.buildings = std::move(rest);
+  for (Building& b : part.buildings) {
+    if (taken.count(b.id)) b.id = next_id++;
+    model.buildings.push_back(std::move(b));
+  }
+  std::stable_sort(model.buildings.begin(), model.buildings.end(),
+                   [](const Building& a, const Building& b) { return a.id < b.id; });
+  return n;
+}
+
+// The repair splits, renumbers and absorbs buildings: each kept or merged source part is pointed at the largest
+// building that holds it.
+void relink_fates(const CityModel& model, Report& report) {
+  std::map<std::pair<std::string, int>, std::pair<double, int>> holder;  // part -> (area, building id)
+  for (const Building& b : model.buildings) {
+    const double area = footprint_area(b.footprint);
+    for (const SourceRef& s : b.sources) {
+      auto [it, fresh] = holder.try_emplace({s.feature, s.part}, area, b.id);
+      if (!fresh && area > it->second.first) it->second = {area, b.id};
+    }
+  }
+  for (const auto& [part, by] : holder) {
+    PartFate& f = report.fate(SourceRef{part.first, part.second});
+    if (f.kind == FateKind::kept || f.kind == FateKind::merged) f.building = by.second;
+  }
+}
+
+void add_counts(RepairCounts& total, const RepairCounts& n) {
+  total.vertex_clusters += n.vertex_clusters, total.vertices_moved += n.vertices_moved;
+  total.edge_snaps += n.edge_snaps, total.t_joints += n.t_joints, total.refused += n.refused;
+  total.reverted += n.reverted, total.split += n.split, total.overlaps += n.overlaps;
+  total.corner_contacts += n.corner_contacts, total.gaps_widened += n.gaps_widened;
+  total.repaired += n.repaired, total.absorbed += n.absorbed;
+  total.micro_merged += n.micro_merged, total.grid_inserted += n.grid_inserted;
+}
+
+}  // namespace
+
+void RepairStage::run(CityModel& model, Report& report, StageRecord& record) {
+  // Snapping moves vertices that are close but already right (a wall's vertices 1 m apart), so it runs only
+  // where something is wrong: on the buildings in an error and the neighbours within reach of them. The
+  // others stay as they are (a partition with nothing to repair is left untouched). A repair can leave a new
+  // problem with a building just outside its reach: up to kRepairRounds rounds, each on what is still wrong.
+  RepairCounts n;
+  int next_id = next_building_id(model.buildings);
+  round_and_repair(model, report, next_id, n);  // the whole model on the output grid, then repair what is wrong
+  std::vector<Finding> errors;  // of the partition, as the last check found them
+  std::set<int> wrong = buildings_in_error(model, tolerance_, errors);
+  record.counts["buildings_in_error"] = static_cast<double>(wrong.size());
+  std::size_t repaired = 0, rounds = 0;
+  for (; rounds < kRepairRounds && !wrong.empty(); ++rounds) {
+    add_counts(n, repair_around(model, report, wrong, tolerance_, repaired));
+    wrong = buildings_in_error(model, tolerance_, errors);
+  }
+  // The snapping of one round can narrow a gap another round widened. Gaps still narrower than T_gap, and corner
+  // contacts, are opened by a cut (no snapping), and the model rounded again.
+  for (std::size_t cut = 0; cut < kCutRounds && !wrong.empty(); ++cut) {
+    next_id = next_building_id(model.buildings);  // the rounds have made new buildings
+    std::map<int, std::size_t> index;
+    for (std::size_t k = 0; k < model.buildings.size(); ++k) index[model.buildings[k].id] = k;
+    std::vector<Opening> openings;
+    for (const Finding& f : errors)
+      if (f.buildings.size() == 2 && f.location &&
+          (f.code == Code::partition_narrow_gap || f.code == Code::partition_corner_contact))
+        openings.push_back({index.at(f.buildings[0]), index.at(f.buildings[1]), *f.location, f.code});
+    if (!open_between(model, report, openings, tolerance_, next_id, n)) break;
+    round_and_repair(model, report, next_id, n);
+    wrong = buildings_in_error(model, tolerance_, errors);
+  }
+  relink_fates(model, report);
+  record.counts["rounds"] = static_cast<double>(rounds);
+  record.counts["buildings_repaired"] = static_cast<double>(repaired);
+  record.counts["vertex_clusters"] = static_cast<double>(n.vertex_clusters);
+  record.counts["vertices_moved"] = static_cast<double>(n.vertices_moved);
+  record.counts["edge_snaps"] = static_cast<double>(n.edge_snaps);
+  record.counts["refused"] = static_cast<double>(n.refused);
+  record.counts["near_t_joints_inserted"] = static_cast<double>(n.t_joints);
+  record.counts["reverted"] = static_cast<double>(n.reverted);
+  record.counts["split_pieces"] = static_cast<double>(n.split);
+  record.counts["overlaps_resolved"] = static_cast<double>(n.overlaps);
+  record.counts["corner_contacts_opened"] = static_cast<double>(n.corner_contacts);
+  record.counts["gaps_widened"] = static_cast<double>(n.gaps_widened);
+  record.counts["repaired_after_snapping"] = static_cast<double>(n.repaired);
+  record.counts["absorbed"] = static_cast<double>(n.absorbed);
+  record.counts["near_vertices_merged"] = static_cast<double>(n.micro_merged);
+  record.counts["grid_vertices_inserted"] = static_cast<double>(n.grid_inserted);
+}
+
+}  // namespace citymorph::repair

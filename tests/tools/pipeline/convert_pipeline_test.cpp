@@ -1,0 +1,43 @@
+// The pipeline facade: which stages each command runs for which parameters.
+#include "tools/pipeline/convert_pipeline.h"
+
+#include <gtest/gtest.h>
+
+namespace citymorph {
+namespace {
+
+using Names = std::vector<std::string>;
+
+TEST(ConvertPipeline, StagesFollowTheParameters) {
+  Params p;
+  EXPECT_EQ(convert_pipeline(p, {{"in.shp"}, {"a.geojson"}}).stage_names(),
+            (Names{"read", "sanitize", "suppress", "simplify", "repair", "validate", "write a.geojson"}));
+  // A solid or mesh output adds the solids stage before the writers, which keep the order given.
+  EXPECT_EQ(convert_pipeline(p, {{"in.shp"}, {"a.step", "b.geojson", "c.stl"}}).stage_names(),
+            (Names{"read", "sanitize", "suppress", "simplify", "repair", "validate", "solids", "write a.step",
+                   "write b.geojson", "write c.stl"}));
+  p.simplify = "none";
+  p.repair = "none";
+  EXPECT_EQ(convert_pipeline(p, {{"in.shp"}, {}}).stage_names(), (Names{"read", "sanitize", "suppress", "validate"}));
+  p.simplify = "dp";
+  EXPECT_EQ(convert_pipeline(p, {{"in.shp"}, {}}).stage_names(),
+            (Names{"read", "sanitize", "suppress", "simplify", "validate"}));
+}
+
+TEST(ConvertPipeline, ValidateTakesFootprintsOrSolidsNotBoth) {
+  const Params p;
+  EXPECT_EQ(validate_pipeline(p, {"a.shp", "b.gpkg"}).stage_names(), (Names{"read", "validate"}));
+  EXPECT_EQ(validate_pipeline(p, {"a.step", "b.IGS"}).stage_names(), (Names{"check a.step", "check b.IGS"}));
+  EXPECT_THROW(validate_pipeline(p, {"a.shp", "b.step"}), ParamError);
+  EXPECT_EQ(info_pipeline(p, {"a.shp"}).stage_names(), (Names{"read", "check"}));
+}
+
+TEST(ConvertPipeline, NoInputIsAUsageErrorBeforeAnythingRuns) {
+  CityModel model;
+  Report report;
+  EXPECT_THROW(convert_pipeline(Params{}, {{}, {"a.geojson"}}).run(model, report), ParamError);
+  EXPECT_TRUE(report.stages.empty());
+}
+
+}  // namespace
+}  // namespace citymorph

@@ -1,0 +1,24 @@
+#include "tools/pipeline/cad_check_stage.h"
+
+#include <regex>
+
+#include "io/cad_reader.h"
+#include "repair/validate_partition.h"
+
+namespace citymorph {
+
+void CadCheckStage::run(CityModel&, Report& report, StageRecord& record) {
+  io::CadCheck check = io::check_cad_file(path_);
+  for (Finding& f : check.findings) report.findings.push_back(std::move(f));
+  CityModel floors;
+  floors.buildings = std::move(check.floors);
+  for (Finding& f : repair::validate_partition(floors, gap_tolerance_)) {
+    f.file = path_;
+    f.message = path_ + ": " + std::regex_replace(f.message, std::regex("^buildings"), "solids");
+    report.findings.push_back(std::move(f));
+  }
+  record.counts["solids"] = static_cast<double>(check.solids);
+  record.counts["volume_m3"] = check.volume;
+}
+
+}  // namespace citymorph

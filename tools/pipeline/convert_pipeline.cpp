@@ -1,0 +1,57 @@
+#include "tools/pipeline/convert_pipeline.h"
+
+#include <algorithm>
+#include <memory>
+
+#include "core/solids/solids_stage.h"
+#include "core/suppress.h"
+#include "io/cad_reader.h"
+#include "io/cad_writers.h"
+#include "io/ogr_reader.h"
+#include "io/write_stage.h"
+#include "raster/dp_simplify.h"
+#include "raster/simplify_stage.h"
+#include "repair/check_footprints.h"
+#include "repair/repair_stage.h"
+#include "repair/sanitize.h"
+#include "repair/validate_model.h"
+#include "tools/pipeline/cad_check_stage.h"
+
+namespace citymorph {
+
+Pipeline convert_pipeline(const Params& params, const ConvertJob& job) {
+  Pipeline p(params);
+  p.add(std::make_unique<io::ReadStage>(job.inputs, params));
+  p.add(std::make_unique<repair::SanitizeStage>());
+  p.add(std::make_unique<SuppressStage>(params));
+  if (params.simplify == "raster") p.add(std::make_unique<raster::SimplifyStage>(raster::raster_options(params)));
+  if (params.simplify == "dp") p.add(std::make_unique<raster::DpStage>(params.dp_tolerance));
+  if (params.repair == "snap") p.add(std::make_unique<repair::RepairStage>(params.snap_tolerance));
+  p.add(std::make_unique<repair::ValidateStage>(params.snap_tolerance));
+  if (std::any_of(job.outputs.begin(), job.outputs.end(), io::is_cad_output))
+    p.add(std::make_unique<solids::SolidsStage>(params.solids == "group"));
+  for (const std::string& out : job.outputs) p.add(std::make_unique<io::WriteStage>(out, params, job.force));
+  return p;
+}
+
+Pipeline validate_pipeline(const Params& params, const std::vector<std::string>& inputs) {
+  Pipeline p(params);
+  const auto cad = std::count_if(inputs.begin(), inputs.end(), io::is_cad_input);
+  if (cad > 0 && cad == static_cast<long>(inputs.size())) {
+    for (const std::string& path : inputs) p.add(std::make_unique<CadCheckStage>(path, params.snap_tolerance));
+    return p;
+  }
+  if (cad > 0) throw ParamError("validate: give either footprint files or STEP/IGES files, not both");
+  p.add(std::make_unique<io::ReadStage>(inputs, params, io::HeightPolicy::optional));
+  p.add(std::make_unique<repair::ValidateStage>(params.snap_tolerance));
+  return p;
+}
+
+Pipeline info_pipeline(const Params& params, const std::vector<std::string>& inputs) {
+  Pipeline p(params);
+  p.add(std::make_unique<io::ReadStage>(inputs, params, io::HeightPolicy::optional));
+  p.add(std::make_unique<repair::CheckStage>());
+  return p;
+}
+
+}  // namespace citymorph
