@@ -10,7 +10,8 @@ endif()
 
 # Geometry must be exact: no fast-math, no fused multiply-add contraction that changes rounding.
 add_library(citymorph_flags INTERFACE)
-target_compile_options(citymorph_flags INTERFACE -Wall -Wextra -Wno-missing-field-initializers -fno-fast-math -ffp-contract=off)
+target_compile_options(citymorph_flags INTERFACE -Wall -Wextra -Wshadow -Wno-missing-field-initializers -fno-fast-math
+                       -ffp-contract=off)
 
 find_package(CGAL REQUIRED)
 find_package(GDAL CONFIG REQUIRED)

@@ -99,17 +99,17 @@ SolidFaces faces_of(const TopoDS_Solid& solid) {
     f.simple = true;
     bool has_outer = false;
     for (TopExp_Explorer w(face, TopAbs_WIRE); w.More(); w.Next()) {
-      Ring ring;
+      std::vector<Point> ring;
       for (BRepTools_WireExplorer e(TopoDS::Wire(w.Current()), face); e.More(); e.Next()) {
         const gp_Pnt p = BRep_Tool::Pnt(e.CurrentVertex());
         ring.push_back(Point(p.Coord(f.u + 1), p.Coord(f.v + 1)));
         f.corners.push_back(p);
       }
       if (ring.size() < 3) continue;
-      f.simple = f.simple && ring.is_simple();
+      f.simple = f.simple && CGAL::is_simple_2(ring.begin(), ring.end(), Kernel());
       const bool is_outer = w.Current().IsSame(outer);
       has_outer = has_outer || is_outer;
-      (is_outer ? f.outer : f.holes.emplace_back()) = std::move(ring);
+      (is_outer ? f.outer : f.holes.emplace_back()) = Ring(ring.begin(), ring.end());
     }
     f.simple = f.simple && has_outer;
     out.faces.push_back(std::move(f));
@@ -206,10 +206,10 @@ CadCheck check_cad_file(const std::string& path) {
     SolidCheck one = check_solid(solid, path, n);
     check.volume += one.volume;
     for (Finding& f : one.findings) check.findings.push_back(std::move(f));
-    SolidFaces shape = faces_of(solid);
-    if (auto floor = floor_of(shape, static_cast<int>(n))) {
+    SolidFaces solid_faces = faces_of(solid);
+    if (auto floor = floor_of(solid_faces, static_cast<int>(n))) {
       check.floors.push_back(std::move(*floor));
-      faces.push_back(std::move(shape));
+      faces.push_back(std::move(solid_faces));
     }
   }
   // Between touching solids (their floors' boxes meet): every vertex of one on the other's faces is a corner there.

@@ -127,11 +127,13 @@ class StepWriter {
           const std::size_t a = loop[i], b = loop[(i + 1) % loop.size()];
           const long e = edge.at({std::min(a, b), std::max(a, b)});
           const long oe = emit("ORIENTED_EDGE('',*,*," + ref(e) + "," + (a < b ? ".T." : ".F.") + ")");
-          oriented += (i ? "," : "") + ref(oe);
+          if (i) oriented += ',';
+          oriented += ref(oe);
         }
         const long el = emit("EDGE_LOOP('',(" + oriented + "))");
         const long bound = emit(std::string(l == 0 ? "FACE_OUTER_BOUND" : "FACE_BOUND") + "(''," + ref(el) + ",.T.)");
-        bounds += (l ? "," : "") + ref(bound);
+        if (l) bounds += ',';
+        bounds += ref(bound);
       }
       const auto& origin = s.vertices[f.loops[0][0]];
       const std::array<double, 3> ref_dir = std::abs(f.normal[2]) > 0.9 ? std::array<double, 3>{1, 0, 0}
@@ -140,7 +142,8 @@ class StepWriter {
                              ref(direction(ref_dir)) + ")");
       const long plane = emit("PLANE(''," + ref(axis) + ")");
       const long face = emit("ADVANCED_FACE('',(" + bounds + ")," + ref(plane) + ",.T.)");
-      faces += (faces.empty() ? "" : ",") + ref(face);
+      if (!faces.empty()) faces += ',';
+      faces += ref(face);
     }
     const long shell = emit("CLOSED_SHELL('',(" + faces + "))");
     solids_.push_back(emit("MANIFOLD_SOLID_BREP('" + s.name + "'," + ref(shell) + ")"));
@@ -148,7 +151,10 @@ class StepWriter {
 
   void footer() {
     std::string items;
-    for (long id : solids_) items += (items.empty() ? "" : ",") + ref(id);
+    for (long id : solids_) {
+      if (!items.empty()) items += ',';
+      items += ref(id);
+    }
     const long rep = emit(std::string(schema_ == StepSchema::ap214 ? "ADVANCED_BREP_SHAPE_REPRESENTATION"
                                                                     : "ADVANCED_BREP_SHAPE_REPRESENTATION") +
                           "('',(" + items + ")," + ref(context_) + ")");
@@ -157,7 +163,11 @@ class StepWriter {
   }
 
  private:
-  static std::string ref(long id) { return "#" + std::to_string(id); }
+  static std::string ref(long id) {
+    char buf[24] = "#";
+    auto [end, ec] = std::to_chars(buf + 1, buf + sizeof buf, id);
+    return std::string(buf, end);
+  }
   long emit(const std::string& entity) {
     out_ << '#' << ++next_ << '=' << entity << ";\n";
     return next_;
@@ -183,6 +193,9 @@ class StepWriter {
 
 class IgesWriter {
  public:
+  static constexpr long kMaxSequence = 9'999'999;  // sequence numbers have 7 columns
+
+
   explicit IgesWriter(std::ostream& out) : out_(out) {}
 
   void solid(const Solid& s) {
@@ -268,6 +281,13 @@ class IgesWriter {
         "32", "38", "6", "308", "15", hollerith(name), "1.", "6", hollerith("M"), "1", "1.", hollerith("20000101.000000"),
         "1.E-06", real(max_coordinate), hollerith("citymorph"), hollerith("citymorph"), "11", "0", hollerith("20000101.000000")};
     for (const std::string& line : wrap(global, 72)) record(line, 'G', ++g_);
+    long parameter_lines = 0;
+    for (const Entry& e : entries_) parameter_lines += e.lines;
+    for (long lines : {2 * static_cast<long>(entries_.size()), parameter_lines})
+      if (lines > kMaxSequence)
+        throw std::runtime_error("IGES numbers a section's lines in 7 columns: " + std::to_string(lines) +
+                                 " lines are more than its limit of " + std::to_string(kMaxSequence) +
+                                 " (write STEP, or fewer solids per file)");
     std::string directory;
     long de = 1, first_p = 1;
     for (const Entry& e : entries_) {
@@ -296,7 +316,7 @@ class IgesWriter {
   void finish() {
     out_ << pending_;
     pending_.clear();
-    char t[81];
+    char t[128];  // 80 columns: every count is within kMaxSequence (checked in start_parameters)
     std::snprintf(t, sizeof t, "S%7ldG%7ldD%7ldP%7ld%40sT%7d\n", s_, g_, 2 * static_cast<long>(entries_.size()), p_,
                   "", 1);
     out_ << t;
@@ -315,7 +335,7 @@ class IgesWriter {
   }
 
   void record(const std::string& text, char section, long seq) {
-    char line[82];
+    char line[128];  // 80 columns and the newline for texts up to 72 characters
     std::snprintf(line, sizeof line, "%-72s%c%7ld\n", text.c_str(), section, seq);
     out_ << line;
   }
@@ -341,7 +361,7 @@ class IgesWriter {
   void add(long v) {
     char buf[24];
     auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-    tokens_.append(buf, end);
+    tokens_.append(buf, static_cast<std::size_t>(end - buf));
     token_ends_.push_back(tokens_.size());
   }
   void add_real(double v) {
@@ -494,20 +514,12 @@ void write_obj(std::ostream& out, const CityModel& model, const std::vector<Soli
   });
 }
 
-}  // namespace
-
-bool is_cad_output(const std::string& path) {
+// The solids of the plan in the format the extension names.
+void write_solids(const CityModel& model, const std::vector<SolidUnit>& plan, const std::string& path,
+                  StepSchema schema, const WallSplits* splits) {
   const std::string ext = lower_extension(path);
-  return ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges" || ext == ".stl" || ext == ".obj";
-}
-
-void write_cad(const CityModel& model, const std::vector<SolidUnit>& plan, const std::string& path,
-               StepSchema schema, Walls walls) {
-  const std::string ext = lower_extension(path);
-  std::optional<WallSplits> split_walls;
-  if (walls == Walls::conforming) split_walls.emplace(model);
-  const WallSplits* splits = split_walls ? &*split_walls : nullptr;
   Output out(path);
+
   if (ext == ".step" || ext == ".stp") {
     StepWriter w(out.stream(), schema);
     w.header(std::filesystem::path(path).stem().string());
@@ -532,6 +544,27 @@ void write_cad(const CityModel& model, const std::vector<SolidUnit>& plan, const
     throw std::runtime_error(path + ": unknown CAD format");
   }
   out.close();
+}
+
+}  // namespace
+
+bool is_cad_output(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  return ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges" || ext == ".stl" || ext == ".obj";
+}
+
+void write_cad(const CityModel& model, const std::vector<SolidUnit>& plan, const std::string& path,
+               StepSchema schema, Walls walls) {
+  std::optional<WallSplits> split_walls;
+  if (walls == Walls::conforming) split_walls.emplace(model);
+  const WallSplits* splits = split_walls ? &*split_walls : nullptr;
+  try {
+    write_solids(model, plan, path, schema, splits);
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(path, ignored);  // never leave a truncated file behind
+    throw;
+  }
 }
 
 void write_cad(const CityModel& model, const std::string& path, StepSchema schema, Walls walls) {

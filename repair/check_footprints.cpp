@@ -4,9 +4,7 @@ namespace citymorph::repair {
 
 void check_footprints(CityModel& model, Report& report) {
   for (Building& b : model.buildings) {
-    for (const Problem& p : validate_footprint(b.footprint))
-      report.findings.push_back(Finding{p.code, code_info(p.code).severity, {}, b.source_ids(), {b.id}, p.location,
-                                        p.measured, std::nullopt, p.message});
+    for (const Problem& p : validate_footprint(b.footprint)) report.findings.push_back(problem_finding(b, p));
     remove_repeated_vertices(b.footprint);
   }
 }

@@ -25,11 +25,7 @@ constexpr std::size_t kCutRounds = 3;
 // Records a building's problem, already dealt with, as a warning: "<cause> (<problem>); <remedy>".
 void warn_fixed(Report& report, const Building& b, const Problem& problem, const std::string& cause,
                 const std::string& remedy) {
-  Finding& w = report.add(problem.code, cause + " (" + problem.message + "); " + remedy);
-  w.severity = Severity::warning;
-  w.sources = b.source_ids();
-  w.buildings = {b.id};
-  w.location = problem.location;
+  report.findings.push_back(problem_finding(b, problem, Severity::warning, cause + " (" + problem.message + "); " + remedy));
 }
 
 // Makes every building valid again after its vertices moved: even-odd repair, split pieces become buildings.

@@ -11,10 +11,6 @@
 namespace citymorph::repair {
 namespace {
 
-Finding building_finding(Code code, Severity severity, const Building& b, const Problem& p, std::string message) {
-  return Finding{code, severity, {}, b.source_ids(), {b.id}, p.location, p.measured, std::nullopt, std::move(message)};
-}
-
 // Merges exact duplicates into the first of them, which takes the greater height.
 std::size_t merge_duplicates(CityModel& model, Report& report) {
   // Buildings with the same sorted vertex list are candidates; pair_contact decides.
@@ -74,8 +70,8 @@ SanitizeCounts sanitize(CityModel& model, Report& report) {
     if (removed) {
       n.repeated_vertices += removed;
       Problem p{Code::ring_repeated_vertex, std::nullopt, static_cast<double>(removed), ""};
-      report.findings.push_back(building_finding(Code::ring_repeated_vertex, Severity::warning, b, p,
-                                                 std::to_string(removed) + " repeated vertices removed"));
+      report.findings.push_back(
+          problem_finding(b, p, Severity::warning, std::to_string(removed) + " repeated vertices removed"));
     }
     if (is_valid(problems)) {
       out.push_back(std::move(b));
@@ -87,24 +83,19 @@ SanitizeCounts sanitize(CityModel& model, Report& report) {
     std::erase_if(pieces, [](const Footprint& f) { return !is_valid(validate_footprint(f)); });
     if (pieces.empty()) {
       ++n.collapsed;
-      report.reject_parts(b.sources, building_finding(first.code, Severity::error, b, first,
-                                                      first.message + "; nothing is left after repair"));
+      report.reject_parts(b.sources,
+                          problem_finding(b, first, Severity::error, first.message + "; nothing is left after repair"));
       continue;
     }
     ++n.repaired;
     std::string message = first.message + "; repaired by the even-odd rule";
     if (pieces.size() > 1) message += " into " + std::to_string(pieces.size()) + " buildings";
-    report.findings.push_back(building_finding(first.code, Severity::warning, b, first, message));
-    for (std::size_t k = 0; k < pieces.size(); ++k) {
-      Building piece = b;
-      piece.footprint = std::move(pieces[k]);
-      if (k > 0) {
-        piece.id = next_id++;
-        ++n.split;
-      }
-      out.push_back(std::move(piece));
-    }
+    report.findings.push_back(problem_finding(b, first, Severity::warning, message));
     for (const SourceRef& s : b.sources) report.fate(s).reason = message;
+    std::vector<Building> extra;
+    n.split += keep_largest_piece(b, std::move(pieces), next_id, extra);
+    out.push_back(std::move(b));
+    for (Building& e : extra) out.push_back(std::move(e));
   }
   model.buildings = std::move(out);
   n.duplicates = merge_duplicates(model, report);

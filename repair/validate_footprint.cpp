@@ -203,6 +203,11 @@ std::optional<Problem> validate_ring(const Ring& ring) {
   return check_ring(r, "ring", /*locate=*/false);
 }
 
+Finding problem_finding(const Building& b, const Problem& p, std::optional<Severity> severity, std::string message) {
+  return Finding{p.code, severity.value_or(code_info(p.code).severity), {}, b.source_ids(), {b.id}, p.location,
+                 p.measured, std::nullopt, message.empty() ? p.message : std::move(message)};
+}
+
 bool is_valid(const std::vector<Problem>& problems) {
   for (const Problem& p : problems)
     if (code_info(p.code).severity == Severity::error) return false;

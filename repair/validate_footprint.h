@@ -6,8 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/finding_codes.h"
-#include "core/kernel.h"
+#include "core/report.h"
 
 namespace citymorph::repair {
 
@@ -30,5 +29,11 @@ std::optional<Problem> validate_ring(const Ring& ring);
 
 // True when none of the problems is an error.
 bool is_valid(const std::vector<Problem>& problems);
+
+// A building's problem as a finding: the problem's code, location, measured value and message (or `message` when
+// given), the building's id and sources, and the code's severity (or `severity`: a problem already fixed is a
+// warning).
+Finding problem_finding(const Building& b, const Problem& p, std::optional<Severity> severity = std::nullopt,
+                        std::string message = {});
 
 }  // namespace citymorph::repair

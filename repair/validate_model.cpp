@@ -10,13 +10,7 @@ std::size_t validate_model(const CityModel& model, Report& report, double gap_to
   CityModel valid;
   for (const Building& b : model.buildings) {
     const std::vector<Problem> problems = validate_footprint(b.footprint);
-    for (const Problem& p : problems) {
-      Finding& f = report.add(p.code, p.message);
-      for (const SourceRef& s : b.sources) f.sources.push_back(s.feature);
-      f.buildings = {b.id};
-      f.location = p.location;
-      f.measured = p.measured;
-    }
+    for (const Problem& p : problems) report.findings.push_back(problem_finding(b, p));
     if (is_valid(problems)) {
       valid.buildings.push_back(b);
       remove_repeated_vertices(valid.buildings.back().footprint);

@@ -18,7 +18,9 @@ TEST(Params, DefaultsAreThePapers) {
 TEST(Params, EveryNameIsUnique) {
   for (const ParamSpec& a : param_specs())
     for (const ParamSpec& b : param_specs())
-      if (&a != &b) EXPECT_NE(a.name, b.name);
+      if (&a != &b) {
+        EXPECT_NE(a.name, b.name);
+      }
 }
 
 TEST(Params, SetFromTextParsesAndChecks) {

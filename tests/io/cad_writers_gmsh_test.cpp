@@ -148,7 +148,9 @@ TEST(Gmsh, FragmentsTheSimplifiedNycOsmWithoutOverlaps) {
         {(dir / "nyc.step").string()});
     ASSERT_EQ(c.report.validation_errors, 0u);  // the raster stage's own output is clean: the STEP was written
     const std::size_t count = solid_count(c.model.solids);
-    if (std::string(solids) == "group") EXPECT_LT(count, c.model.buildings.size());
+    if (std::string(solids) == "group") {
+      EXPECT_LT(count, c.model.buildings.size());  // the wall groups became one solid each
+    }
     const Fragments f = fragment(dir, "nyc.step", false);
     EXPECT_EQ(f.before, count) << f.output;
     EXPECT_EQ(f.after, count);

@@ -257,11 +257,10 @@ namespace {
 // Hancock County: 41,023 buildings over about 1,500 km2 (clusters keep the images small), no heights.
 TEST(Cli, HancockCompletesWithinTwoGigabytes) {
   const auto dir = test::scratch_dir();
-  std::string inputs;
-  for (const char* tile : {"ne", "nw", "se", "sw"})
-    inputs += " " + test::shared_data(std::string("hancock-ms/footprints_") + tile + ".shp");
-  const auto r = test::run_citymorph("convert" + inputs + " --default-height 8 -o " + (dir / "h.geojson").string() +
-                                     " --report " + (dir / "r.json").string());
+  std::string args = "convert";
+  for (const std::string& path : check::dataset_paths(check::shared_dataset("hancock-ms"))) args += " " + path;
+  args += " --default-height 8 -o " + (dir / "h.geojson").string() + " --report " + (dir / "r.json").string();
+  const auto r = test::run_citymorph(args);
   ASSERT_EQ(r.exit_code, 0) << r.output.substr(0, 2000);
   std::ifstream in(dir / "r.json");
   const auto j = nlohmann::json::parse(in);
