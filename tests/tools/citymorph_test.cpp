@@ -126,8 +126,20 @@ TEST(Cli, ExitCodes) {
   EXPECT_EQ(run_citymorph(std::string("convert ") + CITYMORPH_SAMPLE).exit_code, 2);  // no output
   const auto missing = run_citymorph("convert /nonexistent.shp -o x.geojson");
   EXPECT_EQ(missing.exit_code, 3);
-  EXPECT_NE(missing.output.find("/nonexistent.shp"), std::string::npos);
-  EXPECT_EQ(run_citymorph(std::string("convert ") + CITYMORPH_SAMPLE + " -o /nonexistent-dir/x.geojson").exit_code, 4);
+  EXPECT_NE(missing.output.find("input error: read: /nonexistent.shp"), std::string::npos) << missing.output;
+  const auto unwritable = run_citymorph(std::string("convert ") + CITYMORPH_SAMPLE + " -o /nonexistent-dir/x.geojson");
+  EXPECT_EQ(unwritable.exit_code, 4);
+  EXPECT_NE(unwritable.output.find("citymorph: write /nonexistent-dir/x.geojson: "), std::string::npos)
+      << unwritable.output;
+  const auto nothing_left =
+      run_citymorph(std::string("convert ") + CITYMORPH_SAMPLE + " --min-area 1e9 -o " +
+                    (test::scratch_dir() / "x.geojson").string());
+  EXPECT_EQ(nothing_left.exit_code, 3);
+  EXPECT_NE(nothing_left.output.find("no building left to write"), std::string::npos) << nothing_left.output;
+  const auto bad_choice = run_citymorph(std::string("convert ") + CITYMORPH_SAMPLE + " -o x.geojson --simplify potrace");
+  EXPECT_EQ(bad_choice.exit_code, 2);
+  EXPECT_NE(bad_choice.output.find("--simplify: 'potrace' is not raster, dp or none"), std::string::npos)
+      << bad_choice.output;
 }
 
 TEST(Cli, ConfigFileAndFlagsOverrideIt) {
