@@ -7,6 +7,7 @@ add_library(citymorph_core
   summary.cpp
   suppress.cpp
   command_line.cpp
+  domain.cpp
   douglas_peucker.cpp
   box_pairs.cpp
 )

@@ -6,6 +6,9 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
+#include "core/flow_domain.h"
 #include "core/kernel.h"
 
 namespace citymorph {
@@ -57,11 +60,12 @@ struct SolidUnit {
 };
 
 // What flows from stage to stage: the buildings in their frame, and once the solids stage has run, how they
-// become solids (the writers of STEP, IGES, STL and OBJ follow that plan).
+// become solids (the writers of STEP, IGES, STL and OBJ follow that plan), and the flow domain around them.
 struct CityModel {
   Frame frame;
   std::vector<Building> buildings;
   std::vector<SolidUnit> solids;  // empty until the solids stage runs; indices into `buildings`
+  std::optional<Domain> domain;   // the flow domain, once the domain stage has sized it
 };
 
 }  // namespace citymorph

@@ -1,4 +1,5 @@
-// Stable finding codes, grouped by level: 1xx ring, 2xx polygon, 3xx partition, 4xx solid, 9xx input.
+// Stable finding codes, grouped by level: 1xx ring, 2xx polygon, 3xx partition, 4xx solid, 5xx flow domain and
+// mesh, 9xx input.
 // Numbers never change meaning; new codes get new numbers.
 #pragma once
 
@@ -34,6 +35,10 @@ enum class Code : int {
   solid_inside_out = 404,        // the solid's volume is negative: faces oriented inwards
   solid_group_split = 405,       // --solids group: a group cannot be one manifold solid; one per building
   solid_non_conforming = 406,    // a vertex of one solid lies in a face of another without a corner there
+  // 5xx flow domain and mesh (the CFD case, the fluid volume)
+  domain_enlarged = 501,          // the cross-section was enlarged to keep the blockage ratio (info)
+  mesh_feature_below_cell = 502,  // a wall, gap or roof step smaller than the wall cell size (warning)
+  mesh_shared_faces = 503,        // STL/OBJ with one solid per building: touching solids share faces (warning)
   // 9xx input
   input_unreadable = 901,        // file or layer cannot be opened or read
   input_unsupported_geometry = 902,

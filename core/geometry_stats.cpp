@@ -21,6 +21,22 @@ double footprint_area(const Footprint& f) {
   return a;
 }
 
+Point footprint_centroid(const Footprint& f) {
+  // The shoelace sums over every ring; holes run the other way, so they subtract.
+  double a = 0, cx = 0, cy = 0;
+  auto add = [&](const Ring& r) {
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const Point &p = r[i], &q = r[(i + 1) % r.size()];
+      const double cross = p.x() * q.y() - q.x() * p.y();
+      a += cross, cx += (p.x() + q.x()) * cross, cy += (p.y() + q.y()) * cross;
+    }
+  };
+  add(f.outer_boundary());
+  for (const Ring& h : f.holes()) add(h);
+  if (a == 0) return f.outer_boundary().is_empty() ? Point(0, 0) : f.outer_boundary()[0];
+  return Point(cx / (3 * a), cy / (3 * a));
+}
+
 std::size_t edge_count(const Footprint& f) {
   std::size_t n = f.outer_boundary().size();
   for (const Ring& h : f.holes()) n += h.size();

@@ -17,6 +17,7 @@ struct ModelStats {
 };
 
 double footprint_area(const Footprint& f);  // outer minus holes
+Point footprint_centroid(const Footprint& f);  // the area centroid (holes taken out)
 // Where p lies: inside the footprint, on its boundary (outer ring or a hole's), or outside (a hole's inside too).
 CGAL::Bounded_side footprint_side(const Footprint& f, const Point& p);
 std::size_t edge_count(const Footprint& f);

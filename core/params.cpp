@@ -11,6 +11,27 @@
 namespace citymorph {
 namespace {
 
+// "'<text>' <what>", built without temporaries (GCC 12 warns falsely on "literal" + std::string&&).
+std::string quoted_is(std::string_view text, std::string_view what) {
+  std::string s = "'";
+  s += text;
+  s += "' ";
+  s += what;
+  return s;
+}
+
+std::optional<std::string> check_domain_size(std::string_view text) {
+  const auto v = parse_numbers(text, 4);
+  if (!v || std::any_of(v->begin(), v->end(), [](double x) { return x <= 0; }))
+    return quoted_is(text, "is not four positive numbers inlet,sides,outlet,top");
+  return std::nullopt;
+}
+
+std::optional<std::string> check_point(std::string_view text) {
+  if (text.empty() || parse_numbers(text, 2)) return std::nullopt;
+  return quoted_is(text, "is not a point X,Y");
+}
+
 const std::array kSpecs = {
     ParamSpec{"layer", "", "read", "", "layer to read (default: the only polygon layer, or the one named like 'building')",
               &Params::layer},
@@ -72,8 +93,41 @@ const std::array kSpecs = {
               &Params::walls, std::nullopt, false, "conforming|plain"},
     ParamSpec{"solids", "", "export", "",
               "building: one solid per building; group: one per group of buildings sharing walls (stepped roofs, "
-              "no walls inside)",
-              &Params::solids, std::nullopt, false, "building|group"},
+              "no walls inside); auto: per building in STEP and IGES, per group in STL, OBJ and the OpenFOAM case "
+              "(closed surfaces for a surface mesher)",
+              &Params::solids, std::nullopt, false, "auto|building|group"},
+    ParamSpec{"wind-direction", "", "cfd", "deg",
+              "where the wind comes from, degrees clockwise from north (270: westerly); the domain is aligned with "
+              "the flow",
+              &Params::wind_direction, 0.0, false, "", 360.0, true},
+    ParamSpec{"domain-size", "", "cfd", "", "inlet,sides,outlet,top in multiples of the tallest building",
+              &Params::domain_size, std::nullopt, false, "", std::nullopt, false, check_domain_size},
+    ParamSpec{"max-blockage", "", "cfd", "",
+              "largest frontal area of the buildings over the domain's cross-section; above it the cross-section "
+              "is enlarged",
+              &Params::max_blockage, 0.0, true, "", 1.0, true},
+    ParamSpec{"region-center", "", "cfd", "",
+              "X,Y of the influence region in the input's CRS (default: the centre of the data)",
+              &Params::region_center, std::nullopt, false, "", std::nullopt, false, check_point},
+    ParamSpec{"region-radius", "", "cfd", "m", "buildings farther than this from the region centre are suppressed",
+              &Params::region_radius, 0.0, true},
+    ParamSpec{"region", "", "cfd", "", "a polygon layer: buildings whose centroid lies outside it are suppressed",
+              &Params::region},
+    ParamSpec{"cell-size", "", "cfd", "m", "background mesh cell (default: the tallest building / 4, at least 2 m)",
+              &Params::cell_size, 0.0, true},
+    ParamSpec{"building-cell-size", "", "cfd", "m",
+              "cells at the walls (default: a quarter of the background cell); also sizes the simplification "
+              "when given (see the README)",
+              &Params::building_cell_size, 0.0, true},
+    ParamSpec{"wind-speed", "", "cfd", "m/s", "mean wind speed at the reference height (inlet profile)",
+              &Params::wind_speed, 0.0, true},
+    ParamSpec{"reference-height", "", "cfd", "m", "height of the reference wind speed", &Params::reference_height,
+              0.0, true},
+    ParamSpec{"roughness", "z0", "cfd", "m", "aerodynamic roughness length of the ground (inlet profile, wall function)",
+              &Params::roughness, 0.0, true},
+    ParamSpec{"iterations", "", "cfd", "", "simpleFoam iterations written in the case's controlDict",
+              &Params::iterations, 1.0},
+    ParamSpec{"max-cells", "", "cfd", "", "refuse a case whose estimated cell count is larger", &Params::max_cells, 1.0},
 };
 
 std::string format_number(double v) {
@@ -83,11 +137,13 @@ std::string format_number(double v) {
   return os.str();
 }
 
-void check_minimum(const ParamSpec& spec, double v) {
-  if (!spec.minimum) return;
-  if (v < *spec.minimum || (spec.minimum_exclusive && v == *spec.minimum))
+void check_range(const ParamSpec& spec, double v) {
+  if (spec.minimum && (v < *spec.minimum || (spec.minimum_exclusive && v == *spec.minimum)))
     throw ParamError("--" + std::string(spec.name) + ": " + format_number(v) + " must be " +
                      (spec.minimum_exclusive ? "greater than " : "at least ") + format_number(*spec.minimum));
+  if (spec.maximum && (v > *spec.maximum || (spec.maximum_exclusive && v == *spec.maximum)))
+    throw ParamError("--" + std::string(spec.name) + ": " + format_number(v) + " must be " +
+                     (spec.maximum_exclusive ? "less than " : "at most ") + format_number(*spec.maximum));
 }
 
 // The choices of a text parameter, in the order declared.
@@ -102,6 +158,8 @@ std::vector<std::string_view> choices_of(const ParamSpec& spec) {
 }
 
 void check_choice(const ParamSpec& spec, std::string_view value) {
+  if (spec.check_text)
+    if (const auto why = spec.check_text(value)) throw ParamError("--" + std::string(spec.name) + ": " + *why);
   const std::vector<std::string_view> choices = choices_of(spec);
   if (choices.empty() || std::find(choices.begin(), choices.end(), value) != choices.end()) return;
   std::string list;
@@ -131,12 +189,26 @@ std::optional<double> parse_number(std::string_view text) {
   return v;
 }
 
+std::optional<std::vector<double>> parse_numbers(std::string_view text, std::size_t count) {
+  std::vector<double> out;
+  for (std::string_view rest = text;;) {
+    const std::size_t comma = rest.find(',');
+    const auto v = parse_number(rest.substr(0, comma));
+    if (!v) return std::nullopt;
+    out.push_back(*v);
+    if (comma == std::string_view::npos) break;
+    rest = rest.substr(comma + 1);
+  }
+  if (out.size() != count) return std::nullopt;
+  return out;
+}
+
 bool is_numeric(const ParamSpec& spec) { return !std::holds_alternative<std::string Params::*>(spec.field); }
 
 void set_param(Params& params, const ParamSpec& spec, double value) {
   if (!is_numeric(spec)) throw ParamError("--" + std::string(spec.name) + " takes text, not a number");
   if (!std::isfinite(value)) throw ParamError("--" + std::string(spec.name) + ": not a finite number");
-  check_minimum(spec, value);
+  check_range(spec, value);
   if (auto m = std::get_if<double Params::*>(&spec.field)) params.*(*m) = value;
   if (auto m = std::get_if<std::optional<double> Params::*>(&spec.field)) params.*(*m) = value;
 }
@@ -156,12 +228,24 @@ void set_param(Params& params, const ParamSpec& spec, std::string_view text) {
   set_param(params, spec, *v);
 }
 
+void size_to_mesh(Params& params, const std::vector<std::string>& given) {
+  if (!params.building_cell_size) return;
+  const double c = *params.building_cell_size;
+  auto unless_given = [&](const char* name, double& field, double value) {
+    if (std::find(given.begin(), given.end(), name) == given.end()) field = value;
+  };
+  unless_given("feature-size", params.feature_size, std::max(5.0, 2 * c));
+  unless_given("cluster-gap", params.cluster_gap, std::max(5.0, 2 * c));
+  unless_given("snap-tolerance", params.snap_tolerance, std::max(1.5, c));
+  unless_given("jog-tolerance", params.jog_tolerance, std::max(3.0, c));
+}
+
 void check_params(const Params& params) {
   for (const ParamSpec& spec : kSpecs) {
     if (auto m = std::get_if<std::string Params::*>(&spec.field)) check_choice(spec, params.*(*m));
     if (auto v = param_number(params, spec)) {
       if (!std::isfinite(*v)) throw ParamError("--" + std::string(spec.name) + ": not a finite number");
-      check_minimum(spec, *v);
+      check_range(spec, *v);
     }
   }
 }

@@ -44,7 +44,21 @@ struct Params {
   // export
   std::string step_schema = "ap214";
   std::string walls = "conforming";
-  std::string solids = "building";
+  std::string solids = "auto";
+  // the flow domain and the CFD case (COST 732 / Franke et al. 2007; AIJ, Tominaga et al. 2008)
+  double wind_direction = 270;           // degrees clockwise from north, where the wind comes from
+  std::string domain_size = "5,5,15,6";  // inlet, sides, outlet, top, in multiples of the tallest building
+  double max_blockage = 0.03;
+  std::string region_center;             // "X,Y" in the input's CRS; empty: the centre of the data
+  std::optional<double> region_radius;
+  std::string region;                    // a polygon file: buildings outside are suppressed
+  std::optional<double> cell_size;           // background mesh cell; unset: by the tallest building
+  std::optional<double> building_cell_size;  // cells at the walls; unset: a quarter of the background cell
+  double wind_speed = 10;       // m/s at the reference height
+  double reference_height = 10;
+  double roughness = 0.1;       // aerodynamic roughness length z0 of the ground
+  double iterations = 1000;     // simpleFoam iterations (controlDict endTime)
+  double max_cells = 20e6;
 };
 
 struct ParamSpec {
@@ -57,6 +71,10 @@ struct ParamSpec {
   std::optional<double> minimum;  // numbers below are refused
   bool minimum_exclusive = false;
   std::string_view choices;       // a text parameter's allowed values, '|'-separated; empty: any text
+  std::optional<double> maximum;  // numbers above are refused
+  bool maximum_exclusive = false;
+  // A text parameter's form: the reason a value is refused, or nullopt when it is fine.
+  std::optional<std::string> (*check_text)(std::string_view) = nullptr;
 };
 
 class ParamError : public std::runtime_error {
@@ -74,6 +92,12 @@ void set_param(Params& params, const ParamSpec& spec, std::string_view text);
 void set_param(Params& params, const ParamSpec& spec, double value);
 bool is_numeric(const ParamSpec& spec);
 
+// With --building-cell-size C, the simplification is sized to the mesh: the parameters not in `given` (their names)
+// default to T_f = T_c = max(5, 2C) (parts and gaps narrower than two wall cells go), T_gap = max(1.5, C) (no gap
+// narrower than a wall cell stays) and the jog tolerance max(3, C) (no wall piece shorter than a cell between two
+// parallel walls stays). Without it, nothing changes.
+void size_to_mesh(Params& params, const std::vector<std::string>& given);
+
 // Checks every parameter's value against the table (choices, minimum), as set_param does for one; throws
 // ParamError naming the first parameter that is wrong. For parameters set in code rather than from text.
 void check_params(const Params& params);
@@ -90,5 +114,8 @@ std::optional<double> param_number(const Params& params, const ParamSpec& spec);
 // Strict number parsing shared by flags and attribute values: the whole text (spaces trimmed)
 // must be a finite decimal number.
 std::optional<double> parse_number(std::string_view text);
+
+// `count` comma-separated numbers ("5,5,15,6"), each parsed strictly; nullopt otherwise.
+std::optional<std::vector<double>> parse_numbers(std::string_view text, std::size_t count);
 
 }  // namespace citymorph

@@ -91,6 +91,7 @@ class Report {
   std::vector<OutputRecord> outputs;
   // Errors the validate stage found in the result; unset until it runs. Solids are written only when it is 0.
   std::optional<std::size_t> validation_errors;
+  std::optional<Domain> domain;  // the flow domain and its mesh, when a CFD output was asked for
 
   SourceRecord& add_source(std::string id, std::string file, long long fid);
   SourceRecord& source(const std::string& id);

@@ -53,6 +53,27 @@ void suppress(CityModel& model, Report& report, const Params& params) {
   model.buildings = std::move(kept);
 }
 
+std::size_t suppress_outside(CityModel& model, Report& report, const std::function<bool(const Point&)>& inside,
+                             const std::function<std::optional<double>(const Point&)>& measure, std::optional<double> threshold,
+                             const std::string& reason) {
+  const std::size_t before = model.buildings.size();
+  std::erase_if(model.buildings, [&](const Building& b) {
+    const Point c = footprint_centroid(b.footprint);
+    if (inside(c)) return false;
+    for (const SourceRef& ref : b.sources) {
+      PartFate& f = report.fate(ref);
+      f.kind = FateKind::suppressed;
+      f.building.reset();
+      f.rule = "region";
+      f.value = measure(c);
+      f.threshold = threshold;
+      f.reason = reason;
+    }
+    return true;
+  });
+  return before - model.buildings.size();
+}
+
 void SuppressStage::run(CityModel& model, Report& report, StageRecord& record) {
   const std::size_t before = model.buildings.size();
   suppress(model, report, params_);

@@ -5,6 +5,8 @@ add_library(citymorph_io
   frame.cpp
   gdal_util.cpp
   ogr_reader.cpp
+  openfoam_case.cpp
+  region_stage.cpp
   report_json.cpp
   sample_district.cpp
   wkt.cpp

@@ -481,9 +481,11 @@ Mesh mesh_of(const Solid& s) {
 }
 
 void write_stl(std::ostream& out, const CityModel& model, const std::vector<SolidUnit>& plan,
-               const WallSplits* splits) {
+               const WallSplits* splits, const VertexMap* to_frame = nullptr) {
   for_each_solid(model, plan, splits, [&](const Solid& s) {
-    const Mesh m = mesh_of(s);
+    Mesh m = mesh_of(s);
+    if (to_frame)
+      for (auto& v : m.vertices) v = (*to_frame)(v);
     out << "solid " << s.name << '\n';
     for (const auto& t : m.triangles) {
       const auto &p = m.vertices[t[0]], &q = m.vertices[t[1]], &r = m.vertices[t[2]];
@@ -565,6 +567,14 @@ void write_cad(const CityModel& model, const std::vector<SolidUnit>& plan, const
     std::filesystem::remove(path, ignored);  // never leave a truncated file behind
     throw;
   }
+}
+
+void write_stl(const CityModel& model, const std::vector<SolidUnit>& plan, const std::string& path,
+               const VertexMap& to_frame) {
+  const WallSplits splits(model);
+  Output out(path);
+  write_stl(out.stream(), model, plan, &splits, &to_frame);
+  out.close();
 }
 
 void write_cad(const CityModel& model, const std::string& path, StepSchema schema, Walls walls) {

@@ -3,6 +3,8 @@
 // Units are metres, coordinates in the local frame (the origin offset and the CRS are in the report).
 #pragma once
 
+#include <array>
+#include <functional>
 #include <string>
 
 #include "core/city_model.h"
@@ -26,6 +28,12 @@ std::string lower_extension(const std::string& path);
 // std::runtime_error naming the file on failure.
 void write_cad(const CityModel& model, const std::vector<SolidUnit>& plan, const std::string& path,
                StepSchema schema = StepSchema::ap214, Walls walls = Walls::conforming);
+// An ASCII STL of the plan's solids (conforming walls), each vertex mapped by `to_frame` (e.g. into a CFD case's
+// coordinates); throws std::runtime_error naming the file on failure.
+using VertexMap = std::function<std::array<double, 3>(const std::array<double, 3>&)>;
+void write_stl(const CityModel& model, const std::vector<SolidUnit>& plan, const std::string& path,
+               const VertexMap& to_frame);
+
 // One solid per building.
 void write_cad(const CityModel& model, const std::string& path, StepSchema schema = StepSchema::ap214,
                Walls walls = Walls::conforming);

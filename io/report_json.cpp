@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/geometry_stats.h"
+#include "io/frame.h"
 
 namespace citymorph::io {
 namespace {
@@ -43,6 +44,43 @@ Json frame_json(const Frame& f) {
   j["origin_offset"] = {f.origin_x, f.origin_y};
   j["note"] = "local = projected - origin_offset, in metres";
   j["source_crs_wkt"] = f.source_crs_wkt;
+  return j;
+}
+
+Json domain_json(const Domain& d, const Frame& frame) {
+  Json j;
+  j["wind_direction_deg"] = d.frame.wind_direction;
+  j["flow_direction_local"] = {d.frame.ux, d.frame.uy};
+  j["case_frame"] =
+      "the wind frame: x along the flow, y to its left, z up; x = ux*e + uy*n, y = -uy*e + ux*n for local east e and "
+      "north n (local = projected - origin_offset)";
+  j["h_max"] = d.h_max;
+  j["box"] = {{"x", {d.x0, d.x1}}, {"y", {d.y0, d.y1}}, {"z", {d.z0, d.z1}}};
+  j["buildings_extent"] = {{"x", {d.buildings[0], d.buildings[2]}}, {"y", {d.buildings[1], d.buildings[3]}}};
+  const FrameTransform tf(frame);
+  Json local = Json::array(), source = Json::array();
+  for (auto [x, y] : {std::pair{d.x0, d.y0}, {d.x1, d.y0}, {d.x1, d.y1}, {d.x0, d.y1}}) {
+    const Point p = d.frame.to_local(Point(x, y));
+    local.push_back({p.x(), p.y()});
+    double sx = 0, sy = 0;
+    tf.to_source(p, sx, sy);
+    source.push_back({sx, sy});
+  }
+  j["corners_local"] = local;
+  j["corners_input_crs"] = source;
+  j["frontal_area_m2"] = d.frontal_area;
+  j["blockage_ratio"] = d.blockage;
+  Json rules = Json::object();
+  for (const auto& [size, rule] : d.rules) rules[size] = rule;
+  j["rules"] = rules;
+  const MeshSizes& m = d.mesh;
+  j["mesh"] = {{"cell", m.cell},
+               {"wall_cell", m.wall_cell},
+               {"wall_level", m.wall_level},
+               {"background_cells", m.cells},
+               {"refinement_box", m.refinement_box},
+               {"estimated_cells", m.estimated_cells},
+               {"location_in_mesh", m.location_in_mesh}};
   return j;
 }
 
@@ -104,6 +142,7 @@ std::string report_json(const Report& report, const RunInfo& run) {
   if (!not_written.empty()) j["not_written"] = not_written;
   j["parameters"] = parameters(report.params);
   j["frame"] = frame_json(report.frame);
+  if (report.domain) j["domain"] = domain_json(*report.domain, report.frame);
   j["counts"] = {{"source_features", report.sources().size()},
                  {"kept", report.count(FateKind::kept)},
                  {"merged", report.count(FateKind::merged)},
@@ -148,7 +187,7 @@ void write_report(const Report& report, const RunInfo& run, const std::string& p
   if (!out) throw std::runtime_error(path + ": writing the report failed");
 }
 
-void read_config(const std::string& path, Params& params) {
+std::vector<std::string> read_config(const std::string& path, Params& params) {
   std::ifstream in(path);
   if (!in) throw ParamError(path + ": cannot read the config file");
   Json j;
@@ -158,7 +197,7 @@ void read_config(const std::string& path, Params& params) {
     throw ParamError(path + ": not valid JSON: " + e.what());
   }
   if (!j.is_object()) throw ParamError(path + ": the config must be a JSON object of parameter names to values");
-  std::vector<std::string> problems;
+  std::vector<std::string> problems, set;
   for (const auto& [key, value] : j.items()) {
     const ParamSpec* spec = find_param(key);
     try {
@@ -169,6 +208,7 @@ void read_config(const std::string& path, Params& params) {
         set_param(params, *spec, value.get<std::string>());
       else
         throw ParamError("'" + key + "' must be a number or a string");
+      set.push_back(key);
     } catch (const ParamError& e) {
       problems.push_back(e.what());
     }
@@ -178,6 +218,7 @@ void read_config(const std::string& path, Params& params) {
     for (std::size_t i = 0; i < problems.size(); ++i) all += (i ? "; " : "") + problems[i];
     throw ParamError(all);
   }
+  return set;
 }
 
 }  // namespace citymorph::io

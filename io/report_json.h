@@ -18,8 +18,8 @@ struct RunInfo {
 void write_report(const Report& report, const RunInfo& run, const std::string& path);
 std::string report_json(const Report& report, const RunInfo& run);
 
-// Reads a JSON object of parameter names to values into `params`. Every problem (unknown key,
-// wrong type, bad value) is collected; throws ParamError listing them all.
-void read_config(const std::string& path, Params& params);
+// Reads a JSON object of parameter names to values into `params`, returning the names it set. Every problem (unknown
+// key, wrong type, bad value) is collected; throws ParamError listing them all.
+std::vector<std::string> read_config(const std::string& path, Params& params);
 
 }  // namespace citymorph::io

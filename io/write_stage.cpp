@@ -2,35 +2,74 @@
 
 #include <filesystem>
 
+#include "core/solids/extrude.h"
 #include "core/solids/solids_stage.h"
 #include "io/cad_writers.h"
 #include "io/footprint_writer.h"
+#include "io/openfoam_case.h"
 
 namespace citymorph::io {
 
-bool is_output_format(const std::string& path) { return is_footprint_output(path) || is_cad_output(path); }
+namespace {
+
+// The bytes of a file, or of every file in a folder.
+std::uintmax_t size_of(const std::filesystem::path& path) {
+  if (!std::filesystem::is_directory(path)) return std::filesystem::file_size(path);
+  std::uintmax_t n = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(path))
+    if (e.is_regular_file()) n += e.file_size();
+  return n;
+}
+
+}  // namespace
+
+bool is_output_format(const std::string& path) {
+  return is_footprint_output(path) || is_cad_output(path) || is_openfoam_case(path);
+}
+
+bool wants_solids(const std::string& path) { return is_cad_output(path) || is_openfoam_case(path); }
+
+bool wants_groups(const std::string& path, const Params& params) {
+  if (params.solids != "auto") return params.solids == "group";
+  const std::string ext = lower_extension(path);
+  return is_openfoam_case(path) || ext == ".stl" || ext == ".obj";
+}
 
 void WriteStage::check() const {
   if (!is_output_format(path_))
-    throw ParamError(path_ + ": unknown output format (use .geojson .shp .gpkg .step .stp .igs .iges .stl .obj)");
+    throw ParamError(path_ + ": unknown output format (use .geojson .shp .gpkg .step .stp .igs .iges .stl .obj, or "
+                             "NAME.foam for an OpenFOAM case in the folder NAME)");
 }
 
 void WriteStage::run(CityModel& model, Report& report, StageRecord& record) {
   if (model.buildings.empty()) throw InputError("no building left to write (all rejected or suppressed)");
   OutputRecord out{path_, false, 0, 0, ""};
-  if (!is_cad_output(path_)) {
+  if (is_footprint_output(path_)) {
     write_footprints(model, path_);
   } else if (report.validation_errors.value_or(0) > 0 && !force_) {
     out.note = "validation errors remain; --force writes it anyway";
   } else {
-    if (model.solids.empty()) throw std::logic_error(path_ + ": no solid plan (the solids stage did not run)");
-    write_cad(model, model.solids, path_, params_.step_schema == "ap203" ? StepSchema::ap203 : StepSchema::ap214,
-              params_.walls == "plain" ? Walls::plain : Walls::conforming);
-    out.solids = solids::solid_count(model.solids);
+    // Solids as the plan groups them, or one per building (trivially planned here).
+    const bool grouped = wants_groups(path_, params_);
+    if (grouped && model.solids.empty()) throw std::logic_error(path_ + ": no solid plan (the solids stage did not run)");
+    const std::vector<SolidUnit> plan = grouped ? model.solids : solids::plan_solids(model, false);
+    const std::string ext = lower_extension(path_);
+    if (!grouped && (is_openfoam_case(path_) || ext == ".stl" || ext == ".obj")) {
+      Finding& f = report.add(Code::mesh_shared_faces, path_ + ": one solid per building (--solids building): the walls "
+                                                               "of touching buildings coincide, so the surface is not "
+                                                               "closed for a surface mesher");
+      f.file = path_;
+    }
+    if (is_openfoam_case(path_))
+      write_openfoam_case(model, plan, params_, path_);
+    else
+      write_cad(model, plan, path_, params_.step_schema == "ap203" ? StepSchema::ap203 : StepSchema::ap214,
+                params_.walls == "plain" ? Walls::plain : Walls::conforming);
+    out.solids = solids::solid_count(plan);
   }
   if (out.note.empty()) {
     out.written = true;
-    out.bytes = std::filesystem::file_size(path_);
+    out.bytes = size_of(is_openfoam_case(path_) ? case_folder(path_) : path_);
   }
   record.counts["written"] = out.written;
   record.counts["bytes"] = static_cast<double>(out.bytes);

@@ -1,6 +1,6 @@
-// Writing one output file, by its extension: footprints (GeoJSON, shapefile, GeoPackage) in the input's CRS, always,
-// so the remaining problems can be looked at in a GIS; solids and meshes (STEP, IGES, STL, OBJ) in the local frame,
-// following the model's solid plan, only from a model that validated clean unless forced.
+// Writing one output, by its extension: footprints (GeoJSON, shapefile, GeoPackage) in the input's CRS, always, so
+// the remaining problems can be looked at in a GIS; solids and meshes (STEP, IGES, STL, OBJ) in the local frame, and
+// an OpenFOAM case (NAME.foam) in the wind frame, only from a model that validated clean unless forced.
 #pragma once
 
 #include "core/pipeline.h"
@@ -9,6 +9,11 @@ namespace citymorph::io {
 
 // True when the extension names a format written here.
 bool is_output_format(const std::string& path);
+// Whether the output is made of solids (STEP, IGES, STL, OBJ, an OpenFOAM case).
+bool wants_solids(const std::string& path);
+// Whether the output takes one solid per group of touching buildings: --solids group, or auto for the formats a
+// surface mesher reads (STL, OBJ, the OpenFOAM case).
+bool wants_groups(const std::string& path, const Params& params);
 
 class WriteStage : public Stage {
  public:

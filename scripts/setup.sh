@@ -14,6 +14,7 @@ PACKAGES=(
   nlohmann-json3-dev                           # config and report JSON
   libocct-data-exchange-dev libocct-modeling-algorithms-dev  # tests read STEP/IGES back with OpenCASCADE
   gmsh                                         # tests mesh the written solids
+  openfoam                                     # tests mesh the OpenFOAM case (blockMesh, snappyHexMesh, checkMesh, simpleFoam)
   libgtest-dev googletest                      # tests
 )
 

@@ -173,8 +173,11 @@ int main(int argc, char** argv) {
     if (cl.list_errors) return list_errors(), exit_ok;
     if (cl.inputs.empty()) throw ParamError(cl.command + " needs at least one input file");
     Params params;
-    if (!cl.config_path.empty()) io::read_config(cl.config_path, params);
+    std::vector<std::string> given;  // the parameters the user set: sizing to the mesh leaves them as they are
+    if (!cl.config_path.empty()) given = io::read_config(cl.config_path, params);
     apply_settings(cl, params);
+    for (const auto& [spec, text] : cl.settings) given.emplace_back(spec->name);
+    size_to_mesh(params, given);
     if (cl.command == "info") return info(cl, params);
     if (cl.command == "validate") return validate(cl, params);
     return convert(cl, params);

@@ -142,6 +142,30 @@ TEST(Cli, ExitCodes) {
       << bad_choice.output;
 }
 
+// The CFD case's bad input: a clear error, and nothing written.
+TEST(Cli, BadCaseInputIsAClearErrorAndWritesNothing) {
+  const auto dir = test::scratch_dir();
+  const std::string base = std::string("convert ") + CITYMORPH_SAMPLE + " -o " + (dir / "c.foam").string();
+  const struct {
+    const char* flags;
+    const char* says;
+  } cases[] = {
+      {" --wind-direction 360", "--wind-direction: 360 must be less than 360"},
+      {" --wind-direction -5", "--wind-direction: -5 must be at least 0"},
+      {" --region-radius 1", "keeps no building"},
+      {" --region-center 1,2 --region-radius 50", "lies outside the data"},
+      {" --max-cells 1000", "more than --max-cells 1000"},
+      {" --domain-size 5,5", "--domain-size: '5,5' is not four positive numbers"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.flags);
+    const auto r = run_citymorph(base + c.flags);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(c.says), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "c"));
+  }
+}
+
 TEST(Cli, ConfigFileAndFlagsOverrideIt) {
   const auto dir = test::scratch_dir();
   std::ofstream(dir / "c.json") << R"({"min-area": 1000, "min-height": 1})";

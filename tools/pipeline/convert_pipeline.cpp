@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <memory>
 
+#include "core/domain.h"
 #include "core/solids/solids_stage.h"
 #include "core/suppress.h"
 #include "io/cad_reader.h"
 #include "io/cad_writers.h"
 #include "io/ogr_reader.h"
+#include "io/openfoam_case.h"
+#include "io/region_stage.h"
 #include "io/write_stage.h"
 #include "raster/dp_simplify.h"
 #include "raster/simplify_stage.h"
@@ -23,13 +26,19 @@ Pipeline convert_pipeline(const Params& params, const ConvertJob& job) {
   Pipeline p(params);
   p.add(std::make_unique<io::ReadStage>(job.inputs, params));
   p.add(std::make_unique<repair::SanitizeStage>());
+  if (io::wants_region(params)) p.add(std::make_unique<io::RegionStage>(params));
   p.add(std::make_unique<SuppressStage>(params));
   if (params.simplify == "raster") p.add(std::make_unique<raster::SimplifyStage>(raster::raster_options(params)));
   if (params.simplify == "dp") p.add(std::make_unique<raster::DpStage>(params.dp_tolerance));
   if (params.repair == "snap") p.add(std::make_unique<repair::RepairStage>(params.snap_tolerance));
   p.add(std::make_unique<repair::ValidateStage>(params.snap_tolerance));
-  if (std::any_of(job.outputs.begin(), job.outputs.end(), io::is_cad_output))
-    p.add(std::make_unique<solids::SolidsStage>(params.solids == "group"));
+  if (std::any_of(job.outputs.begin(), job.outputs.end(), io::is_openfoam_case))
+    p.add(std::make_unique<DomainStage>(params));
+  if (std::any_of(job.outputs.begin(), job.outputs.end(), io::wants_solids)) {
+    const bool grouped = std::any_of(job.outputs.begin(), job.outputs.end(),
+                                     [&](const std::string& out) { return io::wants_groups(out, params); });
+    p.add(std::make_unique<solids::SolidsStage>(grouped));
+  }
   for (const std::string& out : job.outputs) p.add(std::make_unique<io::WriteStage>(out, params, job.force));
   return p;
 }

@@ -24,6 +24,16 @@ TEST(ConvertPipeline, StagesFollowTheParameters) {
             (Names{"read", "sanitize", "suppress", "simplify", "validate"}));
 }
 
+// An OpenFOAM case adds the domain stage (after validation: it is sized from what is kept); a region, the region
+// stage before the suppression.
+TEST(ConvertPipeline, TheCaseAndTheRegionAddTheirStages) {
+  Params p;
+  p.region_radius = 300;
+  EXPECT_EQ(convert_pipeline(p, {{"in.shp"}, {"city.foam", "city.step"}}).stage_names(),
+            (Names{"read", "sanitize", "region", "suppress", "simplify", "repair", "validate", "domain", "solids",
+                   "write city.foam", "write city.step"}));
+}
+
 TEST(ConvertPipeline, ValidateTakesFootprintsOrSolidsNotBoth) {
   const Params p;
   EXPECT_EQ(validate_pipeline(p, {"a.shp", "b.gpkg"}).stage_names(), (Names{"read", "validate"}));

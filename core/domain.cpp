@@ -1,0 +1,269 @@
+#include "core/domain.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "core/box_pairs.h"
+#include "core/geometry_stats.h"
+
+namespace citymorph {
+namespace {
+
+// sin and cos of an angle in degrees, exact at multiples of 90.
+std::pair<double, double> sin_cos(double degrees) {
+  const double r = std::fmod(degrees, 360.0);
+  if (r == 0) return {0, 1};
+  if (r == 90) return {1, 0};
+  if (r == 180) return {0, -1};
+  if (r == 270) return {-1, 0};
+  const double a = r * M_PI / 180;
+  return {std::sin(a), std::cos(a)};
+}
+
+std::string metres(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v << " m";
+  return os.str();
+}
+
+std::string times_h(double factor, double h) {
+  std::ostringstream os;
+  os.precision(6);
+  os << factor << " x H_max = " << metres(factor * h);
+  return os.str();
+}
+
+double top_of(const Building& b) { return b.base + b.height; }
+
+}  // namespace
+
+WindFrame::WindFrame(double wind_direction_deg) : wind_direction(wind_direction_deg) {
+  const auto [s, c] = sin_cos(wind_direction_deg);
+  ux = 0.0 - s;  // the wind blows away from where it comes from (0 - x: no negative zero)
+  uy = 0.0 - c;
+}
+
+Point WindFrame::to_wind(const Point& p) const {
+  return Point(p.x() * ux + p.y() * uy, -p.x() * uy + p.y() * ux);
+}
+
+Point WindFrame::to_local(const Point& w) const {
+  return Point(w.x() * ux - w.y() * uy, w.x() * uy + w.y() * ux);
+}
+
+double frontal_area(const std::vector<Building>& buildings, const WindFrame& frame) {
+  // Each building: the interval it spans across the flow, and its top; the union by a sweep across the flow, the
+  // tallest building over each stretch counting.
+  std::vector<std::pair<double, std::pair<int, double>>> events;  // (y, (+1 opens / -1 closes, top))
+  for (const Building& b : buildings) {
+    const Ring& outer = b.footprint.outer_boundary();
+    if (outer.is_empty()) continue;
+    double lo = 1e300, hi = -1e300;
+    for (const Point& p : outer) {
+      const double y = frame.to_wind(p).y();
+      lo = std::min(lo, y), hi = std::max(hi, y);
+    }
+    if (hi > lo) events.push_back({lo, {+1, top_of(b)}}), events.push_back({hi, {-1, top_of(b)}});
+  }
+  std::sort(events.begin(), events.end());
+  std::multiset<double> open;
+  double area = 0, last = 0;
+  for (const auto& [y, e] : events) {
+    if (!open.empty()) area += (y - last) * *open.rbegin();
+    if (e.first > 0) open.insert(e.second);
+    else open.erase(open.find(e.second));
+    last = y;
+  }
+  return area;
+}
+
+Domain size_domain(const CityModel& model, const Params& params) {
+  if (model.buildings.empty()) throw InputError("no building left to put in a flow domain");
+  Domain d;
+  d.frame = WindFrame(params.wind_direction);
+  double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
+  for (const Building& b : model.buildings) {
+    d.h_max = std::max(d.h_max, top_of(b));
+    for (const Point& p : b.footprint.outer_boundary()) {
+      const Point w = d.frame.to_wind(p);
+      xmin = std::min(xmin, w.x()), xmax = std::max(xmax, w.x());
+      ymin = std::min(ymin, w.y()), ymax = std::max(ymax, w.y());
+    }
+  }
+  d.buildings = {xmin, ymin, xmax, ymax};
+  const std::vector<double> size = *parse_numbers(params.domain_size, 4);  // checked with the parameters
+  const double h = d.h_max;
+  const bool guideline = params.domain_size == Params{}.domain_size;
+  d.x0 = xmin - size[0] * h;
+  d.y0 = ymin - size[1] * h;
+  d.x1 = xmax + size[2] * h;
+  d.y1 = ymax + size[1] * h;
+  d.z0 = 0;
+  d.z1 = size[3] * h;
+  const std::string source = guideline ? " (COST 732 / Franke et al. 2007" : " (--domain-size";
+  d.rules = {{"inlet", times_h(size[0], h) + " upstream of the buildings" + source + (guideline ? "; AIJ: 5 H)" : ")")},
+             {"sides", times_h(size[1], h) + " beside them" + source + (guideline ? "; AIJ: 5 H)" : ")")},
+             {"outlet", times_h(size[2], h) + " downstream" + source + (guideline ? "; AIJ: at least 10 H)" : ")")},
+             {"top", times_h(size[3], h) + " above the ground" + source +
+                         (guideline ? ": 5 H above the tallest building)" : ")")}};
+  d.frontal_area = frontal_area(model.buildings, d.frame);
+  d.blockage = d.frontal_area / ((d.y1 - d.y0) * (d.z1 - d.z0));
+  if (d.blockage > params.max_blockage) {
+    // Width and height grow by one factor s, so the ratio falls by s^2 to the limit (s nudged until it holds).
+    double s = std::sqrt(d.blockage / params.max_blockage);
+    const double cy = (d.y0 + d.y1) / 2, half = (d.y1 - d.y0) / 2, top = d.z1;
+    for (;; s *= 1 + 1e-12) {
+      d.y0 = cy - half * s, d.y1 = cy + half * s, d.z1 = top * s;
+      if (d.frontal_area / ((d.y1 - d.y0) * (d.z1 - d.z0)) <= params.max_blockage) break;
+    }
+    std::ostringstream why;
+    why.precision(4);
+    why << "; widened and raised " << s << " times so the blockage ratio is at most " << 100 * params.max_blockage
+        << "% (COST 732: below 3%)";
+    d.rules[1].second += why.str();
+    d.rules[3].second += why.str();
+    d.blockage = d.frontal_area / ((d.y1 - d.y0) * (d.z1 - d.z0));
+  }
+  return d;
+}
+
+MeshSizes size_mesh(const Domain& d, const CityModel& model, const Params& params) {
+  MeshSizes m;
+  const double cell = params.cell_size.value_or(std::max(2.0, d.h_max / 4));
+  const double wall = params.building_cell_size.value_or(cell / 4);
+  m.wall_level = std::max(0, static_cast<int>(std::lround(std::log2(cell / wall))));
+  const std::array<double, 3> length{d.x1 - d.x0, d.y1 - d.y0, d.z1 - d.z0};
+  for (int k = 0; k < 3; ++k) m.cells[k] = std::max(1, static_cast<int>(std::ceil(length[k] / cell - 1e-9)));
+  m.cell = length[0] / m.cells[0];
+  m.wall_cell = m.cell / std::pow(2.0, m.wall_level);
+  // The refinement box: the buildings and half the tallest one's height around them, up to 1.5 x its height, one
+  // level coarser than the walls.
+  const double margin = std::max(d.h_max / 2, 2 * m.cell);
+  m.refinement_box = {std::max(d.x0, d.buildings[0] - margin), std::max(d.y0, d.buildings[1] - margin), d.z0,
+                      std::min(d.x1, d.buildings[2] + margin), std::min(d.y1, d.buildings[3] + margin),
+                      std::min(d.z1, 1.5 * d.h_max)};
+  // Estimate: the background cells; the box's cells at its level (each background cell split 8^level times); a
+  // band three wall cells thick over the buildings' surface at the wall level.
+  const double background = static_cast<double>(m.cells[0]) * m.cells[1] * m.cells[2];
+  const auto& b = m.refinement_box;
+  const int box_level = std::max(0, m.wall_level - 1);
+  const double box_volume = (b[3] - b[0]) * (b[4] - b[1]) * (b[5] - b[2]);
+  double surface = 0;  // walls and roofs
+  for (const Building& bu : model.buildings) {
+    double perimeter = 0;
+    auto ring = [&](const Ring& r) {
+      for (auto e = r.edges_begin(); e != r.edges_end(); ++e) perimeter += std::sqrt(CGAL::to_double(e->squared_length()));
+    };
+    ring(bu.footprint.outer_boundary());
+    for (const Ring& hole : bu.footprint.holes()) ring(hole);
+    surface += perimeter * bu.height + footprint_area(bu.footprint);
+  }
+  m.estimated_cells = background + box_volume / std::pow(m.cell, 3) * (std::pow(8.0, box_level) - 1) +
+                      3 * surface / (m.wall_cell * m.wall_cell);
+  // A point in the air: the middle of the top layer of background cells, at fractions of a cell with no finite
+  // binary expansion (1/3, 3/7, 3/5), so that no refinement (halving) puts it on a face.
+  const double dy = length[1] / m.cells[1], dz = length[2] / m.cells[2];
+  m.location_in_mesh = {d.x0 + (m.cells[0] / 2 + 1.0 / 3) * m.cell, d.y0 + (m.cells[1] / 2 + 3.0 / 7) * dy,
+                        d.z0 + (m.cells[2] - 1 + 0.6) * dz};
+  return m;
+}
+
+MeshFeatures mesh_features(const CityModel& model, double cell) {
+  MeshFeatures f;
+  auto note = [cell](Feature& feature, double size, const Point& where) {
+    if (size <= 0) return;
+    if (feature.size == 0 || size < feature.size) feature.size = size, feature.where = where;
+    feature.below += size < cell;
+  };
+  for (const Building& b : model.buildings) {
+    auto ring = [&](const Ring& r) {
+      for (auto e = r.edges_begin(); e != r.edges_end(); ++e)
+        note(f.shortest_wall, std::sqrt(CGAL::to_double(e->squared_length())), CGAL::midpoint(e->source(), e->target()));
+    };
+    ring(b.footprint.outer_boundary());
+    for (const Ring& h : b.footprint.holes()) ring(h);
+  }
+  // Pairs within reach of a cell: touching (a shared point) is a roof step when the heights differ, apart a gap.
+  for (auto [i, j] : box_pairs(model.buildings, cell / 2)) {
+    const Building &a = model.buildings[i], &b = model.buildings[j];
+    double best = std::numeric_limits<double>::infinity();
+    Point where(0, 0);
+    auto edges = [](const Footprint& fp) {
+      std::vector<Segment> out(fp.outer_boundary().edges_begin(), fp.outer_boundary().edges_end());
+      for (const Ring& h : fp.holes()) out.insert(out.end(), h.edges_begin(), h.edges_end());
+      return out;
+    };
+    const std::vector<Segment> ea = edges(a.footprint), eb = edges(b.footprint);
+    for (const Segment& s : ea) {
+      const auto sb = s.bbox();
+      for (const Segment& t : eb) {
+        const auto tb = t.bbox();
+        if (sb.xmin() - cell > tb.xmax() || tb.xmin() - cell > sb.xmax() || sb.ymin() - cell > tb.ymax() ||
+            tb.ymin() - cell > sb.ymax())
+          continue;
+        const double d2 = CGAL::to_double(CGAL::squared_distance(s, t));
+        if (d2 < best) best = d2, where = CGAL::midpoint(s.source(), t.source());
+      }
+    }
+    if (best == 0)
+      note(f.smallest_step, std::abs(top_of(a) - top_of(b)), where);
+    else if (std::isfinite(best))
+      note(f.narrowest_gap, std::sqrt(best), where);
+  }
+  return f;
+}
+
+void DomainStage::run(CityModel& model, Report& report, StageRecord& record) {
+  Domain d = size_domain(model, params_);
+  d.mesh = size_mesh(d, model, params_);
+  d.features = mesh_features(model, d.mesh.wall_cell);
+  for (auto [feature, what] : {std::pair{&d.features.shortest_wall, "walls are shorter"},
+                               {&d.features.narrowest_gap, "gaps between buildings are narrower"},
+                               {&d.features.smallest_step, "steps between touching roofs are smaller"}}) {
+    if (!feature->below) continue;
+    Finding& w = report.add(Code::mesh_feature_below_cell,
+                            std::to_string(feature->below) + " " + what + " than the wall cell " +
+                                metres(d.mesh.wall_cell) + " (the smallest " + metres(feature->size) +
+                                "): the mesh does not resolve them; a larger --feature-size, --cluster-gap or "
+                                "--snap-tolerance (or --building-cell-size given first) removes them");
+    w.location = feature->where;
+    w.measured = feature->size;
+    w.tolerance = d.mesh.wall_cell;
+  }
+  if (d.mesh.estimated_cells > params_.max_cells) {
+    std::ostringstream os;
+    os << "the mesh of the flow domain is estimated at " << std::llround(d.mesh.estimated_cells) << " cells ("
+       << d.mesh.cells[0] << " x " << d.mesh.cells[1] << " x " << d.mesh.cells[2] << " background cells of "
+       << metres(d.mesh.cell) << ", walls at " << metres(d.mesh.wall_cell) << "), more than --max-cells "
+       << std::llround(params_.max_cells)
+       << "; a larger --cell-size or --building-cell-size, a smaller --domain-size or --region-radius, or a larger "
+          "--max-cells changes that";
+    throw ParamError(os.str());
+  }
+  if (d.rules[1].second.find("widened") != std::string::npos) {
+    Finding& f = report.add(Code::domain_enlarged, "the domain's cross-section was enlarged: " + d.rules[1].second);
+    f.measured = d.blockage;
+    f.tolerance = params_.max_blockage;
+  }
+  record.counts = {{"h_max", d.h_max},
+                   {"length", d.x1 - d.x0},
+                   {"width", d.y1 - d.y0},
+                   {"height", d.z1 - d.z0},
+                   {"frontal_area", d.frontal_area},
+                   {"blockage", d.blockage},
+                   {"cell", d.mesh.cell},
+                   {"wall_cell", d.mesh.wall_cell},
+                   {"estimated_cells", d.mesh.estimated_cells},
+                   {"shortest_wall", d.features.shortest_wall.size},
+                   {"narrowest_gap", d.features.narrowest_gap.size},
+                   {"smallest_roof_step", d.features.smallest_step.size}};
+  report.domain = d;
+  model.domain = std::move(d);
+}
+
+}  // namespace citymorph

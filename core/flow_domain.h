@@ -1,0 +1,61 @@
+// The flow domain as data: the wind frame, the box around the buildings, and the mesh sized for it
+// (core/domain.h sizes them).
+#pragma once
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/kernel.h"
+
+namespace citymorph {
+
+// The wind frame: x along the flow (from the inlet to the outlet), y to its left, z up; the same origin as the local
+// frame. `wind_direction` is where the wind comes from, degrees clockwise from north (270: from the west, flowing east).
+struct WindFrame {
+  double wind_direction = 270;
+  double ux = 1, uy = 0;  // the flow direction in the local frame (east, north)
+
+  explicit WindFrame(double wind_direction_deg = 270);
+  Point to_wind(const Point& local) const;     // (along the flow, to its left)
+  Point to_local(const Point& wind) const;
+};
+
+struct MeshSizes {
+  double cell = 0;          // background cell edge (blockMesh), metres
+  double wall_cell = 0;     // cell edge at the building walls, after refinement
+  int wall_level = 0;       // refinement level of the walls: cell / 2^level = wall_cell
+  std::array<int, 3> cells{};  // background cells along x, y, z
+  std::array<double, 6> refinement_box{};  // xmin, ymin, zmin, xmax, ymax, zmax in the wind frame (level wall_level - 1)
+  double estimated_cells = 0;
+  std::array<double, 3> location_in_mesh{};  // a point in the air, inside a background cell and off every cell face
+};
+
+// The geometry's smallest features, against which the wall cell size is judged: a mesh cannot resolve a wall, a gap
+// or a roof step smaller than its cells.
+struct Feature {
+  double size = 0;        // metres; 0 when there is none
+  Point where{0, 0};      // local frame
+  std::size_t below = 0;  // how many are smaller than the wall cell
+};
+struct MeshFeatures {
+  Feature shortest_wall;   // a footprint edge
+  Feature narrowest_gap;   // between two buildings that do not touch
+  Feature smallest_step;   // between the roofs of two touching buildings of different heights
+};
+
+struct Domain {
+  WindFrame frame;
+  double h_max = 0;                  // the tallest building's top above the ground
+  std::array<double, 4> buildings{};  // their extent in the wind frame: xmin, ymin, xmax, ymax
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0, z0 = 0, z1 = 0;  // the box, wind frame
+  double frontal_area = 0;           // the union of the buildings' projections on the plane normal to the flow, m2
+  double blockage = 0;               // frontal area over the cross-section (y1 - y0) x (z1 - z0)
+  std::vector<std::pair<std::string, std::string>> rules;  // (size, the rule that set it): inlet, sides, outlet, top
+  MeshSizes mesh;
+  MeshFeatures features;
+  double volume() const { return (x1 - x0) * (y1 - y0) * (z1 - z0); }
+};
+
+}  // namespace citymorph
