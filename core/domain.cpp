@@ -82,7 +82,28 @@ double frontal_area(const std::vector<Building>& buildings, const WindFrame& fra
   return area;
 }
 
-Domain size_domain(const CityModel& model, const Params& params) {
+namespace {
+
+// The explicit --domain box: its extent in the wind frame, the buildings inside it.
+void explicit_box(Domain& d, const CityModel& model, const Params& params, const ToLocal& to_local) {
+  if (!to_local) throw std::logic_error("--domain needs the input's frame transform");
+  const std::vector<double> box = *parse_numbers(params.domain, 4);
+  double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
+  for (auto [x, y] : {std::pair{box[0], box[1]}, {box[2], box[1]}, {box[2], box[3]}, {box[0], box[3]}}) {
+    const Point w = d.frame.to_wind(to_local(model.frame, x, y));
+    xmin = std::min(xmin, w.x()), xmax = std::max(xmax, w.x()), ymin = std::min(ymin, w.y()), ymax = std::max(ymax, w.y());
+  }
+  if (d.buildings[0] < xmin || d.buildings[2] > xmax || d.buildings[1] < ymin || d.buildings[3] > ymax)
+    throw ParamError("--domain " + params.domain + " does not hold every building (give --region to keep only the "
+                     "buildings inside it)");
+  d.x0 = xmin, d.x1 = xmax, d.y0 = ymin, d.y1 = ymax;
+  const std::string rule = "--domain " + params.domain + " (the input's CRS), its extent in the wind frame";
+  d.rules[0].second = d.rules[1].second = d.rules[2].second = rule;
+}
+
+}  // namespace
+
+Domain size_domain(const CityModel& model, const Params& params, const ToLocal& to_local) {
   if (model.buildings.empty()) throw InputError("no building left to put in a flow domain");
   Domain d;
   d.frame = WindFrame(params.wind_direction);
@@ -111,9 +132,10 @@ Domain size_domain(const CityModel& model, const Params& params) {
              {"outlet", times_h(size[2], h) + " downstream" + source + (guideline ? "; AIJ: at least 10 H)" : ")")},
              {"top", times_h(size[3], h) + " above the ground" + source +
                          (guideline ? ": 5 H above the tallest building)" : ")")}};
+  if (!params.domain.empty()) explicit_box(d, model, params, to_local);
   d.frontal_area = frontal_area(model.buildings, d.frame);
   d.blockage = d.frontal_area / ((d.y1 - d.y0) * (d.z1 - d.z0));
-  if (d.blockage > params.max_blockage) {
+  if (d.blockage > params.max_blockage && params.domain.empty()) {
     // Width and height grow by one factor s, so the ratio falls by s^2 to the limit (s nudged until it holds).
     double s = std::sqrt(d.blockage / params.max_blockage);
     const double cy = (d.y0 + d.y1) / 2, half = (d.y1 - d.y0) / 2, top = d.z1;
@@ -219,7 +241,14 @@ MeshFeatures mesh_features(const CityModel& model, double cell) {
 }
 
 void DomainStage::run(CityModel& model, Report& report, StageRecord& record) {
-  Domain d = size_domain(model, params_);
+  Domain d = size_domain(model, params_, to_local_);
+  if (d.blockage > params_.max_blockage) {  // an explicit box is not enlarged: said, not changed
+    Finding& w = report.add(Code::domain_blockage, "the --domain box is kept as given, though the buildings block more "
+                                                   "than --max-blockage of its cross-section");
+    w.severity = Severity::warning;
+    w.measured = d.blockage;
+    w.tolerance = params_.max_blockage;
+  }
   d.mesh = size_mesh(d, model, params_);
   d.features = mesh_features(model, d.mesh.wall_cell);
   for (auto [feature, what] : {std::pair{&d.features.shortest_wall, "walls are shorter"},
@@ -235,7 +264,7 @@ void DomainStage::run(CityModel& model, Report& report, StageRecord& record) {
     w.measured = feature->size;
     w.tolerance = d.mesh.wall_cell;
   }
-  if (d.mesh.estimated_cells > params_.max_cells) {
+  if (meshed_ && d.mesh.estimated_cells > params_.max_cells) {
     std::ostringstream os;
     os << "the mesh of the flow domain is estimated at " << std::llround(d.mesh.estimated_cells) << " cells ("
        << d.mesh.cells[0] << " x " << d.mesh.cells[1] << " x " << d.mesh.cells[2] << " background cells of "
@@ -246,7 +275,7 @@ void DomainStage::run(CityModel& model, Report& report, StageRecord& record) {
     throw ParamError(os.str());
   }
   if (d.rules[1].second.find("widened") != std::string::npos) {
-    Finding& f = report.add(Code::domain_enlarged, "the domain's cross-section was enlarged: " + d.rules[1].second);
+    Finding& f = report.add(Code::domain_blockage, "the domain's cross-section was enlarged: " + d.rules[1].second);
     f.measured = d.blockage;
     f.tolerance = params_.max_blockage;
   }

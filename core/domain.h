@@ -4,6 +4,7 @@
 // asks for: background and wall cell sizes, refinement levels, and the estimated cell count.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "core/pipeline.h"
@@ -14,9 +15,15 @@ namespace citymorph {
 // spans across the flow, from its base to its top) united.
 double frontal_area(const std::vector<Building>& buildings, const WindFrame& frame);
 
-// The domain for the model's buildings by the parameters (wind direction, domain size, maximum blockage); throws
+// Input coordinates (the input's CRS) to the local frame: io/frame's FrameTransform, given by the caller (core knows
+// no projection).
+using ToLocal = std::function<Point(const Frame&, double x, double y)>;
+
+// The domain for the model's buildings by the parameters (wind direction, domain size, maximum blockage), or the
+// explicit --domain box (its corners taken to the local frame by `to_local`, its extent in the wind frame; a box
+// that does not hold every building is a ParamError; a blockage above the limit is then only reported). Throws
 // InputError when there is no building.
-Domain size_domain(const CityModel& model, const Params& params);
+Domain size_domain(const CityModel& model, const Params& params, const ToLocal& to_local = {});
 
 // The mesh sizes for the domain: --cell-size (default H_max / 4, at least 2 m), --building-cell-size (default a
 // quarter of it), the refinement box around the buildings, the estimated cell count and a point in the air.
@@ -26,17 +33,21 @@ MeshSizes size_mesh(const Domain& domain, const CityModel& model, const Params& 
 // `cell`.
 MeshFeatures mesh_features(const CityModel& model, double cell);
 
-// Sizes the domain and its mesh and leaves them in the model (CityModel::domain) and the report; refuses (a
-// ParamError naming the flags that change it) a mesh estimated above --max-cells. A wall, gap or roof step smaller than
-// the wall cell is warning 502.
+// Sizes the domain and its mesh and leaves them in the model (CityModel::domain) and the report. When the run meshes
+// it (an OpenFOAM case), refuses (a ParamError naming the flags that change it) a mesh estimated above --max-cells;
+// for a CAD fluid volume the estimate is only reported. A wall, gap or roof step smaller than the wall cell is
+// warning 502.
 class DomainStage : public Stage {
  public:
-  explicit DomainStage(Params params) : params_(std::move(params)) {}
+  DomainStage(Params params, bool meshed, ToLocal to_local = {})
+      : params_(std::move(params)), meshed_(meshed), to_local_(std::move(to_local)) {}
   std::string name() const override { return "domain"; }
   void run(CityModel& model, Report& report, StageRecord& record) override;
 
  private:
   Params params_;
+  bool meshed_;
+  ToLocal to_local_;
 };
 
 }  // namespace citymorph

@@ -36,8 +36,9 @@ constexpr std::array kCodes = {
              "buildings sharing walls cannot be one manifold solid (--solids group); written one solid per building"},
     CodeInfo{Code::solid_non_conforming, "solid_non_conforming", error,
              "a vertex of one solid lies in a face of a touching solid that has no corner there (not face to face)"},
-    CodeInfo{Code::domain_enlarged, "domain_enlarged", info,
-             "the flow domain's cross-section was enlarged to keep the blockage ratio at most --max-blockage"},
+    CodeInfo{Code::domain_blockage, "domain_blockage", info,
+             "the buildings block more than --max-blockage of the domain's cross-section: it was enlarged (info), or "
+             "kept as --domain gives it (warning)"},
     CodeInfo{Code::mesh_feature_below_cell, "mesh_feature_below_cell", warning,
              "a wall, a gap or a roof step is smaller than the wall cell size: the mesh cannot resolve it"},
     CodeInfo{Code::mesh_shared_faces, "mesh_shared_faces", warning,

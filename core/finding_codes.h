@@ -36,7 +36,7 @@ enum class Code : int {
   solid_group_split = 405,       // --solids group: a group cannot be one manifold solid; one per building
   solid_non_conforming = 406,    // a vertex of one solid lies in a face of another without a corner there
   // 5xx flow domain and mesh (the CFD case, the fluid volume)
-  domain_enlarged = 501,          // the cross-section was enlarged to keep the blockage ratio (info)
+  domain_blockage = 501,          // blockage above --max-blockage: the cross-section enlarged (info), or kept (--domain)
   mesh_feature_below_cell = 502,  // a wall, gap or roof step smaller than the wall cell size (warning)
   mesh_shared_faces = 503,        // STL/OBJ with one solid per building: touching solids share faces (warning)
   // 9xx input

@@ -27,6 +27,13 @@ std::optional<std::string> check_domain_size(std::string_view text) {
   return std::nullopt;
 }
 
+std::optional<std::string> check_box(std::string_view text) {
+  if (text.empty()) return std::nullopt;
+  const auto v = parse_numbers(text, 4);
+  if (!v || (*v)[0] >= (*v)[2] || (*v)[1] >= (*v)[3]) return quoted_is(text, "is not a box X0,Y0,X1,Y1 with X0 < X1, Y0 < Y1");
+  return std::nullopt;
+}
+
 std::optional<std::string> check_point(std::string_view text) {
   if (text.empty() || parse_numbers(text, 2)) return std::nullopt;
   return quoted_is(text, "is not a point X,Y");
@@ -96,12 +103,20 @@ const std::array kSpecs = {
               "no walls inside); auto: per building in STEP and IGES, per group in STL, OBJ and the OpenFOAM case "
               "(closed surfaces for a surface mesher)",
               &Params::solids, std::nullopt, false, "auto|building|group"},
+    ParamSpec{"body", "", "export", "",
+              "what STEP and IGES hold: the buildings; fluid: the flow domain less the buildings as one solid with "
+              "named faces (wind frame, and a gmsh script NAME.geo beside); both: the buildings' solids and the fluid",
+              &Params::body, std::nullopt, false, "buildings|fluid|both"},
     ParamSpec{"wind-direction", "", "cfd", "deg",
               "where the wind comes from, degrees clockwise from north (270: westerly); the domain is aligned with "
               "the flow",
               &Params::wind_direction, 0.0, false, "", 360.0, true},
     ParamSpec{"domain-size", "", "cfd", "", "inlet,sides,outlet,top in multiples of the tallest building",
               &Params::domain_size, std::nullopt, false, "", std::nullopt, false, check_domain_size},
+    ParamSpec{"domain", "", "cfd", "",
+              "X0,Y0,X1,Y1: an explicit domain box in the input's CRS (aligned with the wind: its extent in the wind "
+              "frame is used; the top stays --domain-size's), instead of the guideline distances",
+              &Params::domain, std::nullopt, false, "", std::nullopt, false, check_box},
     ParamSpec{"max-blockage", "", "cfd", "",
               "largest frontal area of the buildings over the domain's cross-section; above it the cross-section "
               "is enlarged",

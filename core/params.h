@@ -45,9 +45,11 @@ struct Params {
   std::string step_schema = "ap214";
   std::string walls = "conforming";
   std::string solids = "auto";
+  std::string body = "buildings";  // what STEP and IGES hold: the buildings, the fluid around them, or both
   // the flow domain and the CFD case (COST 732 / Franke et al. 2007; AIJ, Tominaga et al. 2008)
   double wind_direction = 270;           // degrees clockwise from north, where the wind comes from
   std::string domain_size = "5,5,15,6";  // inlet, sides, outlet, top, in multiples of the tallest building
+  std::string domain;                    // "X0,Y0,X1,Y1": an explicit box in the input's CRS instead
   double max_blockage = 0.03;
   std::string region_center;             // "X,Y" in the input's CRS; empty: the centre of the data
   std::optional<double> region_radius;

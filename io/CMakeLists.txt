@@ -4,6 +4,7 @@ add_library(citymorph_io
   footprint_writer.cpp
   frame.cpp
   gdal_util.cpp
+  gmsh_script.cpp
   ogr_reader.cpp
   openfoam_case.cpp
   region_stage.cpp

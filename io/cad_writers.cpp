@@ -141,7 +141,7 @@ class StepWriter {
       const long axis = emit("AXIS2_PLACEMENT_3D(''," + ref(point(origin)) + "," + ref(direction(f.normal)) + "," +
                              ref(direction(ref_dir)) + ")");
       const long plane = emit("PLANE(''," + ref(axis) + ")");
-      const long face = emit("ADVANCED_FACE('',(" + bounds + ")," + ref(plane) + ",.T.)");
+      const long face = emit("ADVANCED_FACE('" + f.name + "',(" + bounds + ")," + ref(plane) + ",.T.)");
       if (!faces.empty()) faces += ',';
       faces += ref(face);
     }
@@ -190,6 +190,23 @@ class StepWriter {
 // solids go through the writer twice: the first pass only counts each entity's parameter lines, then the
 // directory is written from those counts and the second pass streams the parameter data. Nothing of the
 // size of the file is held in memory or copied.
+
+// A face's boundary name as IGES's directory entry gives it: a label of at most 8 characters and a subscript
+// ("building_12" -> BUILDING 12, "inlet" -> INLET 0).
+struct IgesName {
+  const char* label = "";
+  int subscript = 0;
+};
+IgesName iges_name(const std::string& name) {
+  static const std::map<std::string, const char*> labels = {{"inlet", "INLET"},   {"outlet", "OUTLET"},
+                                                            {"sides", "SIDES"},   {"top", "TOP"},
+                                                            {"ground", "GROUND"}, {"building", "BUILDING"},
+                                                            {"group", "GROUP"}};
+  const std::size_t bar = name.find('_');
+  const auto it = labels.find(name.substr(0, bar));
+  if (it == labels.end()) return {};
+  return {it->second, bar == std::string::npos ? 0 : std::atoi(name.c_str() + bar + 1)};
+}
 
 class IgesWriter {
  public:
@@ -257,7 +274,8 @@ class IgesWriter {
       add(static_cast<long>(loops.size()));
       add(1);
       for (long l : loops) add(l);
-      faces.push_back(entity(510, 1));
+      const IgesName name = iges_name(f.name);
+      faces.push_back(entity(510, 1, false, name.label, name.subscript));
     }
     begin(514);
     add(static_cast<long>(faces.size()));
@@ -480,9 +498,15 @@ Mesh mesh_of(const Solid& s) {
   return m;
 }
 
-void write_stl(std::ostream& out, const CityModel& model, const std::vector<SolidUnit>& plan,
-               const WallSplits* splits, const VertexMap* to_frame = nullptr) {
-  for_each_solid(model, plan, splits, [&](const Solid& s) {
+// Calls its argument with every solid to write, in order; as often as a writer needs (IGES goes through them twice).
+using EachSolid = std::function<void(const std::function<void(const Solid&)>&)>;
+
+EachSolid plan_solids_of(const CityModel& model, const std::vector<SolidUnit>& plan, const WallSplits* splits) {
+  return [&model, &plan, splits](const std::function<void(const Solid&)>& fn) { for_each_solid(model, plan, splits, fn); };
+}
+
+void write_stl(std::ostream& out, const EachSolid& each, const VertexMap* to_frame = nullptr) {
+  each([&](const Solid& s) {
     Mesh m = mesh_of(s);
     if (to_frame)
       for (auto& v : m.vertices) v = (*to_frame)(v);
@@ -503,11 +527,10 @@ void write_stl(std::ostream& out, const CityModel& model, const std::vector<Soli
   });
 }
 
-void write_obj(std::ostream& out, const CityModel& model, const std::vector<SolidUnit>& plan,
-               const WallSplits* splits) {
+void write_obj(std::ostream& out, const EachSolid& each) {
   out << "# citymorph: one object per solid, metres, local frame\n";
   std::size_t offset = 1;
-  for_each_solid(model, plan, splits, [&](const Solid& s) {
+  each([&](const Solid& s) {
     const Mesh m = mesh_of(s);
     out << "o " << s.name << '\n';
     for (const auto& v : m.vertices) out << "v " << real(v[0]) << ' ' << real(v[1]) << ' ' << real(v[2]) << '\n';
@@ -516,36 +539,46 @@ void write_obj(std::ostream& out, const CityModel& model, const std::vector<Soli
   });
 }
 
-// The solids of the plan in the format the extension names.
-void write_solids(const CityModel& model, const std::vector<SolidUnit>& plan, const std::string& path,
-                  StepSchema schema, const WallSplits* splits) {
+// The solids in the format the extension names.
+void write_each(const std::string& path, StepSchema schema, const EachSolid& each) {
   const std::string ext = lower_extension(path);
   Output out(path);
-
   if (ext == ".step" || ext == ".stp") {
     StepWriter w(out.stream(), schema);
     w.header(std::filesystem::path(path).stem().string());
-    for_each_solid(model, plan, splits, [&](const Solid& s) { w.solid(s); });
+    each([&](const Solid& s) { w.solid(s); });
     w.footer();
   } else if (ext == ".igs" || ext == ".iges") {
     IgesWriter w(out.stream());
     double max_coordinate = 0;
-    for_each_solid(model, plan, splits, [&](const Solid& s) {
+    each([&](const Solid& s) {
       for (const auto& v : s.vertices)
         for (double c : v) max_coordinate = std::max(max_coordinate, std::abs(c));
       w.solid(s);
     });
     w.start_parameters(std::filesystem::path(path).stem().string(), max_coordinate);
-    for_each_solid(model, plan, splits, [&](const Solid& s) { w.solid(s); });
+    each([&](const Solid& s) { w.solid(s); });
     w.finish();
   } else if (ext == ".stl") {
-    write_stl(out.stream(), model, plan, splits);
+    write_stl(out.stream(), each);
   } else if (ext == ".obj") {
-    write_obj(out.stream(), model, plan, splits);
+    write_obj(out.stream(), each);
   } else {
     throw std::runtime_error(path + ": unknown CAD format");
   }
   out.close();
+}
+
+// Writes through `write`, and removes the file when that fails: never a truncated file left behind.
+template <typename Write>
+void write_or_remove(const std::string& path, Write write) {
+  try {
+    write();
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(path, ignored);
+    throw;
+  }
 }
 
 }  // namespace
@@ -560,21 +593,25 @@ void write_cad(const CityModel& model, const std::vector<SolidUnit>& plan, const
   std::optional<WallSplits> split_walls;
   if (walls == Walls::conforming) split_walls.emplace(model);
   const WallSplits* splits = split_walls ? &*split_walls : nullptr;
-  try {
-    write_solids(model, plan, path, schema, splits);
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(path, ignored);  // never leave a truncated file behind
-    throw;
-  }
+  write_or_remove(path, [&] { write_each(path, schema, plan_solids_of(model, plan, splits)); });
+}
+
+void write_cad(const std::vector<Solid>& list, const std::string& path, StepSchema schema) {
+  write_or_remove(path, [&] {
+    write_each(path, schema, [&list](const std::function<void(const Solid&)>& fn) {
+      for (const Solid& s : list) fn(s);
+    });
+  });
 }
 
 void write_stl(const CityModel& model, const std::vector<SolidUnit>& plan, const std::string& path,
                const VertexMap& to_frame) {
   const WallSplits splits(model);
-  Output out(path);
-  write_stl(out.stream(), model, plan, &splits, &to_frame);
-  out.close();
+  write_or_remove(path, [&] {
+    Output out(path);
+    write_stl(out.stream(), plan_solids_of(model, plan, &splits), &to_frame);
+    out.close();
+  });
 }
 
 void write_cad(const CityModel& model, const std::string& path, StepSchema schema, Walls walls) {

@@ -34,6 +34,9 @@ using VertexMap = std::function<std::array<double, 3>(const std::array<double, 3
 void write_stl(const CityModel& model, const std::vector<SolidUnit>& plan, const std::string& path,
                const VertexMap& to_frame);
 
+// Solids made elsewhere (the fluid), in STEP or IGES, with each face's name.
+void write_cad(const std::vector<solids::Solid>& solids, const std::string& path, StepSchema schema = StepSchema::ap214);
+
 // One solid per building.
 void write_cad(const CityModel& model, const std::string& path, StepSchema schema = StepSchema::ap214,
                Walls walls = Walls::conforming);

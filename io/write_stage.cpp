@@ -3,9 +3,11 @@
 #include <filesystem>
 
 #include "core/solids/extrude.h"
+#include "core/solids/fluid.h"
 #include "core/solids/solids_stage.h"
 #include "io/cad_writers.h"
 #include "io/footprint_writer.h"
+#include "io/gmsh_script.h"
 #include "io/openfoam_case.h"
 
 namespace citymorph::io {
@@ -21,6 +23,11 @@ std::uintmax_t size_of(const std::filesystem::path& path) {
   return n;
 }
 
+bool is_brep(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  return ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges";
+}
+
 }  // namespace
 
 bool is_output_format(const std::string& path) {
@@ -29,10 +36,30 @@ bool is_output_format(const std::string& path) {
 
 bool wants_solids(const std::string& path) { return is_cad_output(path) || is_openfoam_case(path); }
 
+bool wants_fluid(const std::string& path, const Params& params) { return params.body != "buildings" && is_brep(path); }
+
 bool wants_groups(const std::string& path, const Params& params) {
+  if (wants_fluid(path, params)) return true;  // the fluid meets the buildings' groups, without their shared walls
   if (params.solids != "auto") return params.solids == "group";
   const std::string ext = lower_extension(path);
   return is_openfoam_case(path) || ext == ".stl" || ext == ".obj";
+}
+
+std::size_t WriteStage::write_fluid(const CityModel& model, const std::vector<SolidUnit>& plan, StageRecord& record) {
+  if (!model.domain) throw std::logic_error(path_ + ": no flow domain (the domain stage did not run)");
+  const solids::FluidSolid fluid = solids::fluid_solid(model, plan, *model.domain);
+  std::vector<solids::Solid> list;
+  if (params_.body == "both")
+    solids::for_each_solid(model, plan, nullptr,
+                           [&](const solids::Solid& s) { list.push_back(solids::in_wind_frame(s, model.domain->frame)); });
+  list.push_back(fluid.solid);
+  write_cad(list, path_, params_.step_schema == "ap203" ? StepSchema::ap203 : StepSchema::ap214);
+  if (geo_script_) write_fluid_geo(path_, *model.domain, params_.body == "both");
+  record.counts["domain_volume"] = fluid.domain_volume;
+  record.counts["buildings_volume"] = fluid.buildings_volume;
+  record.counts["fluid_volume"] = fluid.fluid_volume();
+  record.counts["fluid_faces"] = static_cast<double>(fluid.solid.faces.size());
+  return list.size();
 }
 
 void WriteStage::check() const {
@@ -60,12 +87,14 @@ void WriteStage::run(CityModel& model, Report& report, StageRecord& record) {
                                                                "closed for a surface mesher");
       f.file = path_;
     }
-    if (is_openfoam_case(path_))
+    if (is_openfoam_case(path_)) {
       write_openfoam_case(model, plan, params_, path_);
-    else
+    } else if (wants_fluid(path_, params_)) {
+      out.solids = write_fluid(model, plan, record);
+    } else
       write_cad(model, plan, path_, params_.step_schema == "ap203" ? StepSchema::ap203 : StepSchema::ap214,
                 params_.walls == "plain" ? Walls::plain : Walls::conforming);
-    out.solids = solids::solid_count(plan);
+    if (!out.solids) out.solids = solids::solid_count(plan);
   }
   if (out.note.empty()) {
     out.written = true;

@@ -3,7 +3,8 @@
 // dp and raster (clustering on and off), each run as its own process (its peak memory is the VmHWM it reports).
 // Prints the rows and writes them as JSON; then a Douglas-Peucker tolerance matched to the raster result's
 // symmetric difference, and a scaling run on boston.
-//   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling] [--no-scaling]
+// Then the OpenFOAM case of nyc-osm for the input, DP and the raster stage, meshed by OpenFOAM (--only case: that alone).
+//   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|case] [--no-scaling]
 #include <ogrsf_frmts.h>
 #include <spawn.h>
 #include <sys/resource.h>
@@ -16,6 +17,9 @@
 #include <fstream>
 #include <memory>
 #include <thread>
+#include <tuple>
+#include <iterator>
+#include <cstdlib>
 #include <fcntl.h>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -200,6 +204,99 @@ void run_table(const fs::path& data, const fs::path& out, const std::string& onl
   }
 }
 
+// Seconds a shell command takes in `dir`, with OpenFOAM's environment; its output to log.<name>.
+double foam_step(const fs::path& dir, const std::string& command) {
+  const std::string name = command.substr(0, command.find(' '));
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string cmd = "cd '" + dir.string() + "' && WM_PROJECT_DIR=/usr/share/openfoam " + command + " > log." +
+                          name + " 2>&1";
+  if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "bench: %s failed in %s\n", command.c_str(), dir.c_str());
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+double number_after(const std::string& text, const std::string& key) {
+  const auto at = text.find(key);
+  return at == std::string::npos ? NAN : std::strtod(text.c_str() + at + key.size(), nullptr);
+}
+
+// The OpenFOAM case of nyc-osm for the input (--simplify none), DP at 1 m and the raster stage, at the same mesh
+// settings: the case written, then meshed by OpenFOAM (blockMesh, surfaceFeatureExtract, snappyHexMesh, checkMesh)
+// and its building surface checked by surfaceCheck. Rows: the geometry (edges, shortest wall, narrowest gap), the
+// mesh (cells, snappyHexMesh seconds, checkMesh's failed checks, skewness, non-orthogonality), surface closed or not.
+Json run_case_table(const fs::path& data, const fs::path& out) {
+  std::printf("\nOpenFOAM case on nyc-osm (16 m background cells; wall cells 4 m on the whole extract, 4 and 2 m on "
+              "the 250 m around its densest part)\n%-12s %-8s %5s %9s %6s %9s %8s %8s %10s %10s %9s %7s %6s %7s %7s\n",
+              "extent", "method", "wall", "buildings", "edges", "edges<5m", "shortest", "gap", "est. cells", "cells",
+              "snappy s", "failed", "skew", "nonorth", "closed");
+  Json rows = Json::array();
+  const Dataset nyc = citymorph::check::shared_dataset("nyc-osm-valhalla");
+  const std::vector<std::pair<std::string, std::vector<std::string>>> methods = {
+      {"input", {"--simplify", "none"}}, {"dp", {"--simplify", "dp", "--dp-tolerance", "1"}}, {"raster", {}}};
+  const std::vector<std::tuple<std::string, std::vector<std::string>, std::string>> settings = {
+      {"whole", {}, "4"},
+      {"r250", {"--region-center", "-74.0041,40.7359", "--region-radius", "250"}, "4"},
+      {"r250", {"--region-center", "-74.0041,40.7359", "--region-radius", "250"}, "2"}};
+  for (const auto& [extent, region, wall] : settings)
+    for (const auto& [method, flags] : methods) {
+      const fs::path dir = out / "case" / (extent + "-" + method + "-" + wall);
+      fs::remove_all(dir);
+      fs::create_directories(dir);
+      std::vector<std::string> args{"convert"};
+      for (const std::string& in : nyc.inputs) args.push_back((data / in).string());
+      const std::vector<std::string> options = citymorph::param_args(nyc.params);
+      args.insert(args.end(), options.begin(), options.end());
+      args.insert(args.end(), flags.begin(), flags.end());
+      args.insert(args.end(), region.begin(), region.end());
+      for (const std::string& a : {std::string("--cell-size"), std::string("16"), std::string("--building-cell-size"),
+                                   wall, std::string("--force"), std::string("-o"), (dir / "nyc.foam").string(),
+                                   std::string("--report"), (dir / "report.json").string()})
+        args.push_back(a);
+      double seconds = 0, peak = 0;
+      const int code = spawn(args, seconds, peak);
+      const Json report = Json::parse(slurp(dir / "report.json"), nullptr, false);
+      const fs::path cas = dir / "nyc";
+      Json row{{"extent", extent}, {"method", method}, {"wall_cell", std::stod(wall)}, {"exit_code", code}};
+      if (report.is_object() && report.contains("domain")) {
+        for (const auto& st : report["stages"])
+          if (st["name"] == "validate") {
+            row["buildings"] = st["after"]["buildings"];
+            row["edges"] = st["after"]["edges"];
+            row["edges_lt_5m"] = st["after"]["edges_lt_5m"];
+          } else if (st["name"] == "domain") {
+            row["shortest_wall"] = st["counts"]["shortest_wall"];
+            row["narrowest_gap"] = st["counts"]["narrowest_gap"];
+            row["estimated_cells"] = st["counts"]["estimated_cells"];
+          }
+        foam_step(cas, "blockMesh");
+        foam_step(cas, "surfaceFeatureExtract");
+        row["snappy_seconds"] = foam_step(cas, "snappyHexMesh -overwrite");
+        foam_step(cas, "checkMesh");
+        const std::string check = slurp(cas / "log.checkMesh");
+        row["cells"] = number_after(check, "cells:");
+        row["mesh_ok"] = check.find("\nMesh OK.") != std::string::npos;
+        row["failed_checks"] = check.find("Failed ") == std::string::npos ? 0.0 : number_after(check, "Failed ");
+        row["max_skewness"] = number_after(check, "Max skewness = ");
+        row["max_non_orthogonality"] = number_after(check, "non-orthogonality Max: ");
+        foam_step(cas, "surfaceCheck constant/triSurface/buildings.stl");
+        row["surface_closed"] = slurp(cas / "log.surfaceCheck").find("Surface is closed") != std::string::npos;
+      }
+      auto n = [&](const char* k) { return row.contains(k) && row[k].is_number() ? row[k].get<double>() : NAN; };
+      std::printf("%-12s %-8s %5s %9.0f %6.0f %9.0f %8.2f %8.2f %10.0f %10.0f %9.1f %7.0f %6.2f %7.1f %7s\n",
+                  extent.c_str(), method.c_str(), wall.c_str(), n("buildings"), n("edges"), n("edges_lt_5m"),
+                  n("shortest_wall"), n("narrowest_gap"), n("estimated_cells"), n("cells"), n("snappy_seconds"),
+                  n("failed_checks"), n("max_skewness"), n("max_non_orthogonality"),
+                  row.value("surface_closed", false) ? "yes" : "no");
+      std::fflush(stdout);
+      rows.push_back(row);
+    }
+  return rows;
+}
+
 // Boston's first N features (1/8, 1/4, 1/2, all) with the raster stage, the faster of two runs each, and the
 // exponent of time ~ buildings^k fitted to them.
 Json run_scaling(const fs::path& data, const fs::path& out) {
@@ -246,16 +343,19 @@ int main(int argc, char** argv) {
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
     else if (a == "--no-scaling") scaling = false;
     else {
-      std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling] [--no-scaling]\n");
+      std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|case] [--no-scaling]\n");
       return 2;
     }
   }
   GDALAllRegister();
-  Json rows = Json::array(), matched = Json::array(), scale = Json::array();
-  print_header();
-  run_table(data, out, only, rows, matched);
+  Json rows = Json::array(), matched = Json::array(), scale = Json::array(), cases = Json::array();
+  if (only != "case") {
+    print_header();
+    run_table(data, out, only, rows, matched);
+  }
   if (scaling && (only.empty() || only == "boston-osgearth" || only == "scaling")) scale = run_scaling(data, out);
-  const Json all{{"rows", rows}, {"dp_matched_to_raster", matched}, {"scaling_boston", scale},
+  if (only.empty() || only == "case") cases = run_case_table(data, out);
+  const Json all{{"rows", rows}, {"dp_matched_to_raster", matched}, {"scaling_boston", scale}, {"openfoam_case", cases},
                  {"cores", std::thread::hardware_concurrency()}};
   fs::create_directories(out);
   std::ofstream(out / "bench.json") << all.dump(2) << "\n";

@@ -1,7 +1,9 @@
-# How solids are made: extrusion of footprints (per building or per group sharing walls), triangulation for mesh
-# formats, and the solids stage.
+# How solids are made: extrusion of footprints (per building or per group sharing walls), the fluid volume around
+# them, triangulation for mesh formats, and the solids stage.
 add_library(citymorph_solids
   extrude.cpp
+  fluid.cpp
+  loops.cpp
   solids_stage.cpp
   triangulate.cpp
 )

@@ -16,6 +16,7 @@ namespace citymorph::solids {
 struct PlanarFace {
   std::vector<std::vector<std::size_t>> loops;  // vertex indices; loop 0 the outer bound, then holes
   std::array<double, 3> normal;                  // outward unit normal
+  std::string name = {};                         // the boundary it belongs to (the fluid's faces); empty otherwise
 };
 
 // A closed shell of planar faces. Loops run counter-clockwise seen from outside, so every edge is used

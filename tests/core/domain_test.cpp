@@ -116,6 +116,7 @@ TEST(Domain, MeshSizesFollowTheCellsAndAPointInTheAir) {
   EXPECT_GT(d.mesh.estimated_cells, d.mesh.cells[0] * d.mesh.cells[1] * d.mesh.cells[2]);
 }
 
+// Only a run that meshes the domain (an OpenFOAM case) is refused; a CAD fluid volume is written, its estimate reported.
 TEST(Domain, TheStageRefusesAMeshAboveMaxCellsNamingTheFlags) {
   CityModel m = cube_model();
   Params p = wind(270);
@@ -123,8 +124,12 @@ TEST(Domain, TheStageRefusesAMeshAboveMaxCellsNamingTheFlags) {
   p.max_cells = 1e6;
   Report report;
   StageRecord record;
+  DomainStage(p, false).run(m, report, record);
+  ASSERT_TRUE(m.domain);
+  EXPECT_GT(record.counts.at("estimated_cells"), p.max_cells);
+  m.domain.reset();
   try {
-    DomainStage(p).run(m, report, record);
+    DomainStage(p, true).run(m, report, record);
     ADD_FAILURE() << "no ParamError";
   } catch (const ParamError& e) {
     const std::string what = e.what();
@@ -150,7 +155,7 @@ TEST(Domain, FeaturesBelowTheWallCellAreWarnings502) {
   p.cell_size = 8;
   Report report;
   StageRecord record;
-  DomainStage(p).run(m, report, record);
+  DomainStage(p, true).run(m, report, record);
   std::size_t warnings = 0;
   for (const Finding& w : report.findings) warnings += w.code == Code::mesh_feature_below_cell;
   EXPECT_EQ(warnings, 3u);
@@ -179,6 +184,29 @@ TEST(Domain, BuildingCellSizeSizesTheSimplification) {
   Params q;
   size_to_mesh(q, {});
   EXPECT_EQ(q.feature_size, 5);  // without a wall cell size, nothing changes
+}
+
+}  // namespace
+}  // namespace citymorph
+
+namespace citymorph {
+namespace {
+
+// --domain: an explicit box (here in a frame where input and local coordinates are the same), its extent in the
+// wind frame; not enlarged for the blockage; one that leaves a building out is refused.
+TEST(Domain, AnExplicitBoxIsKeptAsGiven) {
+  const ToLocal same = [](const Frame&, double x, double y) { return Point(x, y); };
+  Params p;
+  p.domain = "-100,-80,300,90";
+  const Domain d = size_domain(cube_model(), p, same);
+  EXPECT_DOUBLE_EQ(d.x0, -100);
+  EXPECT_DOUBLE_EQ(d.x1, 300);
+  EXPECT_DOUBLE_EQ(d.y0, -80);
+  EXPECT_DOUBLE_EQ(d.y1, 90);
+  EXPECT_DOUBLE_EQ(d.z1, 60);  // the top: --domain-size's 6 x H_max
+  EXPECT_NE(d.rules[0].second.find("--domain"), std::string::npos);
+  p.domain = "-100,-80,5,90";  // the cube reaches x = 10
+  EXPECT_THROW(size_domain(cube_model(), p, same), ParamError);
 }
 
 }  // namespace

@@ -8,6 +8,8 @@
 #include "core/suppress.h"
 #include "io/cad_reader.h"
 #include "io/cad_writers.h"
+#include "io/frame.h"
+#include "io/gmsh_script.h"
 #include "io/ogr_reader.h"
 #include "io/openfoam_case.h"
 #include "io/region_stage.h"
@@ -32,14 +34,19 @@ Pipeline convert_pipeline(const Params& params, const ConvertJob& job) {
   if (params.simplify == "dp") p.add(std::make_unique<raster::DpStage>(params.dp_tolerance));
   if (params.repair == "snap") p.add(std::make_unique<repair::RepairStage>(params.snap_tolerance));
   p.add(std::make_unique<repair::ValidateStage>(params.snap_tolerance));
-  if (std::any_of(job.outputs.begin(), job.outputs.end(), io::is_openfoam_case))
-    p.add(std::make_unique<DomainStage>(params));
+  auto needs_domain = [&](const std::string& out) { return io::is_openfoam_case(out) || io::wants_fluid(out, params); };
+  if (std::any_of(job.outputs.begin(), job.outputs.end(), needs_domain))
+    p.add(std::make_unique<DomainStage>(
+        params, std::any_of(job.outputs.begin(), job.outputs.end(), io::is_openfoam_case), [](const Frame& frame, double x, double y) {
+      return io::FrameTransform(frame).to_local(x, y);
+    }));
   if (std::any_of(job.outputs.begin(), job.outputs.end(), io::wants_solids)) {
     const bool grouped = std::any_of(job.outputs.begin(), job.outputs.end(),
                                      [&](const std::string& out) { return io::wants_groups(out, params); });
     p.add(std::make_unique<solids::SolidsStage>(grouped));
   }
-  for (const std::string& out : job.outputs) p.add(std::make_unique<io::WriteStage>(out, params, job.force));
+  for (const std::string& out : job.outputs)
+    p.add(std::make_unique<io::WriteStage>(out, params, job.force, io::writes_geo(out, job.outputs)));
   return p;
 }
 

@@ -1,0 +1,145 @@
+#include "core/solids/fluid.h"
+
+#include <algorithm>
+#include <map>
+#include <stdexcept>
+#include <tuple>
+
+#include "core/geometry_stats.h"
+#include "core/solids/loops.h"
+
+namespace citymorph::solids {
+namespace {
+
+// The fluid's faces gathered in the local frame, every vertex once (by its coordinates), turned into the wind frame
+// at the end.
+class FluidBuilder {
+ public:
+  FluidBuilder() { solid_.name = "fluid"; }
+
+  std::size_t vertex(double x, double y, double z) {
+    auto [it, fresh] = index_.try_emplace({x, y, z}, solid_.vertices.size());
+    if (fresh) solid_.vertices.push_back({x, y, z});
+    return it->second;
+  }
+
+  // A face given by its loops of points (outer first), counter-clockwise seen from outside the fluid.
+  void face(const std::vector<std::vector<std::array<double, 3>>>& loops, std::array<double, 3> normal,
+            const std::string& name) {
+    PlanarFace f{{}, normal, name};
+    for (const auto& loop : loops) {
+      std::vector<std::size_t> ids;
+      for (const auto& p : loop) ids.push_back(vertex(p[0], p[1], p[2]));
+      f.loops.push_back(std::move(ids));
+    }
+    solid_.faces.push_back(std::move(f));
+  }
+
+  // The faces of a building solid that face the air (all but its floors), turned inside out: the fluid is outside.
+  void building_faces(const Solid& building) {
+    for (const PlanarFace& f : building.faces) {
+      if (f.normal[2] < 0) continue;  // a floor: on the ground, a hole of the ground face
+      std::vector<std::vector<std::array<double, 3>>> loops;
+      for (const auto& loop : f.loops) {
+        std::vector<std::array<double, 3>> pts;
+        for (auto it = loop.rbegin(); it != loop.rend(); ++it) pts.push_back(building.vertices[*it]);
+        loops.push_back(std::move(pts));
+      }
+      face(loops, {-f.normal[0], -f.normal[1], -f.normal[2]}, building.name);
+    }
+  }
+
+  Solid take() { return std::move(solid_); }
+
+ private:
+  Solid solid_;
+  std::map<std::tuple<double, double, double>, std::size_t> index_;
+};
+
+// The footprint edges that bound a unit's floor, interior on the left: every edge of its buildings whose reverse is
+// not an edge of another of them.
+std::vector<Edge> floor_boundary(const CityModel& model, const SolidUnit& unit) {
+  std::vector<Edge> all;
+  for (std::size_t i : unit.buildings) {
+    const Footprint& f = model.buildings[i].footprint;
+    auto ring = [&](const Ring& r) {
+      for (std::size_t k = 0; k < r.size(); ++k) all.push_back({r[k], r[(k + 1) % r.size()]});
+    };
+    ring(f.outer_boundary());
+    for (const Ring& h : f.holes()) ring(h);
+  }
+  if (!unit.grouped) return all;
+  std::vector<Edge> sorted = all, out;
+  std::sort(sorted.begin(), sorted.end());
+  for (const Edge& e : all)
+    if (!std::binary_search(sorted.begin(), sorted.end(), Edge{e.second, e.first})) out.push_back(e);
+  return out;
+}
+
+}  // namespace
+
+Solid in_wind_frame(Solid solid, const WindFrame& frame) {
+  for (auto& v : solid.vertices) {
+    const Point w = frame.to_wind(Point(v[0], v[1]));
+    v = {w.x(), w.y(), v[2]};
+  }
+  for (PlanarFace& f : solid.faces) {
+    const Point n = frame.to_wind(Point(f.normal[0], f.normal[1]));  // linear: the origin is shared
+    f.normal = {n.x(), n.y(), f.normal[2]};
+  }
+  return solid;
+}
+
+FluidSolid fluid_solid(const CityModel& model, const std::vector<SolidUnit>& plan, const Domain& d) {
+  FluidSolid out;
+  FluidBuilder b;
+  const WindFrame& wf = d.frame;
+  // The domain's corners in the local frame, computed once so that the faces sharing them share them exactly.
+  std::array<std::array<double, 3>, 8> c;  // 0..3 on the ground (x0 y0, x1 y0, x1 y1, x0 y1), 4..7 on top
+  for (int k = 0; k < 4; ++k) {
+    const Point p = wf.to_local(Point(k == 0 || k == 3 ? d.x0 : d.x1, k < 2 ? d.y0 : d.y1));
+    c[k] = {p.x(), p.y(), d.z0};
+    c[k + 4] = {p.x(), p.y(), d.z1};
+  }
+  const std::array<double, 3> along{wf.ux, wf.uy, 0}, left{-wf.uy, wf.ux, 0};
+  b.face({{c[0], c[4], c[7], c[3]}}, {-along[0], -along[1], 0}, "inlet");
+  b.face({{c[1], c[2], c[6], c[5]}}, along, "outlet");
+  b.face({{c[0], c[1], c[5], c[4]}}, {-left[0], -left[1], 0}, "sides");
+  b.face({{c[3], c[7], c[6], c[2]}}, left, "sides");
+  b.face({{c[4], c[5], c[6], c[7]}}, {0, 0, 1}, "top");
+
+  // The ground: the domain's rectangle less every unit's floor, as faces (a courtyard's ground one of its own).
+  std::vector<Edge> ground;
+  for (int k = 0; k < 4; ++k)
+    ground.push_back({Point(c[k][0], c[k][1]), Point(c[(k + 1) % 4][0], c[(k + 1) % 4][1])});
+  for (const SolidUnit& unit : plan) {
+    for (const Edge& e : floor_boundary(model, unit)) ground.push_back({e.second, e.first});
+    for (std::size_t i : unit.buildings) {
+      const Building& bu = model.buildings[i];
+      if (bu.base != d.z0) throw std::runtime_error("fluid: building " + std::to_string(bu.id) + " is not on the ground");
+      out.buildings_volume += footprint_area(bu.footprint) * bu.height;
+    }
+  }
+  std::string problem;
+  for (const auto& face : faces_of(boundary_loops(ground, &problem), &problem)) {
+    std::vector<std::vector<std::array<double, 3>>> loops;
+    for (const auto& loop : face) {
+      std::vector<std::array<double, 3>> pts;
+      for (auto it = loop.rbegin(); it != loop.rend(); ++it) pts.push_back({it->x(), it->y(), d.z0});  // from below
+      loops.push_back(std::move(pts));
+    }
+    b.face(loops, {0, 0, -1}, "ground");
+  }
+  if (!problem.empty()) throw std::runtime_error("fluid: the ground around the buildings: " + problem);
+
+  for_each_solid(model, plan, nullptr, [&](const Solid& s) { b.building_faces(s); });
+  Solid solid = b.take();
+  if (const auto why = solid_problem(solid))
+    throw std::runtime_error("fluid: the domain less the buildings is not one closed manifold solid: " + *why +
+                             " (a group written per building, warning 405, leaves touching walls in the air)");
+  out.solid = in_wind_frame(std::move(solid), wf);
+  out.domain_volume = d.volume();
+  return out;
+}
+
+}  // namespace citymorph::solids

@@ -1,0 +1,25 @@
+// Closed loops from the directed boundary edges of a planar region, and the faces they bound: how the group solids'
+// floors and roofs, and the fluid solid's ground, are made from footprint edges.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/kernel.h"
+
+namespace citymorph::solids {
+
+using Edge = std::pair<Point, Point>;  // directed
+
+// Directed edges with the interior on their left, chained into closed loops. Where parts of the region meet at a
+// vertex, the next edge is the first clockwise from the way back, so each part gets a loop of its own. A boundary
+// that does not close sets `problem` (when given).
+std::vector<std::vector<Point>> boundary_loops(std::vector<Edge> edges, std::string* problem);
+
+// Loops (interior on the left) as faces: each counter-clockwise loop an outer bound, each clockwise one a hole of the
+// smallest outer bound around it. A loop that is neither sets `problem`.
+std::vector<std::vector<std::vector<Point>>> faces_of(const std::vector<std::vector<Point>>& loops,
+                                                      std::string* problem);
+
+}  // namespace citymorph::solids

@@ -1,0 +1,73 @@
+#include "io/gmsh_script.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/cad_writers.h"
+
+namespace citymorph::io {
+
+std::string geo_path(const std::string& cad_path) {
+  return std::filesystem::path(cad_path).replace_extension(".geo").string();
+}
+
+bool writes_geo(const std::string& cad_path, const std::vector<std::string>& outputs) {
+  const std::string ext = lower_extension(cad_path);
+  if (ext != ".igs" && ext != ".iges") return true;
+  return std::none_of(outputs.begin(), outputs.end(), [&](const std::string& out) {
+    const std::string e = lower_extension(out);
+    return (e == ".step" || e == ".stp") && geo_path(out) == geo_path(cad_path);
+  });
+}
+
+void write_fluid_geo(const std::string& cad_path, const Domain& d, bool with_buildings) {
+  std::ostringstream g;
+  g.precision(12);
+  const double e = 1e-3;  // metres: a boundary's plane found within this
+  // "Surface In BoundingBox" takes the surfaces whose bounding box lies within the box given.
+  auto box = [&](double x0, double y0, double z0, double x1, double y1, double z1) {
+    std::ostringstream b;
+    b.precision(12);
+    b << "Surface In BoundingBox{" << x0 - e << ", " << y0 - e << ", " << z0 - e << ", " << x1 + e << ", " << y1 + e
+      << ", " << z1 + e << "}";
+    return b.str();
+  };
+  g << "// Written by citymorph: the fluid volume of " << std::filesystem::path(cad_path).filename().string()
+    << " with its boundaries as physical groups (wind frame: x along the flow, z up, metres).\n"
+    << "// Mesh it with: gmsh " << std::filesystem::path(geo_path(cad_path)).filename().string() << " -3\n"
+    << "SetFactory(\"OpenCASCADE\");\n"
+    << "Geometry.OCCScaling = 0.001;  // OpenCASCADE reads STEP and IGES in millimetres: back to metres\n"
+    << "v() = ShapeFromFile(\"" << std::filesystem::path(cad_path).filename().string() << "\");\n"
+    << "fluid = v(#v() - 1);  // " << (with_buildings ? "the last volume: the buildings come first" : "the only volume")
+    << "\n"
+    << "inlet() = " << box(d.x0, d.y0, d.z0, d.x0, d.y1, d.z1) << ";\n"
+    << "outlet() = " << box(d.x1, d.y0, d.z0, d.x1, d.y1, d.z1) << ";\n"
+    << "sides() = " << box(d.x0, d.y0, d.z0, d.x1, d.y0, d.z1) << ";\n"
+    << "sides() += " << box(d.x0, d.y1, d.z0, d.x1, d.y1, d.z1) << ";\n"
+    << "top() = " << box(d.x0, d.y0, d.z1, d.x1, d.y1, d.z1) << ";\n"
+    << "ground() = " << box(d.x0, d.y0, d.z0, d.x1, d.y1, d.z0) << ";\n"
+    << "buildings() = Abs(Boundary{ Volume{fluid}; });\n"
+    << "buildings() -= {inlet(), outlet(), sides(), top(), ground()};\n"
+    << "Physical Volume(\"fluid\") = {fluid};\n"
+    << "Physical Surface(\"inlet\") = inlet();\n"
+    << "Physical Surface(\"outlet\") = outlet();\n"
+    << "Physical Surface(\"sides\") = sides();\n"
+    << "Physical Surface(\"top\") = top();\n"
+    << "Physical Surface(\"ground\") = ground();\n"
+    << "Physical Surface(\"buildings\") = buildings();\n"
+    << "Printf(\"citymorph physical groups: inlet %g outlet %g sides %g top %g ground %g buildings %g\", #inlet(), "
+       "#outlet(), #sides(), #top(), #ground(), #buildings());\n"
+    << "// Cells: the background size of the domain, the wall size at the buildings.\n"
+    << "Mesh.MeshSizeMax = " << d.mesh.cell << ";\n"
+    << "Mesh.MeshSizeMin = " << d.mesh.wall_cell << ";\n"
+    << "MeshSize{ PointsOf{ Surface{buildings()}; } } = " << d.mesh.wall_cell << ";\n";
+  const std::string path = geo_path(cad_path);
+  std::ofstream out(path);
+  out << g.str();
+  if (!out) throw std::runtime_error(path + ": cannot write");
+}
+
+}  // namespace citymorph::io
