@@ -43,6 +43,9 @@ constexpr std::array kCodes = {
              "a wall, a gap or a roof step is smaller than the wall cell size: the mesh cannot resolve it"},
     CodeInfo{Code::mesh_shared_faces, "mesh_shared_faces", warning,
              "a mesh (STL, OBJ) with one solid per building: touching solids share faces, not a closed surface"},
+    CodeInfo{Code::fluid_contact_opened, "fluid_contact_opened", warning,
+             "two taller buildings meet only along a vertical edge: for the fluid volume, a corner of the lower side "
+             "was lowered to the roof between them, so that the air is manifold there"},
     CodeInfo{Code::input_unreadable, "input_unreadable", error, "file, layer or feature cannot be read"},
     CodeInfo{Code::input_unsupported_geometry, "input_unsupported_geometry", error,
              "feature geometry is not a polygon or multipolygon"},

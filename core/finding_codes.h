@@ -39,6 +39,7 @@ enum class Code : int {
   domain_blockage = 501,          // blockage above --max-blockage: the cross-section enlarged (info), or kept (--domain)
   mesh_feature_below_cell = 502,  // a wall, gap or roof step smaller than the wall cell size (warning)
   mesh_shared_faces = 503,        // STL/OBJ with one solid per building: touching solids share faces (warning)
+  fluid_contact_opened = 504,     // the fluid: a vertical edge contact opened by lowering a corner (warning)
   // 9xx input
   input_unreadable = 901,        // file or layer cannot be opened or read
   input_unsupported_geometry = 902,

@@ -1,9 +1,12 @@
 #include "io/write_stage.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <sstream>
 
 #include "core/solids/extrude.h"
 #include "core/solids/fluid.h"
+#include "core/solids/open_contacts.h"
 #include "core/solids/solids_stage.h"
 #include "io/cad_writers.h"
 #include "io/footprint_writer.h"
@@ -45,8 +48,39 @@ bool wants_groups(const std::string& path, const Params& params) {
   return is_openfoam_case(path) || ext == ".stl" || ext == ".obj";
 }
 
-std::size_t WriteStage::write_fluid(const CityModel& model, const std::vector<SolidUnit>& plan, StageRecord& record) {
-  if (!model.domain) throw std::logic_error(path_ + ": no flow domain (the domain stage did not run)");
+std::size_t WriteStage::write_fluid(const CityModel& given, const std::vector<SolidUnit>& given_plan, Report& report,
+                                    StageRecord& record) {
+  if (!given.domain) throw std::logic_error(path_ + ": no flow domain (the domain stage did not run)");
+  // A group split per building (warning 405) would leave the air touching itself along an edge: open it first.
+  const bool split = std::any_of(given_plan.begin(), given_plan.end(),
+                                 [](const SolidUnit& u) { return !u.grouped && u.buildings.size() > 1; });
+  CityModel opened_model;
+  std::vector<SolidUnit> opened_plan;
+  if (split) {
+    std::vector<solids::OpenedContact> opened;
+    try {
+      opened_model = solids::open_edge_contacts(given, given_plan, params_.snap_tolerance, opened);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(path_ + ": the fluid volume cannot be made manifold: " + e.what());
+    }
+    opened_plan = solids::plan_solids(opened_model, true);
+    for (const solids::OpenedContact& c : opened) {
+      std::ostringstream os;
+      os << path_ << ": buildings " << c.building << " and";
+      for (int id : c.others) os << " " << id;
+      os << " meet only along a vertical edge from " << c.from << " to " << c.to << " m; in the fluid volume, a "
+         << c.width << " m corner of building " << c.building << " is lowered to " << c.from << " m";
+      Finding& f = report.add(Code::fluid_contact_opened, os.str());
+      f.location = c.where;
+      f.buildings = c.others;
+      f.buildings.insert(f.buildings.begin(), c.building);
+      f.measured = c.width;
+      f.file = path_;
+    }
+    record.counts["contacts_opened"] = static_cast<double>(opened.size());
+  }
+  const CityModel& model = split ? opened_model : given;
+  const std::vector<SolidUnit>& plan = split ? opened_plan : given_plan;
   const solids::FluidSolid fluid = solids::fluid_solid(model, plan, *model.domain);
   std::vector<solids::Solid> list;
   if (params_.body == "both")
@@ -90,7 +124,7 @@ void WriteStage::run(CityModel& model, Report& report, StageRecord& record) {
     if (is_openfoam_case(path_)) {
       write_openfoam_case(model, plan, params_, path_);
     } else if (wants_fluid(path_, params_)) {
-      out.solids = write_fluid(model, plan, record);
+      out.solids = write_fluid(model, plan, report, record);
     } else
       write_cad(model, plan, path_, params_.step_schema == "ap203" ? StepSchema::ap203 : StepSchema::ap214,
                 params_.walls == "plain" ? Walls::plain : Walls::conforming);

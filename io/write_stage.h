@@ -30,8 +30,10 @@ class WriteStage : public Stage {
 
  private:
   // The fluid (and with --body both the buildings' solids) in the wind frame, and the gmsh script beside it; returns
-  // how many solids were written.
-  std::size_t write_fluid(const CityModel& model, const std::vector<SolidUnit>& plan, StageRecord& record);
+  // how many solids were written. A group the plan splits (warning 405) has its edge contacts opened first (warning
+  // 504), in a copy of the model: the fluid's buildings then differ from the model's by the corners lowered.
+  std::size_t write_fluid(const CityModel& model, const std::vector<SolidUnit>& plan, Report& report,
+                          StageRecord& record);
 
   std::string path_;
   Params params_;

@@ -3,8 +3,9 @@
 // dp and raster (clustering on and off), each run as its own process (its peak memory is the VmHWM it reports).
 // Prints the rows and writes them as JSON; then a Douglas-Peucker tolerance matched to the raster result's
 // symmetric difference, and a scaling run on boston.
-// Then the OpenFOAM case of nyc-osm for the input, DP and the raster stage, meshed by OpenFOAM (--only case: that alone).
-//   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|case] [--no-scaling]
+// Then the OpenFOAM case of nyc-osm for the input, DP and the raster stage, meshed by OpenFOAM (--only case: that alone),
+// and the fluid volume of nyc-osm and boston against gmsh's own Boolean (--only fluid).
+//   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|case|fluid] [--no-scaling]
 #include <ogrsf_frmts.h>
 #include <spawn.h>
 #include <sys/resource.h>
@@ -297,6 +298,112 @@ Json run_case_table(const fs::path& data, const fs::path& out) {
   return rows;
 }
 
+// Seconds a shell command takes (its output to `log`), and whether it exited 0.
+std::pair<double, bool> timed_shell(const std::string& command, const fs::path& log) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool ok = std::system((command + " > '" + log.string() + "' 2>&1").c_str()) == 0;
+  return {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), ok};
+}
+
+// The fluid volume (--body fluid) against the buildings' STEP of the same run, on nyc-osm and boston: the seconds
+// each conversion takes, the fluid's faces; then gmsh meshing our fluid.geo in 3D, beside gmsh's own OpenCASCADE
+// Boolean (the domain box less the buildings' solids of --body both) meshed at the same sizes: every point at the
+// largest size, so that the geometry alone refines. The mesh is coarse, a CAD check, not a CFD mesh; each gmsh run is
+// stopped after `gmsh_limit` seconds.
+Json run_fluid_table(const fs::path& data, const fs::path& out) {
+  struct Setting {
+    std::string dataset;
+    double size_min, size_max;
+    int gmsh_limit;
+  };
+  const std::vector<Setting> settings = {{"nyc-osm-valhalla", 5, 50, 1200}, {"boston-osgearth", 10, 200, 1200}};
+  std::printf("\nfluid volume (STEP, westerly wind, domain 5,5,15,6 H) and gmsh (3D, sizes min-max m, stopped after "
+              "%d s)\n%-18s %6s %10s %9s %7s %9s %8s %10s %10s %10s\n",
+              settings[0].gmsh_limit, "dataset", "solids", "bldg STEP", "fluid s", "faces", "sizes", "ours s",
+              "ours tets", "Boolean s", "Bool tets");
+  Json rows = Json::array();
+  for (const Setting& st : settings) {
+    const Dataset d = citymorph::check::shared_dataset(st.dataset);
+    const fs::path dir = out / "fluid" / d.name;
+    fs::remove_all(dir);
+    fs::create_directories(dir / "both");
+    auto convert = [&](const std::vector<std::string>& extra, double& seconds) {
+      std::vector<std::string> args{"convert"};
+      for (const std::string& in : d.inputs) args.push_back((data / in).string());
+      const std::vector<std::string> options = citymorph::param_args(d.params);
+      args.insert(args.end(), options.begin(), options.end());
+      args.insert(args.end(), extra.begin(), extra.end());
+      double peak = 0;
+      return spawn(args, seconds, peak);
+    };
+    double buildings_s = 0, fluid_s = 0, both_s = 0;
+    Json row{{"dataset", d.name}};
+    row["buildings_exit"] = convert({"-o", (dir / "buildings.step").string()}, buildings_s);
+    row["fluid_exit"] = convert({"--body", "fluid", "-o", (dir / "fluid.step").string(), "--report",
+                                 (dir / "fluid.json").string()},
+                                fluid_s);
+    convert({"--body", "both", "-o", (dir / "both" / "both.step").string()}, both_s);
+    row["buildings_step_seconds"] = buildings_s;
+    row["fluid_step_seconds"] = fluid_s;
+    const Json report = Json::parse(slurp(dir / "fluid.json"), nullptr, false);
+    double faces = NAN, solids = NAN;
+    if (report.is_object())
+      for (const auto& stage : report["stages"]) {
+        if (stage["name"] == "write " + (dir / "fluid.step").string()) faces = stage["counts"].value("fluid_faces", NAN);
+        if (stage["name"] == "solids") solids = stage["counts"].value("solids", NAN);
+      }
+    row["fluid_faces"] = faces;
+    row["solids"] = solids;
+    const std::string sizes = "Mesh.MeshSizeMin = " + std::to_string(st.size_min) +
+                              ";\nMesh.MeshSizeMax = " + std::to_string(st.size_max) + ";\n";
+    const std::string limit = "timeout " + std::to_string(st.gmsh_limit) + " gmsh ";
+    // Ours: the script written beside the fluid, its sizes overridden.
+    std::ofstream(dir / "ours.geo") << "Include \"fluid.geo\";\n"
+                                    << sizes << "MeshSize{ PointsOf{ Volume{fluid}; } } = " << st.size_max << ";\n";
+    const auto [ours_s, ours_ok] = timed_shell("cd '" + dir.string() + "' && " + limit + "ours.geo -3 -o ours.msh",
+                                               dir / "log.ours");
+    // gmsh's Boolean: the domain box less the buildings of --body both (the same wind frame; the fluid, last, dropped).
+    if (report.is_object() && report.contains("domain")) {
+      const Json& box = report["domain"]["box"];
+      std::ofstream(dir / "both" / "boolean.geo")
+          << "SetFactory(\"OpenCASCADE\");\nGeometry.OCCScaling = 0.001;\nv() = ShapeFromFile(\"both.step\");\n"
+          << "Recursive Delete{ Volume{v(#v() - 1)}; }\nb() = v({0 : #v() - 2});\n"
+          << "box = newv;\nBox(box) = {" << box["x"][0] << ", " << box["y"][0] << ", " << box["z"][0] << ", "
+          << box["x"][1].get<double>() - box["x"][0].get<double>() << ", "
+          << box["y"][1].get<double>() - box["y"][0].get<double>() << ", "
+          << box["z"][1].get<double>() - box["z"][0].get<double>() << "};\n"
+          << "f() = BooleanDifference{ Volume{box}; Delete; }{ Volume{b()}; Delete; };\n"
+          << "Printf(\"citymorph boolean volumes: %g\", #f());\n"
+          << sizes << "MeshSize{ PointsOf{ Volume{f()}; } } = " << st.size_max << ";\n";
+    }
+    const auto [bool_s, bool_ok] = timed_shell(
+        "cd '" + (dir / "both").string() + "' && " + limit + "boolean.geo -3 -o boolean.msh", dir / "log.boolean");
+    auto mesh_tets = [&](const fs::path& log, bool ok) -> double {
+      // gmsh 4.8 ends with "Info    : N nodes M elements"; NAN when it did not finish.
+      const std::string text = slurp(log);
+      const auto at = text.rfind(" elements");
+      if (!ok || at == std::string::npos) return NAN;
+      const auto start = text.rfind(' ', at - 1);
+      return std::strtod(text.c_str() + start + 1, nullptr);
+    };
+    row["gmsh_sizes"] = {st.size_min, st.size_max};
+    row["ours_gmsh_seconds"] = ours_s;
+    row["ours_gmsh_ok"] = ours_ok && slurp(dir / "log.ours").find("Error") == std::string::npos;
+    row["ours_elements"] = mesh_tets(dir / "log.ours", ours_ok);
+    row["boolean_gmsh_seconds"] = bool_s;
+    row["boolean_gmsh_ok"] = bool_ok && slurp(dir / "log.boolean").find("Error") == std::string::npos;
+    row["boolean_elements"] = mesh_tets(dir / "log.boolean", bool_ok);
+    const std::string sizes_text = std::to_string(int(st.size_min)) + "-" + std::to_string(int(st.size_max));
+    std::printf("%-18s %6.0f %10.2f %9.2f %7.0f %9s %8.1f%s %10.0f %10.1f%s %10.0f\n", d.name.c_str(), solids,
+                buildings_s, fluid_s, faces, sizes_text.c_str(), ours_s, row["ours_gmsh_ok"].get<bool>() ? " " : "!",
+                row["ours_elements"].get<double>(), bool_s, row["boolean_gmsh_ok"].get<bool>() ? " " : "!",
+                row["boolean_elements"].get<double>());
+    std::fflush(stdout);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 // Boston's first N features (1/8, 1/4, 1/2, all) with the raster stage, the faster of two runs each, and the
 // exponent of time ~ buildings^k fitted to them.
 Json run_scaling(const fs::path& data, const fs::path& out) {
@@ -343,19 +450,22 @@ int main(int argc, char** argv) {
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
     else if (a == "--no-scaling") scaling = false;
     else {
-      std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|case] [--no-scaling]\n");
+      std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|case|fluid] [--no-scaling]\n");
       return 2;
     }
   }
   GDALAllRegister();
   Json rows = Json::array(), matched = Json::array(), scale = Json::array(), cases = Json::array();
-  if (only != "case") {
+  if (only != "case" && only != "fluid") {
     print_header();
     run_table(data, out, only, rows, matched);
   }
   if (scaling && (only.empty() || only == "boston-osgearth" || only == "scaling")) scale = run_scaling(data, out);
   if (only.empty() || only == "case") cases = run_case_table(data, out);
+  Json fluid = Json::array();
+  if (only.empty() || only == "fluid") fluid = run_fluid_table(data, out);
   const Json all{{"rows", rows}, {"dp_matched_to_raster", matched}, {"scaling_boston", scale}, {"openfoam_case", cases},
+                 {"fluid", fluid},
                  {"cores", std::thread::hardware_concurrency()}};
   fs::create_directories(out);
   std::ofstream(out / "bench.json") << all.dump(2) << "\n";

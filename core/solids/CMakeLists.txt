@@ -4,6 +4,7 @@ add_library(citymorph_solids
   extrude.cpp
   fluid.cpp
   loops.cpp
+  open_contacts.cpp
   solids_stage.cpp
   triangulate.cpp
 )

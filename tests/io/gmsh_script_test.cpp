@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <fstream>
+#include <sstream>
 #include <regex>
 
 #include "io/cad_reader.h"
@@ -27,10 +29,11 @@ std::string run(const std::string& cmd) {
 
 // The fluid of a dataset or the sample written as STEP and IGES, read back: one valid closed solid of the right
 // volume, and clean for `citymorph validate`. Returns the conversion.
-test::Converted expect_fluid_reads_back(const std::vector<std::string>& inputs, Params p, const fs::path& dir) {
+test::Converted expect_fluid_reads_back(const std::vector<std::string>& inputs, Params p, const fs::path& dir,
+                                        bool force = false) {
   p.body = "fluid";
   const std::string step = (dir / "fluid.step").string(), igs = (dir / "fluid.igs").string();
-  const test::Converted c = test::convert(inputs, p, {step, igs});
+  const test::Converted c = test::convert(inputs, p, {step, igs}, force);
   double fluid = 0;
   for (const StageRecord& s : c.report.stages)
     if (s.name == "write " + step) fluid = s.counts.at("fluid_volume");
@@ -85,6 +88,80 @@ TEST(FluidVolume, TheSampleReadsBackAndMeshesWithNamedGroups) {
   std::smatch n;
   ASSERT_TRUE(std::regex_search(alone, n, groups_line)) << alone.substr(0, 3000);
   EXPECT_EQ(n.str(0), m.str(0));
+}
+
+// Rectangles {x0, y0, x1, y1, height} in metres from (500000, 4000000), UTM 33N, as a GeoJSON file.
+std::string rectangles(const fs::path& dir, const std::vector<std::array<double, 5>>& rects) {
+  const fs::path path = dir / "rects.geojson";
+  std::ofstream out(path);
+  out.precision(12);
+  out << R"({"type":"FeatureCollection","crs":{"type":"name","properties":{"name":"urn:ogc:def:crs:EPSG::32633"}},)"
+      << R"("features":[)";
+  for (std::size_t i = 0; i < rects.size(); ++i) {
+    const auto [x0, y0, x1, y1, h] = rects[i];
+    auto at = [&](double x, double y) {
+      std::ostringstream p;
+      p.precision(12);
+      p << "[" << 500000 + x << "," << 4000000 + y << "]";
+      return p.str();
+    };
+    out << (i ? "," : "") << R"({"type":"Feature","properties":{"height":)" << h
+        << R"(},"geometry":{"type":"Polygon","coordinates":[[)" << at(x0, y0) << "," << at(x1, y0) << ","
+        << at(x1, y1) << "," << at(x0, y1) << "," << at(x0, y0) << "]]}}";
+  }
+  out << "]}";
+  return path.string();
+}
+
+// Two 20 x 15 m buildings side by side, the second's west wall `nudge` metres into the first.
+std::string two_buildings(const fs::path& dir, double nudge) {
+  return rectangles(dir, {{0, 0, 20, 15, 12}, {20 - nudge, 0, 40, 15, 20}});
+}
+
+// Validation judges the fluid file, not the run that wrote it: the two buildings touching give a clean fluid; one
+// nudged 0.5 mm into the other, written anyway (--force, no repair), gives a fluid OpenCASCADE rejects, and
+// `citymorph validate` says so.
+TEST(FluidVolume, ABuildingNudgedHalfAMillimetreIntoItsNeighbourIsFlagged) {
+  const fs::path dir = test::scratch_dir();
+  Params p;
+  p.body = "fluid";
+  p.simplify = "none";
+  p.repair = "none";
+  for (double nudge : {0.0, 0.0005}) {
+    SCOPED_TRACE(nudge);
+    const std::string step = (dir / "fluid.step").string();
+    const test::Converted c = test::convert({two_buildings(dir, nudge)}, p, {step}, true);
+    ASSERT_TRUE(fs::exists(step));
+    const auto v = test::run_citymorph("validate " + step);
+    if (nudge == 0) {
+      EXPECT_EQ(c.report.error_count(), 0u);
+      EXPECT_EQ(v.exit_code, 0) << v.output;
+    } else {
+      EXPECT_GT(c.report.error_count(), 0u);  // the overlap, found before writing
+      EXPECT_NE(v.exit_code, 0) << v.output;
+      EXPECT_NE(v.output.find("401"), std::string::npos) << v.output;  // the solid, found in the file
+    }
+  }
+}
+
+// The 2 x 2 block with the 20 m buildings on one diagonal, 10 m on the other, not repaired (the repair opens the
+// diagonal's corner contact in 2D, 304) and written anyway: a group that cannot be one solid (405), yet the fluid is
+// one valid closed solid, its contact opened at the corner (504 says where), its volume that of what was written.
+TEST(FluidVolume, ADiagonalBlockIsOpenedAndTheFluidValidates) {
+  const fs::path dir = test::scratch_dir();
+  const std::string in = rectangles(dir, {{0, 0, 10, 10, 20}, {10, 0, 20, 10, 10}, {10, 10, 20, 20, 20}, {0, 10, 10, 20, 10}});
+  Params p;
+  p.simplify = "none";  // the raster stage would merge them (heights within T_m)
+  p.repair = "none";
+  const test::Converted c = expect_fluid_reads_back({in}, p, dir, true);
+  std::size_t opened = 0;
+  for (const Finding& f : c.report.findings)
+    if (f.code == Code::fluid_contact_opened) {
+      ++opened;
+      ASSERT_TRUE(f.location);
+      EXPECT_NE(f.message.find("from 10 to 20 m"), std::string::npos) << f.message;
+    }
+  EXPECT_EQ(opened, 2u);  // once in the STEP, once in the IGES
 }
 
 TEST(FluidVolume, NycOsmAndTheCampusReadBack) {
