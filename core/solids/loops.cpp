@@ -41,7 +41,12 @@ std::vector<std::vector<Point>> boundary_loops(std::vector<Edge> edges, std::str
       used.insert(e);
       loop.push_back(e.first);
       const Point &u = e.first, &v = e.second;
-      const std::vector<Point>& next = out[v];
+      const auto at = out.find(v);
+      if (at == out.end()) {  // an open boundary (a model written with --force may have one)
+        if (problem) *problem = "the boundary does not close into loops";
+        break;
+      }
+      const std::vector<Point>& next = at->second;
       Point best = next.front();
       for (const Point& w : next)
         if (clockwise_before(v, u, w, best)) best = w;
