@@ -1,7 +1,4 @@
 #include "core/solids/extrude.h"
-#include "core/solids/loops.h"
-
-#include "core/box_pairs.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +6,9 @@
 #include <set>
 #include <sstream>
 #include <tuple>
+
+#include "core/box_pairs.h"
+#include "core/solids/loops.h"
 
 namespace citymorph::solids {
 namespace {

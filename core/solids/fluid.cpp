@@ -135,8 +135,7 @@ FluidSolid fluid_solid(const CityModel& model, const std::vector<SolidUnit>& pla
   for_each_solid(model, plan, nullptr, [&](const Solid& s) { b.building_faces(s); });
   Solid solid = b.take();
   if (const auto why = solid_problem(solid))
-    throw std::runtime_error("fluid: the domain less the buildings is not one closed manifold solid: " + *why +
-                             " (a group written per building, warning 405, leaves touching walls in the air)");
+    throw std::runtime_error("fluid: the domain less the buildings is not one closed manifold solid: " + *why);
   out.solid = in_wind_frame(std::move(solid), wf);
   out.domain_volume = d.volume();
   return out;

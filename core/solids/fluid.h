@@ -23,7 +23,7 @@ struct FluidSolid {
 
 // The fluid of the model's flow domain around the solids of `plan` (one per group of touching buildings). Throws
 // std::runtime_error, naming where, when the faces are not one closed 2-manifold shell (a group written per building,
-// warning 405, leaves touching walls inside the air).
+// warning 405, leaves touching walls inside the air: core/solids/open_contacts.h opens them first).
 FluidSolid fluid_solid(const CityModel& model, const std::vector<SolidUnit>& plan, const Domain& domain);
 
 // A solid with every vertex and normal turned into the wind frame.
