@@ -52,9 +52,9 @@ struct CommandResult {
   std::string output;  // stdout and stderr together
 };
 
-// Runs the citymorph executable with `args` (already shell-quoted).
-inline CommandResult run_citymorph(const std::string& args) {
-  const std::string cmd = std::string(CITYMORPH_BINARY) + " " + args + " 2>&1";
+// Runs a shell command (already quoted), its stderr with its stdout.
+inline CommandResult run_shell(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   CommandResult r;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;
@@ -64,5 +64,8 @@ inline CommandResult run_citymorph(const std::string& args) {
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+// Runs the citymorph executable with `args` (already shell-quoted).
+inline CommandResult run_citymorph(const std::string& args) { return run_shell(std::string(CITYMORPH_BINARY) + " " + args); }
 
 }  // namespace citymorph::test

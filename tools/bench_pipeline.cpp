@@ -97,6 +97,16 @@ double symmetric_difference_ratio(const fs::path& reference, const fs::path& res
   return d.area / d.first_area;
 }
 
+// `citymorph convert` of the dataset's inputs with its own options, then `extra`.
+std::vector<std::string> convert_args(const fs::path& data, const Dataset& d, const std::vector<std::string>& extra) {
+  std::vector<std::string> args{"convert"};
+  for (const std::string& in : d.inputs) args.push_back((data / in).string());
+  const std::vector<std::string> options = citymorph::param_args(d.params);
+  args.insert(args.end(), options.begin(), options.end());
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
 Result run(const fs::path& data, const fs::path& out, const Dataset& d, const std::string& method,
            const std::vector<std::string>& extra, const fs::path* reference) {
   Result r;
@@ -104,11 +114,7 @@ Result run(const fs::path& data, const fs::path& out, const Dataset& d, const st
   r.method = method;
   const fs::path dir = out / d.name / method;
   fs::create_directories(dir);
-  std::vector<std::string> args{"convert"};
-  for (const std::string& in : d.inputs) args.push_back((data / in).string());
-  const std::vector<std::string> options = citymorph::param_args(d.params);
-  args.insert(args.end(), options.begin(), options.end());
-  args.insert(args.end(), extra.begin(), extra.end());
+  std::vector<std::string> args = convert_args(data, d, extra);
   for (const char* f : {"city.geojson", "city.igs", "city.step"}) args.insert(args.end(), {"-o", (dir / f).string()});
   args.insert(args.end(), {"--force", "--report", (dir / "report.json").string()});
   r.exit_code = spawn(args, r.seconds, r.peak_mb);
@@ -205,14 +211,20 @@ void run_table(const fs::path& data, const fs::path& out, const std::string& onl
   }
 }
 
+// Seconds a shell command takes (its output to `log`), and whether it exited 0.
+std::pair<double, bool> timed_shell(const std::string& command, const fs::path& log) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool ok = std::system((command + " > '" + log.string() + "' 2>&1").c_str()) == 0;
+  return {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), ok};
+}
+
 // Seconds a shell command takes in `dir`, with OpenFOAM's environment; its output to log.<name>.
 double foam_step(const fs::path& dir, const std::string& command) {
   const std::string name = command.substr(0, command.find(' '));
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::string cmd = "cd '" + dir.string() + "' && WM_PROJECT_DIR=/usr/share/openfoam " + command + " > log." +
-                          name + " 2>&1";
-  if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "bench: %s failed in %s\n", command.c_str(), dir.c_str());
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto [seconds, ok] =
+      timed_shell("cd '" + dir.string() + "' && WM_PROJECT_DIR=/usr/share/openfoam " + command, dir / ("log." + name));
+  if (!ok) std::fprintf(stderr, "bench: %s failed in %s\n", command.c_str(), dir.c_str());
+  return seconds;
 }
 
 std::string slurp(const fs::path& p) {
@@ -247,11 +259,7 @@ Json run_case_table(const fs::path& data, const fs::path& out) {
       const fs::path dir = out / "case" / (extent + "-" + method + "-" + wall);
       fs::remove_all(dir);
       fs::create_directories(dir);
-      std::vector<std::string> args{"convert"};
-      for (const std::string& in : nyc.inputs) args.push_back((data / in).string());
-      const std::vector<std::string> options = citymorph::param_args(nyc.params);
-      args.insert(args.end(), options.begin(), options.end());
-      args.insert(args.end(), flags.begin(), flags.end());
+      std::vector<std::string> args = convert_args(data, nyc, flags);
       args.insert(args.end(), region.begin(), region.end());
       for (const std::string& a : {std::string("--cell-size"), std::string("16"), std::string("--building-cell-size"),
                                    wall, std::string("--force"), std::string("-o"), (dir / "nyc.foam").string(),
@@ -298,13 +306,6 @@ Json run_case_table(const fs::path& data, const fs::path& out) {
   return rows;
 }
 
-// Seconds a shell command takes (its output to `log`), and whether it exited 0.
-std::pair<double, bool> timed_shell(const std::string& command, const fs::path& log) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const bool ok = std::system((command + " > '" + log.string() + "' 2>&1").c_str()) == 0;
-  return {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), ok};
-}
-
 // The fluid volume (--body fluid) against the buildings' STEP of the same run, on nyc-osm and boston: the seconds
 // each conversion takes, the fluid's faces; then gmsh meshing our fluid.geo in 3D, beside gmsh's own OpenCASCADE
 // Boolean (the domain box less the buildings' solids of --body both) meshed at the same sizes: every point at the
@@ -328,13 +329,8 @@ Json run_fluid_table(const fs::path& data, const fs::path& out) {
     fs::remove_all(dir);
     fs::create_directories(dir / "both");
     auto convert = [&](const std::vector<std::string>& extra, double& seconds) {
-      std::vector<std::string> args{"convert"};
-      for (const std::string& in : d.inputs) args.push_back((data / in).string());
-      const std::vector<std::string> options = citymorph::param_args(d.params);
-      args.insert(args.end(), options.begin(), options.end());
-      args.insert(args.end(), extra.begin(), extra.end());
       double peak = 0;
-      return spawn(args, seconds, peak);
+      return spawn(convert_args(data, d, extra), seconds, peak);
     };
     double buildings_s = 0, fluid_s = 0, both_s = 0;
     Json row{{"dataset", d.name}};

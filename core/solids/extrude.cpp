@@ -15,15 +15,6 @@ namespace {
 
 std::pair<Point, Point> undirected(const Point& a, const Point& b) { return a < b ? std::pair{a, b} : std::pair{b, a}; }
 
-template <typename F>
-void for_each_edge(const Footprint& f, F fn) {
-  auto ring = [&](const Ring& r) {
-    for (std::size_t i = 0; i < r.size(); ++i) fn(r[i], r[(i + 1) % r.size()]);
-  };
-  ring(f.outer_boundary());
-  for (const Ring& h : f.holes()) ring(h);
-}
-
 }  // namespace
 
 std::size_t WallSplits::EdgeHash::operator()(const std::pair<Point, Point>& e) const {

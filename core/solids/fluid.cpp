@@ -60,14 +60,8 @@ class FluidBuilder {
 // not an edge of another of them.
 std::vector<Edge> floor_boundary(const CityModel& model, const SolidUnit& unit) {
   std::vector<Edge> all;
-  for (std::size_t i : unit.buildings) {
-    const Footprint& f = model.buildings[i].footprint;
-    auto ring = [&](const Ring& r) {
-      for (std::size_t k = 0; k < r.size(); ++k) all.push_back({r[k], r[(k + 1) % r.size()]});
-    };
-    ring(f.outer_boundary());
-    for (const Ring& h : f.holes()) ring(h);
-  }
+  for (std::size_t i : unit.buildings)
+    for_each_edge(model.buildings[i].footprint, [&](const Point& p, const Point& q) { all.push_back({p, q}); });
   if (!unit.grouped) return all;
   std::vector<Edge> sorted = all, out;
   std::sort(sorted.begin(), sorted.end());

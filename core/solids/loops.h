@@ -12,6 +12,16 @@ namespace citymorph::solids {
 
 using Edge = std::pair<Point, Point>;  // directed
 
+// Calls fn(p, q) with every directed edge of the footprint, its outer ring and then its holes (interior on the left).
+template <typename F>
+void for_each_edge(const Footprint& f, F fn) {
+  auto ring = [&](const Ring& r) {
+    for (std::size_t i = 0; i < r.size(); ++i) fn(r[i], r[(i + 1) % r.size()]);
+  };
+  ring(f.outer_boundary());
+  for (const Ring& h : f.holes()) ring(h);
+}
+
 // Directed edges with the interior on their left, chained into closed loops. Where parts of the region meet at a
 // vertex, the next edge is the first clockwise from the way back, so each part gets a loop of its own. A boundary
 // that does not close sets `problem` (when given).

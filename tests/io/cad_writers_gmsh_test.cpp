@@ -15,14 +15,7 @@ namespace {
 using namespace solids;
 using test::repaired_sample;
 
-std::string run(const std::string& cmd) {
-  std::string out;
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  pclose(pipe);
-  return out;
-}
+std::string run(const std::string& cmd) { return test::run_shell(cmd).output; }
 
 // gmsh on one written file: BooleanFragments of all its volumes, then a 3D mesh (mesh3d) or none. Surfaces are
 // counted before the fragments (the file's faces) and after (faces shared by two solids merged, faces cut where

@@ -18,14 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string run(const std::string& cmd) {
-  std::string out;
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  pclose(pipe);
-  return out;
-}
+std::string run(const std::string& cmd) { return test::run_shell(cmd).output; }
 
 // The fluid of a dataset or the sample written as STEP and IGES, read back: one valid closed solid of the right
 // volume, and clean for `citymorph validate`. Returns the conversion.

@@ -20,13 +20,7 @@ namespace fs = std::filesystem;
 
 // Runs a command in `dir` with OpenFOAM's environment (its binaries need only WM_PROJECT_DIR); stdout and stderr.
 std::string foam(const fs::path& dir, const std::string& command) {
-  const std::string cmd = "cd " + dir.string() + " && WM_PROJECT_DIR=/usr/share/openfoam " + command + " 2>&1";
-  std::string out;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  pclose(pipe);
-  return out;
+  return test::run_shell("cd " + dir.string() + " && WM_PROJECT_DIR=/usr/share/openfoam " + command).output;
 }
 
 std::string read(const fs::path& p) {
