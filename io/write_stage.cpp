@@ -54,17 +54,14 @@ std::size_t WriteStage::write_fluid(const CityModel& given, const std::vector<So
   // A group split per building (warning 405) would leave the air touching itself along an edge: open it first.
   const bool split = std::any_of(given_plan.begin(), given_plan.end(),
                                  [](const SolidUnit& u) { return !u.grouped && u.buildings.size() > 1; });
-  CityModel opened_model;
-  std::vector<SolidUnit> opened_plan;
+  solids::OpenedModel opened;
   if (split) {
-    std::vector<solids::OpenedContact> opened;
     try {
-      opened_model = solids::open_edge_contacts(given, given_plan, params_.snap_tolerance, opened);
+      opened = solids::open_edge_contacts(given, given_plan, params_.snap_tolerance);
     } catch (const std::runtime_error& e) {
       throw std::runtime_error(path_ + ": the fluid volume cannot be made manifold: " + e.what());
     }
-    opened_plan = solids::plan_solids(opened_model, true);
-    for (const solids::OpenedContact& c : opened) {
+    for (const solids::OpenedContact& c : opened.contacts) {
       std::ostringstream os;
       os << path_ << ": buildings " << c.building << " and";
       for (int id : c.others) os << " " << id;
@@ -77,10 +74,10 @@ std::size_t WriteStage::write_fluid(const CityModel& given, const std::vector<So
       f.measured = c.width;
       f.file = path_;
     }
-    record.counts["contacts_opened"] = static_cast<double>(opened.size());
+    record.counts["contacts_opened"] = static_cast<double>(opened.contacts.size());
   }
-  const CityModel& model = split ? opened_model : given;
-  const std::vector<SolidUnit>& plan = split ? opened_plan : given_plan;
+  const CityModel& model = split ? opened.model : given;
+  const std::vector<SolidUnit>& plan = split ? opened.plan : given_plan;
   const solids::FluidSolid fluid = solids::fluid_solid(model, plan, *model.domain);
   std::vector<solids::Solid> list;
   if (params_.body == "both")

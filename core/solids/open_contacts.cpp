@@ -195,12 +195,13 @@ bool open_at(CityModel& model, const Point& p, std::vector<Sector> s, double wid
 
 }  // namespace
 
-CityModel open_edge_contacts(const CityModel& model, const std::vector<SolidUnit>& plan, double width,
-                             std::vector<OpenedContact>& opened) {
-  CityModel out = model;
+OpenedModel open_edge_contacts(const CityModel& model, const std::vector<SolidUnit>& plan, double width) {
+  OpenedModel result{model, plan, {}};
+  CityModel& out = result.model;
+  std::vector<SolidUnit>& units = result.plan;
+  std::vector<OpenedContact>& opened = result.contacts;
   int next_id = 0;
   for (const Building& b : out.buildings) next_id = std::max(next_id, b.id);
-  std::vector<SolidUnit> units = plan;
   std::size_t cuts = 0;
   for (int round = 0;; ++round) {
     bool any = false;
@@ -227,7 +228,7 @@ CityModel open_edge_contacts(const CityModel& model, const std::vector<SolidUnit
       break;
     if (round == 8) throw std::runtime_error("the contacts cannot be opened: a group stays split after 8 rounds");
   }
-  return out;
+  return result;
 }
 
 }  // namespace citymorph::solids

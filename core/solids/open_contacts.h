@@ -19,11 +19,15 @@ struct OpenedContact {
   double width = 0;             // metres along each wall from the corner
 };
 
-// The model with every contact of the plan's split units opened (the cut corners are new buildings of their own,
-// ids after the model's largest), and in `opened` what was done. `width`: metres along each wall from the corner,
+struct OpenedModel {
+  CityModel model;                      // the cut corners new buildings of their own, ids after the largest
+  std::vector<SolidUnit> plan;          // its solids planned by group (the given plan when nothing was opened)
+  std::vector<OpenedContact> contacts;  // what was done
+};
+
+// The model with every contact of the plan's split units opened. `width`: metres along each wall from the corner,
 // at most a third of the shortest wall there. Throws std::runtime_error, naming the place, when a contact cannot
 // be opened so (it is at the ground: a corner contact in 2D; or the corner is reflex).
-CityModel open_edge_contacts(const CityModel& model, const std::vector<SolidUnit>& plan, double width,
-                             std::vector<OpenedContact>& opened);
+OpenedModel open_edge_contacts(const CityModel& model, const std::vector<SolidUnit>& plan, double width);
 
 }  // namespace citymorph::solids

@@ -31,8 +31,9 @@ TEST(OpenContacts, TheDiagonalBlockOpensAtTheCornerAndBecomesOneSolid) {
   const std::vector<SolidUnit> plan = plan_solids(m, true);
   ASSERT_EQ(plan.size(), 1u);
   ASSERT_FALSE(plan[0].grouped);  // the 405 case
-  std::vector<OpenedContact> opened;
-  const CityModel o = open_edge_contacts(m, plan, 1.5, opened);
+  const OpenedModel result = open_edge_contacts(m, plan, 1.5);
+  const CityModel& o = result.model;
+  const std::vector<OpenedContact>& opened = result.contacts;
   ASSERT_EQ(opened.size(), 1u);
   EXPECT_EQ(opened[0].building, 3);
   EXPECT_EQ(opened[0].others, std::vector<int>{1});
@@ -51,6 +52,9 @@ TEST(OpenContacts, TheDiagonalBlockOpensAtTheCornerAndBecomesOneSolid) {
   const std::vector<SolidUnit> after = plan_solids(o, true);
   ASSERT_EQ(after.size(), 1u);
   EXPECT_TRUE(after[0].grouped);
+  ASSERT_EQ(result.plan.size(), 1u);  // the plan it returns is that one
+  EXPECT_EQ(result.plan[0].buildings, after[0].buildings);
+  EXPECT_TRUE(result.plan[0].grouped);
 
   Params p;
   Domain d = size_domain(o, p);
@@ -63,10 +67,9 @@ TEST(OpenContacts, TheDiagonalBlockOpensAtTheCornerAndBecomesOneSolid) {
 TEST(OpenContacts, AGroupThatIsOneSolidIsLeftAsItIs) {
   CityModel m;
   m.buildings = {rect(1, 0, 0, 10, 10, 20), rect(2, 10, 0, 20, 10, 10)};
-  std::vector<OpenedContact> opened;
-  const CityModel o = open_edge_contacts(m, plan_solids(m, true), 1.5, opened);
-  EXPECT_TRUE(opened.empty());
-  EXPECT_EQ(o.buildings.size(), 2u);
+  const OpenedModel o = open_edge_contacts(m, plan_solids(m, true), 1.5);
+  EXPECT_TRUE(o.contacts.empty());
+  EXPECT_EQ(o.model.buildings.size(), 2u);
 }
 
 }  // namespace
