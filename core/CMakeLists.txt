@@ -3,6 +3,7 @@ add_library(citymorph_core
   geometry_stats.cpp
   params.cpp
   pipeline.cpp
+  progress.cpp
   report.cpp
   summary.cpp
   suppress.cpp

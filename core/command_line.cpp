@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <sstream>
 
 namespace citymorph {
@@ -57,6 +58,14 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
       cl.force = true;
       continue;
     }
+    if (arg == "--quiet" || arg == "-q") {
+      cl.quiet = true;
+      continue;
+    }
+    if (arg == "--progress" || arg == "--no-progress") {
+      cl.progress = arg == "--progress" ? CommandLine::ProgressMode::on : CommandLine::ProgressMode::off;
+      continue;
+    }
     std::string name = arg, value;
     bool has_value = false;
     if (auto eq = arg.find('='); arg.rfind("--", 0) == 0 && eq != std::string::npos) {
@@ -72,7 +81,10 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     if (name == "-o" || name == "--output") {
       cl.outputs.push_back(take_value());
     } else if (name == "--report") {
-      cl.report_path = take_value();
+      cl.reports.push_back(take_value());
+      const std::string ext = std::filesystem::path(cl.reports.back()).extension().string();
+      if (ext != ".json" && ext != ".html")
+        throw ParamError("--report " + cl.reports.back() + ": the report is .json or .html");
     } else if (name == "--config") {
       cl.config_path = take_value();
     } else if (const ParamSpec* spec = name.rfind("--", 0) == 0 ? find_param(name.substr(2)) : nullptr) {
@@ -105,7 +117,13 @@ std::string usage(const std::string& command) {
             "                         .igs .iges, meshes: .stl .obj (local frame, metres); several allowed\n"
             "  --force                write solids even when validation errors remain\n";
     os << "  --report FILE.json     parameters, counts, time per stage, the fate of every source feature, findings\n"
-          "  --config FILE.json     parameters as a JSON object {\"min-area\": 10, ...}; flags override it\n";
+          "  --report FILE.html     the same as one self-contained page: a map of input and output footprints,\n"
+          "                         findings, fates, histograms, a 3D view (--report may be given twice)\n"
+          "  --config FILE.json     parameters as a JSON object {\"min-area\": 10, ...}; flags override it\n"
+          "  --progress, --no-progress\n"
+          "                         progress on stderr (default: on a terminal a live line per stage, else a line\n"
+          "                         at each stage's end)\n"
+          "  -q, --quiet            errors only\n";
     Params defaults;
     std::string group;
     for (const ParamSpec& spec : param_specs()) {

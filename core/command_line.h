@@ -14,11 +14,13 @@ struct CommandLine {
   std::string command;  // "convert", "info", "help", "version"
   std::vector<std::string> inputs;
   std::vector<std::string> outputs;
-  std::string report_path;
+  std::vector<std::string> reports;  // --report: .json, .html (several allowed)
   std::string config_path;
   bool help = false;
   bool list_errors = false;
   bool force = false;  // write CAD output even when validation errors remain
+  bool quiet = false;  // errors only: no summary, no progress
+  enum class ProgressMode { automatic, on, off } progress = ProgressMode::automatic;  // automatic: on a terminal
   std::vector<std::pair<const ParamSpec*, std::string>> settings;  // parameter flags, in the order given
 };
 

@@ -58,6 +58,8 @@ constexpr std::array kCodes = {
     CodeInfo{Code::input_height_defaulted, "input_height_defaulted", warning,
              "no usable height; --default-height used"},
     CodeInfo{Code::input_reader_message, "input_reader_message", warning, "the GDAL driver reported a problem"},
+    CodeInfo{Code::input_min_height_ignored, "input_min_height_ignored", warning,
+             "an OSM min_height or building:min_level is not modelled: extruded from the ground"},
 };
 
 }  // namespace

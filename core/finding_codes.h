@@ -50,6 +50,7 @@ enum class Code : int {
   input_crs_assumed = 907,       // no CRS in the source: one was assumed
   input_height_defaulted = 908,  // --default-height used
   input_reader_message = 909,    // the GDAL driver reported a problem with a feature
+  input_min_height_ignored = 910,  // an OSM part's min_height / building:min_level: extruded from the ground
 };
 
 struct CodeInfo {

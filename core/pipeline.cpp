@@ -17,6 +17,14 @@ ExitCode failure_code(StageRole role) {
 
 }  // namespace
 
+Ticker Stage::ticker(std::string unit) const {
+  Progress* progress = progress_;
+  if (!progress) return {};
+  return [progress, unit = std::move(unit)](std::size_t done, std::size_t total) {
+    progress->advance(done, total, unit);
+  };
+}
+
 Pipeline& Pipeline::add(std::unique_ptr<Stage> stage) {
   stages_.push_back(std::move(stage));
   return *this;
@@ -28,13 +36,15 @@ std::vector<std::string> Pipeline::stage_names() const {
   return names;
 }
 
-void Pipeline::run(CityModel& model, Report& report) const {
+void Pipeline::run(CityModel& model, Report& report, Progress* progress) const {
   check_params(params_);
   for (const auto& stage : stages_) stage->check();
   report.params = params_;
   for (const auto& stage : stages_) {
     StageRecord record;
     record.name = stage->name();
+    stage->progress_ = progress;
+    if (progress) progress->stage_started(record.name);
     const auto start = std::chrono::steady_clock::now();
     try {
       stage->run(model, report, record);
@@ -55,6 +65,7 @@ void Pipeline::run(CityModel& model, Report& report) const {
     }
     record.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     record.after = model_stats(model);
+    if (progress) progress->stage_finished(record, model);
     report.stages.push_back(std::move(record));
   }
 }

@@ -10,6 +10,7 @@
 
 #include "core/city_model.h"
 #include "core/errors.h"
+#include "core/progress.h"
 #include "core/report.h"
 
 namespace citymorph {
@@ -29,6 +30,14 @@ class Stage {
   virtual void check() const {}
   // Does the stage's work; adds stage-specific counts to `record`.
   virtual void run(CityModel& model, Report& report, StageRecord& record) = 0;
+
+ protected:
+  // Reports the stage's work done of a total, in `unit`, to whoever watches the run (nothing when no one does).
+  Ticker ticker(std::string unit) const;
+
+ private:
+  friend class Pipeline;
+  Progress* progress_ = nullptr;
 };
 
 class Pipeline {
@@ -41,7 +50,8 @@ class Pipeline {
   // Checks the parameters (their ranges and choices) and every stage's options, throwing ParamError before any
   // stage runs; then runs the stages in order. `report.params` becomes the pipeline's parameters. An exception
   // leaving a stage is rethrown as a StageError that names the stage, with the exit code of its role.
-  void run(CityModel& model, Report& report) const;
+  // `progress`, when given, hears when each stage starts and ends and how far it is.
+  void run(CityModel& model, Report& report, Progress* progress = nullptr) const;
 
  private:
   Params params_;

@@ -5,8 +5,10 @@ add_library(citymorph_io
   frame.cpp
   gdal_util.cpp
   gmsh_script.cpp
+  html_report.cpp
   ogr_reader.cpp
   openfoam_case.cpp
+  osm_tags.cpp
   region_stage.cpp
   report_json.cpp
   sample_district.cpp
@@ -18,3 +20,9 @@ target_link_libraries(citymorph_io PUBLIC citymorph_core citymorph_solids PRIVAT
 # OpenCASCADE is the reference reader: `citymorph validate` reads STEP and IGES back with it.
 target_include_directories(citymorph_io SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(citymorph_io PRIVATE TKSTEP TKIGES TKXSBase TKTopAlgo TKBRep TKGeomBase TKG3d TKMath TKernel)
+
+# The HTML report's page (html_report.html) is compiled in as a string: the report is one self-contained file.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/html_report.html)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/html_report.html CITYMORPH_HTML_REPORT)
+configure_file(html_report_template.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/io/html_report_template.h @ONLY)
+target_include_directories(citymorph_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/solids/extrude.h"
+#include "core/solids/solids_stage.h"
 #include "core/solids/triangulate.h"
 
 namespace citymorph::io {
@@ -589,11 +590,22 @@ bool is_cad_output(const std::string& path) {
 }
 
 void write_cad(const CityModel& model, const std::vector<SolidUnit>& plan, const std::string& path,
-               StepSchema schema, Walls walls) {
+               StepSchema schema, Walls walls, const Ticker& tick) {
   std::optional<WallSplits> split_walls;
   if (walls == Walls::conforming) split_walls.emplace(model);
   const WallSplits* splits = split_walls ? &*split_walls : nullptr;
-  write_or_remove(path, [&] { write_each(path, schema, plan_solids_of(model, plan, splits)); });
+  EachSolid each = plan_solids_of(model, plan, splits);
+  if (tick) {  // counts the solids of each pass through them (IGES makes two)
+    const std::size_t total = solids::solid_count(plan);
+    each = [&model, &plan, splits, &tick, total](const std::function<void(const Solid&)>& fn) {
+      std::size_t done = 0;
+      for_each_solid(model, plan, splits, [&](const Solid& s) {
+        fn(s);
+        if (++done % 64 == 0 || done == total) tick(done, total);
+      });
+    };
+  }
+  write_or_remove(path, [&] { write_each(path, schema, each); });
 }
 
 void write_cad(const std::vector<Solid>& list, const std::string& path, StepSchema schema) {

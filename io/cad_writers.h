@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/city_model.h"
+#include "core/progress.h"
 #include "core/solids/extrude.h"
 
 namespace citymorph::io {
@@ -26,8 +27,9 @@ std::string lower_extension(const std::string& path);
 
 // Writes the model's solids by extension, one per unit of the plan (core/solids/extrude.h: plan_solids); throws
 // std::runtime_error naming the file on failure.
+// `tick` hears the solids written of the total, pass by pass.
 void write_cad(const CityModel& model, const std::vector<SolidUnit>& plan, const std::string& path,
-               StepSchema schema = StepSchema::ap214, Walls walls = Walls::conforming);
+               StepSchema schema = StepSchema::ap214, Walls walls = Walls::conforming, const Ticker& tick = {});
 // An ASCII STL of the plan's solids (conforming walls), each vertex mapped by `to_frame` (e.g. into a CFD case's
 // coordinates); throws std::runtime_error naming the file on failure.
 using VertexMap = std::function<std::array<double, 3>(const std::array<double, 3>&)>;

@@ -8,14 +8,18 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
 #include <set>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "io/frame.h"
 #include "io/gdal_util.h"
+#include "io/osm_tags.h"
 
 namespace citymorph::io {
 namespace {
@@ -26,10 +30,17 @@ using XY = std::array<double, 2>;
 using RawRing = std::vector<XY>;
 using RawPolygon = std::vector<RawRing>;  // outer ring first, then holes
 
+// What an OpenStreetMap feature is: a building's outline, a building:part (parts replace their outline), or
+// neither (an input that is not OSM).
+enum class OsmRole { none, outline, part };
+
 struct RawFeature {
   std::string id;
   std::vector<RawPolygon> parts;
   double height = std::numeric_limits<double>::quiet_NaN();
+  OsmRole osm = OsmRole::none;
+  std::unique_ptr<OGRGeometry> outline;   // an OSM outline's geometry, to find its parts
+  std::optional<OGRPoint> part_point;     // a point inside an OSM part
 };
 
 struct RawInput {
@@ -119,7 +130,14 @@ int guess_height_field(OGRLayer& layer) {
 struct HeightFields {
   int height = -1;
   int floors = -1;
+  // OSM (a layer with an `other_tags` column): heights and levels read from these tags, in order, where the
+  // columns above are not set.
+  int tags = -1;
+  std::vector<std::string> height_tags, level_tags;
 };
+
+// The layer's tag column when it is one of GDAL's OSM layers.
+int osm_tags_field(OGRLayer& layer) { return layer.GetLayerDefn()->GetFieldIndex("other_tags"); }
 
 struct HeightResult {
   std::optional<double> metres;
@@ -148,8 +166,46 @@ std::optional<double> positive_attribute(OGRFeature& f, int field, std::string& 
   return std::nullopt;
 }
 
+// The feature's OSM tags (empty when it has none, or they are not an hstore).
+std::map<std::string, std::string> osm_tags(OGRFeature& f, int field) {
+  if (field < 0 || !f.IsFieldSetAndNotNull(field)) return {};
+  return parse_hstore(f.GetFieldAsString(field)).value_or(std::map<std::string, std::string>{});
+}
+
+// A height from the OSM tags: the first height tag that parses, else the first level tag x the floor height.
+// A tag that is present but not a height is quoted in the reason.
+void read_tag_height(const std::map<std::string, std::string>& tags, const HeightFields& fields,
+                     const Params& params, HeightResult& r) {
+  auto note = [&](const std::string& key, const std::string& value, const char* what) {
+    r.code = Code::input_bad_height;
+    r.reason += std::string(r.reason.empty() ? "" : "; ") + "tag '" + key + "' = '" + value + "' is not " + what;
+  };
+  for (const std::string& key : fields.height_tags)
+    if (auto it = tags.find(key); it != tags.end()) {
+      if (auto m = parse_osm_length(it->second)) return void(r.metres = *m);
+      note(key, it->second, "a height (a number with an optional unit: m, ft)");
+    }
+  for (const std::string& key : fields.level_tags)
+    if (auto it = tags.find(key); it != tags.end()) {
+      if (auto levels = parse_osm_levels(it->second); levels && *levels > 0)
+        return void(r.metres = *levels * params.floor_height);
+      note(key, it->second, "a positive number of levels");
+    }
+  if (r.reason.empty()) {
+    std::string names;
+    for (const auto* list : {&fields.height_tags, &fields.level_tags})
+      for (const std::string& key : *list) names += (names.empty() ? "'" : ", '") + key + "'";
+    r.reason = "no tag " + names;
+  }
+}
+
 HeightResult read_height(OGRFeature& f, const HeightFields& fields, const Params& params) {
   HeightResult r;
+  const bool from_tags = fields.tags >= 0 && (!fields.height_tags.empty() || !fields.level_tags.empty());
+  if (fields.height < 0 && fields.floors < 0 && from_tags) {
+    read_tag_height(osm_tags(f, fields.tags), fields, params, r);
+    return r;
+  }
   if (fields.height < 0 && fields.floors < 0) {
     r.reason = "no height field (give --height-field, --floors-field or --default-height)";
     return r;
@@ -240,17 +296,67 @@ Finding input_finding(Code code, const std::string& path, const std::string& mes
   return Finding{code, code_info(code).severity, path, {}, {}, {}, {}, {}, message};
 }
 
+// GDAL's OSM configuration with one change: closed ways tagged `building:part` are polygons (GDAL's own file
+// lists `building` but not `building:part`, so parts drawn as closed ways would be lines). Written once per
+// process to a temporary file, removed at exit; empty when GDAL's file cannot be found.
+class OsmConfig {
+ public:
+  OsmConfig() {
+    const char* found = CPLFindFile("gdal", "osmconf.ini");
+    if (!found) return;
+    std::ifstream in(found);
+    std::ostringstream out;
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("closed_ways_are_polygons=", 0) == 0 && line.find("building:part") == std::string::npos)
+        line += ",building:part";
+      out << line << '\n';
+    }
+    path_ = (fs::temp_directory_path() / ("citymorph-osmconf-" + std::to_string(::getpid()) + ".ini")).string();
+    std::ofstream(path_) << out.str();
+  }
+  ~OsmConfig() {
+    std::error_code ignored;
+    if (!path_.empty()) fs::remove(path_, ignored);
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// The open options of the file's driver: the OSM driver gets the configuration above.
+std::vector<std::string> open_options(const std::string& path) {
+  GDALDriverH driver = GDALIdentifyDriverEx(path.c_str(), GDAL_OF_VECTOR, nullptr, nullptr);
+  if (!driver || std::string(GDALGetDriverShortName(driver)) != "OSM") return {};
+  static const OsmConfig config;
+  if (config.path().empty()) return {};
+  return {"CONFIG_FILE=" + config.path()};
+}
+
 // The dataset at `path`, opened for reading vector data; a missing file or shapefile sidecar is an input error.
 std::unique_ptr<GDALDataset> open_input(const std::string& path, GdalMessages& messages) {
   if (!fs::exists(path)) throw InputError(path, "no such file or directory");
   if (lower(fs::path(path).extension().string()) == ".shp") check_shapefile_sidecars(path);
-  std::unique_ptr<GDALDataset> ds(
-      GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR));
+  const std::vector<std::string> options = open_options(path);
+  std::vector<const char*> option_list;
+  for (const std::string& o : options) option_list.push_back(o.c_str());
+  option_list.push_back(nullptr);
+  std::unique_ptr<GDALDataset> ds(GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR,
+                                                    nullptr, option_list.data()));
   if (!ds) {
     std::string why = messages.take();
     throw InputError(path, "cannot be opened as vector data" + (why.empty() ? "" : ": " + why));
   }
   return ds;
+}
+
+// OSM's multipolygons hold landuse, parks and more: without --where only buildings and building parts are read.
+void select_osm_buildings(OGRLayer& layer, const std::string& path, const Params& params, GdalMessages& messages) {
+  if (!params.where.empty() || osm_tags_field(layer) < 0 || layer.GetLayerDefn()->GetFieldIndex("building") < 0)
+    return;
+  const char* filter = "(building IS NOT NULL AND building <> 'no') OR other_tags LIKE '%\"building:part\"=>%'";
+  if (layer.SetAttributeFilter(filter) != OGRERR_NONE)
+    throw InputError(path, std::string("cannot select the OSM buildings: ") + messages.take());
 }
 
 // The layer to read (--layer, or the one that holds buildings), checked to hold polygons, with --where applied.
@@ -262,15 +368,107 @@ OGRLayer& building_layer(GDALDataset& ds, const std::string& path, const Params&
                                " geometries; building footprints must be polygons");
   if (!params.where.empty() && layer->SetAttributeFilter(params.where.c_str()) != OGRERR_NONE)
     throw InputError(path, "--where \"" + params.where + "\" is not a valid filter: " + messages.take());
+  select_osm_buildings(*layer, path, params, messages);
   return *layer;
 }
 
+// The height columns; on an OSM layer a name given that is not a column is a tag, and without any the tags
+// `height`, `building:height`, then `building:levels` are read (roof:levels are not counted: a roof storey is
+// not a full one).
 HeightFields height_fields(OGRLayer& layer, const std::string& path, const Params& params) {
   HeightFields fields;
-  if (!params.height_field.empty()) fields.height = find_field(layer, path, params.height_field, "--height-field");
-  if (!params.floors_field.empty()) fields.floors = find_field(layer, path, params.floors_field, "--floors-field");
-  if (fields.height < 0 && fields.floors < 0) fields.height = guess_height_field(layer);
+  fields.tags = osm_tags_field(layer);
+  OGRFeatureDefn* defn = layer.GetLayerDefn();
+  const bool osm = fields.tags >= 0;
+  if (!params.height_field.empty()) {
+    if (osm && defn->GetFieldIndex(params.height_field.c_str()) < 0) fields.height_tags = {params.height_field};
+    else fields.height = find_field(layer, path, params.height_field, "--height-field");
+  }
+  if (!params.floors_field.empty()) {
+    if (osm && defn->GetFieldIndex(params.floors_field.c_str()) < 0) fields.level_tags = {params.floors_field};
+    else fields.floors = find_field(layer, path, params.floors_field, "--floors-field");
+  }
+  if (fields.height < 0 && fields.floors < 0 && fields.height_tags.empty() && fields.level_tags.empty()) {
+    fields.height = guess_height_field(layer);
+    if (fields.height < 0 && osm) {
+      fields.height_tags = {"height", "building:height"};
+      fields.level_tags = {"building:levels"};
+    }
+  }
   return fields;
+}
+
+bool tag_is_set(const std::map<std::string, std::string>& tags, const char* key) {
+  const auto it = tags.find(key);
+  return it != tags.end() && it->second != "no";
+}
+
+// Whether the OSM feature is an outline or a part, and what it needs to find one in the other.
+void classify_osm(OGRFeature& f, int tags_field, RawFeature& raw) {
+  const std::map<std::string, std::string> tags = osm_tags(f, tags_field);
+  const int building = f.GetFieldIndex("building");
+  const bool is_building = building >= 0 && f.IsFieldSetAndNotNull(building) &&
+                           std::string(f.GetFieldAsString(building)) != "no";
+  const OGRGeometry* g = f.GetGeometryRef();
+  if (tag_is_set(tags, "building:part")) {
+    raw.osm = OsmRole::part;
+    if (g) {
+      std::unique_ptr<OGRGeometry> p(
+          OGRGeometry::FromHandle(OGR_G_PointOnSurface(OGRGeometry::ToHandle(const_cast<OGRGeometry*>(g)))));
+      if (p && wkbFlatten(p->getGeometryType()) == wkbPoint) raw.part_point = *p->toPoint();
+    }
+  } else if (is_building) {
+    raw.osm = OsmRole::outline;
+    if (g) raw.outline.reset(g->clone());
+  }
+}
+
+// A building:part's min_height or building:min_level is not modelled: every solid stands on the ground.
+void note_min_height(OGRFeature& f, int tags_field, const RawFeature& raw, const std::string& path, Report& report) {
+  const std::map<std::string, std::string> tags = osm_tags(f, tags_field);
+  for (const char* key : {"min_height", "building:min_level"})
+    if (auto it = tags.find(key); it != tags.end() && it->second != "0") {
+      Finding& w = report.add(Code::input_min_height_ignored,
+                              std::string("tag '") + key + "' = '" + it->second +
+                                  "' is not modelled: the building is extruded from the ground");
+      w.file = path;
+      w.sources = {raw.id};
+    }
+}
+
+// Outlines with building:part features inside are replaced by their parts (OSM's simple 3D buildings): the
+// outline is suppressed (rule `building:part`), naming its parts.
+void replace_outlines_by_parts(RawInput& in, Report& report) {
+  std::vector<const RawFeature*> parts;
+  for (const RawFeature& f : in.features)
+    if (f.osm == OsmRole::part && f.part_point) parts.push_back(&f);
+  if (parts.empty()) return;
+  std::vector<RawFeature> kept;
+  for (RawFeature& f : in.features) {
+    std::vector<std::string> inside;
+    if (f.osm == OsmRole::outline && f.outline) {
+      OGREnvelope env;
+      f.outline->getEnvelope(&env);
+      for (const RawFeature* p : parts) {
+        const double x = p->part_point->getX(), y = p->part_point->getY();
+        if (x >= env.MinX && x <= env.MaxX && y >= env.MinY && y <= env.MaxY && f.outline->Contains(&*p->part_point))
+          inside.push_back(p->id);
+      }
+    }
+    if (inside.empty()) {
+      kept.push_back(std::move(f));
+      continue;
+    }
+    std::string names;
+    for (const std::string& id : inside) names += (names.empty() ? "" : ", ") + id;
+    for (PartFate& fate : report.source(f.id).parts) {
+      fate.kind = FateKind::suppressed;
+      fate.rule = "building:part";
+      fate.value = static_cast<double>(inside.size());
+      fate.reason = "replaced by its building:part feature" + std::string(inside.size() > 1 ? "s " : " ") + names;
+    }
+  }
+  in.features = std::move(kept);
 }
 
 // Source ids are "<layer>:<fid>"; a layer name met twice gets "#<n>" so ids stay unique.
@@ -317,6 +515,13 @@ struct FeatureReader {
     HeightResult h = read_height(f, fields, params);
     if (h.metres) {
       raw.height = *h.metres;
+      if (h.code == Code::input_bad_height) {  // a height that is there but not a number: the floors were taken
+        Finding& w = report.add(h.code, h.reason + "; the floors were used instead");
+        w.severity = Severity::warning;
+        w.file = path;
+        w.sources = {raw.id};
+        w.measured = raw.height;
+      }
     } else if (params.default_height) {
       raw.height = *params.default_height;
       if (fields.height >= 0 || fields.floors >= 0) {  // without any height field, one finding for the file says it all
@@ -333,6 +538,10 @@ struct FeatureReader {
     }
     report.source(raw.id).parts.resize(g.parts.size());
     raw.parts = std::move(g.parts);
+    if (fields.tags >= 0) {
+      classify_osm(f, fields.tags, raw);
+      note_min_height(f, fields.tags, raw, path, report);
+    }
     return raw;
   }
 };
@@ -340,7 +549,7 @@ struct FeatureReader {
 // One input: its layer's features (those rejected recorded in the report) and its CRS. A file that cannot be
 // used, or that GDAL stops reading part way, is an InputError.
 RawInput read_input(const std::string& path, const Params& params, Report& report, HeightPolicy heights,
-                    std::set<std::string>& layer_names) {
+                    std::set<std::string>& layer_names, const Ticker& tick) {
   GdalMessages messages;
   const std::unique_ptr<GDALDataset> ds = open_input(path, messages);
   OGRLayer& layer = building_layer(*ds, path, params, messages);
@@ -355,13 +564,16 @@ RawInput read_input(const std::string& path, const Params& params, Report& repor
   messages.take();
   layer.ResetReading();
   long long count = 0;
+  const GIntBig total = tick ? layer.GetFeatureCount(FALSE) : 0;  // -1 where counting means reading
   for (OGRFeatureUniquePtr f(layer.GetNextFeature()); f; f.reset(layer.GetNextFeature())) {
     ++count;
+    if (tick && count % 256 == 0) tick(count, total > 0 ? total : 0);
     if (std::optional<RawFeature> raw = reader.read(*f, report, messages)) in.features.push_back(std::move(*raw));
   }
   const std::string driver_said = messages.take();
   if (!driver_said.empty())
     throw InputError(path, "reading stopped after " + std::to_string(count) + " features: " + driver_said);
+  replace_outlines_by_parts(in, report);
   if (count == 0)
     throw InputError(path, std::string("layer '") + layer.GetName() + "' has no features" +
                                (params.where.empty() ? "" : " matching --where \"" + params.where + "\""));
@@ -434,14 +646,14 @@ Ring to_ring(const RawRing& raw, const FrameTransform& tf, bool outer) {
 }  // namespace
 
 CityModel read_footprints(const std::vector<std::string>& paths, const Params& params, Report& report,
-                          HeightPolicy heights) {
+                          HeightPolicy heights, const Ticker& tick) {
   ensure_gdal();
   if (paths.empty()) throw InputError("(no input)", "give at least one input file");
   std::vector<RawInput> inputs;
   std::set<std::string> layer_names;
   bool assumed = false;
   for (const std::string& p : paths) {
-    inputs.push_back(read_input(p, params, report, heights, layer_names));
+    inputs.push_back(read_input(p, params, report, heights, layer_names, tick));
     if (!inputs.back().srs) {
       assume_crs(inputs.back(), params, report);
       assumed = true;
@@ -510,12 +722,77 @@ CityModel read_footprints(const std::vector<std::string>& paths, const Params& p
   return model;
 }
 
+namespace {
+std::string number_text(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+}  // namespace
+
+std::vector<LayerInfo> describe_layers(const std::string& path, const Params& params) {
+  ensure_gdal();
+  GdalMessages messages;
+  const std::unique_ptr<GDALDataset> ds = open_input(path, messages);
+  OGRLayer* chosen = nullptr;
+  try {
+    chosen = choose_layer(*ds, path, params.layer);
+  } catch (const InputError&) {  // several layers and none chosen: info lists them all
+  }
+  std::vector<LayerInfo> out;
+  for (OGRLayer* layer : ds->GetLayers()) {
+    LayerInfo info;
+    info.name = layer->GetName();
+    info.geometry = OGRGeometryTypeToName(layer->GetGeomType());
+    info.features = layer->GetFeatureCount(FALSE);
+    info.read = layer == chosen;
+    OGRFeatureDefn* defn = layer->GetLayerDefn();
+    for (int k = 0; k < defn->GetFieldCount(); ++k)
+      info.fields.push_back({defn->GetFieldDefn(k)->GetNameRef(), OGRFieldDefn::GetFieldTypeName(defn->GetFieldDefn(k)->GetType()), {}});
+    // Examples from the first features (at most 200 read).
+    layer->ResetReading();
+    int seen = 0;
+    for (OGRFeatureUniquePtr f(layer->GetNextFeature()); f && seen < 200; f.reset(layer->GetNextFeature()), ++seen)
+      for (int k = 0; k < defn->GetFieldCount(); ++k) {
+        std::vector<std::string>& ex = info.fields[k].examples;
+        if (ex.size() >= 3 || !f->IsFieldSetAndNotNull(k)) continue;
+        std::string v = f->GetFieldAsString(k);
+        if (v.size() > 60) v = v.substr(0, 57) + "...";
+        if (!v.empty() && std::find(ex.begin(), ex.end(), v) == ex.end()) ex.push_back(v);
+      }
+    layer->ResetReading();
+    try {
+      const HeightFields h = height_fields(*layer, path, params);
+      auto column = [&](int i) { return std::string("'") + defn->GetFieldDefn(i)->GetNameRef() + "'"; };
+      auto tags = [](const std::vector<std::string>& keys) {
+        std::string s;
+        for (const std::string& k : keys) s += (s.empty() ? "'" : ", '") + k + "'";
+        return s;
+      };
+      if (h.height >= 0) info.heights = "column " + column(h.height);
+      if (h.floors >= 0)
+        info.heights += (info.heights.empty() ? "" : ", else ") + std::string("floors column ") + column(h.floors) +
+                        " x " + number_text(params.floor_height) + " m";
+      if (!h.height_tags.empty()) info.heights = "OSM tags " + tags(h.height_tags);
+      if (!h.level_tags.empty())
+        info.heights += (info.heights.empty() ? "" : ", else ") + std::string("levels from tags ") +
+                        tags(h.level_tags) + " x " + number_text(params.floor_height) + " m";
+      if (info.heights.empty())
+        info.heights = "none found (give --height-field, --floors-field or --default-height)";
+    } catch (const InputError& e) {
+      info.heights = e.what();
+    }
+    out.push_back(std::move(info));
+  }
+  return out;
+}
+
 void ReadStage::check() const {
   if (paths_.empty()) throw ParamError("give at least one input file");
 }
 
 void ReadStage::run(CityModel& model, Report& report, StageRecord& record) {
-  model = read_footprints(paths_, params_, report, heights_);
+  model = read_footprints(paths_, params_, report, heights_, ticker("features"));
   record.counts["features"] = static_cast<double>(report.sources().size());
   record.counts["rejected"] = static_cast<double>(report.count(FateKind::rejected));
 }

@@ -124,7 +124,7 @@ void WriteStage::run(CityModel& model, Report& report, StageRecord& record) {
       out.solids = write_fluid(model, plan, report, record);
     } else
       write_cad(model, plan, path_, params_.step_schema == "ap203" ? StepSchema::ap203 : StepSchema::ap214,
-                params_.walls == "plain" ? Walls::plain : Walls::conforming);
+                params_.walls == "plain" ? Walls::plain : Walls::conforming, ticker("solids"));
     if (!out.solids) out.solids = solids::solid_count(plan);
   }
   if (out.note.empty()) {

@@ -59,9 +59,9 @@ namespace {
 // Every cluster simplified on its own, in parallel; each result lands in its own slot, so the outcome does not
 // depend on scheduling. The first exception of any cluster is rethrown once all threads are done.
 std::vector<ClusterResult> simplify_clusters(const CityModel& model, const std::vector<std::vector<std::size_t>>& clusters,
-                                             const RasterOptions& options, unsigned threads) {
+                                             const RasterOptions& options, unsigned threads, const Ticker& tick) {
   std::vector<ClusterResult> results(clusters.size());
-  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> next{0}, done{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;
   auto work = [&] {
@@ -70,6 +70,7 @@ std::vector<ClusterResult> simplify_clusters(const CityModel& model, const std::
         std::vector<const Building*> members;
         for (std::size_t k : clusters[i]) members.push_back(&model.buildings[k]);
         results[i] = simplify_cluster(members, options);
+        if (tick) tick(++done, clusters.size());
       } catch (...) {
         std::lock_guard lock(failure_mutex);
         if (!failure) failure = std::current_exception();
@@ -255,7 +256,7 @@ void SimplifyStage::run(CityModel& model, Report& report, StageRecord& record) {
   // rasterized on its own, so memory follows the built area and not the extent of the map.
   const double reach = (options_.cluster ? options_.cluster_gap : 0) + 2 * options_.pixel;
   const std::vector<std::vector<std::size_t>> clusters = box_groups(model.buildings, reach / 2);
-  const std::vector<ClusterResult> results = simplify_clusters(model, clusters, options_, threads_);
+  const std::vector<ClusterResult> results = simplify_clusters(model, clusters, options_, threads_, ticker("clusters"));
   Assembly assembly(model, report, options_);
   for (std::size_t i = 0; i < clusters.size(); ++i) assembly.add(clusters[i], results[i], i, record);
   model.buildings = assembly.finish(record);

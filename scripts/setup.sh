@@ -1,22 +1,30 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package citymorph needs to build and test, then configures and builds it.
-# Idempotent: packages already present are skipped by apt-get, the build is incremental.
-# Usage: scripts/setup.sh [build-dir]   (default: build)
+# Installs the Debian 12 packages citymorph needs, then configures and builds it. Idempotent: packages already
+# present are skipped, the build is incremental.
+#   scripts/setup.sh [build-dir]           the tool: `citymorph` and the sample district (what command 1 needs)
+#   scripts/setup.sh --tests [build-dir]   also what the tests and the benchmark need, and builds everything
 set -euo pipefail
+
+tests=0
+if [ "${1:-}" = "--tests" ]; then tests=1; shift; fi
 
 PACKAGES=(
   build-essential cmake pkg-config
   libcgal-dev libgmp-dev libmpfr-dev           # exact geometry
   libgeographiclib-dev                         # projection to a local metric frame
   libgdal-dev                                  # OGR vector I/O
-  libgeos-dev                                  # tests and benchmark: GEOS as an independent validity oracle
   libopencv-core-dev libopencv-imgproc-dev     # raster simplification (morphology)
   nlohmann-json3-dev                           # config and report JSON
-  libocct-data-exchange-dev libocct-modeling-algorithms-dev  # tests read STEP/IGES back with OpenCASCADE
+  libocct-data-exchange-dev libocct-modeling-algorithms-dev  # `citymorph validate` reads STEP/IGES back with OpenCASCADE
+)
+TEST_PACKAGES=(
+  libgeos-dev                                  # tests and benchmark: GEOS as an independent validity oracle
   gmsh                                         # tests mesh the written solids
   openfoam                                     # tests mesh the OpenFOAM case (blockMesh, snappyHexMesh, checkMesh, simpleFoam)
+  chromium                                     # tests open the HTML report in a headless browser
   libgtest-dev googletest                      # tests
 )
+((tests)) && PACKAGES+=("${TEST_PACKAGES[@]}")
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -31,5 +39,11 @@ fi
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$here/build}"
-cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$build" -j "$(nproc)"
+if ((tests)); then
+  cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCITYMORPH_TESTS=ON >/dev/null
+  cmake --build "$build" -j "$(nproc)"
+else
+  # The tests stay as they were configured (on only where their packages are installed); only the tool is built.
+  cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$build" -j "$(nproc)" --target citymorph sample
+fi

@@ -12,17 +12,20 @@ function(citymorph_test name)
     CITYMORPH_BINARY="$<TARGET_FILE:citymorph>"
     CITYMORPH_SAMPLE="${CMAKE_BINARY_DIR}/sample/district.shp")
   add_dependencies(${name} citymorph sample)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # A test that skips (GTEST_SKIP: a shared dataset is missing) is reported as skipped, not passed.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endfunction()
 
 citymorph_test(test_core core/params_test.cpp core/command_line_test.cpp core/suppress_test.cpp core/report_test.cpp
-               core/douglas_peucker_test.cpp core/box_pairs_test.cpp core/pipeline_test.cpp core/domain_test.cpp)
+               core/douglas_peucker_test.cpp core/box_pairs_test.cpp core/pipeline_test.cpp core/domain_test.cpp
+               core/progress_test.cpp)
 citymorph_test(test_solids core/solids/extrude_test.cpp core/solids/solids_stage_test.cpp core/solids/fluid_test.cpp
                core/solids/loops_test.cpp core/solids/open_contacts_test.cpp)
 citymorph_test(test_io io/frame_test.cpp io/ogr_reader_test.cpp io/ogr_reader_bad_input_test.cpp
                io/footprint_writer_test.cpp io/sample_district_test.cpp io/report_json_test.cpp io/cad_writers_test.cpp
                io/cad_reader_test.cpp io/cad_writers_gmsh_test.cpp io/write_stage_test.cpp
-               io/region_stage_test.cpp io/openfoam_case_test.cpp io/gmsh_script_test.cpp)
+               io/region_stage_test.cpp io/openfoam_case_test.cpp io/gmsh_script_test.cpp io/osm_tags_test.cpp
+               io/ogr_reader_osm_test.cpp io/html_report_test.cpp)
 target_include_directories(test_io SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(test_io PRIVATE TKSTEP TKIGES TKXSBase TKPrim TKTopAlgo TKBRep TKGeomBase TKG3d TKMath TKernel)
 citymorph_test(test_repair repair/check_footprints_test.cpp repair/polygon_ops_test.cpp

@@ -8,19 +8,54 @@
 #include <random>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/city_model.h"
 #include "tools/check/datasets.h"
 
 namespace citymorph::test {
 
-// A file of the real datasets beside the repository (../shared/data, or $CITYMORPH_SHARED_DATA); a missing one
-// fails the test.
+// A file of the real datasets beside the repository (../shared/data, or $CITYMORPH_SHARED_DATA). A test that reads
+// one starts with CITYMORPH_NEEDS_DATA; a missing one read without it fails the test.
 inline std::string shared_data(const std::string& relative) {
   const std::string path = check::shared_data_dir() + "/" + relative;
   if (!std::filesystem::exists(path)) ADD_FAILURE() << "missing shared dataset " << path;
   return path;
 }
+
+// What CITYMORPH_NEEDS_DATA says when one of the files or folders (relative to the shared data) is missing, or "".
+inline std::string missing_shared_data(const std::vector<std::string>& relative) {
+  for (const std::string& r : relative) {
+    const std::string path = check::shared_data_dir() + "/" + r;
+    if (!std::filesystem::exists(path))
+      return "needs the shared dataset " + path +
+             " (set CITYMORPH_SHARED_DATA to the folder that holds the datasets, or place it at ../shared/data)";
+  }
+  return "";
+}
+
+// CI sets CITYMORPH_REQUIRE_DATA=1: there a missing dataset fails the test instead of skipping it.
+inline bool shared_data_required() {
+  const char* v = std::getenv("CITYMORPH_REQUIRE_DATA");
+  return v && *v && std::string(v) != "0";
+}
+
+}  // namespace citymorph::test
+
+// First statement of a test that reads real datasets: skips it (fails it under CITYMORPH_REQUIRE_DATA) unless every
+// named file or folder of the shared data exists. The names come braced: CITYMORPH_NEEDS_DATA({"a.shp", "b.gpkg"}).
+#define CITYMORPH_NEEDS_DATA(...)                                                                              \
+  if (const std::string citymorph_missing = ::citymorph::test::missing_shared_data(__VA_ARGS__);            \
+      !citymorph_missing.empty()) {                                                                            \
+    if (::citymorph::test::shared_data_required()) FAIL() << citymorph_missing;                                \
+    GTEST_SKIP() << citymorph_missing;                                                                         \
+  }
+
+// The same for the shared datasets named (tools/check/datasets.cpp): every input of each.
+#define CITYMORPH_NEEDS_DATASET(...) \
+  CITYMORPH_NEEDS_DATA(::citymorph::check::dataset_inputs(__VA_ARGS__))
+
+namespace citymorph::test {
 
 // A building with no source on the rectangle [x0, x1] x [y0, y1] (counter-clockwise), `height` tall.
 inline Building rect_building(int id, double x0, double y0, double x1, double y1, double height) {

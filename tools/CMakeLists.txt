@@ -1,10 +1,13 @@
 # Libraries: the pipeline facade (every command's stages) and the judges the tests and the benchmark share.
 add_subdirectory(pipeline)
-add_subdirectory(check)
+if(CITYMORPH_TESTS)
+  add_subdirectory(check)
+endif()
 
 # Programs: thin main()s.
 add_executable(citymorph citymorph.cpp)
 target_link_libraries(citymorph PRIVATE citymorph_pipeline)
+target_compile_definitions(citymorph PRIVATE CITYMORPH_VERSION="${PROJECT_VERSION}")
 set_target_properties(citymorph PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_executable(citymorph-sample make_sample.cpp)
@@ -24,7 +27,9 @@ add_executable(citymorph-bench-writers bench_writers.cpp)
 target_link_libraries(citymorph-bench-writers PRIVATE citymorph_io)
 set_target_properties(citymorph-bench-writers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-add_executable(citymorph-bench bench_pipeline.cpp)
-target_link_libraries(citymorph-bench PRIVATE citymorph_check nlohmann_json::nlohmann_json)
-add_dependencies(citymorph-bench citymorph)
-set_target_properties(citymorph-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+if(CITYMORPH_TESTS)  # the benchmark judges with GEOS (tools/check)
+  add_executable(citymorph-bench bench_pipeline.cpp)
+  target_link_libraries(citymorph-bench PRIVATE citymorph_check nlohmann_json::nlohmann_json)
+  add_dependencies(citymorph-bench citymorph)
+  set_target_properties(citymorph-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()

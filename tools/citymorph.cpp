@@ -4,9 +4,14 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <memory>
+
+#include <unistd.h>
 
 #include "core/command_line.h"
 #include "core/summary.h"
+#include "io/ogr_reader.h"
+#include "io/html_report.h"
 #include "io/report_json.h"
 #include "tools/pipeline/convert_pipeline.h"
 
@@ -49,37 +54,111 @@ double peak_memory_mb() {
   return 0;
 }
 
+// Progress on stderr as the command line asks: live on a terminal (or with --progress), a line per stage
+// otherwise, nothing with --no-progress or --quiet.
+std::unique_ptr<Progress> make_progress(const CommandLine& cl) {
+  using Mode = CommandLine::ProgressMode;
+  if (cl.progress == Mode::off || (cl.quiet && cl.progress != Mode::on)) return nullptr;
+  const bool live = cl.progress == Mode::on || isatty(fileno(stderr));
+  return std::make_unique<StreamProgress>(stderr, live);
+}
+
+// Watches the run: forwards to the progress display, and keeps the model as read for the HTML report's map.
+class Watch : public Progress {
+ public:
+  Watch(std::unique_ptr<Progress> display, bool keep_input) : display_(std::move(display)), keep_input_(keep_input) {}
+  void stage_started(const std::string& stage) override {
+    if (display_) display_->stage_started(stage);
+  }
+  void advance(std::size_t done, std::size_t total, const std::string& unit) override {
+    if (display_) display_->advance(done, total, unit);
+  }
+  void stage_finished(const StageRecord& record, const CityModel& model) override {
+    if (keep_input_ && record.name == "read") input = model;
+    if (display_) display_->stage_finished(record, model);
+  }
+  CityModel input;  // the model after the read stage (kept only for an HTML report)
+
+ private:
+  std::unique_ptr<Progress> display_;
+  bool keep_input_;
+};
+
+bool wants_html(const CommandLine& cl) {
+  for (const std::string& r : cl.reports)
+    if (r.size() >= 5 && r.substr(r.size() - 5) == ".html") return true;
+  return false;
+}
+
 class Run {
  public:
-  Run(const CommandLine& cl, Pipeline pipeline) : cl_(cl), pipeline_(std::move(pipeline)) {}
+  Run(const CommandLine& cl, Pipeline pipeline)
+      : cl_(cl), pipeline_(std::move(pipeline)), watch_(make_progress(cl), wants_html(cl)) {}
 
-  // Runs the pipeline; the report is written (when asked) also when a stage fails, with what it holds by then.
+  // Runs the pipeline; the reports are written (when asked) also when a stage fails, with what they hold by then.
   void go() {
     try {
-      pipeline_.run(model, report);
+      pipeline_.run(model, report, &watch_);
     } catch (const StageError&) {
-      write_report();
+      write_reports();
       throw;
     }
-    write_report();
+    write_reports();
   }
 
   CityModel model;
   Report report;
 
  private:
-  void write_report() {
-    if (cl_.report_path.empty()) return;
+  void write_reports() {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    io::write_report(report, {cl_.command, seconds, peak_memory_mb()}, cl_.report_path);
+    const io::RunInfo info{cl_.command, seconds, peak_memory_mb()};
+    for (const std::string& path : cl_.reports) {
+      if (path.size() >= 5 && path.substr(path.size() - 5) == ".html")
+        io::write_html_report(report, info, watch_.input, model, path);
+      else
+        io::write_report(report, info, path);
+    }
   }
 
   const CommandLine& cl_;
   Pipeline pipeline_;
+  Watch watch_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
+// Each input's layers and fields, with example values, and where heights would come from.
+void print_layers(const std::vector<std::string>& inputs, const Params& params) {
+  for (const std::string& path : inputs) {
+    std::vector<io::LayerInfo> layers;
+    try {
+      layers = io::describe_layers(path, params);
+    } catch (const InputError& e) {
+      throw StageError("read", exit_input, e.what());
+    }
+    std::printf("%s\n", path.c_str());
+    for (const io::LayerInfo& l : layers) {
+      const std::string count = l.features >= 0 ? std::to_string(l.features) + " features" : "features counted when read";
+      std::printf("  layer %s (%s, %s)%s\n", l.name.c_str(), l.geometry.c_str(), count.c_str(),
+                  l.read ? ": the one read" : "");
+      std::string empty;  // fields without a value in the features looked at
+      for (const io::FieldInfo& f : l.fields) {
+        if (f.examples.empty()) {
+          empty += (empty.empty() ? "" : ", ") + f.name;
+          continue;
+        }
+        std::string examples;
+        for (const std::string& e : f.examples) examples += (examples.empty() ? "" : ", ") + ("'" + e + "'");
+        std::printf("    %-24s %-12s %s\n", f.name.c_str(), f.type.c_str(), examples.c_str());
+      }
+      if (!empty.empty()) std::printf("    no values in the first features: %s\n", empty.c_str());
+      if (l.read) std::printf("    heights: %s\n", l.heights.c_str());
+    }
+  }
+}
+
 int info(const CommandLine& cl, const Params& params) {
+  print_layers(cl.inputs, params);
   Run run(cl, info_pipeline(params, cl.inputs));
   run.go();
   for (const InputSummary& s : summarize_inputs(run.model, run.report)) {
@@ -154,7 +233,7 @@ int convert(const CommandLine& cl, const Params& params) {
     else
       std::printf("wrote %s (%zu buildings)\n", out.path.c_str(), run.model.buildings.size());
   }
-  if (!cl.report_path.empty()) std::printf("wrote %s\n", cl.report_path.c_str());
+  for (const std::string& r : cl.reports) std::printf("wrote %s\n", r.c_str());
   if (const std::size_t remaining = report.validation_errors.value_or(0)) {
     std::printf("validation: %zu errors remain in the result (see the findings; `citymorph validate` rechecks a file)\n",
                 remaining);
@@ -168,7 +247,9 @@ int convert(const CommandLine& cl, const Params& params) {
 int main(int argc, char** argv) {
   try {
     const CommandLine cl = parse_command_line(argc, argv);
-    if (cl.command == "version") return std::puts("citymorph 0.1.0"), exit_ok;
+    // --quiet: errors only. Everything but errors goes to stdout, so stdout goes nowhere.
+    if (cl.quiet && !std::freopen("/dev/null", "w", stdout)) throw std::runtime_error("--quiet: cannot close stdout");
+    if (cl.command == "version") return std::puts("citymorph " CITYMORPH_VERSION), exit_ok;
     if (cl.command == "help" || cl.help) return std::fputs(usage(cl.command).c_str(), stdout), exit_ok;
     if (cl.list_errors) return list_errors(), exit_ok;
     if (cl.inputs.empty()) throw ParamError(cl.command + " needs at least one input file");

@@ -18,7 +18,7 @@ TEST(CommandLine, ConvertWithSeveralInputsAndOutputs) {
   EXPECT_EQ(cl.command, "convert");
   EXPECT_EQ(cl.inputs, (std::vector<std::string>{"a.shp", "b.shp"}));
   EXPECT_EQ(cl.outputs, (std::vector<std::string>{"x.geojson", "y.gpkg"}));
-  EXPECT_EQ(cl.report_path, "r.json");
+  EXPECT_EQ(cl.reports, std::vector<std::string>{"r.json"});
   Params p;
   apply_settings(cl, p);
   EXPECT_EQ(p.min_area, 20.0);

@@ -129,6 +129,7 @@ namespace {
 // The simplified nyc-osm district, as the raster stage leaves it (no repair): gmsh fragments its STEP without adding
 // a volume (no two solids overlap), one solid per building and one per wall group.
 TEST(Gmsh, FragmentsTheSimplifiedNycOsmWithoutOverlaps) {
+  CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
   const auto dir = test::scratch_dir();
   for (const char* solids : {"building", "group"}) {
     SCOPED_TRACE(std::string("--solids ") + solids);

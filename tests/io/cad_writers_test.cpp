@@ -140,6 +140,7 @@ test::Converted nyc_pipeline(const std::string& simplify, const std::vector<std:
 }
 
 TEST(CadWriters, NycOsmFullPipelineReadsBackAndShrinksTheIges) {
+  CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
   const auto dir = test::scratch_dir();
   const std::string raw_igs = (dir / "raw.igs").string(), igs = (dir / "nyc.igs").string(),
                     step = (dir / "nyc.step").string();
@@ -165,6 +166,7 @@ TEST(CadWriters, NycOsmFullPipelineReadsBackAndShrinksTheIges) {
 
 // --solids group: one solid per group of buildings sharing walls, each holding exactly its buildings' prisms.
 TEST(CadWriters, NycOsmWallGroupsReadBackAsOneValidSolidEach) {
+  CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
   const auto dir = test::scratch_dir();
   const std::string igs = (dir / "nyc.igs").string(), step = (dir / "nyc.step").string();
   const test::Converted c = nyc_pipeline("raster", {igs, step}, "group");

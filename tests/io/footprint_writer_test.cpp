@@ -68,6 +68,7 @@ double max_shift_from_input(const CityModel& model, const std::string& input) {
 }
 
 TEST(FootprintWriter, GeographicInputIsWrittenBackInLonLat) {
+  CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"});
   const std::string in = test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp");
   Params p;
   p.height_field = "height_m";

@@ -158,6 +158,7 @@ TEST(FluidVolume, ADiagonalBlockIsOpenedAndTheFluidValidates) {
 }
 
 TEST(FluidVolume, NycOsmAndTheCampusReadBack) {
+  CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla", "city4cfd"});
   for (const char* name : {"nyc-osm-valhalla", "city4cfd"}) {
     SCOPED_TRACE(name);
     const check::Dataset& d = check::shared_dataset(name);

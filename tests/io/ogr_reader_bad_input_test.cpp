@@ -67,6 +67,7 @@ TEST(BadInput, MissingFile) {
 }
 
 TEST(BadInput, MissingShx) {
+  CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"});
   const std::string shp = copy_nyc(test::scratch_dir(), {".shp", ".dbf", ".prj"});
   const std::string msg = input_error(shp);
   EXPECT_NE(msg.find(shp), std::string::npos) << msg;
@@ -74,6 +75,7 @@ TEST(BadInput, MissingShx) {
 }
 
 TEST(BadInput, MissingDbf) {
+  CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"});
   const std::string shp = copy_nyc(test::scratch_dir(), {".shp", ".shx", ".prj"});
   const std::string msg = input_error(shp);
   EXPECT_NE(msg.find(shp), std::string::npos) << msg;
@@ -81,6 +83,7 @@ TEST(BadInput, MissingDbf) {
 }
 
 TEST(BadInput, TruncatedShpRejectsEveryUnreadableFeature) {
+  CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"});
   const std::string shp = copy_nyc(test::scratch_dir(), {".shp", ".shx", ".dbf", ".prj"});
   fs::resize_file(shp, 50000);
   Params p;
@@ -101,6 +104,7 @@ TEST(BadInput, TruncatedShpRejectsEveryUnreadableFeature) {
 }
 
 TEST(BadInput, PointAndLineLayers) {
+  CITYMORPH_NEEDS_DATA({"shapefile/shapelib-eg"});
   for (const char* name : {"3dpoints.shp", "multipnt.shp", "pline.shp"}) {
     const std::string path = test::shared_data(std::string("shapefile/shapelib-eg/") + name);
     const std::string msg = input_error(path);
@@ -110,6 +114,7 @@ TEST(BadInput, PointAndLineLayers) {
 }
 
 TEST(BadInput, EmptyLayerAndEmptySelection) {
+  CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"});
   const fs::path dir = test::scratch_dir();
   write_text(dir / "empty.geojson", feature_collection({}));
   const std::string msg = input_error((dir / "empty.geojson").string());
@@ -123,6 +128,7 @@ TEST(BadInput, EmptyLayerAndEmptySelection) {
 }
 
 TEST(BadInput, AbsentHeightFieldNamesTheFields) {
+  CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"});
   Params p;
   p.height_field = "hoehe";
   const std::string msg = input_error(nyc() + ".shp", p);

@@ -35,6 +35,7 @@ std::size_t findings_with(const Report& r, Code code) {
 }
 
 TEST(ReadDatasets, NycOsmShapefile) {
+  CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"});
   Read r = info({shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp")});
   EXPECT_EQ(r.total.features, 1520u);
   EXPECT_EQ(r.total.polygons, 1520u);
@@ -50,6 +51,7 @@ TEST(ReadDatasets, NycOsmShapefile) {
 }
 
 TEST(ReadDatasets, NycOsmPbf) {
+  CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/nyc.osm.pbf"});
   Params p;
   p.layer = "multipolygons";
   p.where = "building IS NOT NULL";
@@ -59,6 +61,7 @@ TEST(ReadDatasets, NycOsmPbf) {
 }
 
 TEST(ReadDatasets, NycLowerManhattanWithWhere) {
+  CITYMORPH_NEEDS_DATA({"nyc-lower-manhattan/buildings.shp"});
   Read all = info({shared_data("nyc-lower-manhattan/buildings.shp")});
   EXPECT_EQ(all.total.features, 646u);
   Params p;
@@ -79,6 +82,7 @@ TEST(ReadDatasets, NycLowerManhattanWithWhere) {
 }
 
 TEST(ReadDatasets, BostonReportsItsNineInvalidPolygons) {
+  CITYMORPH_NEEDS_DATA({"boston-osgearth/boston_buildings_utm19.shp"});
   Params p;
   p.floors_field = "STORY_HT_";
   Read r = info({shared_data("boston-osgearth/boston_buildings_utm19.shp")}, p);
@@ -101,6 +105,7 @@ TEST(ReadDatasets, BostonReportsItsNineInvalidPolygons) {
 }
 
 TEST(ReadDatasets, HancockTilesAreGeographicWithoutPrj) {
+  CITYMORPH_NEEDS_DATA({"hancock-ms"});
   const char* tiles[][2] = {{"ne", "8432"}, {"nw", "3302"}, {"se", "26447"}, {"sw", "2842"}};
   std::vector<std::string> paths;
   for (auto& t : tiles) {
@@ -137,6 +142,7 @@ std::vector<double> utm16_areas(const std::string& path) {
 }
 
 TEST(ReadDatasets, HancockAreasAgreeWithUtm16N) {
+  CITYMORPH_NEEDS_DATA({"hancock-ms"});
   for (const char* tile : {"nw", "sw"}) {
     const std::string path = shared_data(std::string("hancock-ms/footprints_") + tile + ".shp");
     Read r = info({path});
@@ -157,6 +163,7 @@ TEST(ReadDatasets, HancockAreasAgreeWithUtm16N) {
 }
 
 TEST(ReadDatasets, SwellendamShapefileAndGeoPackage) {
+  CITYMORPH_NEEDS_DATA({"swellendam-qgis/derived/swellendam_buildings.shp", "swellendam-qgis/training_data.gpkg"});
   Read shp = info({shared_data("swellendam-qgis/derived/swellendam_buildings.shp")});
   EXPECT_EQ(shp.total.features, 4708u);
   Params p;
@@ -169,6 +176,7 @@ TEST(ReadDatasets, SwellendamShapefileAndGeoPackage) {
 }
 
 TEST(ReadDatasets, SwellendamDirtyLevelsAreRejectedWithTheirText) {
+  CITYMORPH_NEEDS_DATA({"swellendam-qgis/training_data.gpkg"});
   Params p;
   p.layer = "buildings";
   p.floors_field = "building:levels";
@@ -184,6 +192,7 @@ TEST(ReadDatasets, SwellendamDirtyLevelsAreRejectedWithTheirText) {
 }
 
 TEST(ReadDatasets, TudCampusGeoJson) {
+  CITYMORPH_NEEDS_DATA({"city4cfd/tudcampus.geojson"});
   Read r = info({shared_data("city4cfd/tudcampus.geojson")});
   EXPECT_EQ(r.total.features, 1529u);
   EXPECT_EQ(r.total.polygons, 1530u);

@@ -100,6 +100,7 @@ TEST(OpenFoamCase, TheSampleMeshesAndRunsTwentyIterations) {
 // nyc-osm, the 250 m around its densest part (77 buildings after simplification) at 16 m background and 4 m wall
 // cells: the building surface is closed with no illegal triangle, and the case meshes.
 TEST(OpenFoamCase, NycOsmSurfaceIsClosedAndMeshes) {
+  CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
   const fs::path dir = test::scratch_dir();
   const test::Converted c = test::convert_dataset(
       "nyc-osm-valhalla",

@@ -26,10 +26,12 @@ void expect_simplified_and_clean(const Converted& r, const std::string& name) {
 }
 
 TEST(SimplifyData, NycOsmClusteredReducesEdgesAndStaysConforming) {
+  CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
   expect_simplified_and_clean(test::convert_dataset("nyc-osm-valhalla", [](Params&) {}), "nyc-osm");
 }
 
 TEST(SimplifyData, BostonClusteredReducesEdgesAndStaysConforming) {
+  CITYMORPH_NEEDS_DATASET({"boston-osgearth"});
   expect_simplified_and_clean(test::convert_dataset("boston-osgearth", [](Params&) {}), "boston");
 }
 
@@ -38,6 +40,7 @@ TEST(SimplifyData, BostonClusteredReducesEdgesAndStaysConforming) {
 class SimplifyEveryDataset : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SimplifyEveryDataset, ComesOutClean) {
+  CITYMORPH_NEEDS_DATASET({GetParam()});
   const Converted r = test::convert_dataset(GetParam(), [](Params&) {});
   std::printf("%s: %zu buildings, %zu edges\n", GetParam().c_str(), r.model.buildings.size(), r.out.edges);
   expect_clean(r, GetParam());
@@ -49,6 +52,7 @@ INSTANTIATE_TEST_SUITE_P(SimplifyData, SimplifyEveryDataset,
 
 // Without clustering, against the buildings that survive suppression, measured with GEOS.
 TEST(SimplifyData, NycOsmUnclusteredApproximationError) {
+  CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
   const Converted input = test::convert_dataset("nyc-osm-valhalla", [](Params& p) {
     p.cluster = "off";
     p.simplify = "none";

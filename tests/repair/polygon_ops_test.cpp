@@ -37,6 +37,7 @@ double area_of(const OGRGeometry& g) {
 }
 
 TEST(EvenOddRepair, CgalPolygonRepairSuite) {
+  CITYMORPH_NEEDS_DATA({"validity/cgal-polygon-repair"});
   const fs::path dir = test::shared_data("validity/cgal-polygon-repair");
   int cases = 0, with_ref = 0;
   for (const auto& entry : fs::directory_iterator(dir / "in")) {

@@ -17,6 +17,7 @@ bool on_grid(double v) { return std::nearbyint(v / kGrid) / 1000 == v; }
 class RepairEveryRawDataset : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(RepairEveryRawDataset, ComesOutClean) {
+  CITYMORPH_NEEDS_DATASET({GetParam()});
   const test::Converted r = test::convert_dataset(GetParam(), [](Params& p) { p.simplify = "none"; });
   double in_error = -1, rounds = -1;
   for (const StageRecord& s : r.report.stages)

@@ -26,6 +26,7 @@ bool our_verdict(const std::vector<Footprint>& polygons) {
 }
 
 TEST(ValidatorSuite, AgreesWithJtsAndGeosOnPolygons) {
+  CITYMORPH_NEEDS_DATA({"validity/isvalid_cases.jsonl"});
   std::ifstream in(test::shared_data("validity/isvalid_cases.jsonl"));
   ASSERT_TRUE(in);
   int total = 0, agree = 0, unparsed = 0;

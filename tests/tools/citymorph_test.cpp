@@ -55,6 +55,7 @@ TEST(Cli, KeepLowAreaKeepsTheWarehouse) {
 }
 
 TEST(Cli, NycSuppressionAccountsForEveryBuilding) {
+  CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"});
   const auto dir = test::scratch_dir();
   const auto r = run_citymorph("convert " + test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp") +
                                " --height-field height_m -o " + (dir / "nyc.geojson").string() + " --report " +
@@ -183,6 +184,7 @@ TEST(Cli, ConfigFileAndFlagsOverrideIt) {
 }
 
 TEST(Cli, ValidateRawBostonNamesTheInvalidPolygonsAndOverlaps) {
+  CITYMORPH_NEEDS_DATA({"boston-osgearth/boston_buildings_utm19.shp"});
   const auto dir = test::scratch_dir();
   const auto r = run_citymorph("validate " + test::shared_data("boston-osgearth/boston_buildings_utm19.shp") +
                                " --report " + (dir / "v.json").string());
@@ -216,6 +218,7 @@ TEST(Cli, ValidateRawBostonNamesTheInvalidPolygonsAndOverlaps) {
 }
 
 TEST(Cli, SolidsAreWrittenOnlyFromACleanModelUnlessForced) {
+  CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"});
   const auto dir = test::scratch_dir();
   // The sample validates clean: every format is written.
   const auto ok = run_citymorph(std::string("convert ") + CITYMORPH_SAMPLE + " -o " + (dir / "d.step").string() +
@@ -242,6 +245,7 @@ TEST(Cli, SolidsAreWrittenOnlyFromACleanModelUnlessForced) {
 // per wall group, validate clean when read back (merged heights once differed by 1e-15 m and split walls into
 // sliver faces that OpenCASCADE rejects).
 TEST(Cli, CampusSolidsValidateCleanPerBuildingAndPerGroup) {
+  CITYMORPH_NEEDS_DATA({"city4cfd/tudcampus.geojson"});
   const auto dir = test::scratch_dir();
   for (const char* mode : {"building", "group"}) {
     SCOPED_TRACE(mode);
@@ -277,6 +281,7 @@ TEST(Cli, ListErrorsPrintsEveryCode) {
 }
 
 TEST(Cli, InfoOnLowerManhattan) {
+  CITYMORPH_NEEDS_DATA({"nyc-lower-manhattan/buildings.shp"});
   const auto r = run_citymorph("info " + test::shared_data("nyc-lower-manhattan/buildings.shp") +
                                " --where \"type='building'\"");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -292,6 +297,7 @@ namespace {
 
 // Hancock County: 41,023 buildings over about 1,500 km2 (clusters keep the images small), no heights.
 TEST(Cli, HancockCompletesWithinTwoGigabytes) {
+  CITYMORPH_NEEDS_DATASET({"hancock-ms"});
   const auto dir = test::scratch_dir();
   std::string args = "convert";
   for (const std::string& path : check::dataset_paths(check::shared_dataset("hancock-ms"))) args += " " + path;
@@ -305,6 +311,64 @@ TEST(Cli, HancockCompletesWithinTwoGigabytes) {
               j["seconds"].get<double>());
   EXPECT_EQ(j["counts"]["source_features"], 41023);
   EXPECT_LT(mb, 2048);
+}
+
+}  // namespace
+}  // namespace citymorph
+
+namespace citymorph {
+namespace {
+
+// The sample converted to STEP and IGES in a fresh folder, with the extra flags; the command line.
+std::string sample_convert(const std::string& flags) {
+  const auto dir = test::scratch_dir();
+  return std::string(CITYMORPH_BINARY) + " convert " + CITYMORPH_SAMPLE + " -o " + (dir / "d.step").string() + " -o " +
+         (dir / "d.igs").string() + " " + flags;
+}
+
+TEST(Cli, ProgressOnATerminalUpdatesInPlaceAndEndsWithEachSummary) {
+  // `script` runs the command on a pseudo-terminal.
+  const auto r = test::run_shell("script -qfec '" + sample_convert("") + "' /dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("\r\033[Ksimplify: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" clusters, 100%"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" solids, 100%"), std::string::npos) << r.output;
+  for (const char* stage : {"read", "sanitize", "suppress", "simplify", "repair", "validate", "solids"})
+    EXPECT_NE(r.output.find(std::string("\r\033[K") + stage + ": "), std::string::npos) << stage;
+  EXPECT_NE(r.output.find("write "), std::string::npos);
+}
+
+TEST(Cli, WithoutATerminalProgressIsAPlainLinePerStage) {
+  const auto r = test::run_shell(sample_convert(""));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find('\r'), std::string::npos);
+  EXPECT_NE(r.output.find("simplify: 11 buildings, "), std::string::npos) << r.output;
+  const auto none = test::run_shell(sample_convert("--no-progress"));
+  EXPECT_EQ(none.output.find("simplify: "), std::string::npos) << none.output;
+  const auto forced = test::run_shell(sample_convert("--progress"));
+  EXPECT_NE(forced.output.find("\r\033[Ksimplify: "), std::string::npos) << forced.output;
+}
+
+TEST(Cli, QuietPrintsNothingOnACleanRunAndStillTheErrors) {
+  const auto r = test::run_shell(sample_convert("--quiet"));
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.output, "");
+  const auto bad = test::run_shell(std::string(CITYMORPH_BINARY) + " convert /no/such.shp -o x.step --quiet");
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_NE(bad.output.find("/no/such.shp: no such file"), std::string::npos) << bad.output;
+}
+
+TEST(Cli, VersionAndInfoFields) {
+  const auto v = run_citymorph("--version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_EQ(v.output.rfind("citymorph ", 0), 0u) << v.output;
+  EXPECT_NE(v.output.find('.'), std::string::npos);
+  const auto r = run_citymorph(std::string("info ") + CITYMORPH_SAMPLE + " --no-progress");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("layer district (Polygon, 38 features): the one read"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("kind"), std::string::npos);
+  EXPECT_NE(r.output.find("'terrace'"), std::string::npos);
+  EXPECT_NE(r.output.find("heights: column 'height'"), std::string::npos);
 }
 
 }  // namespace

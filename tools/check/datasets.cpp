@@ -48,6 +48,13 @@ std::string shared_data_dir() {
   return CITYMORPH_SHARED_DATA;
 }
 
+std::vector<std::string> dataset_inputs(const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  for (const std::string& n : names)
+    for (const std::string& in : shared_dataset(n).inputs) out.push_back(in);
+  return out;
+}
+
 std::vector<std::string> dataset_paths(const Dataset& d) {
   std::vector<std::string> out;
   for (const std::string& in : d.inputs) out.push_back(shared_data_dir() + "/" + in);

@@ -21,6 +21,9 @@ const Dataset& shared_dataset(const std::string& name);  // throws std::out_of_r
 // The shared data folder: $CITYMORPH_SHARED_DATA when set, else the folder beside the repository.
 std::string shared_data_dir();
 
+// Every input of the named datasets, relative to the shared data folder.
+std::vector<std::string> dataset_inputs(const std::vector<std::string>& names);
+
 // The dataset's input paths in the shared data folder.
 std::vector<std::string> dataset_paths(const Dataset& d);
 
