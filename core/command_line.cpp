@@ -58,6 +58,10 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
       cl.force = true;
       continue;
     }
+    if (arg == "--skip-failures") {  // like ogr2ogr's flag: without a value
+      cl.settings.emplace_back(find_param("skip-failures"), "on");
+      continue;
+    }
     if (arg == "--quiet" || arg == "-q") {
       cl.quiet = true;
       continue;

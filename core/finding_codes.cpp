@@ -60,6 +60,11 @@ constexpr std::array kCodes = {
     CodeInfo{Code::input_reader_message, "input_reader_message", warning, "the GDAL driver reported a problem"},
     CodeInfo{Code::input_min_height_ignored, "input_min_height_ignored", warning,
              "an OSM min_height or building:min_level is not modelled: extruded from the ground"},
+    CodeInfo{Code::input_duplicate_id, "input_duplicate_id", warning,
+             "two features of one source share an id (FID): the later one's source id gets a #n suffix"},
+    CodeInfo{Code::input_implausible_geometry, "input_implausible_geometry", error,
+             "a footprint wider than 5 km or larger than 1 km2, or with coordinates outside lon/lat range: not a "
+             "building (a damaged coordinate?)"},
 };
 
 }  // namespace

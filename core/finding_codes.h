@@ -51,6 +51,8 @@ enum class Code : int {
   input_height_defaulted = 908,  // --default-height used
   input_reader_message = 909,    // the GDAL driver reported a problem with a feature
   input_min_height_ignored = 910,  // an OSM part's min_height / building:min_level: extruded from the ground
+  input_duplicate_id = 911,        // two features of one source share an id (FID): the later one renamed
+  input_implausible_geometry = 912,  // a footprint larger than any building, or outside the CRS's range
 };
 
 struct CodeInfo {

@@ -55,6 +55,10 @@ const std::array kSpecs = {
     ParamSpec{"assume-crs", "", "read", "",
               "CRS for inputs that carry none, e.g. EPSG:32616 (default: lon/lat if every coordinate fits)",
               &Params::assume_crs},
+    ParamSpec{"skip-failures", "", "read", "",
+              "on: features that cannot be read are findings (901) and the rest is converted; off: they stop the run "
+              "(exit 3), as a file that ends early does (bare --skip-failures means on)",
+              &Params::skip_failures, std::nullopt, false, "off|on"},
     ParamSpec{"min-area", "B_a", "suppress", "m2", "drop buildings with a footprint area below this", &Params::min_area,
               0.0},
     ParamSpec{"min-height", "B_h", "suppress", "m", "drop buildings lower than this", &Params::min_height, 0.0},
@@ -65,6 +69,10 @@ const std::array kSpecs = {
               &Params::simplify, std::nullopt, false, "raster|dp|none"},
     ParamSpec{"cluster", "", "simplify", "", "on: closing and height merging cluster neighbours; off: opening only",
               &Params::cluster, std::nullopt, false, "on|off"},
+    ParamSpec{"max-memory", "", "simplify", "MB",
+              "the raster stage is refused before it starts when its estimated peak memory is above this, naming "
+              "the pixel size that would fit (default: half of this machine's memory)",
+              &Params::max_memory, 1.0, true},
     ParamSpec{"pixel-size", "PPA", "simplify", "m", "raster pixel size", &Params::pixel_size, 0.0, true},
     ParamSpec{"cluster-gap", "T_c", "simplify", "m", "gaps narrower than this between buildings are filled (closing)",
               &Params::cluster_gap, 0.0},

@@ -21,12 +21,14 @@ struct Params {
   double floor_height = 3.0;
   std::optional<double> default_height;
   std::string assume_crs;
+  std::string skip_failures = "off";  // on: unreadable features are findings, the rest is converted
   // suppression (paper: B_a, B_h)
   double min_area = 10.0;
   double min_height = 5.0;
   std::optional<double> keep_low_area;
   // simplification (paper: PPA, T_c, T_f, T_m)
   std::string simplify = "raster";
+  std::optional<double> max_memory;  // MB the raster may take; unset: half of the machine's memory
   std::string cluster = "on";
   double pixel_size = 1.0;
   double cluster_gap = 5.0;

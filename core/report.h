@@ -94,6 +94,7 @@ class Report {
   std::optional<Domain> domain;  // the flow domain and its mesh, when a CFD output was asked for
 
   SourceRecord& add_source(std::string id, std::string file, long long fid);
+  bool has_source(const std::string& id) const { return index_.count(id) > 0; }
   SourceRecord& source(const std::string& id);
   const SourceRecord& source(const std::string& id) const;
   const std::vector<SourceRecord>& sources() const { return sources_; }

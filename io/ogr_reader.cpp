@@ -292,6 +292,62 @@ GeometryResult read_geometry(const OGRGeometry* g) {
   return out;
 }
 
+// No building is wider than this, or larger (m, m2): a footprint beyond them is a damaged coordinate, and
+// processing it would only cost memory and time (a raster kilometres across).
+constexpr double kMaxBuildingExtent = 5000, kMaxBuildingArea = 1e6;
+
+// How a layer's coordinates convert to metres for the plausibility check: degrees (geographic, or no CRS and
+// every coordinate of the feature in lon/lat range), or a linear unit.
+struct Units {
+  bool degrees = false;
+  double metres_per_unit = 1;
+};
+
+// Why a footprint cannot be a building, or "" when it can: a vertex outside lon/lat range in degrees, or a part
+// wider than 5 km or larger than 1 km2.
+std::string implausible(const std::vector<RawPolygon>& parts, Units units, bool known_crs) {
+  if (!known_crs) {  // no CRS: degrees when every coordinate fits, as read_footprints will assume
+    units.degrees = true;
+    for (const RawPolygon& p : parts)
+      for (const RawRing& r : p)
+        for (const XY& xy : r) units.degrees = units.degrees && std::abs(xy[0]) <= 180 && std::abs(xy[1]) <= 90;
+  }
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const RawRing& outer = parts[k].front();
+    if (outer.empty()) continue;
+    double x0 = outer[0][0], x1 = x0, y0 = outer[0][1], y1 = y0;
+    for (const XY& xy : outer) {
+      if (units.degrees && (std::abs(xy[0]) > 180 || std::abs(xy[1]) > 90)) {
+        std::ostringstream os;
+        os << "vertex (" << xy[0] << ", " << xy[1] << ") is outside lon/lat range";
+        return os.str();
+      }
+      x0 = std::min(x0, xy[0]), x1 = std::max(x1, xy[0]), y0 = std::min(y0, xy[1]), y1 = std::max(y1, xy[1]);
+    }
+    // Metres per unit along x and y (degrees: at the part's middle latitude).
+    double sx = units.metres_per_unit, sy = units.metres_per_unit;
+    if (units.degrees) {
+      sy = 110574;
+      sx = 111320 * std::cos((y0 + y1) / 2 * M_PI / 180);
+    }
+    double twice_area = 0;
+    for (std::size_t i = 0; i < outer.size(); ++i) {
+      const XY& a = outer[i];
+      const XY& b = outer[(i + 1) % outer.size()];
+      twice_area += ((a[0] - x0) * sx) * ((b[1] - y0) * sy) - ((b[0] - x0) * sx) * ((a[1] - y0) * sy);
+    }
+    const double width = (x1 - x0) * sx, depth = (y1 - y0) * sy, area = std::abs(twice_area) / 2;
+    if (width > kMaxBuildingExtent || depth > kMaxBuildingExtent || area > kMaxBuildingArea) {
+      std::ostringstream os;
+      os.precision(4);
+      os << "part " << k << " is " << width << " m by " << depth << " m, " << area
+         << " m2: no building is wider than 5 km or larger than 1 km2 (a damaged coordinate?)";
+      return os.str();
+    }
+  }
+  return "";
+}
+
 Finding input_finding(Code code, const std::string& path, const std::string& message) {
   return Finding{code, code_info(code).severity, path, {}, {}, {}, {}, {}, message};
 }
@@ -488,11 +544,30 @@ struct FeatureReader {
   HeightFields fields;
   std::string prefix;
   long long defaulted = 0;  // features given --default-height when the input has no height field at all
+  Units units;              // of the layer's coordinates, for the plausibility check
+  bool known_crs = false;
+  long long out_of_range = 0;  // features rejected for a vertex outside lon/lat range
+  long long unreadable = 0;    // features whose geometry the driver could not read
+
+  // "<prefix>:<fid>", or with "#2", "#3"... when a feature with that FID was read before (GeoJSON features that
+  // share an "id"), with a warning: every feature stays accounted for.
+  std::string source_id(GIntBig fid, Report& report) const {
+    const std::string base = prefix + ":" + std::to_string(fid);
+    if (!report.has_source(base)) return base;
+    std::string id;
+    for (int n = 2; report.has_source(id = base + "#" + std::to_string(n)); ++n) {
+    }
+    Finding& w = report.add(Code::input_duplicate_id, "a feature with id " + std::to_string(fid) +
+                                                          " was read before; this one is " + id);
+    w.file = path;
+    w.sources = {base, id};
+    return id;
+  }
 
   // Records the feature in the report and returns it, or nullopt when it is rejected (its finding recorded).
   std::optional<RawFeature> read(OGRFeature& f, Report& report, GdalMessages& messages) {
     RawFeature raw;
-    raw.id = prefix + ":" + std::to_string(f.GetFID());
+    raw.id = source_id(f.GetFID(), report);
     report.add_source(raw.id, path, f.GetFID());
     GeometryResult g = read_geometry(f.GetGeometryRef());
     const std::string driver_said = messages.take();
@@ -500,6 +575,7 @@ struct FeatureReader {
       // A geometry the driver failed to read is unreadable, not empty.
       const Code code = *g.error == Code::input_empty_geometry && !driver_said.empty() ? Code::input_unreadable : *g.error;
       const std::string why = code == Code::input_unreadable ? "geometry cannot be read" : g.reason;
+      unreadable += code == Code::input_unreadable;
       report.reject_feature(raw.id, input_finding(code, path, why + (driver_said.empty() ? "" : ": " + driver_said)));
       return std::nullopt;
     }
@@ -536,6 +612,11 @@ struct FeatureReader {
       report.reject_feature(raw.id, input_finding(h.code, path, h.reason));
       return std::nullopt;
     }
+    if (const std::string why = implausible(g.parts, units, known_crs); !why.empty()) {
+      out_of_range += why.find("lon/lat range") != std::string::npos;
+      report.reject_feature(raw.id, input_finding(Code::input_implausible_geometry, path, why));
+      return std::nullopt;
+    }
     report.source(raw.id).parts.resize(g.parts.size());
     raw.parts = std::move(g.parts);
     if (fields.tags >= 0) {
@@ -560,6 +641,9 @@ RawInput read_input(const std::string& path, const Params& params, Report& repor
   if (const OGRSpatialReference* srs = layer.GetSpatialRef()) {
     in.srs.reset(srs->Clone());
     in.srs->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    reader.known_crs = true;
+    reader.units.degrees = in.srs->IsGeographic();
+    if (!reader.units.degrees) reader.units.metres_per_unit = in.srs->GetLinearUnits();
   }
   messages.take();
   layer.ResetReading();
@@ -573,7 +657,14 @@ RawInput read_input(const std::string& path, const Params& params, Report& repor
   const std::string driver_said = messages.take();
   if (!driver_said.empty())
     throw InputError(path, "reading stopped after " + std::to_string(count) + " features: " + driver_said);
+  if (reader.unreadable && params.skip_failures != "on")
+    throw InputError(path, std::to_string(reader.unreadable) + " of " + std::to_string(count) +
+                               " features cannot be read (901; the file is damaged or cut short): nothing is "
+                               "converted; --skip-failures converts the others and reports these");
   replace_outlines_by_parts(in, report);
+  if (reader.out_of_range == count && count > 0 && reader.units.degrees)
+    throw InputError(path, std::string("its CRS is geographic (") + in.srs->GetName() +
+                               ") but its coordinates are not lon/lat degrees; the file has lost its projected CRS");
   if (count == 0)
     throw InputError(path, std::string("layer '") + layer.GetName() + "' has no features" +
                                (params.where.empty() ? "" : " matching --where \"" + params.where + "\""));

@@ -238,11 +238,15 @@ void polygonize_groups(cv::Mat& labels, const Grid& grid, const std::vector<cons
 
 }  // namespace
 
+Grid cluster_grid(const std::vector<const Building*>& buildings, const RasterOptions& o) {
+  const int pad = static_cast<int>(std::ceil(std::max(o.cluster_gap, o.feature_size) / o.pixel)) + 3;
+  return grid_around(box_of(buildings), o.pixel, pad);
+}
+
 ClusterResult simplify_cluster(const std::vector<const Building*>& buildings, const RasterOptions& o) {
   ClusterResult result;
   auto t = Clock::now();
-  const int pad = static_cast<int>(std::ceil(std::max(o.cluster_gap, o.feature_size) / o.pixel)) + 3;
-  const Grid grid = grid_around(box_of(buildings), o.pixel, pad);
+  const Grid grid = cluster_grid(buildings, o);
   cv::Mat labels = rasterize(buildings, grid);
   const cv::Mat source = labels.clone();
   std::vector<double> area;

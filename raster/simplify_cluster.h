@@ -55,6 +55,10 @@ struct ClusterResult {
          seconds_metrics = 0;
 };
 
+// The raster grid simplify_cluster puts these buildings on: their box, a margin of the larger of T_c and T_f plus
+// three pixels.
+Grid cluster_grid(const std::vector<const Building*>& buildings, const RasterOptions& o);
+
 ClusterResult simplify_cluster(const std::vector<const Building*>& buildings, const RasterOptions& options);
 
 }  // namespace citymorph::raster

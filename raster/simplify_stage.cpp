@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <exception>
+#include <fstream>
+#include <iomanip>
 #include <sstream>
 #include <map>
 #include <mutex>
@@ -251,11 +254,89 @@ class Assembly {
 
 }  // namespace
 
+// Bytes per pixel of a cluster's raster at its peak (labels, masks, morphology, the half-pixel metric grid), and
+// per vertex of the model, measured on nyc-osm at 1, 0.5 and 0.25 m pixels (README, "Memory").
+constexpr double kBytesPerPixel = 45, kBytesPerVertex = 500, kBaseBytes = 70e6;
+
+RasterEstimate estimate_raster(const CityModel& model, const std::vector<std::vector<std::size_t>>& clusters,
+                               const RasterOptions& options, unsigned threads) {
+  RasterEstimate e;
+  e.clusters = clusters.size();
+  std::vector<std::size_t> pixels;
+  for (const std::vector<std::size_t>& cluster : clusters) {
+    std::vector<const Building*> members;
+    for (std::size_t k : cluster) members.push_back(&model.buildings[k]);
+    const Grid g = cluster_grid(members, options);  // as simplify_cluster sizes it
+    const std::size_t n = static_cast<std::size_t>(g.cols) * static_cast<std::size_t>(g.rows);
+    pixels.push_back(n);
+    if (n > e.largest_pixels) {
+      e.largest_pixels = n;
+      e.largest_buildings = cluster.size();
+      e.largest_cols = g.cols;
+      e.largest_rows = g.rows;
+    }
+  }
+  std::sort(pixels.rbegin(), pixels.rend());
+  threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
+  double at_once = 0;
+  for (std::size_t i = 0; i < pixels.size() && i < threads; ++i) at_once += static_cast<double>(pixels[i]);
+  std::size_t vertices = 0;
+  for (const Building& b : model.buildings) {
+    vertices += b.footprint.outer_boundary().size();
+    for (const Ring& h : b.footprint.holes()) vertices += h.size();
+  }
+  e.model_bytes = kBytesPerVertex * static_cast<double>(vertices);
+  e.peak_bytes = kBaseBytes + e.model_bytes + kBytesPerPixel * at_once;
+  return e;
+}
+
+double default_max_memory_mb() {
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  double kb = 0;
+  while (meminfo >> key)
+    if (key == "MemTotal:" && meminfo >> kb) return kb / 1024 / 2;
+  return 4096;
+}
+
+namespace {
+
+std::string megabytes(double bytes) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(0) << bytes / 1048576 << " MB";
+  return os.str();
+}
+
+// Refuses a raster stage that would not fit, before it allocates anything: the estimate, the largest cluster,
+// and the pixel size that would fit.
+void check_memory(const RasterEstimate& e, const RasterOptions& options, std::optional<double> max_memory_mb) {
+  const double limit = (max_memory_mb ? *max_memory_mb : default_max_memory_mb()) * 1048576;
+  if (e.peak_bytes <= limit) return;
+  // The rasters scale with 1 / pixel^2; what they may take is the limit less the model's share.
+  const double model_share = kBaseBytes + e.model_bytes;
+  const double raster = e.peak_bytes - model_share;
+  const double room = std::max(limit - model_share, 1.0);
+  const double fits = options.pixel * std::sqrt(raster / room) * 1.05;
+  std::ostringstream os;
+  os << std::setprecision(2) << "--pixel-size " << options.pixel << ": the raster stage would take about "
+     << megabytes(e.peak_bytes) << " (" << e.clusters << " clusters; the largest, " << e.largest_buildings
+     << " buildings, is " << e.largest_cols << " x " << e.largest_rows << " pixels), more than --max-memory "
+     << megabytes(limit) << (max_memory_mb ? "" : " (half of this machine's memory)") << "; --pixel-size "
+     << std::setprecision(2) << fits << " would fit";
+  throw ParamError(os.str());
+}
+
+}  // namespace
+
 void SimplifyStage::run(CityModel& model, Report& report, StageRecord& record) {
   // Clusters of reach: buildings whose boxes come within `reach` of each other, transitively; each is
   // rasterized on its own, so memory follows the built area and not the extent of the map.
   const double reach = (options_.cluster ? options_.cluster_gap : 0) + 2 * options_.pixel;
   const std::vector<std::vector<std::size_t>> clusters = box_groups(model.buildings, reach / 2);
+  const RasterEstimate estimate = estimate_raster(model, clusters, options_, threads_);
+  record.counts["estimated_peak_mb"] = estimate.peak_bytes / 1048576;
+  record.counts["largest_cluster_pixels"] = static_cast<double>(estimate.largest_pixels);
+  check_memory(estimate, options_, max_memory_mb_);
   const std::vector<ClusterResult> results = simplify_clusters(model, clusters, options_, threads_, ticker("clusters"));
   Assembly assembly(model, report, options_);
   for (std::size_t i = 0; i < clusters.size(); ++i) assembly.add(clusters[i], results[i], i, record);

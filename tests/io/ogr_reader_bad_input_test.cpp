@@ -82,12 +82,19 @@ TEST(BadInput, MissingDbf) {
   EXPECT_NE(msg.find("nyc.dbf is missing"), std::string::npos) << msg;
 }
 
-TEST(BadInput, TruncatedShpRejectsEveryUnreadableFeature) {
+TEST(BadInput, TruncatedShpIsAnInputErrorUnlessSkipFailures) {
   CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"});
   const std::string shp = copy_nyc(test::scratch_dir(), {".shp", ".shx", ".dbf", ".prj"});
   fs::resize_file(shp, 50000);
   Params p;
   p.height_field = "height_m";
+  // Unreadable features stop the run, naming the file and the count (ogr2ogr's convention).
+  const std::string msg = input_error(shp, p);
+  EXPECT_NE(msg.find(shp), std::string::npos) << msg;
+  EXPECT_NE(msg.find(" of 1520 features cannot be read"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("--skip-failures"), std::string::npos) << msg;
+  // --skip-failures: findings, and the rest is read.
+  p.skip_failures = "on";
   Report r;
   CityModel m = read_footprints({shp}, p, r);
   ASSERT_EQ(r.sources().size(), 1520u);  // every feature is accounted for
@@ -101,6 +108,60 @@ TEST(BadInput, TruncatedShpRejectsEveryUnreadableFeature) {
   EXPECT_GT(unreadable, 1000u);
   EXPECT_GT(m.buildings.size(), 100u);
   EXPECT_EQ(r.count(FateKind::kept) + r.count(FateKind::rejected), 1520u);
+}
+
+TEST(BadInput, RepeatedIdsGetDistinctSourceIds) {
+  const fs::path path = test::scratch_dir() / "dup.geojson";
+  // GeoJSON features that share an "id": GDAL gives them the same FID.
+  std::string a = square_feature(R"({"height":9})"), b = a, c = a;
+  a.insert(1, R"("id":3,)");
+  b.insert(1, R"("id":3,)");
+  c.insert(1, R"("id":3,)");
+  write_text(path, feature_collection({a, b, c}));
+  Report r;
+  const CityModel m = read_footprints({path.string()}, Params{}, r);
+  ASSERT_EQ(r.sources().size(), 3u);
+  EXPECT_EQ(r.sources()[0].id, "dup:3");
+  EXPECT_EQ(r.sources()[1].id, "dup:3#2");
+  EXPECT_EQ(r.sources()[2].id, "dup:3#3");
+  for (const SourceRecord& s : r.sources()) EXPECT_EQ(s.fid, 3);  // the original id stays visible
+  std::size_t warned = 0;
+  for (const Finding& f : r.findings) warned += f.code == Code::input_duplicate_id && f.severity == Severity::warning;
+  EXPECT_EQ(warned, 2u);
+  EXPECT_EQ(m.buildings.size(), 3u);
+}
+
+TEST(BadInput, ImplausibleFootprintsAreRejectedAndTheRestRead) {
+  const fs::path dir = test::scratch_dir();
+  // A projected file: one square with a coordinate overwritten by a huge number.
+  const std::string huge = R"({"type":"Feature","properties":{"height":9},"geometry":{"type":"Polygon","coordinates":)"
+                           R"([[[0,0],[10,0],[1e12,10],[0,10],[0,0]]]}})";
+  write_text(dir / "huge.geojson", feature_collection({square_feature(R"({"height":9})"), huge}));
+  Report r;
+  const CityModel m = read_footprints({(dir / "huge.geojson").string()}, Params{}, r);
+  EXPECT_EQ(m.buildings.size(), 1u);
+  EXPECT_EQ(r.source("huge:1").overall(), FateKind::rejected);
+  const Finding* f = finding_for(r, "huge:1");
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->code, Code::input_implausible_geometry);
+  EXPECT_NE(f->message.find("no building is wider than 5 km"), std::string::npos) << f->message;
+
+  // Lon/lat: one vertex's latitude became 0 (a building thousands of km long), another's longitude 1000.
+  auto lonlat = [](const std::string& ring) {
+    return R"({"type":"Feature","properties":{"height":9},"geometry":{"type":"Polygon","coordinates":[[)" + ring + "]]}}";
+  };
+  const std::string ok = lonlat("[4.37,52.0],[4.3703,52.0],[4.3703,52.0002],[4.37,52.0002],[4.37,52.0]");
+  const std::string lat0 = lonlat("[4.37,52.0],[4.3703,52.0],[4.3703,0],[4.37,52.0002],[4.37,52.0]");
+  const std::string lon1000 = lonlat("[4.37,52.0],[1000,52.0],[4.3703,52.0002],[4.37,52.0002],[4.37,52.0]");
+  write_text(dir / "ll.geojson", R"({"type":"FeatureCollection","features":[)" + ok + "," + lat0 + "," + lon1000 + "]}");
+  Report g;
+  const CityModel mg = read_footprints({(dir / "ll.geojson").string()}, Params{}, g);
+  EXPECT_EQ(mg.buildings.size(), 1u);
+  EXPECT_EQ(finding_for(g, "ll:1")->code, Code::input_implausible_geometry);
+  EXPECT_EQ(finding_for(g, "ll:2")->code, Code::input_implausible_geometry);
+  EXPECT_NE(finding_for(g, "ll:2")->message.find("outside lon/lat range"), std::string::npos);
+  // The frame is the good building's: the bad ones did not stretch it.
+  EXPECT_LT(std::abs(CGAL::to_double(mg.buildings[0].footprint.outer_boundary()[0].x())), 100);
 }
 
 TEST(BadInput, PointAndLineLayers) {
@@ -283,7 +344,8 @@ TEST(BadInput, NanCoordinates) {
 }
 
 // A one-square shapefile without a .prj, its square at (x, y).
-std::string shapefile_without_crs(const fs::path& dir, double x, double y) {
+// A square of side `size` at (x, y) in a shapefile without a .prj.
+std::string shapefile_without_crs(const fs::path& dir, double x, double y, double size = 10) {
   const std::string path = (dir / "nocrs.shp").string();
   GDALAllRegister();
   std::unique_ptr<GDALDataset> ds(
@@ -294,7 +356,8 @@ std::string shapefile_without_crs(const fs::path& dir, double x, double y) {
   OGRFeature f(layer->GetLayerDefn());
   f.SetField("height", 10.0);
   OGRLinearRing ring;
-  for (auto [dx, dy] : {std::pair{0, 0}, {10, 0}, {10, 10}, {0, 10}, {0, 0}}) ring.addPoint(x + dx, y + dy);
+  for (auto [dx, dy] : {std::pair{0.0, 0.0}, {size, 0.0}, {size, size}, {0.0, size}, {0.0, 0.0}})
+    ring.addPoint(x + dx, y + dy);
   OGRPolygon poly;
   poly.addRing(&ring);
   f.SetGeometry(&poly);
@@ -329,7 +392,7 @@ TEST(BadInput, GeoJsonWithoutItsProjectedCrsIsNotReadAsLonLat) {
 }
 
 TEST(BadInput, NoCrsInsideLonLatIsGeographicWithAWarning) {
-  const std::string path = shapefile_without_crs(test::scratch_dir(), 10.0, 50.0);  // a 10 degree "square"
+  const std::string path = shapefile_without_crs(test::scratch_dir(), 10.0, 50.0, 0.0002);  // 14 m by 22 m
   Report r;
   CityModel m = read_footprints({path}, Params{}, r);
   EXPECT_TRUE(m.frame.geographic);

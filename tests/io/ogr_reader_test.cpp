@@ -77,8 +77,11 @@ TEST(ReadDatasets, NycLowerManhattanWithWhere) {
     }
     return ids.size();
   };
-  EXPECT_EQ(features_with_holes(all.model), 9u);  // SOURCE.txt: 9 with holes ...
-  EXPECT_EQ(features_with_holes(b.model), 8u);    // ... one of them the 'ground' plate
+  // SOURCE.txt: 9 with holes, one of them the 'ground' plate: 1.7 km2, larger than any building, rejected (912).
+  EXPECT_EQ(features_with_holes(all.model), 8u);
+  EXPECT_EQ(all.report.source("buildings:645").overall(), FateKind::rejected);
+  EXPECT_EQ(findings_with(all.report, Code::input_implausible_geometry), 1u);
+  EXPECT_EQ(features_with_holes(b.model), 8u);
 }
 
 TEST(ReadDatasets, BostonReportsItsNineInvalidPolygons) {

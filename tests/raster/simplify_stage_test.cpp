@@ -211,3 +211,51 @@ TEST(Simplify, ResultDoesNotDependOnThreads) {
 
 }  // namespace
 }  // namespace citymorph::raster
+
+namespace citymorph::raster {
+namespace {
+
+TEST(SimplifyMemory, TheEstimateFollowsTheClusterGridsAndTheLargestRunsAtOnce) {
+  repair::test::Fixture f;
+  f.add(repair::test::rect(0, 0, 100, 50), 10);    // one cluster ...
+  f.add(repair::test::rect(102, 0, 150, 50), 10);  // ... with this one (2 m apart)
+  f.add(repair::test::rect(1000, 0, 1020, 20), 10);  // alone
+  RasterOptions o;
+  const std::vector<std::vector<std::size_t>> clusters = {{0, 1}, {2}};
+  const RasterEstimate one = estimate_raster(f.model, clusters, o, 1);
+  const Grid big = cluster_grid({&f.model.buildings[0], &f.model.buildings[1]}, o);
+  EXPECT_EQ(one.clusters, 2u);
+  EXPECT_EQ(one.largest_pixels, static_cast<std::size_t>(big.cols) * big.rows);
+  EXPECT_EQ(one.largest_buildings, 2u);
+  // Two threads hold the two largest rasters at once; a finer pixel takes four times the raster.
+  const RasterEstimate two = estimate_raster(f.model, clusters, o, 2);
+  EXPECT_GT(two.peak_bytes, one.peak_bytes);
+  o.pixel = 0.5;
+  const RasterEstimate fine = estimate_raster(f.model, clusters, o, 1);
+  EXPECT_NEAR(static_cast<double>(fine.largest_pixels) / one.largest_pixels, 4, 0.4);
+}
+
+TEST(SimplifyMemory, ARasterAboveMaxMemoryIsRefusedBeforeItStarts) {
+  repair::test::Fixture f;
+  f.add(repair::test::rect(0, 0, 400, 300), 10);
+  RasterOptions o;
+  o.pixel = 0.01;  // 40,000 x 30,000 pixels: about 54 GB
+  StageRecord record;
+  try {
+    SimplifyStage(o, 1, 1000).run(f.model, f.report, record);
+    FAIL() << "not refused";
+  } catch (const ParamError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("--pixel-size 0.01: the raster stage would take about"), std::string::npos) << m;
+    EXPECT_NE(m.find("more than --max-memory 1000 MB"), std::string::npos) << m;
+    EXPECT_NE(m.find("would fit"), std::string::npos) << m;
+    // The pixel size it names does fit.
+    const double fits = std::stod(m.substr(m.rfind("--pixel-size ") + 13));
+    o.pixel = fits;
+    EXPECT_LE(estimate_raster(f.model, {{0}}, o, 1).peak_bytes, 1000 * 1048576.0) << fits;
+  }
+  EXPECT_EQ(f.model.buildings.size(), 1u);  // nothing ran
+}
+
+}  // namespace
+}  // namespace citymorph::raster

@@ -358,6 +358,29 @@ TEST(Cli, QuietPrintsNothingOnACleanRunAndStillTheErrors) {
   EXPECT_NE(bad.output.find("/no/such.shp: no such file"), std::string::npos) << bad.output;
 }
 
+TEST(Cli, ACutShapefileExitsThreeUnlessSkipFailures) {
+  CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"});
+  const auto dir = test::scratch_dir();
+  const std::string shp = test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp");
+  const std::string src = shp.substr(0, shp.size() - 4);
+  for (const char* ext : {".shp", ".shx", ".dbf", ".prj"}) std::filesystem::copy_file(src + ext, dir / (std::string("c") + ext));
+  std::filesystem::resize_file(dir / "c.shp", 30000);
+  const std::string base = "convert " + (dir / "c.shp").string() + " --height-field height_m -o " +
+                           (dir / "c.step").string() + " --no-progress";
+  const auto stopped = run_citymorph(base);
+  EXPECT_EQ(stopped.exit_code, 3) << stopped.output;
+  EXPECT_NE(stopped.output.find("features cannot be read"), std::string::npos) << stopped.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "c.step"));
+  const auto skipped = run_citymorph(base + " --skip-failures");
+  EXPECT_EQ(skipped.exit_code, 0) << skipped.output;
+  EXPECT_NE(skipped.output.find("901 input_unreadable"), std::string::npos) << skipped.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "c.step"));
+  for (const char* command : {"info", "validate"}) {
+    const auto r = run_citymorph(std::string(command) + " " + (dir / "c.shp").string() + " --height-field height_m");
+    EXPECT_EQ(r.exit_code, 3) << command << ": " << r.output;
+  }
+}
+
 TEST(Cli, VersionAndInfoFields) {
   const auto v = run_citymorph("--version");
   EXPECT_EQ(v.exit_code, 0);
