@@ -1,5 +1,6 @@
 // citymorph: the command-line tool. Parses the command line, runs the command's pipeline
 // (tools/pipeline/convert_pipeline.h) and prints what it did.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -10,8 +11,8 @@
 
 #include "core/command_line.h"
 #include "core/summary.h"
-#include "io/ogr_reader.h"
 #include "io/html_report.h"
+#include "io/ogr_reader.h"
 #include "io/report_json.h"
 #include "tools/pipeline/convert_pipeline.h"
 
@@ -84,11 +85,9 @@ class Watch : public Progress {
   bool keep_input_;
 };
 
-bool wants_html(const CommandLine& cl) {
-  for (const std::string& r : cl.reports)
-    if (r.size() >= 5 && r.substr(r.size() - 5) == ".html") return true;
-  return false;
-}
+bool is_html(const std::string& path) { return path.size() >= 5 && path.compare(path.size() - 5, 5, ".html") == 0; }
+
+bool wants_html(const CommandLine& cl) { return std::any_of(cl.reports.begin(), cl.reports.end(), is_html); }
 
 class Run {
  public:
@@ -114,7 +113,7 @@ class Run {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const io::RunInfo info{cl_.command, seconds, peak_memory_mb()};
     for (const std::string& path : cl_.reports) {
-      if (path.size() >= 5 && path.substr(path.size() - 5) == ".html")
+      if (is_html(path))
         io::write_html_report(report, info, watch_.input, model, path);
       else
         io::write_report(report, info, path);
