@@ -209,11 +209,12 @@ IgesName iges_name(const std::string& name) {
   return {it->second, bar == std::string::npos ? 0 : std::atoi(name.c_str() + bar + 1)};
 }
 
+// IGES numbers each section's lines in 7 columns: at most 9,999,999 lines (lower in tests).
+constexpr long kIgesMaxLines = 9'999'999;
+long iges_line_limit = kIgesMaxLines;
+
 class IgesWriter {
  public:
-  static constexpr long kMaxSequence = 9'999'999;  // sequence numbers have 7 columns
-
-
   explicit IgesWriter(std::ostream& out) : out_(out) {}
 
   void solid(const Solid& s) {
@@ -303,9 +304,9 @@ class IgesWriter {
     long parameter_lines = 0;
     for (const Entry& e : entries_) parameter_lines += e.lines;
     for (long lines : {2 * static_cast<long>(entries_.size()), parameter_lines})
-      if (lines > kMaxSequence)
+      if (lines > iges_line_limit)
         throw std::runtime_error("IGES numbers a section's lines in 7 columns: " + std::to_string(lines) +
-                                 " lines are more than its limit of " + std::to_string(kMaxSequence) +
+                                 " lines are more than its limit of " + std::to_string(iges_line_limit) +
                                  " (write STEP, or fewer solids per file)");
     std::string directory;
     long de = 1, first_p = 1;
@@ -335,7 +336,7 @@ class IgesWriter {
   void finish() {
     out_ << pending_;
     pending_.clear();
-    char t[128];  // 80 columns: every count is within kMaxSequence (checked in start_parameters)
+    char t[128];  // 80 columns: every count is within the line limit (checked in start_parameters)
     std::snprintf(t, sizeof t, "S%7ldG%7ldD%7ldP%7ld%40sT%7d\n", s_, g_, 2 * static_cast<long>(entries_.size()), p_,
                   "", 1);
     out_ << t;
@@ -583,6 +584,8 @@ void write_or_remove(const std::string& path, Write write) {
 }
 
 }  // namespace
+
+void set_iges_line_limit_for_tests(long lines) { iges_line_limit = lines > 0 ? std::min(lines, kIgesMaxLines) : kIgesMaxLines; }
 
 bool is_cad_output(const std::string& path) {
   const std::string ext = lower_extension(path);

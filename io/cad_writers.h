@@ -39,6 +39,10 @@ void write_stl(const CityModel& model, const std::vector<SolidUnit>& plan, const
 // Solids made elsewhere (the fluid), in STEP or IGES, with each face's name.
 void write_cad(const std::vector<solids::Solid>& solids, const std::string& path, StepSchema schema = StepSchema::ap214);
 
+// Tests only: a lower limit than IGES's 9,999,999 lines per section, so that a file over it is quick to make
+// (0 restores the format's own). Not reachable from the command line.
+void set_iges_line_limit_for_tests(long lines);
+
 // One solid per building.
 void write_cad(const CityModel& model, const std::string& path, StepSchema schema = StepSchema::ap214,
                Walls walls = Walls::conforming);

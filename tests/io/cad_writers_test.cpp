@@ -197,3 +197,30 @@ TEST(CadWriters, NycOsmWallGroupsReadBackAsOneValidSolidEach) {
 
 }  // namespace
 }  // namespace citymorph::io
+
+namespace citymorph::io {
+namespace {
+
+// Past IGES's line limit the writer refuses, naming the limit, and leaves no file; under it the file is whole.
+// The limit is lowered for the test so that the model over it is small.
+TEST(CadWriters, AnIgesOverItsLineLimitIsRefusedAndNotLeftBehind) {
+  const CityModel m = test::repaired_sample();
+  const std::filesystem::path dir = test::scratch_dir();
+  const std::string igs = (dir / "over.igs").string();
+  set_iges_line_limit_for_tests(200);
+  try {
+    write_cad(m, igs);
+    ADD_FAILURE() << "not refused";
+  } catch (const std::runtime_error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("more than its limit of 200"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("write STEP"), std::string::npos) << msg;
+  }
+  EXPECT_FALSE(std::filesystem::exists(igs));
+  set_iges_line_limit_for_tests(0);
+  write_cad(m, igs);
+  EXPECT_EQ(read_back(igs).solids, static_cast<int>(m.buildings.size()));
+}
+
+}  // namespace
+}  // namespace citymorph::io
