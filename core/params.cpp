@@ -69,6 +69,9 @@ const std::array kSpecs = {
               &Params::simplify, std::nullopt, false, "raster|dp|none"},
     ParamSpec{"cluster", "", "simplify", "", "on: closing and height merging cluster neighbours; off: opening only",
               &Params::cluster, std::nullopt, false, "on|off"},
+    ParamSpec{"threads", "", "simplify", "",
+              "clusters simplified at once (default: one per core); the result is the same for any number",
+              &Params::threads, 0.0, true},
     ParamSpec{"max-memory", "", "simplify", "MB",
               "the raster stage is refused before it starts when its estimated peak memory is above this, naming "
               "the pixel size that would fit (default: half of this machine's memory)",

@@ -29,6 +29,7 @@ struct Params {
   // simplification (paper: PPA, T_c, T_f, T_m)
   std::string simplify = "raster";
   std::optional<double> max_memory;  // MB the raster may take; unset: half of the machine's memory
+  std::optional<double> threads;     // clusters simplified at once; unset: one per core
   std::string cluster = "on";
   double pixel_size = 1.0;
   double cluster_gap = 5.0;

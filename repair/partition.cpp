@@ -84,10 +84,13 @@ std::map<std::pair<int, int>, ExactKernel::FT> label_faces(Arrangement& arr, con
 // Every overlap resolved, as a warning naming both buildings and the area given to the taller.
 void report_overlaps(const std::map<std::pair<int, int>, ExactKernel::FT>& overlap, const std::vector<Building>& bs,
                      const std::vector<std::size_t>& group, Report& report, PartitionCounts& n) {
-  for (const auto& [pair, area] : overlap) {
+  for (const auto& [pair, exact_area] : overlap) {
+    // The lazy number's own approximation can be far off after long sums (a report once said -1498 m2): convert
+    // the exact value.
+    const double area = CGAL::to_double(CGAL::exact(exact_area));
     const Building &taker = bs[group[pair.first]], &loser = bs[group[pair.second]];
     ++n.overlaps;
-    n.overlap_area += CGAL::to_double(area);
+    n.overlap_area += area;
     Finding& w = report.add(Code::partition_overlap, "overlap of buildings " + std::to_string(loser.id) + " and " +
                                                          std::to_string(taker.id) + " given to " +
                                                          std::to_string(taker.id) + ", the taller");
@@ -95,7 +98,7 @@ void report_overlaps(const std::map<std::pair<int, int>, ExactKernel::FT>& overl
     for (const Building* b : {&loser, &taker})
       for (const SourceRef& s : b->sources) w.sources.push_back(s.feature);
     w.buildings = {loser.id, taker.id};
-    w.measured = CGAL::to_double(area);
+    w.measured = area;
   }
 }
 

@@ -94,7 +94,7 @@ double intersection_area(const Footprint& a, const Footprint& b) {
   ExactKernel::FT area = 0;
   for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
     if (!f->is_unbounded() && f->data().inside == 3) area += faces::face_area(f);
-  return CGAL::to_double(area);
+  return CGAL::to_double(CGAL::exact(area));  // the lazy approximation can be far off after long sums
 }
 
 std::vector<Footprint> intersect(const Footprint& a, const Footprint& b) {

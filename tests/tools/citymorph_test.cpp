@@ -1,5 +1,7 @@
 // The command-line tool end to end: exit codes, outputs, and the report's accounting.
 #include <fstream>
+#include <functional>
+#include <map>
 #include <set>
 #include <nlohmann/json.hpp>
 
@@ -379,6 +381,66 @@ TEST(Cli, ACutShapefileExitsThreeUnlessSkipFailures) {
     const auto r = run_citymorph(std::string(command) + " " + (dir / "c.shp").string() + " --height-field height_m");
     EXPECT_EQ(r.exit_code, 3) << command << ": " << r.output;
   }
+}
+
+// Every output of one run, by name: the bytes of each file, and the report without what varies by nature (times,
+// memory) and the --threads it records (the memory estimate counts the rasters the threads hold at once).
+std::map<std::string, std::string> outputs_of(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    std::ifstream in(e.path(), std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (e.path().filename() == "report.json") {
+      nlohmann::json j = nlohmann::json::parse(bytes);
+      std::function<void(nlohmann::json&)> strip = [&](nlohmann::json& v) {
+        if (v.is_object()) {
+          for (auto it = v.begin(); it != v.end();)
+            if (it.key().find("seconds") != std::string::npos || it.key().find("memory") != std::string::npos ||
+                it.key() == "threads" || it.key() == "estimated_peak_mb")
+              it = v.erase(it);
+            else
+              strip(*it++);
+        } else if (v.is_array()) {
+          for (auto& x : v) strip(x);
+        }
+      };
+      strip(j);
+      bytes = j.dump();
+    }
+    out[e.path().filename().string()] = std::move(bytes);
+  }
+  return out;
+}
+
+// The same input gives the same bytes in every format, on a second run and with one thread or two.
+void expect_same_bytes_in_every_format(const std::string& input_args) {
+  const auto root = test::scratch_dir();
+  std::vector<std::map<std::string, std::string>> runs;
+  for (const char* threads : {"1", "2", "2"}) {
+    const auto dir = root / ("run" + std::to_string(runs.size()));
+    std::filesystem::create_directories(dir);
+    const auto r = test::run_shell("cd " + dir.string() + " && " + CITYMORPH_BINARY + " convert " + input_args +
+                                   " --threads " + threads +
+                                   " -o city.step -o city.igs -o city.stl -o city.obj -o city.geojson -o city.shp"
+                                   " -o city.gpkg --report report.json --no-progress");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    runs.push_back(outputs_of(dir));
+  }
+  ASSERT_GE(runs[0].size(), 10u);  // step igs stl obj geojson shp shx dbf prj gpkg report
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    ASSERT_EQ(runs[k].size(), runs[0].size());
+    for (const auto& [name, bytes] : runs[0]) EXPECT_TRUE(runs[k].at(name) == bytes) << name << " differs in run " << k;
+  }
+}
+
+TEST(Cli, TheSampleIsTheSameBytesInEveryFormatAcrossRunsAndThreads) {
+  expect_same_bytes_in_every_format(CITYMORPH_SAMPLE);
+}
+
+TEST(Cli, NycOsmIsTheSameBytesInEveryFormatAcrossRunsAndThreads) {
+  CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"});
+  expect_same_bytes_in_every_format(test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp") +
+                                    " --height-field height_m");
 }
 
 TEST(Cli, VersionAndInfoFields) {
