@@ -199,11 +199,13 @@ void read_tag_height(const std::map<std::string, std::string>& tags, const Heigh
   }
 }
 
-HeightResult read_height(OGRFeature& f, const HeightFields& fields, const Params& params) {
+// `tags`: the feature's OSM tags (empty for other inputs).
+HeightResult read_height(OGRFeature& f, const std::map<std::string, std::string>& tags, const HeightFields& fields,
+                         const Params& params) {
   HeightResult r;
   const bool from_tags = fields.tags >= 0 && (!fields.height_tags.empty() || !fields.level_tags.empty());
   if (fields.height < 0 && fields.floors < 0 && from_tags) {
-    read_tag_height(osm_tags(f, fields.tags), fields, params, r);
+    read_tag_height(tags, fields, params, r);
     return r;
   }
   if (fields.height < 0 && fields.floors < 0) {
@@ -303,9 +305,13 @@ struct Units {
   double metres_per_unit = 1;
 };
 
-// Why a footprint cannot be a building, or "" when it can: a vertex outside lon/lat range in degrees, or a part
-// wider than 5 km or larger than 1 km2.
-std::string implausible(const std::vector<RawPolygon>& parts, Units units, bool known_crs) {
+// Why a footprint cannot be a building (empty `why` when it can): a vertex outside lon/lat range in degrees, or a
+// part wider than 5 km or larger than 1 km2.
+struct Implausible {
+  std::string why;
+  bool outside_lonlat = false;
+};
+Implausible implausible(const std::vector<RawPolygon>& parts, Units units, bool known_crs) {
   if (!known_crs) {  // no CRS: degrees when every coordinate fits, as read_footprints will assume
     units.degrees = true;
     for (const RawPolygon& p : parts)
@@ -320,7 +326,7 @@ std::string implausible(const std::vector<RawPolygon>& parts, Units units, bool 
       if (units.degrees && (std::abs(xy[0]) > 180 || std::abs(xy[1]) > 90)) {
         std::ostringstream os;
         os << "vertex (" << xy[0] << ", " << xy[1] << ") is outside lon/lat range";
-        return os.str();
+        return {os.str(), true};
       }
       x0 = std::min(x0, xy[0]), x1 = std::max(x1, xy[0]), y0 = std::min(y0, xy[1]), y1 = std::max(y1, xy[1]);
     }
@@ -342,10 +348,10 @@ std::string implausible(const std::vector<RawPolygon>& parts, Units units, bool 
       os.precision(4);
       os << "part " << k << " is " << width << " m by " << depth << " m, " << area
          << " m2: no building is wider than 5 km or larger than 1 km2 (a damaged coordinate?)";
-      return os.str();
+      return {os.str()};
     }
   }
-  return "";
+  return {};
 }
 
 Finding input_finding(Code code, const std::string& path, const std::string& message) {
@@ -460,8 +466,7 @@ bool tag_is_set(const std::map<std::string, std::string>& tags, const char* key)
 }
 
 // Whether the OSM feature is an outline or a part, and what it needs to find one in the other.
-void classify_osm(OGRFeature& f, int tags_field, RawFeature& raw) {
-  const std::map<std::string, std::string> tags = osm_tags(f, tags_field);
+void classify_osm(OGRFeature& f, const std::map<std::string, std::string>& tags, RawFeature& raw) {
   const int building = f.GetFieldIndex("building");
   const bool is_building = building >= 0 && f.IsFieldSetAndNotNull(building) &&
                            std::string(f.GetFieldAsString(building)) != "no";
@@ -480,8 +485,8 @@ void classify_osm(OGRFeature& f, int tags_field, RawFeature& raw) {
 }
 
 // A building:part's min_height or building:min_level is not modelled: every solid stands on the ground.
-void note_min_height(OGRFeature& f, int tags_field, const RawFeature& raw, const std::string& path, Report& report) {
-  const std::map<std::string, std::string> tags = osm_tags(f, tags_field);
+void note_min_height(const std::map<std::string, std::string>& tags, const RawFeature& raw, const std::string& path,
+                     Report& report) {
   for (const char* key : {"min_height", "building:min_level"})
     if (auto it = tags.find(key); it != tags.end() && it->second != "0") {
       Finding& w = report.add(Code::input_min_height_ignored,
@@ -588,7 +593,8 @@ struct FeatureReader {
       w.file = path;
       w.sources = {raw.id};
     }
-    HeightResult h = read_height(f, fields, params);
+    const std::map<std::string, std::string> tags = osm_tags(f, fields.tags);  // empty unless OSM
+    HeightResult h = read_height(f, tags, fields, params);
     if (h.metres) {
       raw.height = *h.metres;
       if (h.code == Code::input_bad_height) {  // a height that is there but not a number: the floors were taken
@@ -612,16 +618,16 @@ struct FeatureReader {
       report.reject_feature(raw.id, input_finding(h.code, path, h.reason));
       return std::nullopt;
     }
-    if (const std::string why = implausible(g.parts, units, known_crs); !why.empty()) {
-      out_of_range += why.find("lon/lat range") != std::string::npos;
-      report.reject_feature(raw.id, input_finding(Code::input_implausible_geometry, path, why));
+    if (const Implausible bad = implausible(g.parts, units, known_crs); !bad.why.empty()) {
+      out_of_range += bad.outside_lonlat;
+      report.reject_feature(raw.id, input_finding(Code::input_implausible_geometry, path, bad.why));
       return std::nullopt;
     }
     report.source(raw.id).parts.resize(g.parts.size());
     raw.parts = std::move(g.parts);
     if (fields.tags >= 0) {
-      classify_osm(f, fields.tags, raw);
-      note_min_height(f, fields.tags, raw, path, report);
+      classify_osm(f, tags, raw);
+      note_min_height(tags, raw, path, report);
     }
     return raw;
   }
