@@ -606,7 +606,9 @@ struct FeatureReader {
       }
     } else if (params.default_height) {
       raw.height = *params.default_height;
-      if (fields.height >= 0 || fields.floors >= 0) {  // without any height field, one finding for the file says it all
+      const bool has_source = fields.height >= 0 || fields.floors >= 0 || !fields.height_tags.empty() ||
+                              !fields.level_tags.empty();
+      if (has_source) {  // without any height field or tag, one finding for the file says it all
         Finding& w = report.add(Code::input_height_defaulted, h.reason + "; --default-height used");
         w.file = path;
         w.sources = {raw.id};

@@ -122,6 +122,12 @@ TEST(OsmInput, HeightFieldNamesATagAndWhereOverridesTheSelection) {
   ASSERT_EQ(m.buildings.size(), 1u);  // --where decides what is read
   EXPECT_EQ(m.buildings[0].sources.at(0).feature, "multipolygons:109");
   EXPECT_DOUBLE_EQ(m.buildings[0].height, 5);  // no levels tag: the default
+  // The finding names the feature and the missing tag (not "no height field" for the whole file).
+  bool named = false;
+  for (const Finding& f : r.findings)
+    named = named || (f.code == Code::input_height_defaulted && f.sources == std::vector<std::string>{"multipolygons:109"} &&
+                      f.message.find("no tag 'building:levels'") != std::string::npos);
+  EXPECT_TRUE(named);
 
   p.where.clear();
   p.default_height.reset();
