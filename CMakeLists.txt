@@ -37,6 +37,25 @@ if(CITYMORPH_TESTS)
   endif()
 endif()
 
+# Sanitizer and fuzzing builds (scripts/setup.sh --sanitize): AddressSanitizer and UndefinedBehaviorSanitizer on
+# everything the project compiles; CITYMORPH_FUZZ (clang only) adds coverage for libFuzzer and the fuzz targets in
+# tests/fuzz. Libraries from Debian stay uninstrumented.
+option(CITYMORPH_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CITYMORPH_FUZZ "build the libFuzzer targets (clang; implies CITYMORPH_SANITIZE)" OFF)
+if(CITYMORPH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CITYMORPH_FUZZ needs clang (libFuzzer): CXX=clang++-14, as scripts/setup.sh --sanitize does")
+  endif()
+  set(CITYMORPH_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(CITYMORPH_SANITIZE)
+  # Not vptr: CGAL's arrangement iterators cast its list nodes down to the arrangement's face type by design.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
+endif()
+
 # Where the shared real-data sets live (tests and benchmarks read them; they are never copied in).
 set(CITYMORPH_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "shared footprint datasets")
 
@@ -49,4 +68,7 @@ add_subdirectory(tools)
 if(CITYMORPH_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(CITYMORPH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,4 +1,5 @@
 add_library(citymorph_core
+  fault_injection.cpp
   finding_codes.cpp
   geometry_stats.cpp
   params.cpp

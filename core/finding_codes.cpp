@@ -46,6 +46,15 @@ constexpr std::array kCodes = {
     CodeInfo{Code::fluid_contact_opened, "fluid_contact_opened", warning,
              "two taller buildings meet only along a vertical edge: for the fluid volume, a corner of the lower side "
              "was lowered to the roof between them, so that the air is manifold there"},
+    CodeInfo{Code::simplify_fallback, "simplify_fallback", warning,
+             "a cluster could not be simplified (the reason is given): its buildings keep their footprints from before "
+             "the stage, and the repair stage repairs them"},
+    CodeInfo{Code::repair_fallback, "repair_fallback", error,
+             "a group of touching buildings could not be repaired (the reason is given): its buildings are rejected, "
+             "the rest is written"},
+    CodeInfo{Code::solid_fallback, "solid_fallback", error,
+             "a building's solid could not be made (the reason is given): the building is rejected, the rest is "
+             "written"},
     CodeInfo{Code::input_unreadable, "input_unreadable", error, "file, layer or feature cannot be read"},
     CodeInfo{Code::input_unsupported_geometry, "input_unsupported_geometry", error,
              "feature geometry is not a polygon or multipolygon"},

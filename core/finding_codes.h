@@ -1,5 +1,5 @@
 // Stable finding codes, grouped by level: 1xx ring, 2xx polygon, 3xx partition, 4xx solid, 5xx flow domain and
-// mesh, 9xx input.
+// mesh, 6xx a part of a stage that failed and fell back, 9xx input.
 // Numbers never change meaning; new codes get new numbers.
 #pragma once
 
@@ -41,6 +41,10 @@ enum class Code : int {
   mesh_shared_faces = 503,        // STL/OBJ with one solid per building: touching solids share faces (warning)
   fluid_contact_opened = 504,     // the fluid: a vertical edge contact opened by lowering a corner (warning)
   // 9xx input
+  simplify_fallback = 601,      // a cluster could not be simplified: its buildings kept their shape before the stage
+  repair_fallback = 602,        // a touching group could not be repaired: its buildings rejected
+  solid_fallback = 603,         // a building's solid could not be made: the building rejected
+
   input_unreadable = 901,        // file or layer cannot be opened or read
   input_unsupported_geometry = 902,
   input_no_height = 903,         // height attribute empty or missing

@@ -23,6 +23,9 @@ Frame geographic_frame(const Bounds& lonlat, double semi_major, double inv_flatt
   // Centre rounded to 1e-6 degrees so the frame is easy to quote and reproduce.
   auto round6 = [](double v) { return std::round(v * 1e6) / 1e6; };
   f.lon0 = round6((lonlat.min_x + lonlat.max_x) / 2);
+  // Longitudes more than half the world apart are a town on both sides of the antimeridian (no city spans half the
+  // globe): its centre is on the far side of the middle.
+  if (lonlat.max_x - lonlat.min_x > 180) f.lon0 = round6(f.lon0 > 0 ? f.lon0 - 180 : f.lon0 + 180);
   f.lat0 = round6((lonlat.min_y + lonlat.max_y) / 2);
   GeographicLib::TransverseMercator tm(semi_major, 1 / inv_flattening, 1.0);
   double x0, y0;

@@ -1,5 +1,6 @@
 #include "io/ogr_reader.h"
 
+#include <cpl_vsi.h>
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
@@ -72,11 +73,17 @@ bool may_hold_polygons(OGRwkbGeometryType t) {
   return is_polygon_layer(t) || flat == wkbUnknown || flat == wkbGeometryCollection;
 }
 
+// Whether the file exists, also inside GDAL's virtual file systems (/vsizip/, /vsimem/, ...).
+bool file_exists(const fs::path& path) {
+  VSIStatBufL st;
+  return VSIStatL(path.string().c_str(), &st) == 0;
+}
+
 // A shapefile needs its index (.shx) and attribute table (.dbf) beside it.
 void check_shapefile_sidecars(const fs::path& shp) {
   auto has = [&](const char* lower_ext, const char* upper_ext) {
     fs::path a = shp, b = shp;
-    return fs::exists(a.replace_extension(lower_ext)) || fs::exists(b.replace_extension(upper_ext));
+    return file_exists(a.replace_extension(lower_ext)) || file_exists(b.replace_extension(upper_ext));
   };
   if (!has(".shx", ".SHX"))
     throw InputError(shp.string(), "the shape index " + shp.stem().string() +
@@ -321,6 +328,9 @@ Implausible implausible(const std::vector<RawPolygon>& parts, Units units, bool 
   for (std::size_t k = 0; k < parts.size(); ++k) {
     const RawRing& outer = parts[k].front();
     if (outer.empty()) continue;
+    // In degrees, longitudes are taken within half a turn of the first vertex: a building across the antimeridian
+    // is as wide as it is, not 360 degrees.
+    auto lon = [&](double x) { return units.degrees && std::abs(x - outer[0][0]) > 180 ? x - std::copysign(360, x) : x; };
     double x0 = outer[0][0], x1 = x0, y0 = outer[0][1], y1 = y0;
     for (const XY& xy : outer) {
       if (units.degrees && (std::abs(xy[0]) > 180 || std::abs(xy[1]) > 90)) {
@@ -328,7 +338,7 @@ Implausible implausible(const std::vector<RawPolygon>& parts, Units units, bool 
         os << "vertex (" << xy[0] << ", " << xy[1] << ") is outside lon/lat range";
         return {os.str(), true};
       }
-      x0 = std::min(x0, xy[0]), x1 = std::max(x1, xy[0]), y0 = std::min(y0, xy[1]), y1 = std::max(y1, xy[1]);
+      x0 = std::min(x0, lon(xy[0])), x1 = std::max(x1, lon(xy[0])), y0 = std::min(y0, xy[1]), y1 = std::max(y1, xy[1]);
     }
     // Metres per unit along x and y (degrees: at the part's middle latitude).
     double sx = units.metres_per_unit, sy = units.metres_per_unit;
@@ -340,7 +350,7 @@ Implausible implausible(const std::vector<RawPolygon>& parts, Units units, bool 
     for (std::size_t i = 0; i < outer.size(); ++i) {
       const XY& a = outer[i];
       const XY& b = outer[(i + 1) % outer.size()];
-      twice_area += ((a[0] - x0) * sx) * ((b[1] - y0) * sy) - ((b[0] - x0) * sx) * ((a[1] - y0) * sy);
+      twice_area += ((lon(a[0]) - x0) * sx) * ((b[1] - y0) * sy) - ((lon(b[0]) - x0) * sx) * ((a[1] - y0) * sy);
     }
     const double width = (x1 - x0) * sx, depth = (y1 - y0) * sy, area = std::abs(twice_area) / 2;
     if (width > kMaxBuildingExtent || depth > kMaxBuildingExtent || area > kMaxBuildingArea) {
@@ -397,7 +407,7 @@ std::vector<std::string> open_options(const std::string& path) {
 
 // The dataset at `path`, opened for reading vector data; a missing file or shapefile sidecar is an input error.
 std::unique_ptr<GDALDataset> open_input(const std::string& path, GdalMessages& messages) {
-  if (!fs::exists(path)) throw InputError(path, "no such file or directory");
+  if (!file_exists(path)) throw InputError(path, "no such file or directory");
   if (lower(fs::path(path).extension().string()) == ".shp") check_shapefile_sidecars(path);
   const std::vector<std::string> options = open_options(path);
   std::vector<const char*> option_list;

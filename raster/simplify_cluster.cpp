@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 
+#include "core/fault_injection.h"
 #include "core/geometry_stats.h"
 #include "raster/grid.h"
 #include "raster/labels.h"
@@ -244,6 +245,9 @@ Grid cluster_grid(const std::vector<const Building*>& buildings, const RasterOpt
 }
 
 ClusterResult simplify_cluster(const std::vector<const Building*>& buildings, const RasterOptions& o) {
+  std::vector<int> ids;
+  for (const Building* b : buildings) ids.push_back(b->id);
+  fault_injection::check(fault_injection::Site::simplify_cluster, ids);
   ClusterResult result;
   auto t = Clock::now();
   const Grid grid = cluster_grid(buildings, o);

@@ -8,7 +8,6 @@
 #include <iomanip>
 #include <sstream>
 #include <map>
-#include <mutex>
 #include <thread>
 
 #include "core/geometry_stats.h"
@@ -59,25 +58,39 @@ RasterOptions raster_options(const Params& p) {
 
 namespace {
 
+// A cluster's buildings as they came into the stage, each its own group: what a cluster that failed falls back to.
+ClusterResult unsimplified(const std::vector<const Building*>& members) {
+  ClusterResult res;
+  for (std::size_t m = 0; m < members.size(); ++m) {
+    const int k = static_cast<int>(m);
+    res.groups.push_back({{k}, k, members[m]->height, {members[m]->footprint}});
+    res.metrics.area_in += footprint_area(members[m]->footprint);
+  }
+  res.metrics.area_out = res.metrics.area_in;
+  return res;
+}
+
 // Every cluster simplified on its own, in parallel; each result lands in its own slot, so the outcome does not
-// depend on scheduling. The first exception of any cluster is rethrown once all threads are done.
+// depend on scheduling. A cluster that fails falls back to its buildings unsimplified, the reason in `failures`.
 std::vector<ClusterResult> simplify_clusters(const CityModel& model, const std::vector<std::vector<std::size_t>>& clusters,
-                                             const RasterOptions& options, unsigned threads, const Ticker& tick) {
+                                             const RasterOptions& options, unsigned threads, const Ticker& tick,
+                                             std::vector<std::string>& failures) {
   std::vector<ClusterResult> results(clusters.size());
+  failures.assign(clusters.size(), {});
   std::atomic<std::size_t> next{0}, done{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
   auto work = [&] {
     for (std::size_t i; (i = next++) < clusters.size();) {
+      std::vector<const Building*> members;
+      for (std::size_t k : clusters[i]) members.push_back(&model.buildings[k]);
       try {
-        std::vector<const Building*> members;
-        for (std::size_t k : clusters[i]) members.push_back(&model.buildings[k]);
         results[i] = simplify_cluster(members, options);
-        if (tick) tick(++done, clusters.size());
+      } catch (const std::exception& e) {
+        failures[i] = e.what();
       } catch (...) {
-        std::lock_guard lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
+        failures[i] = "unknown error";
       }
+      if (!failures[i].empty()) results[i] = unsimplified(members);
+      if (tick) tick(++done, clusters.size());
     }
   };
   threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
@@ -86,8 +99,29 @@ std::vector<ClusterResult> simplify_clusters(const CityModel& model, const std::
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
   for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
   return results;
+}
+
+// One warning per cluster that fell back, naming its buildings and the reason.
+void report_fallbacks(const CityModel& model, const std::vector<std::vector<std::size_t>>& clusters,
+                      const std::vector<std::string>& failures, Report& report, StageRecord& record) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < clusters.size(); ++i) {
+    if (failures[i].empty()) continue;
+    ++n;
+    std::string ids;
+    for (std::size_t k : clusters[i]) ids += (ids.empty() ? "" : ", ") + std::to_string(model.buildings[k].id);
+    Finding& f = report.add(Code::simplify_fallback,
+                            "a cluster of " + std::to_string(clusters[i].size()) + " building(s) (" + ids +
+                                ") could not be simplified (" + failures[i] +
+                                "): they keep their footprints from before the stage");
+    for (std::size_t k : clusters[i]) {
+      const Building& b = model.buildings[k];
+      f.buildings.push_back(b.id);
+      for (const std::string& s : b.source_ids()) f.sources.push_back(s);
+    }
+  }
+  record.counts["clusters_fallen_back"] = static_cast<double>(n);
 }
 
 // The clusters' results as one model again, cluster by cluster, with the fate of every source and the stage's
@@ -337,7 +371,10 @@ void SimplifyStage::run(CityModel& model, Report& report, StageRecord& record) {
   record.counts["estimated_peak_mb"] = estimate.peak_bytes / 1048576;
   record.counts["largest_cluster_pixels"] = static_cast<double>(estimate.largest_pixels);
   check_memory(estimate, options_, max_memory_mb_);
-  const std::vector<ClusterResult> results = simplify_clusters(model, clusters, options_, threads_, ticker("clusters"));
+  std::vector<std::string> failures;
+  const std::vector<ClusterResult> results =
+      simplify_clusters(model, clusters, options_, threads_, ticker("clusters"), failures);
+  report_fallbacks(model, clusters, failures, report, record);
   Assembly assembly(model, report, options_);
   for (std::size_t i = 0; i < clusters.size(); ++i) assembly.add(clusters[i], results[i], i, record);
   model.buildings = assembly.finish(record);

@@ -117,6 +117,41 @@ std::vector<std::vector<Footprint>> labelled_pieces(Arrangement& arr, std::size_
   return pieces;
 }
 
+// Each building of the group that nothing is left of (`gone`) lies inside taller ones: its sources go to the one
+// it overlaps most that is left (through the taller ones that are gone too), which then holds them, so that the
+// fates stay linked however often the repair runs.
+void absorb_sources(std::vector<Building>& bs, const std::vector<std::size_t>& group,
+                    const std::map<std::pair<int, int>, ExactKernel::FT>& overlap, const std::vector<char>& gone,
+                    Report& report) {
+  auto largest_taker = [&](int k) {  // -1: none
+    int best = -1;
+    ExactKernel::FT best_area = 0;
+    for (const auto& [pair, area] : overlap)
+      if (pair.second == k && (best < 0 || area > best_area)) best = pair.first, best_area = area;
+    return best;
+  };
+  for (std::size_t k = 0; k < group.size(); ++k) {
+    if (!gone[group[k]]) continue;
+    int taker = largest_taker(static_cast<int>(k));
+    for (std::size_t hops = 0; taker >= 0 && gone[group[taker]] && hops < group.size(); ++hops) taker = largest_taker(taker);
+    if (taker >= 0 && gone[group[taker]]) taker = -1;
+    for (const SourceRef& s : bs[group[k]].sources) {
+      PartFate& fate = report.fate(s);
+      fate.kind = FateKind::merged;
+      fate.rule = "overlap";
+      fate.reason = "lies entirely inside taller buildings; merged into them";
+      fate.building.reset();
+      if (taker < 0) continue;
+      Building& into = bs[group[taker]];
+      fate.building = into.id;
+      const bool held = std::any_of(into.sources.begin(), into.sources.end(), [&](const SourceRef& r) {
+        return r.feature == s.feature && r.part == s.part;
+      });
+      if (!held) into.sources.push_back(s);
+    }
+  }
+}
+
 }  // namespace
 
 PartitionCounts build_partition(CityModel& model, Report& report, const std::set<int>* only) {
@@ -144,15 +179,8 @@ PartitionCounts build_partition(CityModel& model, Report& report, const std::set
       }
       gone[group[k]] = 1;  // nothing of its own left: it lies inside taller buildings
       ++n.absorbed;
-      for (const SourceRef& s : b.sources) {
-        PartFate& fate = report.fate(s);
-        fate.kind = FateKind::merged;
-        fate.rule = "overlap";
-        fate.reason = "lies entirely inside taller buildings; merged into them";
-        for (const auto& [pair, area] : overlap)
-          if (pair.second == static_cast<int>(k)) fate.building = bs[group[pair.first]].id;
-      }
     }
+    absorb_sources(bs, group, overlap, gone, report);
   }
   std::vector<Building> kept;
   for (std::size_t i = 0; i < bs.size(); ++i)

@@ -4,6 +4,8 @@
 #include <map>
 #include <set>
 
+#include "core/box_pairs.h"
+#include "core/fault_injection.h"
 #include "core/geometry_stats.h"
 #include "core/pieces.h"
 #include "repair/grid_round.h"
@@ -155,6 +157,44 @@ std::set<int> buildings_in_error(const CityModel& model, double tolerance, std::
   return ids;
 }
 
+void add_counts(RepairCounts& total, const RepairCounts& n) {
+  total.vertex_clusters += n.vertex_clusters, total.vertices_moved += n.vertices_moved;
+  total.edge_snaps += n.edge_snaps, total.t_joints += n.t_joints, total.refused += n.refused;
+  total.reverted += n.reverted, total.split += n.split, total.overlaps += n.overlaps;
+  total.corner_contacts += n.corner_contacts, total.gaps_widened += n.gaps_widened;
+  total.repaired += n.repaired, total.absorbed += n.absorbed;
+  total.micro_merged += n.micro_merged, total.grid_inserted += n.grid_inserted;
+}
+
+// A group whose repair failed (the buildings `members` of `part`) is rejected with the reason, but for the source
+// parts another building also holds.
+void reject_group(const std::vector<std::size_t>& members, const std::vector<Building>& part, const std::string& reason,
+                  Report& report) {
+  std::set<int> own;
+  std::vector<int> ids;
+  for (std::size_t k : members) own.insert(part[k].id), ids.push_back(part[k].id);
+  std::set<std::pair<std::string, int>> held;
+  for (const Building& b : part)
+    if (!own.count(b.id))
+      for (const SourceRef& s : b.sources) held.emplace(s.feature, s.part);
+  std::vector<SourceRef> lost;
+  std::vector<std::string> sources;
+  for (std::size_t k : members)
+    for (const SourceRef& s : part[k].sources) {
+      sources.push_back(s.feature);
+      if (!held.count({s.feature, s.part})) lost.push_back(s);
+    }
+  std::string list;
+  for (int id : ids) list += (list.empty() ? "" : ", ") + std::to_string(id);
+  Finding f{Code::repair_fallback, Severity::error, {}, sources, ids, std::nullopt, std::nullopt, std::nullopt,
+            "a group of " + std::to_string(ids.size()) + " touching building(s) (" + list +
+                ") could not be repaired (" + reason + "): rejected"};
+  if (lost.empty())
+    report.findings.push_back(std::move(f));
+  else
+    report.reject_parts(lost, f);
+}
+
 // One repair of the buildings in `wrong` and their neighbours within reach; the others are left as they are.
 RepairCounts repair_around(CityModel& model, Report& report, const std::set<int>& wrong, double tolerance,
                          std::size_t& repaired) {
@@ -175,15 +215,35 @@ RepairCounts repair_around(CityModel& model, Report& report, const std::set<int>
     (near ? part.buildings : rest).push_back(std::move(b));
   }
   repaired += part.buildings.size();
-  RepairCounts n = repair_buildings(part, report, tolerance);
-  // Pieces split off in the repaired part may have taken ids of untouched buildings: give them fresh ones.
+  // Each group of buildings within reach of each other is repaired on its own: one that fails is rejected, the
+  // others go on. Pieces split off in a group may have taken ids of other buildings: they get fresh ones.
   std::set<int> taken;
   for (const Building& b : rest) taken.insert(b.id);
+  for (const Building& b : part.buildings) taken.insert(b.id);
   int next_id = std::max(next_building_id(rest), next_building_id(part.buildings));
   model.buildings = std::move(rest);
-  for (Building& b : part.buildings) {
-    if (taken.count(b.id)) b.id = next_id++;
-    model.buildings.push_back(std::move(b));
+  RepairCounts n;
+  for (const std::vector<std::size_t>& members : box_groups(part.buildings, tolerance)) {
+    CityModel group;
+    group.frame = part.frame;
+    std::set<int> own;
+    for (std::size_t k : members) {
+      group.buildings.push_back(part.buildings[k]);
+      own.insert(part.buildings[k].id);
+    }
+    try {
+      const std::vector<int> ids(own.begin(), own.end());
+      fault_injection::check(fault_injection::Site::repair_group, ids);
+      add_counts(n, repair_buildings(group, report, tolerance));
+    } catch (const std::exception& e) {
+      reject_group(members, part.buildings, e.what(), report);
+      continue;
+    }
+    for (Building& b : group.buildings) {
+      if (!own.count(b.id) && taken.count(b.id)) b.id = next_id++;
+      taken.insert(b.id);
+      model.buildings.push_back(std::move(b));
+    }
   }
   std::stable_sort(model.buildings.begin(), model.buildings.end(),
                    [](const Building& a, const Building& b) { return a.id < b.id; });
@@ -205,15 +265,6 @@ void relink_fates(const CityModel& model, Report& report) {
     PartFate& f = report.fate(SourceRef{part.first, part.second});
     if (f.kind == FateKind::kept || f.kind == FateKind::merged) f.building = by.second;
   }
-}
-
-void add_counts(RepairCounts& total, const RepairCounts& n) {
-  total.vertex_clusters += n.vertex_clusters, total.vertices_moved += n.vertices_moved;
-  total.edge_snaps += n.edge_snaps, total.t_joints += n.t_joints, total.refused += n.refused;
-  total.reverted += n.reverted, total.split += n.split, total.overlaps += n.overlaps;
-  total.corner_contacts += n.corner_contacts, total.gaps_widened += n.gaps_widened;
-  total.repaired += n.repaired, total.absorbed += n.absorbed;
-  total.micro_merged += n.micro_merged, total.grid_inserted += n.grid_inserted;
 }
 
 }  // namespace

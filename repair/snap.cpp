@@ -83,7 +83,9 @@ void snap_to_edges(Rings& r, double tol, RepairCounts& n) {
     std::set<Point> moved, locked;
     std::map<Point, Point> moves;
     EdgeInserts inserts;
-    for (const auto& [p, use] : uses) {
+    for (const auto& entry : uses) {
+      const Point& p = entry.first;  // named, not a structured binding: clang 14 cannot capture those
+      const auto& use = entry.second;
       if (locked.count(p)) continue;
       std::optional<std::uint32_t> best;
       double best_d2 = tol2;

@@ -33,4 +33,17 @@ citymorph_test(test_repair repair/check_footprints_test.cpp repair/polygon_ops_t
                repair/grid_round_test.cpp repair/repair_stage_data_test.cpp repair/sanitize_test.cpp)
 citymorph_test(test_raster raster/simplify_stage_test.cpp raster/polygonize_test.cpp
                raster/simplify_stage_data_test.cpp raster/dp_simplify_test.cpp)
-citymorph_test(test_tools tools/citymorph_test.cpp tools/pipeline/convert_pipeline_test.cpp)
+citymorph_test(test_tools tools/citymorph_test.cpp tools/pipeline/convert_pipeline_test.cpp
+               tools/pipeline/convert_pipeline_fallback_test.cpp tools/pipeline/convert_pipeline_extremes_test.cpp)
+
+# The fuzz targets (tests/fuzz) replayed on their seed corpora and on every input a fuzzer found that broke an
+# invariant (tests/fuzz/regressions), in every build: the crashes found stay fixed.
+foreach(target geojson_pipeline_fuzz footprints_repair_fuzz polygonize_fuzz)
+  add_executable(${target}_replay fuzz/${target}.cpp fuzz/replay_main.cpp)
+  target_include_directories(${target}_replay PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(${target}_replay PRIVATE citymorph_pipeline citymorph_io citymorph_raster citymorph_repair
+                        citymorph_solids citymorph_core GDAL::GDAL)
+  set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${target})
+  add_test(NAME Fuzz.${target}_corpus_and_regressions
+           COMMAND ${target}_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target} ${regressions})
+endforeach()

@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "core/box_pairs.h"
+#include "core/fault_injection.h"
 #include "core/solids/loops.h"
 
 namespace citymorph::solids {
@@ -47,6 +48,7 @@ std::vector<double> WallSplits::at(const Point& a, const Point& b, const Buildin
 }
 
 Solid extrude(const Building& building, const WallSplits* splits) {
+  fault_injection::check(fault_injection::Site::solid, std::span<const int>(&building.id, 1));
   Solid s;
   s.building = building.id;
   s.name = "building_" + std::to_string(building.id);

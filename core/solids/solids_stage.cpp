@@ -2,6 +2,11 @@
 
 #include "core/solids/extrude.h"
 
+#include <exception>
+#include <set>
+#include <string>
+#include <utility>
+
 namespace citymorph::solids {
 
 std::size_t solid_count(const std::vector<SolidUnit>& plan) {
@@ -10,7 +15,45 @@ std::size_t solid_count(const std::vector<SolidUnit>& plan) {
   return n;
 }
 
+namespace {
+
+// Every building's solid made once, as the writers make it (conforming walls): a building whose solid cannot be
+// made is taken out of the model, so that no writer meets it, and its source parts are rejected with the reason
+// (but for parts another building also holds). Returns how many.
+std::size_t reject_failed_solids(CityModel& model, Report& report) {
+  const WallSplits splits(model);
+  std::vector<Building> kept;
+  std::vector<std::pair<Building, std::string>> failed;
+  for (Building& b : model.buildings) {
+    try {
+      (void)extrude(b, &splits);
+      kept.push_back(std::move(b));
+    } catch (const std::exception& e) {
+      failed.emplace_back(std::move(b), e.what());
+    }
+  }
+  std::set<std::pair<std::string, int>> held;
+  for (const Building& b : kept)
+    for (const SourceRef& s : b.sources) held.emplace(s.feature, s.part);
+  for (const auto& [b, reason] : failed) {
+    Finding f{Code::solid_fallback, Severity::error, {}, b.source_ids(), {b.id}, std::nullopt, std::nullopt,
+              std::nullopt, "the solid of building " + std::to_string(b.id) + " could not be made (" + reason + "): rejected"};
+    std::vector<SourceRef> lost;
+    for (const SourceRef& s : b.sources)
+      if (!held.count({s.feature, s.part})) lost.push_back(s);
+    if (lost.empty())
+      report.findings.push_back(std::move(f));
+    else
+      report.reject_parts(lost, std::move(f));
+  }
+  model.buildings = std::move(kept);
+  return failed.size();
+}
+
+}  // namespace
+
 void SolidsStage::run(CityModel& model, Report& report, StageRecord& record) {
+  const std::size_t rejected = reject_failed_solids(model, report);
   std::vector<SplitGroup> split;
   model.solids = plan_solids(model, grouped_, &split);
   double grouped = 0, in_groups = 0;
@@ -29,7 +72,8 @@ void SolidsStage::run(CityModel& model, Report& report, StageRecord& record) {
   record.counts = {{"solids", static_cast<double>(solid_count(model.solids))},
                    {"group_solids", grouped},
                    {"buildings_in_groups", in_groups},
-                   {"groups_split", static_cast<double>(split.size())}};
+                   {"groups_split", static_cast<double>(split.size())},
+                   {"rejected", static_cast<double>(rejected)}};
 }
 
 }  // namespace citymorph::solids

@@ -32,7 +32,7 @@ TEST(Report, RefusesUnknownAndDuplicateSources) {
 TEST(FindingCodes, AreUniqueAndGrouped) {
   for (const CodeInfo& a : all_codes()) {
     const int n = static_cast<int>(a.code);
-    EXPECT_TRUE((n >= 100 && n < 600) || (n >= 900 && n < 1000)) << n;  // 1xx-5xx levels, 9xx input
+    EXPECT_TRUE((n >= 100 && n < 700) || (n >= 900 && n < 1000)) << n;  // 1xx-5xx levels, 6xx fallbacks, 9xx input
     for (const CodeInfo& b : all_codes())
       if (&a != &b) {
         EXPECT_NE(a.code, b.code);

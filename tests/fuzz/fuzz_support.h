@@ -1,0 +1,53 @@
+// What every fuzz target checks after a run: no internal error, and every source feature accounted for. A broken
+// invariant aborts with a message, which libFuzzer reports as a crash and saves the input that caused it.
+#pragma once
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "core/city_model.h"
+#include "core/report.h"
+
+namespace citymorph::fuzz {
+
+[[noreturn]] inline void fail(const std::string& what) {
+  std::fprintf(stderr, "citymorph fuzz invariant broken: %s\n", what.c_str());
+  std::abort();
+}
+
+// What became of an input (refused, and why; or what was written), printed when CITYMORPH_FUZZ_VERBOSE is set:
+// replaying one input shows what it does.
+inline void note(const std::string& what) {
+  static const bool verbose = std::getenv("CITYMORPH_FUZZ_VERBOSE") != nullptr;
+  if (verbose) std::fprintf(stderr, "%s\n", what.c_str());
+}
+
+// Each part of each source is kept or merged into a building that exists, or suppressed or rejected with a reason.
+inline void expect_accounted(const CityModel& model, const Report& report) {
+  for (const SourceRecord& s : report.sources()) {
+    if (s.parts.empty()) fail(s.id + " has no fate");
+    for (const PartFate& f : s.parts) {
+      if (f.kind == FateKind::kept || f.kind == FateKind::merged) {
+        if (!f.building) fail(s.id + " is kept without a building");
+        bool found = false;
+        for (const Building& b : model.buildings) found = found || b.id == *f.building;
+        if (!found) fail(s.id + " points at building " + std::to_string(*f.building) + ", which is not in the model");
+      } else if (f.reason.empty()) {
+        fail(s.id + " is suppressed or rejected without a reason");
+      }
+    }
+  }
+}
+
+// The run's result validates clean: the validate stage found no error.
+inline void expect_valid(const Report& report) {
+  if (!report.validation_errors) fail("the validate stage did not run");
+  if (*report.validation_errors == 0) return;
+  std::string first;
+  for (const Finding& f : report.findings)
+    if (f.severity == Severity::error && first.empty()) first = f.message;
+  fail(std::to_string(*report.validation_errors) + " validation errors remain, the first: " + first);
+}
+
+}  // namespace citymorph::fuzz
