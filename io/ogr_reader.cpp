@@ -331,15 +331,16 @@ Implausible implausible(const std::vector<RawPolygon>& parts, Units units, bool 
     // In degrees, longitudes are taken within half a turn of the first vertex: a building across the antimeridian
     // is as wide as it is, not 360 degrees.
     auto lon = [&](double x) { return units.degrees && std::abs(x - outer[0][0]) > 180 ? x - std::copysign(360, x) : x; };
-    double x0 = outer[0][0], x1 = x0, y0 = outer[0][1], y1 = y0;
-    for (const XY& xy : outer) {
-      if (units.degrees && (std::abs(xy[0]) > 180 || std::abs(xy[1]) > 90)) {
-        std::ostringstream os;
-        os << "vertex (" << xy[0] << ", " << xy[1] << ") is outside lon/lat range";
-        return {os.str(), true};
+    double x0 = outer[0][0], x1 = x0, y0 = outer[0][1], y1 = y0;  // over every ring: a hole far away is damage too
+    for (const RawRing& ring : parts[k])
+      for (const XY& xy : ring) {
+        if (units.degrees && (std::abs(xy[0]) > 180 || std::abs(xy[1]) > 90)) {
+          std::ostringstream os;
+          os << "vertex (" << xy[0] << ", " << xy[1] << ") is outside lon/lat range";
+          return {os.str(), true};
+        }
+        x0 = std::min(x0, lon(xy[0])), x1 = std::max(x1, lon(xy[0])), y0 = std::min(y0, xy[1]), y1 = std::max(y1, xy[1]);
       }
-      x0 = std::min(x0, lon(xy[0])), x1 = std::max(x1, lon(xy[0])), y0 = std::min(y0, xy[1]), y1 = std::max(y1, xy[1]);
-    }
     // Metres per unit along x and y (degrees: at the part's middle latitude).
     double sx = units.metres_per_unit, sy = units.metres_per_unit;
     if (units.degrees) {

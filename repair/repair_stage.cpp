@@ -1,8 +1,10 @@
 #include "repair/repair_stage.h"
 
 #include <algorithm>
+#include <atomic>
 #include <map>
 #include <set>
+#include <thread>
 
 #include "core/box_pairs.h"
 #include "core/fault_injection.h"
@@ -187,17 +189,95 @@ void reject_group(const std::vector<std::size_t>& members, const std::vector<Bui
   std::string list;
   for (int id : ids) list += (list.empty() ? "" : ", ") + std::to_string(id);
   Finding f{Code::repair_fallback, Severity::error, {}, sources, ids, std::nullopt, std::nullopt, std::nullopt,
-            "a group of " + std::to_string(ids.size()) + " touching building(s) (" + list +
-                ") could not be repaired (" + reason + "): rejected"};
+            (ids.size() == 1 ? "building " + list
+                             : "a group of " + std::to_string(ids.size()) + " touching buildings (" + list + ")") +
+                " could not be repaired (" + reason + "): rejected"};
   if (lost.empty())
     report.findings.push_back(std::move(f));
   else
     report.reject_parts(lost, f);
 }
 
+// One group's repair, on its own copy of the group's buildings and of their sources' records.
+struct GroupRepair {
+  CityModel model;
+  Report report;
+  RepairCounts counts;
+  std::string failure;  // why the repair failed; empty when it did not
+};
+
+// Repairs every group of `part` (indices into its buildings), up to `threads` at once (0: one per core); each
+// result lands in its own slot.
+std::vector<GroupRepair> repair_groups(const CityModel& part, const std::vector<std::vector<std::size_t>>& groups,
+                                       const Report& report, double tolerance, unsigned threads) {
+  std::vector<GroupRepair> out(groups.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t g; (g = next++) < groups.size();) {
+      GroupRepair& r = out[g];
+      r.model.frame = part.frame;
+      std::vector<int> ids;
+      for (std::size_t k : groups[g]) {
+        const Building& b = part.buildings[k];
+        r.model.buildings.push_back(b);
+        ids.push_back(b.id);
+        for (const SourceRef& s : b.sources)
+          if (!r.report.has_source(s.feature)) {
+            const SourceRecord& from = report.source(s.feature);
+            r.report.add_source(from.id, from.file, from.fid).parts = from.parts;
+          }
+      }
+      try {
+        fault_injection::check(fault_injection::Site::repair_group, ids);
+        r.counts = repair_buildings(r.model, r.report, tolerance);
+      } catch (const std::exception& e) {
+        r.failure = e.what();
+      } catch (...) {
+        r.failure = "unknown error";
+      }
+    }
+  };
+  threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, groups.size()));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  return out;
+}
+
+// Rejects what is still wrong after the repair: each invalid building, and of each pair in a partition error the
+// lower (then the smaller) one. Returns how many buildings went.
+std::size_t reject_unmended(CityModel& model, Report& report, const std::set<int>& wrong,
+                            const std::vector<Finding>& errors) {
+  std::map<int, std::size_t> index;
+  for (std::size_t k = 0; k < model.buildings.size(); ++k) index[model.buildings[k].id] = k;
+  std::map<std::size_t, std::string> reject;  // building index -> the problem
+  std::set<int> in_pairs;
+  for (const Finding& f : errors) {
+    if (f.buildings.size() != 2 || !index.count(f.buildings[0]) || !index.count(f.buildings[1])) continue;
+    const Building &a = model.buildings[index[f.buildings[0]]], &b = model.buildings[index[f.buildings[1]]];
+    const bool a_lower = a.height < b.height || (a.height == b.height && footprint_area(a.footprint) < footprint_area(b.footprint));
+    reject.emplace(index[(a_lower ? a : b).id], f.message);
+    in_pairs.insert(a.id), in_pairs.insert(b.id);
+  }
+  for (int id : wrong)
+    if (!in_pairs.count(id) && index.count(id)) reject.emplace(index[id], "the footprint is invalid");
+  std::vector<bool> gone(model.buildings.size(), false);
+  for (const auto& [k, problem] : reject) {
+    reject_group({k}, model.buildings, "the repair could not mend it: " + problem, report);
+    gone[k] = true;
+  }
+  std::vector<Building> kept;
+  for (std::size_t k = 0; k < model.buildings.size(); ++k)
+    if (!gone[k]) kept.push_back(std::move(model.buildings[k]));
+  model.buildings = std::move(kept);
+  return reject.size();
+}
+
 // One repair of the buildings in `wrong` and their neighbours within reach; the others are left as they are.
 RepairCounts repair_around(CityModel& model, Report& report, const std::set<int>& wrong, double tolerance,
-                         std::size_t& repaired) {
+                           unsigned threads, std::size_t& repaired) {
   std::vector<CGAL::Bbox_2> reach;
   for (const Building& b : model.buildings)
     if (wrong.count(b.id)) {
@@ -215,31 +295,29 @@ RepairCounts repair_around(CityModel& model, Report& report, const std::set<int>
     (near ? part.buildings : rest).push_back(std::move(b));
   }
   repaired += part.buildings.size();
-  // Each group of buildings within reach of each other is repaired on its own: one that fails is rejected, the
-  // others go on. Pieces split off in a group may have taken ids of other buildings: they get fresh ones.
+  // Each group of buildings within reach of each other is repaired on its own, groups in parallel: one that fails
+  // is rejected, the others go on. Pieces split off in a group may have taken ids of other buildings: they get
+  // fresh ones, group by group in order, so the result does not depend on the threads.
+  const std::vector<std::vector<std::size_t>> groups = box_groups(part.buildings, tolerance);
+  std::vector<GroupRepair> done = repair_groups(part, groups, report, tolerance, threads);
   std::set<int> taken;
   for (const Building& b : rest) taken.insert(b.id);
   for (const Building& b : part.buildings) taken.insert(b.id);
   int next_id = std::max(next_building_id(rest), next_building_id(part.buildings));
   model.buildings = std::move(rest);
   RepairCounts n;
-  for (const std::vector<std::size_t>& members : box_groups(part.buildings, tolerance)) {
-    CityModel group;
-    group.frame = part.frame;
-    std::set<int> own;
-    for (std::size_t k : members) {
-      group.buildings.push_back(part.buildings[k]);
-      own.insert(part.buildings[k].id);
-    }
-    try {
-      const std::vector<int> ids(own.begin(), own.end());
-      fault_injection::check(fault_injection::Site::repair_group, ids);
-      add_counts(n, repair_buildings(group, report, tolerance));
-    } catch (const std::exception& e) {
-      reject_group(members, part.buildings, e.what(), report);
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    GroupRepair& r = done[g];
+    if (!r.failure.empty()) {
+      reject_group(groups[g], part.buildings, r.failure, report);
       continue;
     }
-    for (Building& b : group.buildings) {
+    for (const SourceRecord& s : r.report.sources()) report.source(s.id).parts = s.parts;
+    for (Finding& f : r.report.findings) report.findings.push_back(std::move(f));
+    add_counts(n, r.counts);
+    std::set<int> own;
+    for (std::size_t k : groups[g]) own.insert(part.buildings[k].id);
+    for (Building& b : r.model.buildings) {
       if (!own.count(b.id) && taken.count(b.id)) b.id = next_id++;
       taken.insert(b.id);
       model.buildings.push_back(std::move(b));
@@ -282,7 +360,7 @@ void RepairStage::run(CityModel& model, Report& report, StageRecord& record) {
   record.counts["buildings_in_error"] = static_cast<double>(wrong.size());
   std::size_t repaired = 0, rounds = 0;
   for (; rounds < kRepairRounds && !wrong.empty(); ++rounds) {
-    add_counts(n, repair_around(model, report, wrong, tolerance_, repaired));
+    add_counts(n, repair_around(model, report, wrong, tolerance_, threads_, repaired));
     wrong = buildings_in_error(model, tolerance_, errors);
   }
   // The snapping of one round can narrow a gap another round widened. Gaps still narrower than T_gap, and corner
@@ -300,6 +378,14 @@ void RepairStage::run(CityModel& model, Report& report, StageRecord& record) {
     round_and_repair(model, report, next_id, n);
     wrong = buildings_in_error(model, tolerance_, errors);
   }
+  // The last resort, never needed on the real datasets: what the rounds and the cuts could not mend is rejected (an
+  // invalid building; of a pair, the lower one), so that the result validates clean.
+  std::size_t given_up = 0;
+  for (int pass = 0; pass < 4 && !wrong.empty(); ++pass) {
+    given_up += reject_unmended(model, report, wrong, errors);
+    wrong = buildings_in_error(model, tolerance_, errors);
+  }
+  record.counts["rejected_unmended"] = static_cast<double>(given_up);
   relink_fates(model, report);
   record.counts["rounds"] = static_cast<double>(rounds);
   record.counts["buildings_repaired"] = static_cast<double>(repaired);

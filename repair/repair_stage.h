@@ -18,14 +18,16 @@ namespace citymorph::repair {
 // One repair of every building of the model (no matter whether it is in an error).
 RepairCounts repair_buildings(CityModel& model, Report& report, double tolerance);
 
+// `threads`: groups repaired at once (0: one per core); the result is the same for any number.
 class RepairStage : public Stage {
  public:
-  explicit RepairStage(double tolerance) : tolerance_(tolerance) {}
+  explicit RepairStage(double tolerance, unsigned threads = 0) : tolerance_(tolerance), threads_(threads) {}
   std::string name() const override { return "repair"; }
   void run(CityModel& model, Report& report, StageRecord& record) override;
 
  private:
   double tolerance_;
+  unsigned threads_;
 };
 
 }  // namespace citymorph::repair

@@ -17,6 +17,7 @@ for t in "${targets[@]}"; do
 done
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$here/tests/lsan-suppressions.txt}"
 pids=()
 for t in "${targets[@]}"; do
   work="$build/fuzz/work/$t" artifacts="$build/fuzz/artifacts/$t"
@@ -36,7 +37,7 @@ for t in "${targets[@]}"; do
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
   cov=$( (grep -o 'cov: [0-9]*' "$log" || true) | tail -1 | cut -d' ' -f2)
   ft=$( (grep -o 'ft: [0-9]*' "$log" || true) | tail -1 | cut -d' ' -f2)
-  crashes=$(find "$build/fuzz/artifacts/$t" -type f | wc -l)
+  crashes=$(find "$build/fuzz/artifacts/$t" -type f \( -name "crash-*" -o -name "timeout-*" -o -name "oom-*" -o -name "leak-*" \) | wc -l)
   printf "%-24s %12s %8s %8s %8s %8s\n" "$t" "${runs:-?}" "${rate:-?}" "${cov:-?}" "${ft:-?}" "$crashes"
   if ((crashes)); then
     status=1

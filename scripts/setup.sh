@@ -3,10 +3,13 @@
 # present are skipped, the build is incremental.
 #   scripts/setup.sh [build-dir]           the tool: `citymorph` and the sample district (what command 1 needs)
 #   scripts/setup.sh --tests [build-dir]   also what the tests and the benchmark need, and builds everything
+#   scripts/setup.sh --sanitize [build-dir]  the tests and the fuzz targets built by clang 14 with AddressSanitizer,
+#                                          UndefinedBehaviorSanitizer and libFuzzer (default build-dir: build-sanitize)
 set -euo pipefail
 
-tests=0
+tests=0 sanitize=0
 if [ "${1:-}" = "--tests" ]; then tests=1; shift; fi
+if [ "${1:-}" = "--sanitize" ]; then tests=1 sanitize=1; shift; fi
 
 PACKAGES=(
   build-essential cmake pkg-config
@@ -24,7 +27,11 @@ TEST_PACKAGES=(
   chromium                                     # tests open the HTML report in a headless browser
   libgtest-dev googletest                      # tests
 )
+SANITIZE_PACKAGES=(
+  clang-14 libclang-rt-14-dev                  # the sanitizer build: clang, its sanitizer runtimes and libFuzzer
+)
 ((tests)) && PACKAGES+=("${TEST_PACKAGES[@]}")
+((sanitize)) && PACKAGES+=("${SANITIZE_PACKAGES[@]}")
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -38,6 +45,14 @@ if ((${#missing[@]})); then
 fi
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+if ((sanitize)); then
+  build="${1:-$here/build-sanitize}"
+  # -O1: the sanitizers' usual level (fast enough to run the tests, far quicker to compile than -O2).
+  CXX=clang++-14 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+    -DCITYMORPH_TESTS=ON -DCITYMORPH_FUZZ=ON >/dev/null
+  cmake --build "$build" -j "$(nproc)"
+  exit 0
+fi
 build="${1:-$here/build}"
 if ((tests)); then
   cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCITYMORPH_TESTS=ON >/dev/null

@@ -44,10 +44,10 @@ inline void expect_accounted(const CityModel& model, const Report& report) {
 inline void expect_valid(const Report& report) {
   if (!report.validation_errors) fail("the validate stage did not run");
   if (*report.validation_errors == 0) return;
-  std::string first;
+  std::string last;  // the validate stage's findings come last
   for (const Finding& f : report.findings)
-    if (f.severity == Severity::error && first.empty()) first = f.message;
-  fail(std::to_string(*report.validation_errors) + " validation errors remain, the first: " + first);
+    if (f.severity == Severity::error) last = f.message;
+  fail(std::to_string(*report.validation_errors) + " validation errors remain, the last: " + last);
 }
 
 }  // namespace citymorph::fuzz

@@ -30,10 +30,11 @@ Pipeline convert_pipeline(const Params& params, const ConvertJob& job) {
   p.add(std::make_unique<repair::SanitizeStage>());
   if (io::wants_region(params)) p.add(std::make_unique<io::RegionStage>(params));
   p.add(std::make_unique<SuppressStage>(params));
-  if (params.simplify == "raster") p.add(std::make_unique<raster::SimplifyStage>(
-        raster::raster_options(params), params.threads ? std::max(1u, static_cast<unsigned>(*params.threads)) : 0, params.max_memory));
+  const unsigned threads = params.threads ? std::max(1u, static_cast<unsigned>(*params.threads)) : 0;  // 0: per core
+  if (params.simplify == "raster")
+    p.add(std::make_unique<raster::SimplifyStage>(raster::raster_options(params), threads, params.max_memory));
   if (params.simplify == "dp") p.add(std::make_unique<raster::DpStage>(params.dp_tolerance));
-  if (params.repair == "snap") p.add(std::make_unique<repair::RepairStage>(params.snap_tolerance));
+  if (params.repair == "snap") p.add(std::make_unique<repair::RepairStage>(params.snap_tolerance, threads));
   p.add(std::make_unique<repair::ValidateStage>(params.snap_tolerance));
   auto needs_domain = [&](const std::string& out) { return io::is_openfoam_case(out) || io::wants_fluid(out, params); };
   if (std::any_of(job.outputs.begin(), job.outputs.end(), needs_domain))

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# The sanitizer run CI makes after the tests: builds the tests and the fuzz targets with AddressSanitizer and
+# UndefinedBehaviorSanitizer (scripts/setup.sh --sanitize), runs the synthetic and small-data tests under them, then
+# every fuzz target for FUZZ_SECONDS (default 60). The tests left out run external programs (OpenFOAM, gmsh,
+# Chromium: not ours to sanitize) or whole large datasets (minutes each under the sanitizers); the normal build runs
+# them all.
+#   scripts/check-sanitized.sh [FUZZ_SECONDS] [build-dir]
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+seconds="${1:-60}"
+build="${2:-$here/build-sanitize}"
+"$here/scripts/setup.sh" --sanitize "$build"
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}"
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$here/tests/lsan-suppressions.txt}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+large='OpenFoamCase|Gmsh|FluidVolume|HtmlReport|Hancock|Boston|boston|hancock|Campus|EveryRawDataset|EveryDataset|NycOsmIsTheSameBytes|NycOsmFullPipeline|NycOsmWallGroups'
+ctest --test-dir "$build" -j "$(nproc)" --output-on-failure -E "$large"
+"$here/scripts/fuzz.sh" "$seconds" "$build"
