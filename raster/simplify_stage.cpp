@@ -13,6 +13,7 @@
 #include "core/geometry_stats.h"
 #include "core/pieces.h"
 #include "core/box_pairs.h"
+#include "core/parallel.h"
 
 namespace citymorph::raster {
 namespace {
@@ -77,28 +78,20 @@ std::vector<ClusterResult> simplify_clusters(const CityModel& model, const std::
                                              std::vector<std::string>& failures) {
   std::vector<ClusterResult> results(clusters.size());
   failures.assign(clusters.size(), {});
-  std::atomic<std::size_t> next{0}, done{0};
-  auto work = [&] {
-    for (std::size_t i; (i = next++) < clusters.size();) {
-      std::vector<const Building*> members;
-      for (std::size_t k : clusters[i]) members.push_back(&model.buildings[k]);
-      try {
-        results[i] = simplify_cluster(members, options);
-      } catch (const std::exception& e) {
-        failures[i] = e.what();
-      } catch (...) {
-        failures[i] = "unknown error";
-      }
-      if (!failures[i].empty()) results[i] = unsimplified(members);
-      if (tick) tick(++done, clusters.size());
+  std::atomic<std::size_t> done{0};
+  parallel_for(clusters.size(), threads, [&](std::size_t i) {
+    std::vector<const Building*> members;
+    for (std::size_t k : clusters[i]) members.push_back(&model.buildings[k]);
+    try {
+      results[i] = simplify_cluster(members, options);
+    } catch (const std::exception& e) {
+      failures[i] = e.what();
+    } catch (...) {
+      failures[i] = "unknown error";
     }
-  };
-  threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, clusters.size()));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+    if (!failures[i].empty()) results[i] = unsimplified(members);
+    if (tick) tick(++done, clusters.size());
+  });
   return results;
 }
 

@@ -1,14 +1,13 @@
 #include "repair/repair_stage.h"
 
 #include <algorithm>
-#include <atomic>
 #include <map>
 #include <set>
-#include <thread>
 
 #include "core/box_pairs.h"
 #include "core/fault_injection.h"
 #include "core/geometry_stats.h"
+#include "core/parallel.h"
 #include "core/pieces.h"
 #include "repair/grid_round.h"
 #include "repair/openings.h"
@@ -211,38 +210,29 @@ struct GroupRepair {
 std::vector<GroupRepair> repair_groups(const CityModel& part, const std::vector<std::vector<std::size_t>>& groups,
                                        const Report& report, double tolerance, unsigned threads) {
   std::vector<GroupRepair> out(groups.size());
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t g; (g = next++) < groups.size();) {
-      GroupRepair& r = out[g];
-      r.model.frame = part.frame;
-      std::vector<int> ids;
-      for (std::size_t k : groups[g]) {
-        const Building& b = part.buildings[k];
-        r.model.buildings.push_back(b);
-        ids.push_back(b.id);
-        for (const SourceRef& s : b.sources)
-          if (!r.report.has_source(s.feature)) {
-            const SourceRecord& from = report.source(s.feature);
-            r.report.add_source(from.id, from.file, from.fid).parts = from.parts;
-          }
-      }
-      try {
-        fault_injection::check(fault_injection::Site::repair_group, ids);
-        r.counts = repair_buildings(r.model, r.report, tolerance);
-      } catch (const std::exception& e) {
-        r.failure = e.what();
-      } catch (...) {
-        r.failure = "unknown error";
-      }
+  parallel_for(groups.size(), threads, [&](std::size_t g) {
+    GroupRepair& r = out[g];
+    r.model.frame = part.frame;
+    std::vector<int> ids;
+    for (std::size_t k : groups[g]) {
+      const Building& b = part.buildings[k];
+      r.model.buildings.push_back(b);
+      ids.push_back(b.id);
+      for (const SourceRef& s : b.sources)
+        if (!r.report.has_source(s.feature)) {
+          const SourceRecord& from = report.source(s.feature);
+          r.report.add_source(from.id, from.file, from.fid).parts = from.parts;
+        }
     }
-  };
-  threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, groups.size()));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+    try {
+      fault_injection::check(fault_injection::Site::repair_group, ids);
+      r.counts = repair_buildings(r.model, r.report, tolerance);
+    } catch (const std::exception& e) {
+      r.failure = e.what();
+    } catch (...) {
+      r.failure = "unknown error";
+    }
+  });
   return out;
 }
 

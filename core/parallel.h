@@ -1,0 +1,29 @@
+// The one thread pool pattern of the project: work items taken in turn by up to `threads` threads, each result
+// written to its own slot by the caller's function, so that the outcome never depends on scheduling.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <cstddef>
+#include <thread>
+#include <vector>
+
+namespace citymorph {
+
+// Calls fn(i) for every i in [0, n), on up to `threads` threads (0: one per core); returns when all are done.
+// fn must not throw (catch inside and record the failure in the item's slot).
+template <typename F>
+void parallel_for(std::size_t n, unsigned threads, F fn) {
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i; (i = next++) < n;) fn(i);
+  };
+  threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, n));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+}
+
+}  // namespace citymorph
