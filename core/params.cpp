@@ -70,8 +70,8 @@ const std::array kSpecs = {
     ParamSpec{"cluster", "", "simplify", "", "on: closing and height merging cluster neighbours; off: opening only",
               &Params::cluster, std::nullopt, false, "on|off"},
     ParamSpec{"threads", "", "simplify", "",
-              "clusters simplified and groups repaired at once (default: one per core); the result is the same "
-              "for any number",
+              "clusters simplified, groups repaired and (validate) solids checked at once (default: one per "
+              "core); the result is the same for any number",
               &Params::threads, 0.0, true},
     ParamSpec{"max-memory", "", "simplify", "MB",
               "the raster stage is refused before it starts when its estimated peak memory is above this, naming "

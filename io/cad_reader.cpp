@@ -4,6 +4,7 @@
 #include "io/cad_writers.h"
 
 #include "core/box_pairs.h"
+#include "core/parallel.h"
 
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepGProp.hxx>
@@ -26,6 +27,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <set>
 #include <filesystem>
@@ -190,28 +192,45 @@ SolidCheck check_solid(const TopoDS_Solid& solid, const std::string& path, std::
   return check;
 }
 
-CadCheck check_cad_file(const std::string& path) {
+CadCheck check_cad_file(const std::string& path, unsigned threads) {
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  auto t = Clock::now();
   const TopoDS_Shape shape = read_cad_shape(path);
-
   CadCheck check;
+  check.seconds_read = since(t);
   auto add = [&](Code code, std::size_t solid, std::optional<double> measured, const std::string& what) {
     Finding f{code, code_info(code).severity, path, {}, {}, std::nullopt, measured, std::nullopt,
               "solid " + std::to_string(solid) + ": " + what};
     check.findings.push_back(std::move(f));
   };
+  // Each solid checked on its own, solids in parallel; the results are gathered in the file's order.
+  t = Clock::now();
+  std::vector<TopoDS_Solid> solids;
+  for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next()) solids.push_back(TopoDS::Solid(ex.Current()));
+  struct One {
+    SolidCheck check;
+    SolidFaces faces;
+    std::optional<Building> floor;
+  };
+  std::vector<One> each(solids.size());
+  parallel_for(solids.size(), threads, [&](std::size_t i) {
+    each[i].check = check_solid(solids[i], path, i + 1);
+    each[i].faces = faces_of(solids[i]);
+    each[i].floor = floor_of(each[i].faces, static_cast<int>(i + 1));
+  });
   std::vector<SolidFaces> faces;  // of the solids with a floor, in the order of check.floors
-  for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next()) {
-    const std::size_t n = ++check.solids;
-    const TopoDS_Solid& solid = TopoDS::Solid(ex.Current());
-    SolidCheck one = check_solid(solid, path, n);
-    check.volume += one.volume;
-    for (Finding& f : one.findings) check.findings.push_back(std::move(f));
-    SolidFaces solid_faces = faces_of(solid);
-    if (auto floor = floor_of(solid_faces, static_cast<int>(n))) {
-      check.floors.push_back(std::move(*floor));
-      faces.push_back(std::move(solid_faces));
+  for (One& one : each) {
+    ++check.solids;
+    check.volume += one.check.volume;
+    for (Finding& f : one.check.findings) check.findings.push_back(std::move(f));
+    if (one.floor) {
+      check.floors.push_back(std::move(*one.floor));
+      faces.push_back(std::move(one.faces));
     }
   }
+  check.seconds_solids = since(t);
+  t = Clock::now();
   // Between touching solids (their floors' boxes meet): every vertex of one on the other's faces is a corner there.
   for (auto [i, j] : box_pairs(check.floors, kOnFace)) {
     for (auto [from, to] : {std::pair{i, j}, std::pair{j, i}}) {
@@ -227,6 +246,7 @@ CadCheck check_cad_file(const std::string& path) {
       check.findings.push_back(std::move(f));
     }
   }
+  check.seconds_contacts = since(t);
   // A solid whose shell does not close may come back as a bare shell: count it as a solid that is open.
   for (TopExp_Explorer ex(shape, TopAbs_SHELL, TopAbs_SOLID); ex.More(); ex.Next())
     add(Code::solid_not_closed, ++check.solids, std::nullopt,

@@ -18,9 +18,11 @@ struct CadCheck {
   // Each solid's floor (its lowest downward face) as a footprint, id = the solid's number, base and height
   // from its z range: for checking the contacts between solids as a partition (overlaps, T-joints, ...).
   std::vector<Building> floors;
+  double seconds_read = 0, seconds_solids = 0, seconds_contacts = 0;  // OpenCASCADE's reading, the solids, the contacts
 };
 
-// Throws std::runtime_error naming the file when OpenCASCADE cannot read it.
-CadCheck check_cad_file(const std::string& path);
+// Throws std::runtime_error naming the file when OpenCASCADE cannot read it. The solids are checked `threads` at
+// once (0: one per core); the result is the same for any number.
+CadCheck check_cad_file(const std::string& path, unsigned threads = 0);
 
 }  // namespace citymorph::io

@@ -8,7 +8,7 @@
 namespace citymorph {
 
 void CadCheckStage::run(CityModel&, Report& report, StageRecord& record) {
-  io::CadCheck check = io::check_cad_file(path_);
+  io::CadCheck check = io::check_cad_file(path_, threads_);
   for (Finding& f : check.findings) report.findings.push_back(std::move(f));
   CityModel floors;
   floors.buildings = std::move(check.floors);
@@ -19,6 +19,9 @@ void CadCheckStage::run(CityModel&, Report& report, StageRecord& record) {
   }
   record.counts["solids"] = static_cast<double>(check.solids);
   record.counts["volume_m3"] = check.volume;
+  record.counts["seconds_read"] = check.seconds_read;
+  record.counts["seconds_solids"] = check.seconds_solids;
+  record.counts["seconds_contacts"] = check.seconds_contacts;
 }
 
 }  // namespace citymorph

@@ -9,14 +9,18 @@ namespace citymorph {
 
 class CadCheckStage : public Stage {
  public:
-  CadCheckStage(std::string path, double gap_tolerance) : path_(std::move(path)), gap_tolerance_(gap_tolerance) {}
+  // `threads`: solids checked at once (0: one per core).
+  CadCheckStage(std::string path, double gap_tolerance, unsigned threads = 0)
+      : path_(std::move(path)), gap_tolerance_(gap_tolerance), threads_(threads) {}
   std::string name() const override { return "check " + path_; }
   StageRole role() const override { return StageRole::input; }
-  void run(CityModel& model, Report& report, StageRecord& record) override;  // counts: solids, volume_m3
+  // counts: solids, volume_m3, and the seconds of OpenCASCADE's reading, of the solids' checks and of the contacts
+  void run(CityModel& model, Report& report, StageRecord& record) override;
 
  private:
   std::string path_;
   double gap_tolerance_;
+  unsigned threads_;
 };
 
 }  // namespace citymorph

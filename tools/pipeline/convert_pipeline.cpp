@@ -56,7 +56,8 @@ Pipeline validate_pipeline(const Params& params, const std::vector<std::string>&
   Pipeline p(params);
   const auto cad = std::count_if(inputs.begin(), inputs.end(), io::is_cad_input);
   if (cad > 0 && cad == static_cast<long>(inputs.size())) {
-    for (const std::string& path : inputs) p.add(std::make_unique<CadCheckStage>(path, params.snap_tolerance));
+    const unsigned threads = params.threads ? std::max(1u, static_cast<unsigned>(*params.threads)) : 0;
+    for (const std::string& path : inputs) p.add(std::make_unique<CadCheckStage>(path, params.snap_tolerance, threads));
     return p;
   }
   if (cad > 0) throw ParamError("validate: give either footprint files or STEP/IGES files, not both");

@@ -69,9 +69,10 @@ TEST(Fallback, AClusterThatCannotBeSimplifiedKeepsItsFootprints) {
   }
   // The other clusters were simplified as before.
   EXPECT_EQ(r.model.buildings.size(), clean.model.buildings.size() - 1 + ids.size());
-  for (const StageRecord& s : r.report.stages) {
-    if (s.name == "simplify") EXPECT_EQ(s.counts.at("clusters_fallen_back"), 1);
-  }
+  for (const StageRecord& s : r.report.stages)
+    if (s.name == "simplify") {
+      EXPECT_EQ(s.counts.at("clusters_fallen_back"), 1);
+    }
 }
 
 TEST(Fallback, AGroupThatCannotBeRepairedIsRejectedAndTheRestRepaired) {
