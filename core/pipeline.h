@@ -30,6 +30,10 @@ class Stage {
   virtual void check() const {}
   // Does the stage's work; adds stage-specific counts to `record`.
   virtual void run(CityModel& model, Report& report, StageRecord& record) = 0;
+  // True for a stage that only reads the model and only adds findings and outputs to the report (a writer): the
+  // runner runs consecutive ones at the same time, each with a report of its own that holds the parameters, inputs,
+  // frame, solids, validation errors and domain; their findings and outputs are gathered in the stages' order.
+  virtual bool concurrent() const { return false; }
 
  protected:
   // Reports the stage's work done of a total, in `unit`, to whoever watches the run (nothing when no one does).
@@ -48,7 +52,7 @@ class Pipeline {
   std::vector<std::string> stage_names() const;
 
   // Checks the parameters (their ranges and choices) and every stage's options, throwing ParamError before any
-  // stage runs; then runs the stages in order. `report.params` becomes the pipeline's parameters. An exception
+  // stage runs; then runs the stages in order (consecutive concurrent() ones at once, differently named). `report.params` becomes the pipeline's parameters. An exception
   // leaving a stage is rethrown as a StageError that names the stage, with the exit code of its role.
   // `progress`, when given, hears when each stage starts and ends and how far it is.
   void run(CityModel& model, Report& report, Progress* progress = nullptr) const;

@@ -25,6 +25,7 @@ class WriteStage : public Stage {
       : path_(std::move(path)), params_(params), force_(force), geo_script_(geo_script) {}
   std::string name() const override { return "write " + path_; }
   StageRole role() const override { return StageRole::output; }
+  bool concurrent() const override { return true; }  // writers of several outputs write at once
   void check() const override;  // a known format
   void run(CityModel& model, Report& report, StageRecord& record) override;
 

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <functional>
+#include <thread>
 
 namespace citymorph {
 namespace {
@@ -128,6 +131,68 @@ TEST(Pipeline, TheReportGetsThePipelinesParameters) {
   Report report;
   pipeline.run(model, report);
   EXPECT_EQ(report.params.min_area, 42);
+}
+
+// A writer-like stage: it waits (up to a second) until every one of its kind has started, then adds a finding and an
+// output named after it; one of them may fail.
+class ConcurrentStage : public Stage {
+ public:
+  ConcurrentStage(std::string name, std::atomic<int>& started, int together, bool fail = false)
+      : name_(std::move(name)), started_(started), together_(together), fail_(fail) {}
+  std::string name() const override { return name_; }
+  StageRole role() const override { return StageRole::output; }
+  bool concurrent() const override { return true; }
+  void run(CityModel&, Report& report, StageRecord& record) override {
+    ++started_;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+    while (started_ < together_ && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+    record.counts["met_the_others"] = started_ >= together_;
+    if (fail_) throw std::runtime_error("disk full");
+    report.add(Code::mesh_shared_faces, name_);
+    report.outputs.push_back({name_, true, 1, 0, ""});
+  }
+
+ private:
+  std::string name_;
+  std::atomic<int>& started_;
+  int together_;
+  bool fail_;
+};
+
+TEST(Pipeline, ConsecutiveWritersRunAtOnceAndTheirResultsComeInOrder) {
+  std::atomic<int> started{0};
+  Pipeline p{Params{}};
+  for (const char* name : {"write a", "write b", "write c"}) p.add(std::make_unique<ConcurrentStage>(name, started, 3));
+  CityModel model;
+  Report report;
+  p.run(model, report);
+  ASSERT_EQ(report.stages.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const std::string name = std::string("write ") + static_cast<char>('a' + k);
+    EXPECT_EQ(report.stages[k].name, name);
+    EXPECT_EQ(report.stages[k].counts.at("met_the_others"), 1) << name << " ran alone";
+    EXPECT_EQ(report.findings.at(k).message, name);
+    EXPECT_EQ(report.outputs.at(k).path, name);
+  }
+}
+
+TEST(Pipeline, AFailingConcurrentWriterStopsTheRunAfterTheOnesBeforeIt) {
+  std::atomic<int> started{0};
+  Pipeline p{Params{}};
+  p.add(std::make_unique<ConcurrentStage>("write a", started, 3));
+  p.add(std::make_unique<ConcurrentStage>("write b", started, 3, true));
+  p.add(std::make_unique<ConcurrentStage>("write c", started, 3));
+  CityModel model;
+  Report report;
+  try {
+    p.run(model, report);
+    ADD_FAILURE() << "no error";
+  } catch (const StageError& e) {
+    EXPECT_EQ(e.stage(), "write b");
+    EXPECT_EQ(e.code(), exit_output);
+  }
+  ASSERT_EQ(report.stages.size(), 1u);
+  EXPECT_EQ(report.stages[0].name, "write a");
 }
 
 }  // namespace
