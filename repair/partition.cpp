@@ -135,13 +135,29 @@ void absorb_sources(std::vector<Building>& bs, const std::vector<std::size_t>& g
     int taker = largest_taker(static_cast<int>(k));
     for (std::size_t hops = 0; taker >= 0 && gone[group[taker]] && hops < group.size(); ++hops) taker = largest_taker(taker);
     if (taker >= 0 && gone[group[taker]]) taker = -1;
-    for (const SourceRef& s : bs[group[k]].sources) {
+    const Building& b = bs[group[k]];
+    if (taker < 0) {  // nothing of its own and inside no other: it collapsed in the noding
+      std::vector<SourceRef> lost;  // the parts no building left holds
+      for (const SourceRef& s : b.sources) {
+        bool held = false;
+        for (std::size_t i = 0; i < bs.size() && !held; ++i)
+          held = !gone[i] && std::any_of(bs[i].sources.begin(), bs[i].sources.end(), [&](const SourceRef& r) {
+            return r.feature == s.feature && r.part == s.part;
+          });
+        if (!held) lost.push_back(s);
+      }
+      if (!lost.empty())
+        report.reject_parts(lost, Finding{Code::ring_too_few_points, Severity::error, {}, b.source_ids(), {b.id},
+                                          std::nullopt, std::nullopt, std::nullopt,
+                                          "nothing is left of building " + std::to_string(b.id) +
+                                              " after noding with its neighbours"});
+      continue;
+    }
+    for (const SourceRef& s : b.sources) {
       PartFate& fate = report.fate(s);
       fate.kind = FateKind::merged;
       fate.rule = "overlap";
       fate.reason = "lies entirely inside taller buildings; merged into them";
-      fate.building.reset();
-      if (taker < 0) continue;
       Building& into = bs[group[taker]];
       fate.building = into.id;
       const bool held = std::any_of(into.sources.begin(), into.sources.end(), [&](const SourceRef& r) {

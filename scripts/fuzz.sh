@@ -23,8 +23,11 @@ for t in "${targets[@]}"; do
   work="$build/fuzz/work/$t" artifacts="$build/fuzz/artifacts/$t"
   mkdir -p "$work" "$artifacts"
   cp -n "$here/tests/fuzz/corpus/$t/"* "$work/"
+  # Fork mode with the ignore flags: a crash is saved and fuzzing goes on for the whole time (without them the
+  # first crash would end the target's run).
   "$build/fuzz/$t" "$work" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 -max_len="${max_len[$t]}" \
-    -print_final_stats=1 -artifact_prefix="$artifacts/" >"$build/fuzz/$t.log" 2>&1 &
+    -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 -artifact_prefix="$artifacts/" \
+    >"$build/fuzz/$t.log" 2>&1 &
   pids+=($!)
 done
 status=0
@@ -33,10 +36,12 @@ for i in "${!targets[@]}"; do wait "${pids[$i]}" || status=1; done
 printf "%-24s %12s %8s %8s %8s %8s\n" target executions exec/s coverage features crashes
 for t in "${targets[@]}"; do
   log="$build/fuzz/$t.log"
-  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
-  rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
-  cov=$( (grep -o 'cov: [0-9]*' "$log" || true) | tail -1 | cut -d' ' -f2)
-  ft=$( (grep -o 'ft: [0-9]*' "$log" || true) | tail -1 | cut -d' ' -f2)
+  # The last status line of the fork mode: "#RUNS: cov: C ft: F corp: N exec/s R oom/timeout/crash: O/T/X time: S".
+  last=$( (grep -E '^#[0-9]+: cov:' "$log" || true) | tail -1)
+  runs=$(sed -E 's/^#([0-9]+):.*/\1/' <<<"$last")
+  cov=$(sed -E 's/.* cov: ([0-9]+).*/\1/' <<<"$last")
+  ft=$(sed -E 's/.* ft: ([0-9]+).*/\1/' <<<"$last")
+  rate=$(sed -E 's/.* exec\/s ([0-9]+).*/\1/' <<<"$last")
   crashes=$(find "$build/fuzz/artifacts/$t" -type f \( -name "crash-*" -o -name "timeout-*" -o -name "oom-*" -o -name "leak-*" \) | wc -l)
   printf "%-24s %12s %8s %8s %8s %8s\n" "$t" "${runs:-?}" "${rate:-?}" "${cov:-?}" "${ft:-?}" "$crashes"
   if ((crashes)); then
