@@ -71,6 +71,12 @@ ClusterMetrics compare(const std::vector<const Building*>& inputs, const std::ve
   for (const Building* b : inputs) scan_footprint(b->footprint, g, [&](int r, int c) { in.at<uchar>(r, c) = 255; });
   for (const Footprint* f : outputs) scan_footprint(*f, g, [&](int r, int c) { out.at<uchar>(r, c) = 255; });
   ClusterMetrics m;
+  // Only the box of what is built, in or out, matters (the nearest pixel of one side is inside it): the cluster's
+  // margins are left out of the distance transforms. The pixels are visited in the same order as on the whole grid.
+  const cv::Mat built = in | out;
+  if (!cv::countNonZero(built)) return m;
+  const cv::Rect box = cv::boundingRect(built);
+  in = in(box), out = out(box);
   const double cell = g.pixel * g.pixel;
   m.area_in = cv::countNonZero(in) * cell;
   m.area_out = cv::countNonZero(out) * cell;
@@ -84,13 +90,16 @@ ClusterMetrics compare(const std::vector<const Building*>& inputs, const std::ve
     }
     cv::Mat not_to = to == 0, d;
     cv::distanceTransform(not_to, d, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-    for (int r = 0; r < g.rows; ++r)
-      for (int c = 0; c < g.cols; ++c)
-        if (from.at<uchar>(r, c)) {
-          const float e = d.at<float>(r, c) * static_cast<float>(g.pixel);
+    for (int r = 0; r < from.rows; ++r) {
+      const uchar* f = from.ptr<uchar>(r);
+      const float* dist = d.ptr<float>(r);
+      for (int c = 0; c < from.cols; ++c)
+        if (f[c]) {
+          const float e = dist[c] * static_cast<float>(g.pixel);
           m.errors.push_back(e);
           m.hausdorff = std::max(m.hausdorff, static_cast<double>(e));
         }
+    }
   };
   distances(only_in, out);
   distances(only_out, in);
