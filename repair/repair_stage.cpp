@@ -254,9 +254,24 @@ std::size_t reject_unmended(CityModel& model, Report& report, const std::set<int
   for (int id : wrong)
     if (!in_pairs.count(id) && index.count(id)) reject.emplace(index[id], "the footprint is invalid");
   std::vector<bool> gone(model.buildings.size(), false);
+  for (const auto& entry : reject) gone[entry.first] = true;
+  std::set<std::pair<std::string, int>> held;  // by the buildings that stay
+  for (std::size_t k = 0; k < model.buildings.size(); ++k)
+    if (!gone[k])
+      for (const SourceRef& s : model.buildings[k].sources) held.emplace(s.feature, s.part);
   for (const auto& [k, problem] : reject) {
-    reject_group({k}, model.buildings, "the repair could not mend it: " + problem, report);
-    gone[k] = true;
+    const Building& b = model.buildings[k];
+    Finding f{Code::repair_fallback, Severity::error, {}, b.source_ids(), {b.id}, std::nullopt, std::nullopt,
+              std::nullopt,
+              "building " + std::to_string(b.id) + " could not be repaired (the repair could not mend it: " + problem +
+                  "): rejected"};
+    std::vector<SourceRef> lost;
+    for (const SourceRef& s : b.sources)
+      if (!held.count({s.feature, s.part})) lost.push_back(s);
+    if (lost.empty())
+      report.findings.push_back(std::move(f));
+    else
+      report.reject_parts(lost, std::move(f));
   }
   std::vector<Building> kept;
   for (std::size_t k = 0; k < model.buildings.size(); ++k)
