@@ -1,4 +1,5 @@
 // Reading every real dataset in ../shared/data: `info` counts and the local frame.
+#include <cpl_vsi.h>
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
@@ -6,6 +7,7 @@
 #include <cmath>
 #include <memory>
 
+#include "core/geometry_stats.h"
 #include "core/summary.h"
 #include "io/ogr_reader.h"
 #include "tests/test_support.h"
@@ -201,6 +203,34 @@ TEST(ReadDatasets, TudCampusGeoJson) {
   EXPECT_EQ(r.total.polygons, 1530u);
   EXPECT_FALSE(r.model.frame.geographic);
   EXPECT_NE(r.model.frame.source_crs_name.find("Amersfoort"), std::string::npos);
+}
+
+// GDAL's virtual file systems: a file in memory, and one inside a zip archive, are read like any file; a missing
+// one is the usual input error.
+TEST(ReadVirtual, FilesInMemoryAndInsideAZipAreRead) {
+  const std::string geojson =
+      R"({"type":"FeatureCollection","crs":{"type":"name","properties":{"name":"urn:ogc:def:crs:EPSG::32633"}},)"
+      R"("features":[{"type":"Feature","properties":{"height":12},"geometry":{"type":"Polygon","coordinates":)"
+      R"([[[500000,5000000],[500010,5000000],[500010,5000010],[500000,5000010],[500000,5000000]]]}}]})";
+  const std::string zip = (test::scratch_dir() / "city.zip").string();
+  for (const std::string& path : {std::string("/vsimem/citymorph-test.geojson"), "/vsizip/" + zip + "/city.geojson"}) {
+    VSILFILE* f = VSIFOpenL(path.c_str(), "wb");
+    ASSERT_NE(f, nullptr) << path;
+    VSIFWriteL(geojson.data(), 1, geojson.size(), f);
+    VSIFCloseL(f);
+    Report r;
+    const CityModel m = read_footprints({path}, Params{}, r);
+    ASSERT_EQ(m.buildings.size(), 1u) << path;
+    EXPECT_NEAR(footprint_area(m.buildings[0].footprint), 100, 1e-9) << path;
+  }
+  VSIUnlink("/vsimem/citymorph-test.geojson");
+  Report r;
+  try {
+    read_footprints({"/vsimem/citymorph-missing.geojson"}, Params{}, r);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
