@@ -106,13 +106,18 @@ std::vector<Footprint> intersect(const Footprint& a, const Footprint& b) {
 
 Footprint grow(const Footprint& f, double distance) {
   using EPolygon = CGAL::Polygon_2<ExactKernel>;
+  // Without repeated vertices: CGAL's Minkowski sum crashes on a zero-length edge (found by the fuzzer: a piece
+  // cut from a building with its first vertex twice).
   auto exact = [](const Ring& r) {
     EPolygon p;
-    for (const Point& v : r) p.push_back(EPoint(v.x(), v.y()));
+    for (std::size_t i = 0; i < r.size(); ++i)
+      if (r[i] != r[(i + 1) % r.size()]) p.push_back(EPoint(r[i].x(), r[i].y()));
     return p;
   };
+  if (exact(f.outer_boundary()).size() < 3) return f;
   std::vector<EPolygon> holes;
-  for (const Ring& h : f.holes()) holes.push_back(exact(h));
+  for (const Ring& h : f.holes())
+    if (EPolygon e = exact(h); e.size() >= 3) holes.push_back(std::move(e));
   const CGAL::Polygon_with_holes_2<ExactKernel> shape(exact(f.outer_boundary()), holes.begin(), holes.end());
   constexpr int kSides = 16;
   const double circumradius = distance / std::cos(M_PI / kSides);
