@@ -284,6 +284,9 @@ class Assembly {
 // Bytes per pixel of a cluster's raster at its peak (labels, masks, morphology, the half-pixel metric grid), and
 // per vertex of the model, measured on nyc-osm at 1, 0.5 and 0.25 m pixels (README, "Memory").
 constexpr double kBytesPerPixel = 45, kBytesPerVertex = 500, kBaseBytes = 70e6;
+// Seconds per pixel of a cluster's raster, over the stage's whole work (morphology, tracing, metrics), measured on
+// nyc-osm and boston on a 2-core machine (README, "Other runs"): 3.4e-7 and 2.6e-7.
+constexpr double kSecondsPerPixel = 3e-7;
 
 RasterEstimate estimate_raster(const CityModel& model, const std::vector<std::vector<std::size_t>>& clusters,
                                const RasterOptions& options, unsigned threads) {
@@ -305,6 +308,9 @@ RasterEstimate estimate_raster(const CityModel& model, const std::vector<std::ve
   }
   std::sort(pixels.rbegin(), pixels.rend());
   threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
+  double total = 0;
+  for (std::size_t n : pixels) total += static_cast<double>(n);
+  e.seconds = kSecondsPerPixel * std::max(pixels.empty() ? 0.0 : static_cast<double>(pixels.front()), total / threads);
   double at_once = 0;
   for (std::size_t i = 0; i < pixels.size() && i < threads; ++i) at_once += static_cast<double>(pixels[i]);
   std::size_t vertices = 0;
@@ -363,6 +369,7 @@ void SimplifyStage::run(CityModel& model, Report& report, StageRecord& record) {
   const RasterEstimate estimate = estimate_raster(model, clusters, options_, threads_);
   record.counts["estimated_peak_mb"] = estimate.peak_bytes / 1048576;
   record.counts["largest_cluster_pixels"] = static_cast<double>(estimate.largest_pixels);
+  record.counts["estimated_seconds"] = estimate.seconds;
   check_memory(estimate, options_, max_memory_mb_);
   std::vector<std::string> failures;
   const std::vector<ClusterResult> results =

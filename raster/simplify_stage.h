@@ -18,6 +18,7 @@ struct RasterEstimate {
   int largest_cols = 0, largest_rows = 0;
   double model_bytes = 0;            // the model's share (does not shrink with the pixel)
   double peak_bytes = 0;             // the rasters of the `threads` largest clusters at once, and the model
+  double seconds = 0;                // the stage's time: its pixels shared by the threads, at least the largest
 };
 RasterEstimate estimate_raster(const CityModel& model, const std::vector<std::vector<std::size_t>>& clusters,
                                const RasterOptions& options, unsigned threads);
