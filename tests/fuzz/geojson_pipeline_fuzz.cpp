@@ -17,10 +17,13 @@
 
 namespace {
 
+// In memory where the machine has a tmpfs at /dev/shm, else in the temporary folder.
 std::string output_folder() {
-  const std::string dir = "/dev/shm/citymorph-fuzz-" + std::to_string(::getpid());
+  const std::filesystem::path base =
+      std::filesystem::is_directory("/dev/shm") ? std::filesystem::path("/dev/shm") : std::filesystem::temp_directory_path();
+  const std::filesystem::path dir = base / ("citymorph-fuzz-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  return dir;
+  return dir.string();
 }
 
 }  // namespace
