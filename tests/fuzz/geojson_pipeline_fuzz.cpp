@@ -30,11 +30,19 @@ std::string output_folder() {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace citymorph;
-  static const std::string out = [] {
+  struct Folder {  // removed at exit
+    std::string path;
+    ~Folder() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  };
+  static const Folder folder{[] {
     GDALAllRegister();
     CPLSetErrorHandler(CPLQuietErrorHandler);
     return output_folder();
-  }();
+  }()};
+  const std::string& out = folder.path;
   const std::string in = "/vsimem/fuzz.geojson";
   VSIFCloseL(VSIFileFromMemBuffer(in.c_str(), const_cast<GByte*>(data), static_cast<vsi_l_offset>(size), FALSE));
 
