@@ -2,6 +2,8 @@
 
 #include "core/solids/extrude.h"
 
+#include "core/parallel.h"
+
 #include <exception>
 #include <set>
 #include <string>
@@ -22,15 +24,23 @@ namespace {
 // (but for parts another building also holds). Returns how many.
 std::size_t reject_failed_solids(CityModel& model, Report& report) {
   const WallSplits splits(model);
+  std::vector<std::string> failure(model.buildings.size());  // empty: the solid was made
+  parallel_for(model.buildings.size(), 0, [&](std::size_t i) {
+    try {
+      (void)extrude(model.buildings[i], &splits);
+    } catch (const std::exception& e) {
+      failure[i] = e.what();
+    } catch (...) {
+      failure[i] = "unknown error";
+    }
+  });
   std::vector<Building> kept;
   std::vector<std::pair<Building, std::string>> failed;
-  for (Building& b : model.buildings) {
-    try {
-      (void)extrude(b, &splits);
-      kept.push_back(std::move(b));
-    } catch (const std::exception& e) {
-      failed.emplace_back(std::move(b), e.what());
-    }
+  for (std::size_t i = 0; i < model.buildings.size(); ++i) {
+    if (failure[i].empty())
+      kept.push_back(std::move(model.buildings[i]));
+    else
+      failed.emplace_back(std::move(model.buildings[i]), failure[i]);
   }
   std::set<std::pair<std::string, int>> held;
   for (const Building& b : kept)
