@@ -11,6 +11,13 @@ seconds="${1:-60}"
 build="${2:-$here/build-sanitize}"
 "$here/scripts/setup.sh" --sanitize "$build"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}"
+# LeakSanitizer needs to stop the process's threads (ptrace); where the machine forbids it, leaks go unchecked
+# rather than every test failing.
+probe=$("$build/tests/test_core" --gtest_list_tests 2>&1 || true)
+if grep -q "LeakSanitizer has encountered a fatal error" <<<"$probe"; then
+  echo "check-sanitized: LeakSanitizer cannot run on this machine (ptrace not allowed): leaks are not checked" >&2
+  export ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}"
+fi
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$here/tests/lsan-suppressions.txt}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 large='OpenFoamCase|Gmsh|FluidVolume|HtmlReport|Hancock|Boston|boston|hancock|Campus|EveryRawDataset|EveryDataset|NycOsmIsTheSameBytes|NycOsmFullPipeline|NycOsmWallGroups'
