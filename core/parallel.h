@@ -10,6 +10,11 @@
 
 namespace citymorph {
 
+// The threads a pool asked for `threads` uses: that many, or with 0 one per core.
+inline unsigned thread_count(unsigned threads) {
+  return threads ? threads : std::max(1u, std::thread::hardware_concurrency());
+}
+
 // Calls fn(i) for every i in [0, n), on up to `threads` threads (0: one per core); returns when all are done.
 // fn must not throw (catch inside and record the failure in the item's slot).
 template <typename F>
@@ -18,8 +23,7 @@ void parallel_for(std::size_t n, unsigned threads, F fn) {
   auto work = [&] {
     for (std::size_t i; (i = next++) < n;) fn(i);
   };
-  threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, n));
+  threads = static_cast<unsigned>(std::min<std::size_t>(thread_count(threads), n));
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
   work();

@@ -79,6 +79,14 @@ void Report::reject_parts(const std::vector<SourceRef>& refs, Finding finding) {
   findings.push_back(std::move(finding));
 }
 
+void Report::reject_parts_not_held(const std::vector<SourceRef>& refs, const HeldParts& held, Finding finding) {
+  const std::vector<SourceRef> lost = held.not_held(refs);
+  if (lost.empty())
+    findings.push_back(std::move(finding));
+  else
+    reject_parts(lost, std::move(finding));
+}
+
 Finding& Report::add(Code code, std::string message) {
   Finding f{code, code_info(code).severity, {}, {}, {}, {}, {}, {}, std::move(message)};
   findings.push_back(std::move(f));

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -80,6 +81,25 @@ struct SolidRecord {
   std::vector<int> buildings;
 };
 
+// The source parts (feature, part) some buildings hold: a part of a building taken out lives on while another
+// building holds it (a piece split off it), and is then not rejected.
+class HeldParts {
+ public:
+  void add(const Building& b) {
+    for (const SourceRef& s : b.sources) parts_.emplace(s.feature, s.part);
+  }
+  // The parts of `refs` that no building added holds.
+  std::vector<SourceRef> not_held(const std::vector<SourceRef>& refs) const {
+    std::vector<SourceRef> out;
+    for (const SourceRef& s : refs)
+      if (!parts_.count({s.feature, s.part})) out.push_back(s);
+    return out;
+  }
+
+ private:
+  std::set<std::pair<std::string, int>> parts_;
+};
+
 class Report {
  public:
   Params params;
@@ -103,6 +123,9 @@ class Report {
   // Records a finding that rejects a whole source feature, or the polygon parts a building holds.
   void reject_feature(const std::string& source_id, Finding finding);
   void reject_parts(const std::vector<SourceRef>& refs, Finding finding);
+  // Rejects the parts of `refs` that `held` does not hold, with the finding; when it holds them all, the finding is
+  // recorded and nothing rejected.
+  void reject_parts_not_held(const std::vector<SourceRef>& refs, const HeldParts& held, Finding finding);
   // Records a finding with the severity of its code.
   Finding& add(Code code, std::string message);
 

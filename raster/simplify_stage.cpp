@@ -8,7 +8,6 @@
 #include <iomanip>
 #include <sstream>
 #include <map>
-#include <thread>
 
 #include "core/geometry_stats.h"
 #include "core/pieces.h"
@@ -307,7 +306,7 @@ RasterEstimate estimate_raster(const CityModel& model, const std::vector<std::ve
     }
   }
   std::sort(pixels.rbegin(), pixels.rend());
-  threads = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
+  threads = thread_count(threads);
   double total = 0;
   for (std::size_t n : pixels) total += static_cast<double>(n);
   e.seconds = kSecondsPerPixel * std::max(pixels.empty() ? 0.0 : static_cast<double>(pixels.front()), total / threads);

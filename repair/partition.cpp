@@ -137,15 +137,10 @@ void absorb_sources(std::vector<Building>& bs, const std::vector<std::size_t>& g
     if (taker >= 0 && gone[group[taker]]) taker = -1;
     const Building& b = bs[group[k]];
     if (taker < 0) {  // nothing of its own and inside no other: it collapsed in the noding
-      std::vector<SourceRef> lost;  // the parts no building left holds
-      for (const SourceRef& s : b.sources) {
-        bool held = false;
-        for (std::size_t i = 0; i < bs.size() && !held; ++i)
-          held = !gone[i] && std::any_of(bs[i].sources.begin(), bs[i].sources.end(), [&](const SourceRef& r) {
-            return r.feature == s.feature && r.part == s.part;
-          });
-        if (!held) lost.push_back(s);
-      }
+      HeldParts held;  // by the buildings left
+      for (std::size_t i = 0; i < bs.size(); ++i)
+        if (!gone[i]) held.add(bs[i]);
+      const std::vector<SourceRef> lost = held.not_held(b.sources);
       if (!lost.empty())
         report.reject_parts(lost, Finding{Code::ring_too_few_points, Severity::error, {}, b.source_ids(), {b.id},
                                           std::nullopt, std::nullopt, std::nullopt,

@@ -52,11 +52,10 @@ void revalidate(std::vector<Building>& buildings, Report& report, int& next_id, 
 }
 
 // The source parts that one of `buildings` holds, other than the building with id `except`.
-std::set<std::pair<std::string, int>> held_parts(const std::vector<Building>& buildings, int except) {
-  std::set<std::pair<std::string, int>> held;
+HeldParts held_parts(const std::vector<Building>& buildings, int except) {
+  HeldParts held;
   for (const Building& b : buildings)
-    if (b.id != except && !b.footprint.outer_boundary().is_empty())
-      for (const SourceRef& s : b.sources) held.emplace(s.feature, s.part);
+    if (b.id != except && !b.footprint.outer_boundary().is_empty()) held.add(b);
   return held;
 }
 
@@ -64,10 +63,7 @@ std::set<std::pair<std::string, int>> held_parts(const std::vector<Building>& bu
 void drop_collapsed(CityModel& model, Report& report) {
   std::erase_if(model.buildings, [&](const Building& b) {
     if (!b.footprint.outer_boundary().is_empty()) return false;
-    const auto held = held_parts(model.buildings, b.id);
-    std::vector<SourceRef> lost;
-    for (const SourceRef& s : b.sources)
-      if (!held.count({s.feature, s.part})) lost.push_back(s);
+    const std::vector<SourceRef> lost = held_parts(model.buildings, b.id).not_held(b.sources);
     Finding f{Code::ring_too_few_points, Severity::error, {}, b.source_ids(), {b.id}, std::nullopt, std::nullopt,
               std::nullopt, "nothing is left of building " + std::to_string(b.id) + " after snapping"};
     if (lost.empty()) {  // a piece split off a building that is still there
@@ -174,27 +170,24 @@ void reject_group(const std::vector<std::size_t>& members, const std::vector<Bui
   std::set<int> own;
   std::vector<int> ids;
   for (std::size_t k : members) own.insert(part[k].id), ids.push_back(part[k].id);
-  std::set<std::pair<std::string, int>> held;
+  HeldParts held;
   for (const Building& b : part)
-    if (!own.count(b.id))
-      for (const SourceRef& s : b.sources) held.emplace(s.feature, s.part);
-  std::vector<SourceRef> lost;
+    if (!own.count(b.id)) held.add(b);
+  std::vector<SourceRef> refs;
   std::vector<std::string> sources;
   for (std::size_t k : members)
     for (const SourceRef& s : part[k].sources) {
       sources.push_back(s.feature);
-      if (!held.count({s.feature, s.part})) lost.push_back(s);
+      refs.push_back(s);
     }
   std::string list;
   for (int id : ids) list += (list.empty() ? "" : ", ") + std::to_string(id);
-  Finding f{Code::repair_fallback, Severity::error, {}, sources, ids, std::nullopt, std::nullopt, std::nullopt,
-            (ids.size() == 1 ? "building " + list
-                             : "a group of " + std::to_string(ids.size()) + " touching buildings (" + list + ")") +
-                " could not be repaired (" + reason + "): rejected"};
-  if (lost.empty())
-    report.findings.push_back(std::move(f));
-  else
-    report.reject_parts(lost, f);
+  report.reject_parts_not_held(
+      refs, held,
+      Finding{Code::repair_fallback, Severity::error, {}, sources, ids, std::nullopt, std::nullopt, std::nullopt,
+              (ids.size() == 1 ? "building " + list
+                               : "a group of " + std::to_string(ids.size()) + " touching buildings (" + list + ")") +
+                  " could not be repaired (" + reason + "): rejected"});
 }
 
 // One group's repair, on its own copy of the group's buildings and of their sources' records.
@@ -255,23 +248,17 @@ std::size_t reject_unmended(CityModel& model, Report& report, const std::set<int
     if (!in_pairs.count(id) && index.count(id)) reject.emplace(index[id], "the footprint is invalid");
   std::vector<bool> gone(model.buildings.size(), false);
   for (const auto& entry : reject) gone[entry.first] = true;
-  std::set<std::pair<std::string, int>> held;  // by the buildings that stay
+  HeldParts held;  // by the buildings that stay
   for (std::size_t k = 0; k < model.buildings.size(); ++k)
-    if (!gone[k])
-      for (const SourceRef& s : model.buildings[k].sources) held.emplace(s.feature, s.part);
+    if (!gone[k]) held.add(model.buildings[k]);
   for (const auto& [k, problem] : reject) {
     const Building& b = model.buildings[k];
-    Finding f{Code::repair_fallback, Severity::error, {}, b.source_ids(), {b.id}, std::nullopt, std::nullopt,
-              std::nullopt,
-              "building " + std::to_string(b.id) + " could not be repaired (the repair could not mend it: " + problem +
-                  "): rejected"};
-    std::vector<SourceRef> lost;
-    for (const SourceRef& s : b.sources)
-      if (!held.count({s.feature, s.part})) lost.push_back(s);
-    if (lost.empty())
-      report.findings.push_back(std::move(f));
-    else
-      report.reject_parts(lost, std::move(f));
+    report.reject_parts_not_held(
+        b.sources, held,
+        Finding{Code::repair_fallback, Severity::error, {}, b.source_ids(), {b.id}, std::nullopt, std::nullopt,
+                std::nullopt,
+                "building " + std::to_string(b.id) + " could not be repaired (the repair could not mend it: " +
+                    problem + "): rejected"});
   }
   std::vector<Building> kept;
   for (std::size_t k = 0; k < model.buildings.size(); ++k)

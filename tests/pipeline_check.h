@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "repair/validate_model.h"
+#include "tests/accounting.h"
 #include "tests/test_support.h"
 #include "tools/check/datasets.h"
 #include "tools/check/geos_oracle.h"
@@ -66,17 +67,7 @@ inline void expect_clean(const Converted& r, const std::string& name) {
   EXPECT_EQ(g.narrow_gaps, 0u);
   for (const std::string& gap : g.gap_details) ADD_FAILURE() << "GEOS narrow gap: " << gap;
   // Every source accounted for.
-  for (const SourceRecord& s : r.report.sources())
-    for (const PartFate& f : s.parts) {
-      if (f.kind == FateKind::kept || f.kind == FateKind::merged) {
-        ASSERT_TRUE(f.building) << s.id;
-        bool found = false;
-        for (const Building& b : r.model.buildings) found = found || b.id == *f.building;
-        EXPECT_TRUE(found) << s.id << " points at building " << *f.building;
-      } else {
-        EXPECT_FALSE(f.reason.empty()) << s.id;
-      }
-    }
+  for (const std::string& problem : accounting_problems(r.model, r.report)) ADD_FAILURE() << problem;
 }
 
 // The names of the shared datasets, as test parameters; `dataset_name` makes a test name of one.

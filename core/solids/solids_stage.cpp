@@ -5,7 +5,6 @@
 #include "core/parallel.h"
 
 #include <exception>
-#include <set>
 #include <string>
 #include <utility>
 
@@ -42,20 +41,13 @@ std::size_t reject_failed_solids(CityModel& model, Report& report) {
     else
       failed.emplace_back(std::move(model.buildings[i]), failure[i]);
   }
-  std::set<std::pair<std::string, int>> held;
-  for (const Building& b : kept)
-    for (const SourceRef& s : b.sources) held.emplace(s.feature, s.part);
-  for (const auto& [b, reason] : failed) {
-    Finding f{Code::solid_fallback, Severity::error, {}, b.source_ids(), {b.id}, std::nullopt, std::nullopt,
-              std::nullopt, "the solid of building " + std::to_string(b.id) + " could not be made (" + reason + "): rejected"};
-    std::vector<SourceRef> lost;
-    for (const SourceRef& s : b.sources)
-      if (!held.count({s.feature, s.part})) lost.push_back(s);
-    if (lost.empty())
-      report.findings.push_back(std::move(f));
-    else
-      report.reject_parts(lost, std::move(f));
-  }
+  HeldParts held;
+  for (const Building& b : kept) held.add(b);
+  for (const auto& [b, reason] : failed)
+    report.reject_parts_not_held(
+        b.sources, held,
+        Finding{Code::solid_fallback, Severity::error, {}, b.source_ids(), {b.id}, std::nullopt, std::nullopt,
+                std::nullopt, "the solid of building " + std::to_string(b.id) + " could not be made (" + reason + "): rejected"});
   model.buildings = std::move(kept);
   return failed.size();
 }

@@ -8,6 +8,7 @@
 
 #include "core/city_model.h"
 #include "core/report.h"
+#include "tests/accounting.h"
 
 namespace citymorph::fuzz {
 
@@ -23,21 +24,10 @@ inline void note(const std::string& what) {
   if (verbose) std::fprintf(stderr, "%s\n", what.c_str());
 }
 
-// Each part of each source is kept or merged into a building that exists, or suppressed or rejected with a reason.
+// Every source accounted for (tests/accounting.h).
 inline void expect_accounted(const CityModel& model, const Report& report) {
-  for (const SourceRecord& s : report.sources()) {
-    if (s.parts.empty()) fail(s.id + " has no fate");
-    for (const PartFate& f : s.parts) {
-      if (f.kind == FateKind::kept || f.kind == FateKind::merged) {
-        if (!f.building) fail(s.id + " is kept without a building");
-        bool found = false;
-        for (const Building& b : model.buildings) found = found || b.id == *f.building;
-        if (!found) fail(s.id + " points at building " + std::to_string(*f.building) + ", which is not in the model");
-      } else if (f.reason.empty()) {
-        fail(s.id + " is suppressed or rejected without a reason");
-      }
-    }
-  }
+  const std::vector<std::string> problems = test::accounting_problems(model, report);
+  if (!problems.empty()) fail(problems.front());
 }
 
 // The run's result validates clean: the validate stage found no error.

@@ -23,6 +23,14 @@
 #include "tools/pipeline/cad_check_stage.h"
 
 namespace citymorph {
+namespace {
+
+// --threads as the stages take it: 0 (not given) is one per core.
+unsigned threads_of(const Params& params) {
+  return params.threads ? std::max(1u, static_cast<unsigned>(*params.threads)) : 0;
+}
+
+}  // namespace
 
 Pipeline convert_pipeline(const Params& params, const ConvertJob& job) {
   Pipeline p(params);
@@ -30,7 +38,7 @@ Pipeline convert_pipeline(const Params& params, const ConvertJob& job) {
   p.add(std::make_unique<repair::SanitizeStage>());
   if (io::wants_region(params)) p.add(std::make_unique<io::RegionStage>(params));
   p.add(std::make_unique<SuppressStage>(params));
-  const unsigned threads = params.threads ? std::max(1u, static_cast<unsigned>(*params.threads)) : 0;  // 0: per core
+  const unsigned threads = threads_of(params);
   if (params.simplify == "raster")
     p.add(std::make_unique<raster::SimplifyStage>(raster::raster_options(params), threads, params.max_memory));
   if (params.simplify == "dp") p.add(std::make_unique<raster::DpStage>(params.dp_tolerance));
@@ -56,8 +64,8 @@ Pipeline validate_pipeline(const Params& params, const std::vector<std::string>&
   Pipeline p(params);
   const auto cad = std::count_if(inputs.begin(), inputs.end(), io::is_cad_input);
   if (cad > 0 && cad == static_cast<long>(inputs.size())) {
-    const unsigned threads = params.threads ? std::max(1u, static_cast<unsigned>(*params.threads)) : 0;
-    for (const std::string& path : inputs) p.add(std::make_unique<CadCheckStage>(path, params.snap_tolerance, threads));
+    for (const std::string& path : inputs)
+      p.add(std::make_unique<CadCheckStage>(path, params.snap_tolerance, threads_of(params)));
     return p;
   }
   if (cad > 0) throw ParamError("validate: give either footprint files or STEP/IGES files, not both");
