@@ -10,6 +10,8 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
+#include <tuple>
 #include <unordered_map>
 
 namespace citymorph::raster {
@@ -89,10 +91,12 @@ struct Vertex {
 struct Arc {
   std::vector<int> raw;  // vertex ids; the first and the last are nodes
   int right = 0, left = 0;
-  int level = 3;         // 3: simplified, recovered, jogs removed; 2: no jog removal; 1: half tolerance; 0: raw
+  int level = 4;  // 4: simplified, recovered, jogs removed, walls regularised; 3: not regularised; 2: no jog removal;
+                  // 1: half tolerance; 0: raw
   std::vector<Point> pts;
   std::vector<long> ids;  // vertex ids of pts; points built here get ids below zero
   std::size_t jogs = 0;
+  std::size_t regularised = 0;  // walls made parallel or orthogonal to a region's main direction
 };
 
 double length(const Point& a, const Point& b) { return std::hypot(b.x() - a.x(), b.y() - a.y()); }
@@ -135,7 +139,7 @@ class Network {
   std::vector<Vertex> vertices;
   std::vector<Arc> arcs;
 
-  void split_for_simplification() {
+  void split_for_simplification(double tolerance) {
     // Closed arcs first, at the vertex farthest from their start; then arcs sharing both ends with another.
     for (std::size_t i = 0, n = arcs.size(); i < n; ++i)
       if (arcs[i].raw.front() == arcs[i].raw.back() && arcs[i].raw.size() > 3) {
@@ -151,17 +155,27 @@ class Network {
       const int a = arcs[i].raw.front(), b = arcs[i].raw.back();
       by_ends[{std::min(a, b), std::max(a, b)}].push_back(i);
     }
+    // Of the arcs between the same two nodes, those that simplify to the straight line between them (none of their
+    // points farther from it than `tolerance`) would coincide: all but the straightest are split at their farthest
+    // point (the others keep that point anyway). Where two arcs bound the same two regions (the halves of one
+    // building's outline) the region between them is only those two: none of them stays whole.
     for (const auto& [ends, group] : by_ends) {
       if (group.size() < 2) continue;
+      std::set<std::pair<int, int>> sides;
+      for (std::size_t i : group) sides.emplace(std::minmax(arcs[i].left, arcs[i].right));
+      const bool halves = sides.size() < group.size();
+      std::vector<std::tuple<double, std::size_t, std::size_t>> straight;  // farthest distance, arc, at
       for (std::size_t i : group) {
-        if (arcs[i].raw.size() < 3) continue;
         const Point &a = vertices[arcs[i].raw.front()].raw, &b = vertices[arcs[i].raw.back()].raw;
-        std::size_t far = 1;
+        std::size_t far = 0;
         double far_d = 0;
         for (std::size_t k = 1; k + 1 < arcs[i].raw.size(); ++k)
           if (double d = distance_to_segment(vertices[arcs[i].raw[k]].raw, a, b); d > far_d) far = k, far_d = d;
-        if (far_d > 0) split(i, far);  // a straight arc stays whole: only one arc of the group can be straight
+        if (far_d <= tolerance) straight.emplace_back(far_d, i, far);
       }
+      std::sort(straight.begin(), straight.end());
+      for (std::size_t k = halves ? 0 : 1; k < straight.size(); ++k)
+        if (const auto [far_d, i, far] = straight[k]; far > 0) split(i, far);
     }
   }
 
@@ -343,6 +357,126 @@ std::size_t remove_jogs(std::vector<Point>& pts, std::vector<long>& ids, double 
   return removed;
 }
 
+// Each region's main wall direction, modulo 90 degrees (radians in [0, pi/2)), from the arcs around it: of the
+// directions its walls already have, the one that the most wall length shares (within a tenth of a degree), so
+// that walls that are already parallel or orthogonal stay where they are. NaN for a region without walls.
+std::vector<double> region_directions(const std::vector<Arc>& arcs, int n_regions) {
+  constexpr double kQuarter = M_PI / 2, kSame = 0.1 * M_PI / 180;
+  std::vector<std::vector<std::pair<double, double>>> walls(static_cast<std::size_t>(n_regions) + 1);  // angle, length
+  for (const Arc& arc : arcs)
+    for (std::size_t k = 0; k + 1 < arc.pts.size(); ++k) {
+      const double dx = arc.pts[k + 1].x() - arc.pts[k].x(), dy = arc.pts[k + 1].y() - arc.pts[k].y();
+      double a = std::fmod(std::atan2(dy, dx), kQuarter);
+      if (a < 0) a += kQuarter;
+      for (int region : {arc.left, arc.right})
+        if (region > 0) walls[region].emplace_back(a, std::hypot(dx, dy));
+    }
+  std::vector<double> out(walls.size(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t r = 1; r < walls.size(); ++r) {
+    double best = 0;
+    for (const auto& [a, len] : walls[r]) {
+      double shared = 0;
+      for (const auto& [b, other] : walls[r])
+        if (std::abs(std::remainder(a - b, kQuarter)) <= kSame) shared += other;
+      if (shared > best || (shared == best && a < out[r])) best = shared, out[r] = a;
+    }
+  }
+  return out;
+}
+
+// Regularises an arc's walls: a wall within `max_angle` (radians) of one of `directions` (modulo 90 degrees), and
+// short enough that turning it about its middle moves its ends at most `max_shift`, takes that direction exactly.
+// Consecutive walls that take the same direction become one, through the length-weighted middle of what it
+// replaces (the first and the last through the arc's ends, which never move); the corners are where the new wall
+// lines meet. Returns how many walls turned; none (the points unchanged) when a corner would move more than
+// `max_move`, two wall lines would meet at a glancing angle, or a wall would turn round.
+std::size_t regularise(std::vector<Point>& pts, std::vector<long>& ids, const std::vector<double>& directions,
+                       double max_angle, double max_shift, double max_move, long& fresh_id) {
+  constexpr double kQuarter = M_PI / 2;
+  constexpr double kSinGlancing = 0.26;  // about 15 degrees
+  const std::size_t segs = pts.size() - 1;
+  if (segs < 2 || directions.empty()) return 0;
+  std::vector<double> target(segs, std::numeric_limits<double>::quiet_NaN());
+  std::vector<bool> off_by(segs, false);  // not yet exactly in its direction
+  for (std::size_t k = 0; k < segs; ++k) {
+    const double a = std::atan2(pts[k + 1].y() - pts[k].y(), pts[k + 1].x() - pts[k].x());
+    const double half = length(pts[k], pts[k + 1]) / 2;
+    double best = max_angle, best_off = 0;
+    for (double d : directions) {
+      const double off = std::remainder(a - d, kQuarter);  // the wall is this far from d, d + 90, d + 180 or d - 90
+      if (std::abs(off) <= best && half * std::sin(std::abs(off)) <= max_shift)
+        best = std::abs(off), best_off = off, target[k] = a - off;
+    }
+    off_by[k] = !std::isnan(target[k]) && best_off != 0;
+  }
+  if (std::find(off_by.begin(), off_by.end(), true) == off_by.end()) return 0;
+  struct Run {
+    std::size_t first, last;  // walls first..last
+    bool turned;
+    Point through;
+    double ux, uy;
+  };
+  std::vector<Run> runs;
+  for (std::size_t k = 0; k < segs;) {
+    std::size_t last = k;
+    if (!std::isnan(target[k]))
+      while (last + 1 < segs && !std::isnan(target[last + 1]) &&
+             std::abs(std::remainder(target[last + 1] - target[k], 2 * M_PI)) < 1e-12)
+        ++last;
+    Run run{k, last, !std::isnan(target[k]), pts[k], 0, 0};
+    if (run.turned) {
+      run.ux = std::cos(target[k]), run.uy = std::sin(target[k]);
+      if (k == 0 && last + 1 == segs) run.turned = false;
+      else if (k == 0) run.through = pts.front();
+      else if (last + 1 == segs) run.through = pts.back();
+      else {
+        double sx = 0, sy = 0, total = 0;
+        for (std::size_t j = k; j <= last; ++j) {
+          const double len = length(pts[j], pts[j + 1]);
+          sx += len * (pts[j].x() + pts[j + 1].x()) / 2, sy += len * (pts[j].y() + pts[j + 1].y()) / 2, total += len;
+        }
+        run.through = Point(sx / total, sy / total);
+      }
+    }
+    if (!run.turned) {  // as it is: one wall
+      run.last = k;
+      const double len = length(pts[k], pts[k + 1]);
+      run.ux = (pts[k + 1].x() - pts[k].x()) / len, run.uy = (pts[k + 1].y() - pts[k].y()) / len;
+      run.through = pts[k];
+    }
+    runs.push_back(run);
+    k = run.last + 1;
+  }
+  std::size_t turned = 0;
+  for (const Run& r : runs)
+    for (std::size_t k = r.first; r.turned && k <= r.last; ++k) turned += off_by[k];
+  if (!turned) return 0;
+  std::vector<Point> p{pts.front()};
+  std::vector<long> q{ids.front()};
+  for (std::size_t r = 0; r + 1 < runs.size(); ++r) {
+    const Run &a = runs[r], &b = runs[r + 1];
+    const std::size_t corner = a.last + 1;
+    if (!a.turned && !b.turned) {
+      p.push_back(pts[corner]), q.push_back(ids[corner]);
+      continue;
+    }
+    const double den = a.ux * b.uy - a.uy * b.ux;
+    if (std::abs(den) < kSinGlancing) return 0;
+    const double t = ((b.through.x() - a.through.x()) * b.uy - (b.through.y() - a.through.y()) * b.ux) / den;
+    const Point x(a.through.x() + t * a.ux, a.through.y() + t * a.uy);
+    if (length(x, pts[corner]) > max_move) return 0;
+    p.push_back(x), q.push_back(fresh_id--);
+  }
+  p.push_back(pts.back()), q.push_back(ids.back());
+  for (std::size_t r = 0; r < runs.size(); ++r) {  // no wall turned round or shrunk to nothing
+    const double dx = p[r + 1].x() - p[r].x(), dy = p[r + 1].y() - p[r].y();
+    if (dx * runs[r].ux + dy * runs[r].uy <= 1e-6) return 0;
+  }
+  pts = std::move(p);
+  ids = std::move(q);
+  return turned;
+}
+
 struct Segment2 {
   std::size_t arc;
   Point a, b;
@@ -427,7 +561,7 @@ std::vector<bool> conflicting_arcs(const std::vector<Arc>& arcs, const std::vect
 
 // Each arc's points at its level of simplification: Douglas-Peucker on the traced cracks (half the tolerance at
 // level 1, none at level 0), source vertices recovered (level 2 and up) unless that makes a new short wall, jogs
-// removed (level 3).
+// removed (level 3), walls made parallel or orthogonal to the regions' main directions (level 4).
 class ArcShaper {
  public:
   ArcShaper(const std::vector<Vertex>& vertices, const SourceIndex& index, const PolygonizeOptions& options)
@@ -462,12 +596,25 @@ class ArcShaper {
     if (arc.level >= 3 && options_.jog_tolerance > 0)
       arc.jogs = remove_jogs(arc.pts, arc.ids, options_.jog_tolerance, fresh_id_);
     drop_collinear(arc.pts, arc.ids);
+    arc.regularised = 0;
+    if (arc.level >= 4 && options_.regularise_angle > 0 && !directions_.empty()) {
+      std::vector<double> around;
+      for (int region : {arc.left, arc.right})
+        if (region > 0 && !std::isnan(directions_[region])) around.push_back(directions_[region]);
+      arc.regularised = regularise(arc.pts, arc.ids, around, options_.regularise_angle * M_PI / 180,
+                                   options_.regularise_shift, options_.arc_tolerance, fresh_id_);
+      drop_collinear(arc.pts, arc.ids);
+    }
   }
+
+  // The regions' main directions, for regularisation (none: arcs are not regularised).
+  void set_directions(std::vector<double> directions) { directions_ = std::move(directions); }
 
  private:
   const std::vector<Vertex>& vertices_;
   const SourceIndex& index_;
   const PolygonizeOptions& options_;
+  std::vector<double> directions_;
   long fresh_id_ = -1;  // ids of points built by regularisation
 };
 
@@ -589,9 +736,10 @@ void mark_misplaced_rings(const std::vector<Footprint>& out, int n_regions, std:
 
 void count_arcs(const Network& net, PolygonizeCounts& counts) {
   for (const Arc& arc : net.arcs) {
-    counts.arcs_lowered += arc.level > 0 && arc.level < 3;
+    counts.arcs_lowered += arc.level > 0 && arc.level < 4;
     counts.arcs_raw += arc.level == 0;
     counts.jogs_removed += arc.jogs;
+    counts.walls_regularised += arc.regularised;
     for (std::size_t k = 1; k + 1 < arc.pts.size(); ++k)
       counts.recovered += arc.ids[k] >= 0 && arc.pts[k] != net.vertices[arc.ids[k]].raw;
   }
@@ -604,7 +752,7 @@ std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const G
                                   const std::vector<Point>& sources, const PolygonizeOptions& options,
                                   PolygonizeCounts& counts) {
   Network net(regions, grid);
-  net.split_for_simplification();
+  net.split_for_simplification(options.arc_tolerance);
   counts.arcs = net.arcs.size();
   // Nodes take the nearest source vertex first; arcs are simplified between them.
   const SourceIndex index(sources, options.recover_distance);
@@ -613,6 +761,10 @@ std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const G
       if (auto p = index.nearest(v.raw)) v.pos = *p, v.recovered = true;
   ArcShaper shaper(net.vertices, index, options);
   const Sides sides = region_sides(net.arcs, n_regions);
+  if (options.regularise_angle > 0) {  // the main directions of the regions as simplified without regularisation
+    for (Arc& arc : net.arcs) shaper.shape(arc);
+    shaper.set_directions(region_directions(net.arcs, n_regions));
+  }
 
   // Regions whose rings are not simple, or not where they belong, after simplification get raw arcs; up to two
   // more attempts confirm.

@@ -2,7 +2,7 @@
 // same boundary. The boundary network is cut into arcs between nodes (points where three regions meet); each
 // arc is simplified once and used by both of its sides, so shared walls stay conforming by construction.
 // Per arc: Douglas-Peucker on the midpoints of its unit crack edges, recovery of source vertices, removal of
-// jogs. Arcs that would cross or touch another arc are simplified less, down to the raw cracks.
+// jogs, walls made parallel or orthogonal to the main direction of the regions on either side. Arcs that would cross or touch another arc are simplified less, down to the raw cracks.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -20,6 +20,9 @@ struct PolygonizeOptions {
   double jog_tolerance = 3.0;     // metres: wall pieces up to this long are regularised (0: off)
   double recover_distance = 0.5;  // metres: simplified vertices this close to a source vertex take it (0: off)
   double clearance = 1.5;         // metres: arcs apart by more than this stay so (T_gap)
+  double regularise_angle = 0;    // degrees: walls this close to their region's main direction or its normal take it
+                                  // exactly (0: off)
+  double regularise_shift = 0.5;  // metres: ... when turning the wall about its middle moves its ends at most this
 };
 
 struct PolygonizeCounts {
@@ -28,6 +31,7 @@ struct PolygonizeCounts {
   std::size_t arcs_raw = 0;       // left as traced
   std::size_t recovered = 0;      // vertices moved onto a source vertex
   std::size_t jogs_removed = 0;
+  std::size_t walls_regularised = 0;  // made parallel or orthogonal to their region's main direction
   std::size_t rounds = 0;         // crossing-check rounds
 };
 

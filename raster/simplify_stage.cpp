@@ -53,6 +53,9 @@ RasterOptions raster_options(const Params& p) {
   // it the input's own narrow gaps stay, for the repair stage.
   o.polygonize.clearance = o.cluster ? p.snap_tolerance : 0;
   o.polygonize.recover_distance = p.recover_distance.value_or(o.cluster ? 0.5 : 1.0);
+  // Regularisation keeps the walls that are already parallel or orthogonal and turns the others by up to 5
+  // degrees: without clustering fewer edges for a little more error; with it, more short walls (the README's figures).
+  o.polygonize.regularise_angle = p.regularise_angle.value_or(o.cluster ? 0.0 : 5.0);
   return o;
 }
 
@@ -250,6 +253,7 @@ class Assembly {
     c["arcs_raw"] += static_cast<double>(res.polygonize.arcs_raw);
     c["vertices_recovered"] += static_cast<double>(res.polygonize.recovered);
     c["jogs_removed"] += static_cast<double>(res.polygonize.jogs_removed);
+    c["walls_regularised"] += static_cast<double>(res.polygonize.walls_regularised);
     if (cluster.size() < 2) return;
     record.parts.push_back({{"cluster", static_cast<double>(index)},
                             {"buildings_in", static_cast<double>(before.buildings)},

@@ -2,10 +2,11 @@
 // (read, sanitise, suppress, simplify, repair, validate, IGES + STEP) with --simplify none (the input),
 // dp and raster (clustering on and off), each run as its own process (its peak memory is the VmHWM it reports).
 // Prints the rows and writes them as JSON; then a Douglas-Peucker tolerance matched to the raster result's
-// symmetric difference, and a scaling run on boston.
+// symmetric difference, a scaling run on boston, and the speed targets (--only speed).
 // Then the OpenFOAM case of nyc-osm for the input, DP and the raster stage, meshed by OpenFOAM (--only case: that alone),
 // and the fluid volume of nyc-osm and boston against gmsh's own Boolean (--only fluid).
-//   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|case|fluid] [--no-scaling]
+//   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid] [--no-scaling]
+//          [--no-match] [--try LABEL=ARGS]...
 #include <ogrsf_frmts.h>
 #include <spawn.h>
 #include <sys/resource.h>
@@ -16,6 +17,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <memory>
 #include <thread>
 #include <tuple>
@@ -176,6 +178,10 @@ void print_row(const Json& j) {
 
 // The table: each dataset as the input (--simplify none), DP at 1 m and the raster stage with clustering on and off;
 // then, on nyc-osm and boston, DP at the tolerance that matches each raster run's symmetric difference.
+// Extra rows asked for with --try "LABEL=ARGS" (ARGS split at spaces), run after each dataset's own.
+std::vector<std::pair<std::string, std::vector<std::string>>> tries;
+bool match_dp = true;  // --no-match: no Douglas-Peucker bisection
+
 void run_table(const fs::path& data, const fs::path& out, const std::string& only, Json& rows, Json& matched) {
   for (const Dataset& d : citymorph::check::shared_datasets()) {
     if (!only.empty() && d.name != only) continue;  // --only scaling: none of them
@@ -185,11 +191,12 @@ void run_table(const fs::path& data, const fs::path& out, const std::string& onl
     results.push_back(run(data, out, d, "dp", {"--simplify", "dp", "--dp-tolerance", "1"}, &reference));
     results.push_back(run(data, out, d, "raster", {}, &reference));
     results.push_back(run(data, out, d, "raster-cluster-off", {"--cluster", "off"}, &reference));
+    for (const auto& [label, args] : tries) results.push_back(run(data, out, d, label, args, &reference));
     for (const Result& r : results) {
       rows.push_back(row(r));
       print_row(rows.back());
     }
-    if (d.name != "nyc-osm-valhalla" && d.name != "boston-osgearth") continue;
+    if (!match_dp || (d.name != "nyc-osm-valhalla" && d.name != "boston-osgearth")) continue;
     for (std::size_t against : {std::size_t{2}, std::size_t{3}}) {  // bisection on the tolerance
       const Result& raster = results[against];
       double lo = 0.25, hi = 12;
@@ -400,6 +407,59 @@ Json run_fluid_table(const fs::path& data, const fs::path& out) {
   return rows;
 }
 
+// Issue 18's targets: the runs users make most, each the faster of two processes, against its time and memory.
+// The raw boston STEP the last run validates is the one the raw boston run wrote.
+Json run_speed_table(const fs::path& data, const fs::path& out) {
+  std::printf("\nspeed targets (faster of 2 runs; peak MB from the run's own report)\n");
+  std::printf("%-44s %9s %9s %9s %9s %8s %8s\n", "run", "seconds", "2nd run", "target s", "peak MB", "target", "met");
+  struct Target {
+    std::string name, dataset, method;
+    std::vector<std::string> extra;
+    double seconds, mb;  // mb 0: no memory target
+  };
+  const std::vector<Target> targets{
+      {"nyc-osm full pipeline, IGES + STEP + GeoJSON", "nyc-osm-valhalla", "speed-raster", {}, 1.0, 0},
+      {"boston (STORY_HT_ > 0)", "boston-osgearth", "speed-raster", {}, 5.0, 500},
+      {"hancock, 4 tiles", "hancock-ms", "speed-raster", {}, 8.0, 0},
+      {"raw boston --simplify none", "boston-osgearth", "speed-input", {"--simplify", "none"}, 8.0, 0},
+  };
+  Json table = Json::array();
+  auto report = [&](const std::string& name, double seconds, double second, double target_s, double peak_mb,
+                    double target_mb, int exit_code) {
+    const bool met = exit_code == 0 && seconds <= target_s && (target_mb <= 0 || peak_mb <= target_mb);
+    std::printf("%-44s %9.2f %9.2f %9.1f %9.0f %8s %8s\n", name.c_str(), seconds, second, target_s, peak_mb,
+                target_mb > 0 ? std::to_string(static_cast<int>(target_mb)).c_str() : "-", met ? "yes" : "NO");
+    std::fflush(stdout);
+    table.push_back({{"run", name}, {"seconds", seconds}, {"other_run_seconds", second}, {"target_seconds", target_s},
+                     {"peak_mb", peak_mb}, {"target_mb", target_mb > 0 ? Json(target_mb) : Json()},
+                     {"exit_code", exit_code}, {"met", met}});
+  };
+  for (const Target& t : targets) {
+    const Dataset d = citymorph::check::shared_dataset(t.dataset);
+    Result a = run(data, out, d, t.method, t.extra, nullptr);
+    Result b = run(data, out, d, t.method, t.extra, nullptr);
+    if (b.seconds < a.seconds) std::swap(a, b);
+    report(t.name, a.seconds, b.seconds, t.seconds, a.peak_mb, t.mb, std::max(a.exit_code, b.exit_code));
+  }
+  // `citymorph validate` of the raw boston STEP just written.
+  const fs::path step = out / "boston-osgearth" / "speed-input" / "city.step";
+  const fs::path json = out / "boston-osgearth" / "speed-validate.json";
+  double best = INFINITY, second = INFINITY, best_mb = 0;
+  int worst_exit = 0;
+  for (int k = 0; k < 2; ++k) {
+    double seconds = 0, peak = 0;
+    const int code = spawn({"validate", step.string(), "--report", json.string()}, seconds, peak);
+    std::ifstream in(json);
+    const Json rep = in ? Json::parse(in, nullptr, false) : Json();
+    if (rep.is_object() && rep.contains("peak_memory_mb")) peak = rep["peak_memory_mb"];
+    worst_exit = std::max(worst_exit, code);
+    if (seconds < best) second = best, best = seconds, best_mb = peak;
+    else second = std::min(second, seconds);
+  }
+  report("validate raw boston's STEP", best, second, 60, best_mb, 1000, worst_exit);
+  return table;
+}
+
 // Boston's first N features (1/8, 1/4, 1/2, all) with the raster stage, the faster of two runs each, and the
 // exponent of time ~ buildings^k fitted to them.
 Json run_scaling(const fs::path& data, const fs::path& out) {
@@ -445,22 +505,34 @@ int main(int argc, char** argv) {
     else if (a == "--out" && i + 1 < argc) out = argv[++i];
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
     else if (a == "--no-scaling") scaling = false;
-    else {
-      std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|case|fluid] [--no-scaling]\n");
+    else if (a == "--no-match") match_dp = false;
+    else if (a == "--try" && i + 1 < argc && std::string(argv[i + 1]).find('=') != std::string::npos) {
+      const std::string t = argv[++i];
+      std::vector<std::string> args;
+      std::istringstream words(t.substr(t.find('=') + 1));
+      for (std::string w; words >> w;) args.push_back(w);
+      tries.emplace_back(t.substr(0, t.find('=')), args);
+    } else {
+      std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid] [--no-scaling]\n"
+                           "       [--no-match] (no DP tolerance bisection)\n"
+                           "       [--try LABEL=ARGS]...  (rows run with these convert arguments after each dataset's own)\n");
       return 2;
     }
   }
   GDALAllRegister();
   Json rows = Json::array(), matched = Json::array(), scale = Json::array(), cases = Json::array();
-  if (only != "case" && only != "fluid") {
+  if (only != "case" && only != "fluid" && only != "speed") {
     print_header();
     run_table(data, out, only, rows, matched);
   }
   if (scaling && (only.empty() || only == "boston-osgearth" || only == "scaling")) scale = run_scaling(data, out);
+  Json speed = Json::array();
+  if (only.empty() || only == "speed") speed = run_speed_table(data, out);
   if (only.empty() || only == "case") cases = run_case_table(data, out);
   Json fluid = Json::array();
   if (only.empty() || only == "fluid") fluid = run_fluid_table(data, out);
-  const Json all{{"rows", rows}, {"dp_matched_to_raster", matched}, {"scaling_boston", scale}, {"openfoam_case", cases},
+  const Json all{{"rows", rows}, {"dp_matched_to_raster", matched}, {"scaling_boston", scale}, {"speed", speed},
+                 {"openfoam_case", cases},
                  {"fluid", fluid},
                  {"cores", std::thread::hardware_concurrency()}};
   fs::create_directories(out);

@@ -189,6 +189,86 @@ TEST(Simplify, VertexRecoveryKeepsSourceCoordinates) {
         << p;
 }
 
+// The options `citymorph convert --cluster off` uses (the paper's per-polygon setting).
+RasterOptions cluster_off() {
+  RasterOptions o;
+  o.cluster = false;
+  o.polygonize.arc_tolerance = 1.5;
+  o.polygonize.recover_distance = 1.0;
+  o.polygonize.clearance = 0;
+  return o;
+}
+
+TEST(Simplify, StaircaseWallOfOneMetreStepsBecomesOneEdge) {
+  Ring r;
+  for (const Point& p : {Point(0, 0), Point(40, 0), Point(40, 10)}) r.push_back(p);
+  for (int i = 0; i < 30; ++i) {  // from (40, 10) to (10, 40) in 1 m steps: a wall 42 m long
+    r.push_back(Point(40 - i, 11 + i));
+    r.push_back(Point(39 - i, 11 + i));
+  }
+  r.push_back(Point(0, 40));
+  ASSERT_EQ(r.size(), 64u);
+  Fixture f;
+  f.add(Footprint(r), 12);
+  simplify(f, cluster_off());
+  ASSERT_EQ(f.model.buildings.size(), 1u);
+  const Ring& out = f.model.buildings[0].footprint.outer_boundary();
+  EXPECT_LE(out.size(), 6u) << out;
+  std::size_t slanted = 0;  // the staircase's one edge; the other walls run along the axes
+  for (auto e = out.edges_begin(); e != out.edges_end(); ++e)
+    if (e->source().x() != e->target().x() && e->source().y() != e->target().y()) {
+      ++slanted;
+      EXPECT_NEAR(std::sqrt(e->squared_length()), 30 * std::sqrt(2.0), 1.5) << out;
+    }
+  EXPECT_EQ(slanted, 1u) << out;
+  expect_clean_partition(f);
+}
+
+TEST(Simplify, LShapeOneAndAHalfDegreesOffOrthogonalIsMadeOrthogonal) {
+  const double off = 10 * std::tan(1.5 * M_PI / 180);  // the east wall leans 1.5 degrees
+  const Footprint l = polygon({{0, 0}, {30, 0}, {30 + off, 10}, {12, 10}, {12, 20}, {0, 20}});
+  for (double angle : {0.0, 2.0}) {
+    Fixture f;
+    f.add(l, 12);
+    RasterOptions o = cluster_off();
+    o.polygonize.regularise_angle = angle;
+    simplify(f, o);
+    ASSERT_EQ(f.model.buildings.size(), 1u);
+    const Ring& out = f.model.buildings[0].footprint.outer_boundary();
+    ASSERT_EQ(out.size(), 6u) << out;
+    double worst = 0;  // the largest |cos| between consecutive walls
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      const Point &a = out[k], &b = out[(k + 1) % out.size()], &c = out[(k + 2) % out.size()];
+      const double ux = b.x() - a.x(), uy = b.y() - a.y(), vx = c.x() - b.x(), vy = c.y() - b.y();
+      worst = std::max(worst, std::abs(ux * vx + uy * vy) / (std::hypot(ux, uy) * std::hypot(vx, vy)));
+    }
+    if (angle == 0) {
+      EXPECT_NEAR(worst, std::sin(1.5 * M_PI / 180), 1e-6) << "without regularisation the lean stays: " << out;
+    } else {
+      EXPECT_LT(worst, 1e-9) << out;
+      // The walls that were orthogonal stay where they were: only the leaning one turned.
+      for (const Point& p : {Point(0, 0), Point(30, 0), Point(12, 20), Point(0, 20)})
+        EXPECT_NE(std::find(out.vertices_begin(), out.vertices_end(), p), out.vertices_end()) << p << " in " << out;
+    }
+    expect_clean_partition(f);
+  }
+}
+
+TEST(Simplify, TerracedHousesWhosePartyWallJogsByOneMetreKeepOneStraightSharedWall) {
+  Fixture f;
+  f.add(polygon({{0, 0}, {10, 0}, {10, 10}, {11, 10}, {11, 20}, {0, 20}}), 9);
+  f.add(polygon({{10, 0}, {22, 0}, {22, 20}, {11, 20}, {11, 10}, {10, 10}}), 12);
+  simplify(f, cluster_off());
+  ASSERT_EQ(f.model.buildings.size(), 2u);
+  const Footprint &a = find(f, 1)->footprint, &b = find(f, 2)->footprint;
+  EXPECT_EQ(a.outer_boundary().size(), 4u) << a.outer_boundary();
+  EXPECT_EQ(b.outer_boundary().size(), 4u) << b.outer_boundary();
+  const repair::PairContact c = repair::pair_contact(a, b, 1.5);
+  EXPECT_FALSE(c.overlap);
+  EXPECT_NEAR(c.shared_length, std::hypot(1.0, 20.0), 0.5);  // one wall from the front corner to the back one
+  expect_clean_partition(f);
+}
+
 TEST(Simplify, ResultDoesNotDependOnThreads) {
   Fixture one, two;
   for (int i = 0; i < 30; ++i)
