@@ -100,7 +100,7 @@ const std::array kSpecs = {
               &Params::recover_distance, 0.0},
     ParamSpec{"regularise-angle", "", "simplify", "deg",
               "walls this close to their building's main direction, or its normal, are made exactly parallel or "
-              "orthogonal to it (0: off; default: 0 with --cluster on, 5 off)",
+              "orthogonal to it (0: off)",
               &Params::regularise_angle, 0.0, false, "", 45.0},
     ParamSpec{"dp-tolerance", "", "simplify", "m", "tolerance of --simplify dp", &Params::dp_tolerance, 0.0},
     ParamSpec{"snap-tolerance", "T_gap", "repair", "m",

@@ -40,7 +40,7 @@ struct Params {
   std::optional<double> arc_tolerance;     // unset: by --cluster
   double jog_tolerance = 3.0;
   std::optional<double> recover_distance;  // unset: by --cluster
-  std::optional<double> regularise_angle;  // degrees; unset: by --cluster
+  double regularise_angle = 0.0;           // degrees; 0: off
   double dp_tolerance = 1.0;
   // repair and validation (paper: T_gap)
   double snap_tolerance = 1.5;

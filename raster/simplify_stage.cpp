@@ -53,9 +53,8 @@ RasterOptions raster_options(const Params& p) {
   // it the input's own narrow gaps stay, for the repair stage.
   o.polygonize.clearance = o.cluster ? p.snap_tolerance : 0;
   o.polygonize.recover_distance = p.recover_distance.value_or(o.cluster ? 0.5 : 1.0);
-  // Regularisation keeps the walls that are already parallel or orthogonal and turns the others by up to 5
-  // degrees: without clustering fewer edges for a little more error; with it, more short walls (the README's figures).
-  o.polygonize.regularise_angle = p.regularise_angle.value_or(o.cluster ? 0.0 : 5.0);
+  // Off by default: on the shared datasets it turns few walls and adds error (the README's figures).
+  o.polygonize.regularise_angle = p.regularise_angle;
   return o;
 }
 
