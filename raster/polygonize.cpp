@@ -132,6 +132,51 @@ class SourceIndex {
   std::unordered_map<long long, std::vector<Point>> cells_;
 };
 
+// Source walls on a hash grid, for the nearest point on one within a radius.
+class WallIndex {
+ public:
+  WallIndex(const std::vector<Segment>& walls, double radius) : walls_(walls), radius_(radius) {
+    if (radius_ <= 0) return;
+    cell_ = std::max(radius_, 5.0);
+    for (std::size_t i = 0; i < walls_.size(); ++i) {
+      const CGAL::Bbox_2 b = walls_[i].bbox();
+      for (long x = cell(b.xmin()); x <= cell(b.xmax()); ++x)
+        for (long y = cell(b.ymin()); y <= cell(b.ymax()); ++y) cells_[key(x, y)].push_back(i);
+    }
+  }
+  std::optional<Point> nearest(const Point& p) const {
+    if (radius_ <= 0 || walls_.empty()) return std::nullopt;
+    std::optional<Point> best;
+    double best_d = radius_;
+    const long cx = cell(p.x()), cy = cell(p.y());
+    for (long i = cx - 1; i <= cx + 1; ++i)
+      for (long j = cy - 1; j <= cy + 1; ++j) {
+        auto it = cells_.find(key(i, j));
+        if (it == cells_.end()) continue;
+        for (std::size_t w : it->second) {
+          const Point q = closest_on(walls_[w], p);
+          const double d = length(p, q);
+          if (d < best_d || (d == best_d && best && q < *best)) best = q, best_d = d;
+        }
+      }
+    return best;
+  }
+
+ private:
+  static Point closest_on(const Segment& s, const Point& p) {
+    const double dx = s.target().x() - s.source().x(), dy = s.target().y() - s.source().y();
+    const double l2 = dx * dx + dy * dy;
+    if (l2 == 0) return s.source();
+    const double t = std::clamp(((p.x() - s.source().x()) * dx + (p.y() - s.source().y()) * dy) / l2, 0.0, 1.0);
+    return t == 0 ? s.source() : t == 1 ? s.target() : Point(s.source().x() + t * dx, s.source().y() + t * dy);
+  }
+  long cell(double v) const { return static_cast<long>(std::floor(v / cell_)); }
+  static long long key(long i, long j) { return (static_cast<long long>(i) << 32) ^ (j & 0xffffffffLL); }
+  const std::vector<Segment>& walls_;
+  double radius_, cell_ = 1;
+  std::unordered_map<long long, std::vector<std::size_t>> cells_;
+};
+
 class Network {
  public:
   Network(const cv::Mat& regions, const Grid& grid) : grid_(grid) { trace(regions); }
@@ -564,8 +609,9 @@ std::vector<bool> conflicting_arcs(const std::vector<Arc>& arcs, const std::vect
 // removed (level 3), walls made parallel or orthogonal to the regions' main directions (level 4).
 class ArcShaper {
  public:
-  ArcShaper(const std::vector<Vertex>& vertices, const SourceIndex& index, const PolygonizeOptions& options)
-      : vertices_(vertices), index_(index), options_(options) {}
+  ArcShaper(const std::vector<Vertex>& vertices, const SourceIndex& index, const WallIndex& walls,
+            const PolygonizeOptions& options)
+      : vertices_(vertices), index_(index), walls_(walls), options_(options) {}
 
   void shape(Arc& arc) {
     std::vector<Point> raw;
@@ -588,11 +634,14 @@ class ArcShaper {
     auto shortens = [&](const Point& fixed, const Point& from, const Point& to) {
       return length(fixed, to) < kShortEdge && length(fixed, from) >= kShortEdge;
     };
+    // A vertex near no source vertex goes onto the nearest source wall instead, on the same terms.
     if (arc.level >= 2)
-      for (std::size_t k = 1; k + 1 < arc.pts.size(); ++k)
-        if (auto p = index_.nearest(arc.pts[k]);
-            p && !shortens(arc.pts[k - 1], arc.pts[k], *p) && !shortens(arc.pts[k + 1], arc.pts[k], *p))
+      for (std::size_t k = 1; k + 1 < arc.pts.size(); ++k) {
+        std::optional<Point> p = index_.nearest(arc.pts[k]);
+        if (!p) p = walls_.nearest(arc.pts[k]);
+        if (p && !shortens(arc.pts[k - 1], arc.pts[k], *p) && !shortens(arc.pts[k + 1], arc.pts[k], *p))
           arc.pts[k] = *p;
+      }
     if (arc.level >= 3 && options_.jog_tolerance > 0)
       arc.jogs = remove_jogs(arc.pts, arc.ids, options_.jog_tolerance, fresh_id_);
     drop_collinear(arc.pts, arc.ids);
@@ -613,6 +662,7 @@ class ArcShaper {
  private:
   const std::vector<Vertex>& vertices_;
   const SourceIndex& index_;
+  const WallIndex& walls_;
   const PolygonizeOptions& options_;
   std::vector<double> directions_;
   long fresh_id_ = -1;  // ids of points built by regularisation
@@ -750,7 +800,7 @@ void count_arcs(const Network& net, PolygonizeCounts& counts) {
 
 std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const Grid& grid,
                                   const std::vector<Point>& sources, const PolygonizeOptions& options,
-                                  PolygonizeCounts& counts) {
+                                  PolygonizeCounts& counts, const std::vector<Segment>& source_walls) {
   Network net(regions, grid);
   net.split_for_simplification(options.arc_tolerance);
   counts.arcs = net.arcs.size();
@@ -759,7 +809,8 @@ std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const G
   for (Vertex& v : net.vertices)
     if (v.node)
       if (auto p = index.nearest(v.raw)) v.pos = *p, v.recovered = true;
-  ArcShaper shaper(net.vertices, index, options);
+  const WallIndex walls(source_walls, options.recover_distance);
+  ArcShaper shaper(net.vertices, index, walls, options);
   const Sides sides = region_sides(net.arcs, n_regions);
   if (options.regularise_angle > 0) {  // the main directions of the regions as simplified without regularisation
     for (Arc& arc : net.arcs) shaper.shape(arc);

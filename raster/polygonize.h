@@ -36,9 +36,10 @@ struct PolygonizeCounts {
 };
 
 // The footprint of every region 1..n_regions of `regions` (CV_32S, 0 = open ground, which must include the
-// image border). Index 0 of the result is unused. `sources` are the source vertices for recovery.
+// image border). Index 0 of the result is unused. `sources` are the source vertices for recovery, `source_walls`
+// the source edges (a vertex near no source vertex takes the nearest point on one within the same distance).
 std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const Grid& grid,
                                   const std::vector<Point>& sources, const PolygonizeOptions& options,
-                                  PolygonizeCounts& counts);
+                                  PolygonizeCounts& counts, const std::vector<Segment>& source_walls = {});
 
 }  // namespace citymorph::raster

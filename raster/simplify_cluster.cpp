@@ -235,12 +235,17 @@ void polygonize_groups(cv::Mat& labels, const Grid& grid, const std::vector<cons
   std::vector<int> region_group;
   const int n_regions = label_regions(labels, regions, region_group);
   std::vector<Point> sources;
+  std::vector<Segment> walls;
+  auto add_ring = [&](const Ring& ring) {
+    for (const Point& p : ring.container()) sources.push_back(p);
+    for (auto e = ring.edges_begin(); e != ring.edges_end(); ++e) walls.push_back(*e);
+  };
   for (const Building* b : buildings) {
-    for (const Point& p : b->footprint.outer_boundary().container()) sources.push_back(p);
-    for (const Ring& h : b->footprint.holes())
-      for (const Point& p : h.container()) sources.push_back(p);
+    add_ring(b->footprint.outer_boundary());
+    for (const Ring& h : b->footprint.holes()) add_ring(h);
   }
-  std::vector<Footprint> footprints = polygonize(regions, n_regions, grid, sources, o.polygonize, result.polygonize);
+  std::vector<Footprint> footprints =
+      polygonize(regions, n_regions, grid, sources, o.polygonize, result.polygonize, walls);
   for (int r = 1; r <= n_regions; ++r)
     if (!footprints[r].outer_boundary().is_empty())
       result.groups[region_group[r] - 1].pieces.push_back(std::move(footprints[r]));

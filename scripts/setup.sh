@@ -47,8 +47,10 @@ fi
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 if ((sanitize)); then
   build="${1:-$here/build-sanitize}"
-  # -O1: the sanitizers' usual level (fast enough to run the tests, far quicker to compile than -O2).
-  CXX=clang++-14 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  # -O1: the sanitizers' usual level (fast enough to run the tests, far quicker to compile than -O2); line tables
+  # only: the sanitizers' reports name file and line, and the build is lighter than with full debug information.
+  CXX=clang++-14 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
     -DCITYMORPH_TESTS=ON -DCITYMORPH_FUZZ=ON >/dev/null
   cmake --build "$build" -j "$(nproc)"
   exit 0
