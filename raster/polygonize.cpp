@@ -101,14 +101,20 @@ struct Arc {
 
 double length(const Point& a, const Point& b) { return std::hypot(b.x() - a.x(), b.y() - a.y()); }
 
-// Source vertices on a hash grid, for the nearest one within a radius.
-class SourceIndex {
+// Items (source vertices or walls) on a hash grid of cells no smaller than the search radius, for the nearest
+// point of one within that radius. Each item sits in every cell its box covers.
+template <typename Item>
+class NearestIndex {
  public:
-  SourceIndex(const std::vector<Point>& points, double radius) : radius_(radius) {
+  NearestIndex(double radius, double cell) : radius_(radius), cell_(std::max(radius, cell)) {}
+  void add(const Item& item, const CGAL::Bbox_2& box) {
     if (radius_ <= 0) return;
-    for (const Point& p : points) cells_[key(cell(p.x()), cell(p.y()))].push_back(p);
+    for (long x = cell(box.xmin()); x <= cell(box.xmax()); ++x)
+      for (long y = cell(box.ymin()); y <= cell(box.ymax()); ++y) cells_[key(x, y)].push_back(item);
   }
-  std::optional<Point> nearest(const Point& p) const {
+  // `closest(item, p)`: the point of the item nearest to p. Ties go to the smaller point.
+  template <typename Closest>
+  std::optional<Point> nearest(const Point& p, Closest closest) const {
     if (radius_ <= 0) return std::nullopt;
     std::optional<Point> best;
     double best_d = radius_;
@@ -117,7 +123,8 @@ class SourceIndex {
       for (long j = cy - 1; j <= cy + 1; ++j) {
         auto it = cells_.find(key(i, j));
         if (it == cells_.end()) continue;
-        for (const Point& q : it->second) {
+        for (const Item& item : it->second) {
+          const Point q = closest(item, p);
           const double d = length(p, q);
           if (d < best_d || (d == best_d && best && q < *best)) best = q, best_d = d;
         }
@@ -126,41 +133,33 @@ class SourceIndex {
   }
 
  private:
-  long cell(double v) const { return static_cast<long>(std::floor(v / radius_)); }
+  long cell(double v) const { return static_cast<long>(std::floor(v / cell_)); }
   static long long key(long i, long j) { return (static_cast<long long>(i) << 32) ^ (j & 0xffffffffLL); }
-  double radius_;
-  std::unordered_map<long long, std::vector<Point>> cells_;
+  double radius_, cell_;
+  std::unordered_map<long long, std::vector<Item>> cells_;
 };
 
-// Source walls on a hash grid, for the nearest point on one within a radius.
-class WallIndex {
+// Source vertices, for the nearest one within a radius.
+class SourceIndex {
  public:
-  WallIndex(const std::vector<Segment>& walls, double radius) : walls_(walls), radius_(radius) {
-    if (radius_ <= 0) return;
-    cell_ = std::max(radius_, 5.0);
-    for (std::size_t i = 0; i < walls_.size(); ++i) {
-      const CGAL::Bbox_2 b = walls_[i].bbox();
-      for (long x = cell(b.xmin()); x <= cell(b.xmax()); ++x)
-        for (long y = cell(b.ymin()); y <= cell(b.ymax()); ++y) cells_[key(x, y)].push_back(i);
-    }
+  SourceIndex(const std::vector<Point>& points, double radius) : index_(radius, radius) {
+    for (const Point& p : points) index_.add(p, p.bbox());
   }
   std::optional<Point> nearest(const Point& p) const {
-    if (radius_ <= 0 || walls_.empty()) return std::nullopt;
-    std::optional<Point> best;
-    double best_d = radius_;
-    const long cx = cell(p.x()), cy = cell(p.y());
-    for (long i = cx - 1; i <= cx + 1; ++i)
-      for (long j = cy - 1; j <= cy + 1; ++j) {
-        auto it = cells_.find(key(i, j));
-        if (it == cells_.end()) continue;
-        for (std::size_t w : it->second) {
-          const Point q = closest_on(walls_[w], p);
-          const double d = length(p, q);
-          if (d < best_d || (d == best_d && best && q < *best)) best = q, best_d = d;
-        }
-      }
-    return best;
+    return index_.nearest(p, [](const Point& q, const Point&) { return q; });
   }
+
+ private:
+  NearestIndex<Point> index_;
+};
+
+// Source walls, for the nearest point on one within a radius.
+class WallIndex {
+ public:
+  WallIndex(const std::vector<Segment>& walls, double radius) : index_(radius, 5.0) {
+    for (const Segment& w : walls) index_.add(w, w.bbox());
+  }
+  std::optional<Point> nearest(const Point& p) const { return index_.nearest(p, closest_on); }
 
  private:
   static Point closest_on(const Segment& s, const Point& p) {
@@ -170,11 +169,7 @@ class WallIndex {
     const double t = std::clamp(((p.x() - s.source().x()) * dx + (p.y() - s.source().y()) * dy) / l2, 0.0, 1.0);
     return t == 0 ? s.source() : t == 1 ? s.target() : Point(s.source().x() + t * dx, s.source().y() + t * dy);
   }
-  long cell(double v) const { return static_cast<long>(std::floor(v / cell_)); }
-  static long long key(long i, long j) { return (static_cast<long long>(i) << 32) ^ (j & 0xffffffffLL); }
-  const std::vector<Segment>& walls_;
-  double radius_, cell_ = 1;
-  std::unordered_map<long long, std::vector<std::size_t>> cells_;
+  NearestIndex<Segment> index_;
 };
 
 class Network {
