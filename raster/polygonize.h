@@ -18,11 +18,13 @@ struct PolygonizeOptions {
   // The defaults are those of `citymorph convert` with clustering on.
   double arc_tolerance = 2.5;     // metres: Douglas-Peucker tolerance per arc
   double jog_tolerance = 3.0;     // metres: wall pieces up to this long are regularised (0: off)
-  double recover_distance = 0.5;  // metres: simplified vertices this close to a source vertex take it (0: off)
+  double recover_distance = 0.5;  // metres: simplified vertices this close to a source vertex take it, or else the
+                                  // nearest point of a source wall this close (0: off)
   double clearance = 1.5;         // metres: arcs apart by more than this stay so (T_gap)
   double regularise_angle = 0;    // degrees: walls this close to their region's main direction or its normal take it
-                                  // exactly (0: off)
-  double regularise_shift = 0.5;  // metres: ... when turning the wall about its middle moves its ends at most this
+                                  // exactly (0: off), when turning them about their middle moves their ends at most
+  double regularise_shift = 0.5;  // metres
+
 };
 
 struct PolygonizeCounts {
