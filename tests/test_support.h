@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <unistd.h>
 #include <random>
 #include <filesystem>
 #include <string>
@@ -75,7 +76,8 @@ inline unsigned random_seed() {
 // A fresh, empty folder for one test's files.
 inline std::filesystem::path scratch_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  auto dir = std::filesystem::temp_directory_path() / "citymorph-tests" /
+  // Per process: two test runs on one machine (a build and a sanitizer build) must not write over each other.
+  auto dir = std::filesystem::temp_directory_path() / "citymorph-tests" / std::to_string(getpid()) /
              (std::string(info->test_suite_name()) + "." + info->name());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
