@@ -36,6 +36,8 @@ constexpr std::array kCodes = {
              "buildings sharing walls cannot be one manifold solid (--solids group); written one solid per building"},
     CodeInfo{Code::solid_non_conforming, "solid_non_conforming", error,
              "a vertex of one solid lies in a face of a touching solid that has no corner there (not face to face)"},
+    CodeInfo{Code::solid_gap, "solid_gap", error,
+             "a vertex or edge of the solid lies off its edges or faces by more than 1 mm: the solid does not close"},
     CodeInfo{Code::domain_blockage, "domain_blockage", info,
              "the buildings block more than --max-blockage of the domain's cross-section: it was enlarged (info), or "
              "kept as --domain gives it (warning)"},

@@ -35,6 +35,7 @@ enum class Code : int {
   solid_inside_out = 404,        // the solid's volume is negative: faces oriented inwards
   solid_group_split = 405,       // --solids group: a group cannot be one manifold solid; one per building
   solid_non_conforming = 406,    // a vertex of one solid lies in a face of another without a corner there
+  solid_gap = 407,               // a vertex or edge of the solid is off its edges or faces by more than 1 mm
   // 5xx flow domain and mesh (the CFD case, the fluid volume)
   domain_blockage = 501,          // blockage above --max-blockage: the cross-section enlarged (info), or kept (--domain)
   mesh_feature_below_cell = 502,  // a wall, gap or roof step smaller than the wall cell size (warning)

@@ -31,9 +31,12 @@
 #include <cmath>
 #include <set>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
+
+#include <unistd.h>
 
 namespace citymorph::io {
 
@@ -42,16 +45,50 @@ bool is_cad_input(const std::string& path) {
   return ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges";
 }
 
+namespace {
+
+// OpenCASCADE's STEP reader heals what it translates (ShapeFix reorients faces, closes wires, moves vertices onto
+// edges), which would hide the very defects a check is for, and takes most of the reading time (nyc-osm's raw STEP:
+// 5.8 of its 6.6 s of translation). Healing is skipped by naming a sequence of no operators, and OpenCASCADE takes
+// sequences only from a resource file: written once per process to a temporary folder, removed at exit.
+class NoHealingResource {
+ public:
+  static constexpr const char* kName = "CitymorphStepRead";
+  static constexpr const char* kSequence = "CitymorphNoHealing";
+  NoHealingResource() {
+    dir_ = std::filesystem::temp_directory_path() / ("citymorph-occt-" + std::to_string(::getpid()));
+    std::error_code failed;
+    std::filesystem::create_directories(dir_, failed);
+    std::ofstream(dir_ / kName) << kSequence << ".exec.op :\n";
+    ::setenv((std::string("CSF_") + kName + "Defaults").c_str(), dir_.c_str(), 1);
+  }
+  ~NoHealingResource() {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir_, ignored);
+  }
+
+ private:
+  std::filesystem::path dir_;
+};
+
+}  // namespace
+
 TopoDS_Shape read_cad_shape(const std::string& path) {
   const std::string ext = lower_extension(path);
+  const bool iges = ext == ".igs" || ext == ".iges";
   std::unique_ptr<XSControl_Reader> reader;
-  if (ext == ".igs" || ext == ".iges")
+  if (iges)
     reader = std::make_unique<IGESControl_Reader>();
   else
     reader = std::make_unique<STEPControl_Reader>();
   // OpenCASCADE converts lengths to its session unit; in metres, volumes read back equal area x height only
   // if the file really declares metres. Set after the reader: its controller resets the statics.
   Interface_Static::SetCVal("xstep.cascade.unit", "M");
+  if (!iges) {
+    static const NoHealingResource no_healing;
+    Interface_Static::SetCVal("read.step.resource.name", NoHealingResource::kName);
+    Interface_Static::SetCVal("read.step.sequence", NoHealingResource::kSequence);
+  }
 
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
   if (reader->ReadFile(path.c_str()) != IFSelect_RetDone) throw std::runtime_error(path + ": OpenCASCADE cannot read it");
@@ -61,6 +98,7 @@ TopoDS_Shape read_cad_shape(const std::string& path) {
 
 namespace {
 
+constexpr double kGap = 1e-3;    // metres: a solid's vertices and edges meet what they bound within this
 constexpr double kOnFace = 1e-6;  // metres: a vertex this close to a face's plane, or to a corner, is on it
 
 // A planar face of a solid read back: its plane with the outward normal, its rings projected along the axis
@@ -185,6 +223,15 @@ SolidCheck check_solid(const TopoDS_Solid& solid, const std::string& path, std::
   if (bad_edges)
     add(Code::solid_non_manifold_edge, static_cast<double>(bad_edges),
         std::to_string(bad_edges) + " edges not shared by exactly two faces");
+  // The reader gives a vertex or edge the tolerance it needs to meet what it bounds: a wide one is a gap in the file.
+  double widest = 0;
+  for (TopExp_Explorer v(solid, TopAbs_VERTEX); v.More(); v.Next())
+    widest = std::max(widest, BRep_Tool::Tolerance(TopoDS::Vertex(v.Current())));
+  for (TopExp_Explorer e(solid, TopAbs_EDGE); e.More(); e.Next())
+    widest = std::max(widest, BRep_Tool::Tolerance(TopoDS::Edge(e.Current())));
+  if (widest > kGap)
+    add(Code::solid_gap, widest,
+        "a vertex or edge needs a tolerance of " + std::to_string(widest) + " m to meet its edges and faces");
   GProp_GProps props;
   BRepGProp::VolumeProperties(solid, props);
   check.volume = props.Mass();

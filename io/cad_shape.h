@@ -12,12 +12,13 @@
 
 namespace citymorph::io {
 
-// Throws std::runtime_error naming the file when it is missing or OpenCASCADE cannot read it.
+// Throws std::runtime_error naming the file when it is missing or OpenCASCADE cannot read it. STEP without healing.
 TopoDS_Shape read_cad_shape(const std::string& path);
 
-// One solid's own checks (4xx): BRepCheck_Analyzer, closed shells, two faces per edge, outward (positive volume).
-// OpenCASCADE's readers heal what they can as they read (face orientation, vertex tolerances), so a solid read from a
-// file rarely fails the first and last; the findings name the file and the solid's number.
+// One solid's own checks (4xx): BRepCheck_Analyzer, closed shells, two faces per edge, outward (positive volume),
+// no vertex or edge with a tolerance over 1 mm. STEP is read without OpenCASCADE's shape healing; its IGES reader
+// heals what it can as it reads (face orientation), so an IGES solid rarely fails the first and the outward check.
+// The findings name the file and the solid's number.
 struct SolidCheck {
   double volume = 0;  // m3, negative when the faces point inwards
   std::vector<Finding> findings;

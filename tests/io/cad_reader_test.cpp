@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 #include <iterator>
 
 #include "core/geometry_stats.h"
@@ -121,6 +122,48 @@ TEST(CadReader, OpenShellIsFlagged) {
   EXPECT_EQ(r.exit_code, 5) << r.output;
 }
 
+// The STEP text of one 10 x 8 x 12 m box as citymorph writes it, changed by `edit`, then checked.
+CadCheck check_edited_box(const std::function<void(std::string&)>& edit) {
+  CityModel m;
+  m.buildings.push_back(test::rect_building(1, 0, 0, 10, 8, 12));
+  const auto dir = test::scratch_dir();
+  const std::string path = (dir / "edited.step").string();
+  write_cad(m, path);
+  std::string text;
+  {
+    std::ifstream in(path);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  edit(text);
+  std::ofstream(path) << text;
+  return check_cad_file(path);
+}
+
+// STEP is read without OpenCASCADE's shape healing, which would turn a face the right way round or move a vertex
+// back onto its face before the check sees them.
+TEST(CadReader, AStepFaceTurnedTheWrongWayIsFlaggedNotHealed) {
+  EXPECT_TRUE(check_edited_box([](std::string&) {}).findings.empty());
+  const CadCheck c = check_edited_box([](std::string& text) {
+    const auto face = text.find("ADVANCED_FACE(");
+    ASSERT_NE(face, std::string::npos);
+    const auto sense = text.find(".T.);", face);  // the face's same_sense flag
+    ASSERT_NE(sense, std::string::npos);
+    text.replace(sense, 3, ".F.");
+  });
+  EXPECT_TRUE(has(c, Code::solid_invalid)) << (c.findings.empty() ? "no findings" : c.findings.front().message);
+}
+
+// A corner 0.5 m off its faces: the reader widens the vertex's tolerance to make it meet them, a gap (407).
+TEST(CadReader, AStepCornerMovedOffItsFacesIsAGap407) {
+  const CadCheck c = check_edited_box([](std::string& text) {
+    const std::string corner = "CARTESIAN_POINT('',(0.,0.,12.))";
+    const auto at = text.find(corner);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, corner.size(), "CARTESIAN_POINT('',(0.,0.,12.5))");  // a roof corner 0.5 m up
+  });
+  EXPECT_TRUE(has(c, Code::solid_gap)) << (c.findings.empty() ? "no findings" : c.findings.front().message);
+}
+
 TEST(CadReader, UnreadableFileNamesIt) {
   const auto dir = test::scratch_dir();
   std::ofstream(dir / "junk.igs") << "not an IGES file\n";
@@ -144,8 +187,9 @@ std::vector<Code> codes_of(const std::vector<Finding>& findings) {
   return out;
 }
 
-// OpenCASCADE's readers heal on reading (reversed faces, a face off its plane, vertices off their edges all came back
-// valid in our trials), so the solid checks themselves are tested on solids made in memory.
+// OpenCASCADE's IGES reader heals on reading (reversed faces, a face off its plane, vertices off their edges all came
+// back valid in our trials; STEP is read without healing, tests above), so the solid checks themselves are tested on
+// solids made in memory.
 
 // Code 404: a box turned inside out (every face reversed) has a negative volume.
 TEST(CadReader, ASolidWhoseFacesPointInwardsIsInsideOut404) {
