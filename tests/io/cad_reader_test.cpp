@@ -98,32 +98,8 @@ TEST(CadReader, PlainWallsBetweenTwoHeightsDoNotMeetFaceToFace) {
   }
 }
 
-TEST(CadReader, OpenShellIsFlagged) {
-  CityModel m;
-  m.buildings.push_back(test::rect_building(1, 0, 0, 10, 8, 12));
-  const auto dir = test::scratch_dir();
-  const std::string path = (dir / "box.step").string();
-  write_cad(m, path);
-  std::string text;
-  {
-    std::ifstream in(path);
-    text.assign(std::istreambuf_iterator<char>(in), {});
-  }
-  // Drop the shell's first face: the box loses a side.
-  const auto shell = text.find("CLOSED_SHELL('',(");
-  ASSERT_NE(shell, std::string::npos);
-  const auto first = shell + std::string("CLOSED_SHELL('',(").size();
-  text.erase(first, text.find(',', first) - first + 1);
-  std::ofstream(path) << text;
-  const CadCheck c = check_cad_file(path);
-  ASSERT_EQ(c.solids, 1u);
-  EXPECT_TRUE(has(c, Code::solid_not_closed) || has(c, Code::solid_non_manifold_edge));
-  const auto r = test::run_citymorph("validate " + path);
-  EXPECT_EQ(r.exit_code, 5) << r.output;
-}
-
-// The STEP text of one 10 x 8 x 12 m box as citymorph writes it, changed by `edit`, then checked.
-CadCheck check_edited_box(const std::function<void(std::string&)>& edit) {
+// The STEP file of one 10 x 8 x 12 m box as citymorph writes it, its text changed by `edit`; returns its path.
+std::string edited_box(const std::function<void(std::string&)>& edit) {
   CityModel m;
   m.buildings.push_back(test::rect_building(1, 0, 0, 10, 8, 12));
   const auto dir = test::scratch_dir();
@@ -136,7 +112,22 @@ CadCheck check_edited_box(const std::function<void(std::string&)>& edit) {
   }
   edit(text);
   std::ofstream(path) << text;
-  return check_cad_file(path);
+  return path;
+}
+CadCheck check_edited_box(const std::function<void(std::string&)>& edit) { return check_cad_file(edited_box(edit)); }
+
+TEST(CadReader, OpenShellIsFlagged) {
+  const std::string path = edited_box([](std::string& text) {  // drop the shell's first face: the box loses a side
+    const auto shell = text.find("CLOSED_SHELL('',(");
+    ASSERT_NE(shell, std::string::npos);
+    const auto first = shell + std::string("CLOSED_SHELL('',(").size();
+    text.erase(first, text.find(',', first) - first + 1);
+  });
+  const CadCheck c = check_cad_file(path);
+  ASSERT_EQ(c.solids, 1u);
+  EXPECT_TRUE(has(c, Code::solid_not_closed) || has(c, Code::solid_non_manifold_edge));
+  const auto r = test::run_citymorph("validate " + path);
+  EXPECT_EQ(r.exit_code, 5) << r.output;
 }
 
 // STEP is read without OpenCASCADE's shape healing, which would turn a face the right way round or move a vertex
