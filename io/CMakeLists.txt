@@ -12,6 +12,7 @@ add_library(citymorph_io
   region_stage.cpp
   report_json.cpp
   sample_district.cpp
+  step_parts.cpp
   wkt.cpp
   write_stage.cpp
 )

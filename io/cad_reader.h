@@ -2,6 +2,7 @@
 // (codes 4xx): valid for BRepCheck_Analyzer, closed shells, every edge shared by two faces, outward faces.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -18,11 +19,22 @@ struct CadCheck {
   // Each solid's floor (its lowest downward face) as a footprint, id = the solid's number, base and height
   // from its z range: for checking the contacts between solids as a partition (overlaps, T-joints, ...).
   std::vector<Building> floors;
-  double seconds_read = 0, seconds_solids = 0, seconds_contacts = 0;  // OpenCASCADE's reading, the solids, the contacts
+  // How it was read: in `parts` (io/step_parts.h), `parts_at_once` processes at a time, the largest of which
+  // peaked at `part_peak_mb`; parts = 0 when read whole in this process.
+  std::size_t parts = 0;
+  unsigned parts_at_once = 0;
+  double part_peak_mb = 0;
+  // Seconds: cutting the file into parts, OpenCASCADE's reading, the solids' checks (both summed over the parts'
+  // processes when in parts), the contacts between solids.
+  double seconds_split = 0, seconds_read = 0, seconds_solids = 0, seconds_contacts = 0;
 };
 
+// A STEP file's solids are read in parts of about this many bytes of their entities when the file allows it.
+constexpr std::uint64_t kStepPartBytes = 8u << 20;
+
 // Throws std::runtime_error naming the file when OpenCASCADE cannot read it. The solids are checked `threads` at
-// once (0: one per core); the result is the same for any number.
-CadCheck check_cad_file(const std::string& path, unsigned threads = 0);
+// once (0: one per core), a STEP file in parts of `part_bytes` (0: read whole); the result is the same for any
+// number of threads and any part size.
+CadCheck check_cad_file(const std::string& path, unsigned threads = 0, std::uint64_t part_bytes = kStepPartBytes);
 
 }  // namespace citymorph::io

@@ -11,7 +11,8 @@ namespace citymorph::io {
 struct RunInfo {
   std::string command;               // "convert", "info", "validate"
   double seconds = 0;                // wall time of the whole run
-  double peak_memory_mb = 0;         // peak resident memory of the process so far (0: unknown)
+  double peak_memory_mb = 0;         // peak resident memory of the process so far, and of the processes it ran
+                                     // for a stage (at their own peaks, an upper bound); 0: unknown
 };
 
 // Writes the report as JSON; throws std::runtime_error naming the file on failure.

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "core/command_line.h"
+#include "core/peak_memory.h"
 #include "core/summary.h"
 #include "io/html_report.h"
 #include "io/ogr_reader.h"
@@ -45,15 +46,6 @@ void print_stages(const Report& report) {
                   s.after.short_edges, s.seconds);
 }
 
-// Peak resident memory of this process since it started (VmHWM, Linux), in MB; 0 when unknown.
-double peak_memory_mb() {
-  std::ifstream status("/proc/self/status");
-  std::string key;
-  double kb = 0;
-  while (status >> key)
-    if (key == "VmHWM:" && status >> kb) return kb / 1024;
-  return 0;
-}
 
 // Progress on stderr as the command line asks: live on a terminal (or with --progress), a line per stage
 // otherwise, nothing with --no-progress or --quiet.
@@ -111,7 +103,11 @@ class Run {
  private:
   void write_reports() {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const io::RunInfo info{cl_.command, seconds, peak_memory_mb()};
+    // With the processes a stage ran (a CAD file read in parts) counted in, at their own peaks.
+    double children_mb = 0;
+    for (const StageRecord& s : report.stages)
+      if (auto it = s.counts.find("parts_peak_mb"); it != s.counts.end()) children_mb = std::max(children_mb, it->second);
+    const io::RunInfo info{cl_.command, seconds, peak_memory_mb() + children_mb};
     for (const std::string& path : cl_.reports) {
       if (is_html(path))
         io::write_html_report(report, info, watch_.input, model, path);

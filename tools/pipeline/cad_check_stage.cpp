@@ -19,6 +19,12 @@ void CadCheckStage::run(CityModel&, Report& report, StageRecord& record) {
   }
   record.counts["solids"] = static_cast<double>(check.solids);
   record.counts["volume_m3"] = check.volume;
+  record.counts["parts"] = static_cast<double>(check.parts);
+  if (check.parts > 0) {
+    record.counts["seconds_split"] = check.seconds_split;
+    // An upper bound of what the parts' processes held at once (each its own peak).
+    record.counts["parts_peak_mb"] = check.part_peak_mb * check.parts_at_once;
+  }
   record.counts["seconds_read"] = check.seconds_read;
   record.counts["seconds_solids"] = check.seconds_solids;
   record.counts["seconds_contacts"] = check.seconds_contacts;
