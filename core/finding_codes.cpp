@@ -19,6 +19,8 @@ constexpr std::array kCodes = {
     CodeInfo{Code::polygon_rings_cross, "polygon_rings_cross", error, "two rings of a polygon cross or share a segment"},
     CodeInfo{Code::polygon_disconnected_interior, "polygon_disconnected_interior", error,
              "rings touch so that the interior is not connected"},
+    CodeInfo{Code::polygon_rings_touch, "polygon_rings_touch", error,
+             "two rings of the footprint touch at a point (valid for OGC): its solid's walls would pinch there"},
     CodeInfo{Code::partition_overlap, "partition_overlap", error, "the interiors of two buildings overlap"},
     CodeInfo{Code::partition_narrow_gap, "partition_narrow_gap", error,
              "two buildings are closer than T_gap without touching"},

@@ -22,6 +22,7 @@ enum class Code : int {
   polygon_nested_holes = 202,    // a hole lies inside, or overlaps, another hole
   polygon_rings_cross = 203,     // two rings cross or share a segment
   polygon_disconnected_interior = 204,  // rings touch so that the interior falls apart
+  polygon_rings_touch = 205,     // two rings touch at a point: the solid's walls would pinch there
   // 3xx partition between buildings
   partition_overlap = 301,       // the interiors of two buildings overlap
   partition_narrow_gap = 302,    // two buildings closer than T_gap without touching

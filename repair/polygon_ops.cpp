@@ -1,6 +1,7 @@
 #include "repair/polygon_ops.h"
 
 #include "repair/arrangement_faces.h"
+#include "repair/validate_footprint.h"
 
 #include <CGAL/Arr_curve_data_traits_2.h>
 #include <CGAL/Arr_extended_dcel.h>
@@ -65,7 +66,36 @@ std::vector<Footprint> regions(const std::vector<Traits::Curve_2>& curves, Keep 
   return out;
 }
 
+Footprint square_around(const Point& c, double half) {
+  Ring r;
+  r.push_back(Point(c.x() - half, c.y() - half));
+  r.push_back(Point(c.x() + half, c.y() - half));
+  r.push_back(Point(c.x() + half, c.y() + half));
+  r.push_back(Point(c.x() - half, c.y() + half));
+  return Footprint(r);
+}
+
 }  // namespace
+
+Footprint close_pinches(Footprint f) {
+  for (int round = 0;; ++round) {
+    const std::vector<RingTouch> touches = ring_touches(f);
+    if (touches.empty()) return f;
+    const std::size_t hole = touches.front().b - 1;  // b > a >= 0: always a hole
+    std::vector<Ring> holes(f.holes_begin(), f.holes_end());
+    Ring outline = holes[hole];
+    outline.reverse_orientation();
+    holes.erase(holes.begin() + static_cast<std::ptrdiff_t>(hole));
+    if (round < 8 && std::abs(CGAL::to_double(outline.area())) >= kFillHoleArea) {
+      for (const Footprint& piece : subtract(Footprint(outline), square_around(touches.front().at, kPinchFill))) {
+        Ring r = piece.outer_boundary();
+        r.reverse_orientation();
+        holes.push_back(std::move(r));
+      }
+    }
+    f = Footprint(f.outer_boundary(), holes.begin(), holes.end());
+  }
+}
 
 std::vector<Footprint> repair_even_odd(const Footprint& input) {
   return repair_even_odd(std::vector<Footprint>{input});
@@ -74,7 +104,9 @@ std::vector<Footprint> repair_even_odd(const Footprint& input) {
 std::vector<Footprint> repair_even_odd(const std::vector<Footprint>& inputs) {
   std::vector<Traits::Curve_2> curves;
   for (const Footprint& input : inputs) add_footprint(input, curves);
-  return regions(curves, [](int owners) { return owners == 1; });
+  std::vector<Footprint> out = regions(curves, [](int owners) { return owners == 1; });
+  for (Footprint& f : out) f = close_pinches(std::move(f));
+  return out;
 }
 
 std::vector<Footprint> subtract(const Footprint& a, const Footprint& b) {

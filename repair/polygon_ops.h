@@ -9,11 +9,18 @@
 
 namespace citymorph::repair {
 
-// Valid polygons (holes may touch the shell or each other at single points) covering exactly the points
-// inside an odd number of the rings of `input`. Empty when that interior is empty (collapsed input).
+// Valid polygons covering exactly the points inside an odd number of the rings of `input`, but for holes that
+// touched another ring at a point, closed there (close_pinches). Empty when that interior is empty (collapsed input).
 std::vector<Footprint> repair_even_odd(const Footprint& input);
 // The same over the rings of several polygons together (a MultiPolygon).
 std::vector<Footprint> repair_even_odd(const std::vector<Footprint>& inputs);
+
+// A footprint whose rings touch at points (valid for OGC; a pinch in its solid) made one whose rings do not: a hole
+// smaller than kFillHoleArea that touches another ring is filled, a larger one loses what lies within kPinchFill of
+// the touch (filled with the building's material), and after eight such cuts the hole is filled whole.
+constexpr double kFillHoleArea = 10;  // m2: the paper's smallest building (B_a); a smaller courtyard is no flow
+constexpr double kPinchFill = 0.5;    // m: half the side of the square filled around a touch
+Footprint close_pinches(Footprint footprint);
 
 // The parts of valid `a` outside valid `b`.
 std::vector<Footprint> subtract(const Footprint& a, const Footprint& b);

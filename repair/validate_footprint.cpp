@@ -127,6 +127,7 @@ std::vector<Problem> check_polygon(const Footprint& f) {
   std::vector<ERing> rings{exact(f.outer_boundary())};
   for (const Ring& h : f.holes()) rings.push_back(exact(h));
   std::vector<Problem> problems;
+  std::optional<Problem> touch;  // the first two rings that touch at a point
   // Rings and touch points form a graph (ring - point where it touches); a cycle cuts the interior apart.
   std::vector<std::size_t> parent(rings.size());
   std::iota(parent.begin(), parent.end(), 0);
@@ -169,7 +170,11 @@ std::vector<Problem> check_polygon(const Footprint& f) {
                               "rings touch in a loop at this point: the interior is not connected"});
           return problems;
         }
+      if (!c.touches.empty() && !touch)
+        touch = Problem{Code::polygon_rings_touch, inexact(*c.touches.begin()), static_cast<double>(c.touches.size()),
+                        ring_name(i) + " and " + ring_name(j) + " touch at a point: the solid would pinch there"};
     }
+  if (touch) problems.push_back(*touch);
   return problems;
 }
 
@@ -195,6 +200,16 @@ std::vector<Problem> validate_footprint(const Footprint& original) {
   if (!rings_ok) return problems;  // bottom-up: polygon checks need valid rings
   for (Problem& p : check_polygon(f)) problems.push_back(std::move(p));
   return problems;
+}
+
+std::vector<RingTouch> ring_touches(const Footprint& f) {
+  std::vector<ERing> rings{exact(f.outer_boundary())};
+  for (const Ring& h : f.holes()) rings.push_back(exact(h));
+  std::vector<RingTouch> out;
+  for (std::size_t i = 0; i < rings.size(); ++i)
+    for (std::size_t j = i + 1; j < rings.size(); ++j)
+      for (const EPoint& t : contact(rings[i], rings[j]).touches) out.push_back(RingTouch{i, j, inexact(t)});
+  return out;
 }
 
 std::optional<Problem> validate_ring(const Ring& ring) {
