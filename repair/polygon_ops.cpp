@@ -104,7 +104,11 @@ std::vector<Footprint> repair_even_odd(const Footprint& input) {
 std::vector<Footprint> repair_even_odd(const std::vector<Footprint>& inputs) {
   std::vector<Traits::Curve_2> curves;
   for (const Footprint& input : inputs) add_footprint(input, curves);
-  std::vector<Footprint> out = regions(curves, [](int owners) { return owners == 1; });
+  return regions(curves, [](int owners) { return owners == 1; });
+}
+
+std::vector<Footprint> repair_for_solids(const Footprint& input) {
+  std::vector<Footprint> out = repair_even_odd(input);
   for (Footprint& f : out) f = close_pinches(std::move(f));
   return out;
 }

@@ -9,8 +9,8 @@
 
 namespace citymorph::repair {
 
-// Valid polygons covering exactly the points inside an odd number of the rings of `input`, but for holes that
-// touched another ring at a point, closed there (close_pinches). Empty when that interior is empty (collapsed input).
+// Valid polygons (holes may touch the shell or each other at single points) covering exactly the points
+// inside an odd number of the rings of `input`. Empty when that interior is empty (collapsed input).
 std::vector<Footprint> repair_even_odd(const Footprint& input);
 // The same over the rings of several polygons together (a MultiPolygon).
 std::vector<Footprint> repair_even_odd(const std::vector<Footprint>& inputs);
@@ -21,6 +21,9 @@ std::vector<Footprint> repair_even_odd(const std::vector<Footprint>& inputs);
 constexpr double kFillHoleArea = 10;  // m2: the paper's smallest building (B_a); a smaller courtyard is no flow
 constexpr double kPinchFill = 0.5;    // m: half the side of the square filled around a touch
 Footprint close_pinches(Footprint footprint);
+
+// The even-odd repair with its pinches closed: footprints that validate clean and make manifold solids.
+std::vector<Footprint> repair_for_solids(const Footprint& input);
 
 // The parts of valid `a` outside valid `b`.
 std::vector<Footprint> subtract(const Footprint& a, const Footprint& b);

@@ -38,7 +38,7 @@ void revalidate(std::vector<Building>& buildings, Report& report, int& next_id, 
     remove_repeated_vertices(b.footprint);
     const std::vector<Problem> problems = validate_footprint(b.footprint);
     if (is_valid(problems)) continue;
-    std::vector<Footprint> pieces = repair_even_odd(b.footprint);
+    std::vector<Footprint> pieces = repair_for_solids(b.footprint);
     std::erase_if(pieces, [](const Footprint& f) { return !is_valid(validate_footprint(f)); });
     ++n.repaired;
     warn_fixed(report, b, problems.front(), "noding and rounding made the footprint invalid", "repaired by the even-odd rule");

@@ -79,7 +79,7 @@ SanitizeCounts sanitize(CityModel& model, Report& report) {
     }
     const Problem& first = *std::find_if(problems.begin(), problems.end(),
                                          [](const Problem& p) { return code_info(p.code).severity == Severity::error; });
-    std::vector<Footprint> pieces = repair_even_odd(b.footprint);
+    std::vector<Footprint> pieces = repair_for_solids(b.footprint);
     std::erase_if(pieces, [](const Footprint& f) { return !is_valid(validate_footprint(f)); });
     if (pieces.empty()) {
       ++n.collapsed;

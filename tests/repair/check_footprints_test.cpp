@@ -65,8 +65,9 @@ TEST(CheckFootprint, HoleRules) {
     for (Ring& h : holes) f.add_hole(h);
     return codes(f);
   };
-  // A hole touching the shell at one point is valid; at two it cuts the interior apart.
-  EXPECT_TRUE(with({ring({{0, 5}, {5, 8}, {5, 2}})}).empty());
+  // A hole touching the shell at one point is valid for OGC, but not for a solid (205); at two points it cuts the
+  // interior apart.
+  EXPECT_EQ(with({ring({{0, 5}, {5, 8}, {5, 2}})}), std::vector<Code>{Code::polygon_rings_touch});
   EXPECT_EQ(with({ring({{0, 5}, {5, 10}, {5, 2}})}), std::vector<Code>{Code::polygon_disconnected_interior});
   // Crossing the shell, sharing its edge, nesting, overlapping holes.
   EXPECT_EQ(with({ring({{5, 5}, {15, 5}, {15, 6}, {5, 6}})}), std::vector<Code>{Code::polygon_rings_cross});
@@ -75,8 +76,9 @@ TEST(CheckFootprint, HoleRules) {
             std::vector<Code>{Code::polygon_nested_holes});
   EXPECT_EQ(with({ring({{1, 1}, {1, 3}, {3, 3}, {3, 1}}), ring({{2, 2}, {2, 4}, {4, 4}, {4, 2}})}),
             std::vector<Code>{Code::polygon_rings_cross});
-  // Two holes touching each other once are fine; touching in two points cut out a piece.
-  EXPECT_TRUE(with({ring({{1, 1}, {1, 3}, {3, 3}}), ring({{3, 3}, {5, 3}, {5, 5}})}).empty());
+  // Two holes touching each other once are 205 too; touching in two points cut out a piece.
+  EXPECT_EQ(with({ring({{1, 1}, {1, 3}, {3, 3}}), ring({{3, 3}, {5, 3}, {5, 5}})}),
+            std::vector<Code>{Code::polygon_rings_touch});
   EXPECT_EQ(with({ring({{1, 1}, {3, 1}, {3, 3}, {1, 3}}), ring({{3, 1}, {5, 2}, {3, 3}, {4, 2}})}),
             std::vector<Code>{Code::polygon_disconnected_interior});
 }

@@ -54,7 +54,12 @@ TEST(EvenOddRepair, CgalPolygonRepairSuite) {
     }
     ++cases;
     const std::vector<Footprint> repaired = repair_even_odd(inputs);
-    for (const Footprint& r : repaired) EXPECT_TRUE(is_valid(validate_footprint(r))) << io::to_wkt({r});
+    for (const Footprint& r : repaired) {  // valid for OGC: rings may touch at points (205), which
+      std::vector<Problem> problems = validate_footprint(r);  // close_pinches then takes out
+      std::erase_if(problems, [](const Problem& p) { return p.code == Code::polygon_rings_touch; });
+      EXPECT_TRUE(is_valid(problems)) << io::to_wkt({r});
+      EXPECT_TRUE(is_valid(validate_footprint(close_pinches(r)))) << io::to_wkt({r});
+    }
     const std::string out = repaired.empty() ? "POLYGON EMPTY" : io::to_wkt(repaired);
     const auto ours = geos(out);
     ASSERT_TRUE(ours) << out;
@@ -78,6 +83,42 @@ TEST(EvenOddRepair, CgalPolygonRepairSuite) {
   }
   EXPECT_GE(cases, 30);
   EXPECT_EQ(with_ref, 20);
+}
+
+Ring ring_of(std::initializer_list<Point> points) { return Ring(points.begin(), points.end()); }
+
+// A 20 m square building whose hole touches the outer ring at the point (10, 0) of its bottom wall. OGC calls it valid; its solid would pinch there (205); close_pinches fills a small hole and takes the
+// touch out of a large one.
+TEST(ClosePinches, AHoleTouchingTheOuterRingIsClosedThere) {
+  const Ring outer = ring_of({Point(0, 0), Point(20, 0), Point(20, 20), Point(0, 20)});
+  for (const double size : {2.0, 8.0}) {  // a 2 m2 and a 32 m2 triangle, its apex on the bottom wall
+    SCOPED_TRACE(size);
+    const Ring hole = ring_of({Point(10, 0), Point(10 - size / 2, size), Point(10 + size / 2, size)});  // clockwise
+    ASSERT_EQ(hole.orientation(), CGAL::CLOCKWISE);
+    const Footprint pinched(outer, &hole, &hole + 1);
+    const std::vector<Problem> problems = validate_footprint(pinched);
+    ASSERT_EQ(problems.size(), 1u);
+    EXPECT_EQ(problems[0].code, Code::polygon_rings_touch);
+    EXPECT_EQ(*problems[0].location, Point(10, 0));
+    const Footprint closed = close_pinches(pinched);
+    EXPECT_TRUE(validate_footprint(closed).empty());
+    EXPECT_TRUE(ring_touches(closed).empty());
+    const double hole_area = size * size / 2;
+    if (hole_area < kFillHoleArea) {
+      EXPECT_EQ(closed.number_of_holes(), 0u);  // filled
+      continue;
+    }
+    ASSERT_EQ(closed.number_of_holes(), 1u);
+    const double left = -CGAL::to_double(closed.holes_begin()->area());
+    EXPECT_LT(left, hole_area);  // what lay near the touch is filled, no more than the square around it
+    EXPECT_GT(left, hole_area - 4 * kPinchFill * kPinchFill);
+  }
+  // The same through the repair sanitising uses: the even-odd rule leaves the touch, repair_for_solids does not.
+  const Ring hole = ring_of({Point(10, 0), Point(6, 8), Point(14, 8)});
+  const std::vector<Footprint> even_odd = repair_even_odd(Footprint(outer, &hole, &hole + 1));
+  ASSERT_EQ(even_odd.size(), 1u);
+  EXPECT_FALSE(ring_touches(even_odd[0]).empty());
+  for (const Footprint& f : repair_for_solids(Footprint(outer, &hole, &hole + 1))) EXPECT_TRUE(ring_touches(f).empty());
 }
 
 }  // namespace

@@ -10,11 +10,15 @@
 namespace citymorph::repair {
 namespace {
 
-// OGC validity of a polygon or multipolygon by our rules: every polygon valid; elements of a multipolygon
-// may touch at points but not overlap or share a segment.
+// OGC validity of a polygon or multipolygon by our rules: every polygon valid but for rings that touch at a point
+// (205, ours alone: OGC allows it, a solid does not); elements of a multipolygon may touch at points but not overlap
+// or share a segment.
 bool our_verdict(const std::vector<Footprint>& polygons) {
-  for (const Footprint& f : polygons)
-    if (!is_valid(validate_footprint(f))) return false;
+  for (const Footprint& f : polygons) {
+    std::vector<Problem> problems = validate_footprint(f);
+    std::erase_if(problems, [](const Problem& p) { return p.code == Code::polygon_rings_touch; });
+    if (!is_valid(problems)) return false;
+  }
   std::vector<Footprint> clean = polygons;
   for (Footprint& f : clean) remove_repeated_vertices(f);
   for (std::size_t i = 0; i < clean.size(); ++i)
