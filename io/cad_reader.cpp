@@ -110,13 +110,6 @@ TopoDS_Shape transferred(XSControl_Reader& reader, IFSelect_ReturnStatus read, c
   return reader.OneShape();
 }
 
-// A STEP file given as its text (a part of `path`, see io/step_parts.h).
-TopoDS_Shape read_step_text(const std::string& path, std::string text) {
-  const std::unique_ptr<XSControl_Reader> reader = make_reader(false);
-  std::istringstream in(std::move(text));
-  return transferred(*reader, reader->ReadStream(path.c_str(), in), path);
-}
-
 }  // namespace
 
 TopoDS_Shape read_cad_shape(const std::string& path) {
@@ -438,7 +431,12 @@ SolidResult get_result(BytesReader& in, const std::string& path) {
   try {
     const StepParts::Part& part = parts.parts[k];
     auto t = Clock::now();
-    const TopoDS_Shape shape = read_step_text(path, step_part_text(parts, k));
+    // The reader is left to the process's end: freeing its model costs a tenth of the reading (nyc-osm's raw STEP:
+    // 0.74 of 7.9 s), and the process ends as soon as its results are written.
+    std::unique_ptr<XSControl_Reader> reader = make_reader(false);
+    std::istringstream in(step_part_text(parts, k));
+    const TopoDS_Shape shape = transferred(*reader, reader->ReadStream(path.c_str(), in), path);
+    reader.release();
     const double seconds_read = seconds_since(t);
     t = Clock::now();
     std::vector<TopoDS_Solid> solids;

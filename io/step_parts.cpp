@@ -1,6 +1,7 @@
 #include "io/step_parts.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cstring>
 #include <fstream>
@@ -56,6 +57,13 @@ class MappedFile {
 };
 
 constexpr std::uint64_t kMaxId = 0xffffffffu;
+
+// The characters that matter inside a record: its end, a string, a comment, a reference.
+constexpr auto kSpecial = [] {
+  std::array<bool, 256> table{};
+  for (unsigned char c : {';', '\'', '/', '#'}) table[c] = true;
+  return table;
+}();
 
 bool is_space(char c) { return c == ' ' || c == '\n' || c == '\r' || c == '\t'; }
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
@@ -154,6 +162,7 @@ bool scan(MappedFile& file, Records& r) {
     if (r.refs.size() > kMaxId) return false;
     r.refs_begin.push_back(static_cast<std::uint32_t>(r.refs.size()));
     while (true) {
+      while (i < n && !kSpecial[static_cast<unsigned char>(s[i])]) ++i;
       if (i >= n) return false;
       const char c = s[i];
       if (c == ';') break;
