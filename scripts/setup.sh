@@ -18,6 +18,7 @@ PACKAGES=(
   libgdal-dev                                  # OGR vector I/O
   libopencv-core-dev libopencv-imgproc-dev     # raster simplification (morphology)
   nlohmann-json3-dev                           # config and report JSON
+  libjemalloc-dev                              # the tool's allocator (faster for many small allocations)
   libocct-data-exchange-dev libocct-modeling-algorithms-dev  # `citymorph validate` reads STEP/IGES back with OpenCASCADE
 )
 TEST_PACKAGES=(

@@ -8,6 +8,13 @@ endif()
 add_executable(citymorph citymorph.cpp)
 target_link_libraries(citymorph PRIVATE citymorph_pipeline)
 target_compile_definitions(citymorph PRIVATE CITYMORPH_VERSION="${PROJECT_VERSION}")
+# The tool's allocator is jemalloc (Debian's libjemalloc): the exact geometry and OpenCASCADE's reader make millions of
+# small allocations, which it serves faster than glibc's (README, "Speed targets"); the outputs are the same bytes.
+# Not under the sanitizers, which bring their own; the test programs keep glibc's, so both are tested.
+if(NOT CITYMORPH_SANITIZE)
+  find_library(JEMALLOC_LIBRARY jemalloc REQUIRED)
+  target_link_libraries(citymorph PRIVATE -Wl,--push-state,--no-as-needed ${JEMALLOC_LIBRARY} -Wl,--pop-state)
+endif()
 set_target_properties(citymorph PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_executable(citymorph-sample make_sample.cpp)
