@@ -82,10 +82,6 @@ class NoHealingResource {
   std::filesystem::path dir_;
 };
 
-}  // namespace
-
-namespace {
-
 // A reader set up the one way the project reads CAD files.
 std::unique_ptr<XSControl_Reader> make_reader(bool iges) {
   std::unique_ptr<XSControl_Reader> reader;

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/finding_codes.h"
+#include "tests/pipeline_check.h"
 #include "tests/test_support.h"
 
 namespace citymorph {
@@ -441,6 +442,31 @@ TEST(Cli, NycOsmIsTheSameBytesInEveryFormatAcrossRunsAndThreads) {
   CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"});
   expect_same_bytes_in_every_format(test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp") +
                                     " --height-field height_m");
+}
+
+// The tool links jemalloc and this test program keeps glibc's allocator: the tool writes the bytes the library writes,
+// so nothing depends on where memory comes from.
+TEST(Cli, TheToolWritesTheBytesTheLibraryWrites) {
+  CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"});
+  const std::string input = test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp");
+  const auto root = test::scratch_dir();
+  const std::vector<std::string> names{"city.step", "city.igs", "city.stl", "city.geojson"};
+  std::filesystem::create_directories(root / "tool");
+  std::filesystem::create_directories(root / "library");
+  std::string outputs;
+  std::vector<std::string> library_outputs;
+  for (const std::string& n : names) {
+    outputs += " -o " + (root / "tool" / n).string();
+    library_outputs.push_back((root / "library" / n).string());
+  }
+  const auto r = run_citymorph("convert " + input + " --height-field height_m --no-progress" + outputs);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  Params p;
+  p.height_field = "height_m";
+  test::convert({input}, p, library_outputs);
+  const auto tool = outputs_of(root / "tool"), library = outputs_of(root / "library");
+  ASSERT_EQ(tool.size(), names.size());
+  for (const std::string& n : names) EXPECT_TRUE(tool.at(n) == library.at(n)) << n << " differs";
 }
 
 TEST(Cli, VersionAndInfoFields) {
