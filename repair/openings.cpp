@@ -13,15 +13,6 @@ namespace {
 
 constexpr double kCutMargin = 2 * kGrid;  // metres: what rounding both sides to the grid can take off a gap
 
-Footprint square(const Point& c, double half) {
-  Ring r;
-  r.push_back(Point(c.x() - half, c.y() - half));
-  r.push_back(Point(c.x() + half, c.y() - half));
-  r.push_back(Point(c.x() + half, c.y() + half));
-  r.push_back(Point(c.x() - half, c.y() + half));
-  return Footprint(r);
-}
-
 }  // namespace
 
 bool open_between(CityModel& model, Report& report, const std::vector<Opening>& openings, double tol, int& next_id,
@@ -42,7 +33,7 @@ bool open_between(CityModel& model, Report& report, const std::vector<Opening>& 
     const std::size_t lo = i_lower ? i : j, hi = i_lower ? j : i;
     Building &lower = bs[lo], &higher = bs[hi];
     std::vector<Footprint> pieces{lower.footprint};
-    for (const Footprint& near : intersect(higher.footprint, square(where, 3 * tol))) {
+    for (const Footprint& near : intersect(higher.footprint, square_around(where, 3 * tol))) {
       const Footprint cutter = grow(near, tol + kCutMargin);
       std::vector<Footprint> left;
       for (const Footprint& piece : pieces)

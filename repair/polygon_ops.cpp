@@ -66,6 +66,8 @@ std::vector<Footprint> regions(const std::vector<Traits::Curve_2>& curves, Keep 
   return out;
 }
 
+}  // namespace
+
 Footprint square_around(const Point& c, double half) {
   Ring r;
   r.push_back(Point(c.x() - half, c.y() - half));
@@ -74,8 +76,6 @@ Footprint square_around(const Point& c, double half) {
   r.push_back(Point(c.x() - half, c.y() + half));
   return Footprint(r);
 }
-
-}  // namespace
 
 Footprint close_pinches(Footprint f) {
   for (int round = 0;; ++round) {

@@ -15,6 +15,9 @@ std::vector<Footprint> repair_even_odd(const Footprint& input);
 // The same over the rings of several polygons together (a MultiPolygon).
 std::vector<Footprint> repair_even_odd(const std::vector<Footprint>& inputs);
 
+// The axis-parallel square of half side `half` around c, counter-clockwise.
+Footprint square_around(const Point& c, double half);
+
 // A footprint whose rings touch at points (valid for OGC; a pinch in its solid) made one whose rings do not: a hole
 // smaller than kFillHoleArea that touches another ring is filled, a larger one loses what lies within kPinchFill of
 // the touch (filled with the building's material), and after eight such cuts the hole is filled whole.
