@@ -277,6 +277,16 @@ struct ReadResult {
   unsigned parts_at_once = 0;
 };
 
+std::vector<TopoDS_Solid> solids_of(const TopoDS_Shape& shape) {
+  std::vector<TopoDS_Solid> solids;
+  for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next()) solids.push_back(TopoDS::Solid(ex.Current()));
+  return solids;
+}
+
+SolidResult check_of(const TopoDS_Solid& solid, const std::string& path, std::size_t number) {
+  return SolidResult{check_solid(solid, path, number), faces_of(solid)};
+}
+
 // The file read whole by OpenCASCADE in this process, its solids checked `threads` at once.
 ReadResult read_whole(const std::string& path, unsigned threads) {
   ReadResult out;
@@ -284,13 +294,9 @@ ReadResult read_whole(const std::string& path, unsigned threads) {
   const TopoDS_Shape shape = read_cad_shape(path);
   out.seconds_read = seconds_since(t);
   t = Clock::now();
-  std::vector<TopoDS_Solid> solids;
-  for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next()) solids.push_back(TopoDS::Solid(ex.Current()));
+  const std::vector<TopoDS_Solid> solids = solids_of(shape);
   out.solids.resize(solids.size());
-  parallel_for(solids.size(), threads, [&](std::size_t i) {
-    out.solids[i].check = check_solid(solids[i], path, i + 1);
-    out.solids[i].faces = faces_of(solids[i]);
-  });
+  parallel_for(solids.size(), threads, [&](std::size_t i) { out.solids[i] = check_of(solids[i], path, i + 1); });
   for (TopExp_Explorer ex(shape, TopAbs_SHELL, TopAbs_SOLID); ex.More(); ex.Next())
     out.loose_shells_closed.push_back(BRep_Tool::IsClosed(ex.Current()));
   out.seconds_solids = seconds_since(t);
@@ -416,7 +422,6 @@ SolidResult get_result(BytesReader& in, const std::string& path) {
   return r;
 }
 
-
 // In a part's process: reads part k, checks its solids and writes the results to fd; never returns. A part whose
 // solids do not come back one for one (a shell left outside a solid, say) reports failure: the file is then read
 // whole, which names what went wrong.
@@ -435,15 +440,14 @@ SolidResult get_result(BytesReader& in, const std::string& path) {
     reader.release();
     const double seconds_read = seconds_since(t);
     t = Clock::now();
-    std::vector<TopoDS_Solid> solids;
-    for (TopExp_Explorer ex(shape, TopAbs_SOLID); ex.More(); ex.Next()) solids.push_back(TopoDS::Solid(ex.Current()));
+    const std::vector<TopoDS_Solid> solids = solids_of(shape);
     const bool loose = TopExp_Explorer(shape, TopAbs_SHELL, TopAbs_SOLID).More();
     if (solids.size() != part.solids || loose) {
       out.put<std::uint8_t>(0);
     } else {
       out.put<std::uint8_t>(1);
       for (std::size_t i = 0; i < solids.size(); ++i)
-        put_result(out, SolidResult{check_solid(solids[i], path, part.first_solid + i + 1), faces_of(solids[i])});
+        put_result(out, check_of(solids[i], path, part.first_solid + i + 1));
       out.put(seconds_read);
       out.put(seconds_since(t));
       out.put(peak_memory_mb());
@@ -543,8 +547,7 @@ std::optional<ReadResult> read_in_parts(const std::string& path, const StepParts
 
 CadCheck check_cad_file(const std::string& path, unsigned threads, std::uint64_t part_bytes) {
   const std::string ext = lower_extension(path);
-  if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
-  std::optional<ReadResult> read;
+  std::optional<ReadResult> read;  // a missing file is not cut (split_step) and read_whole names it
   if (part_bytes > 0 && (ext == ".step" || ext == ".stp")) {
     const auto t = Clock::now();
     const std::optional<StepParts> parts = split_step(path, part_bytes);

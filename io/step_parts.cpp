@@ -68,6 +68,29 @@ constexpr auto kSpecial = [] {
 bool is_space(char c) { return c == ' ' || c == '\n' || c == '\r' || c == '\t'; }
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
+// Moves i past a string ('...' with '' inside) or a comment (/* ... */) that starts at i, if one does; false when
+// it does not end.
+bool skip_string_or_comment_at(std::string_view s, std::uint64_t& i) {
+  const std::uint64_t n = s.size();
+  if (s[i] == '\'') {
+    for (++i; i < n; ++i)
+      if (s[i] == '\'') {
+        if (i + 1 < n && s[i + 1] == '\'') ++i;
+        else break;
+      }
+    if (i >= n) return false;
+    ++i;
+    return true;
+  }
+  if (s[i] == '/' && i + 1 < n && s[i + 1] == '*') {
+    const std::size_t close = s.find("*/", i + 2);
+    if (close == std::string_view::npos) return false;
+    i = close + 2;
+    return true;
+  }
+  return true;
+}
+
 // The data section's entity records: where each is, what it refers to, whether it is a solid.
 // 32-bit ids and counts keep a city's millions of records small; larger files are read whole.
 struct Records {
@@ -86,26 +109,7 @@ bool scan(MappedFile& file, Records& r) {
   const char* s = file.data();
   const std::uint64_t n = file.size();
   std::uint64_t i = 0;
-  // Skips a string ('...' with '' inside) or a comment (/* ... */) at i, if there is one; false at a bad end.
-  auto skip_string_or_comment = [&]() -> bool {
-    if (s[i] == '\'') {
-      for (++i; i < n; ++i)
-        if (s[i] == '\'') {
-          if (i + 1 < n && s[i + 1] == '\'') ++i;
-          else break;
-        }
-      if (i >= n) return false;
-      ++i;
-      return true;
-    }
-    if (s[i] == '/' && i + 1 < n && s[i + 1] == '*') {
-      const char* close = static_cast<const char*>(::memmem(s + i + 2, n - i - 2, "*/", 2));
-      if (!close) return false;
-      i = static_cast<std::uint64_t>(close - s) + 2;
-      return true;
-    }
-    return true;
-  };
+  auto skip_string_or_comment = [&] { return skip_string_or_comment_at(std::string_view(s, n), i); };
   auto at_word = [&](const char* word) {
     const std::size_t len = std::strlen(word);
     return i + len <= n && std::memcmp(s + i, word, len) == 0;
@@ -327,25 +331,22 @@ std::optional<StepParts> split_step(const std::string& path, std::uint64_t part_
   const std::string text(file.data() + r.begin[rep], r.length[rep]);
   for (std::size_t p = 0; p < out.parts.size(); ++p) {
     std::string& rewritten = out.parts[p].representation;
-    for (std::size_t i = 0; i < text.size();) {
-      if (text[i] == '\'') {  // a string, copied as it is
-        const std::size_t from = i;
-        for (++i; i < text.size(); ++i)
-          if (text[i] == '\'') {
-            if (i + 1 < text.size() && text[i + 1] == '\'') ++i;
-            else break;
-          }
-        rewritten.append(text, from, ++i - from);
+    for (std::uint64_t i = 0; i < text.size();) {
+      if (text[i] == '\'' || text[i] == '/') {  // a string or a comment, copied as it is
+        const std::uint64_t from = i;
+        skip_string_or_comment_at(text, i);  // ends: the scan saw this record end
+        if (i == from) ++i;
+        rewritten.append(text, from, i - from);
         continue;
       }
-      if (text[i] != '#' || i == 0) {
+      if (text[i] != '#' || i == 0 || i + 1 >= text.size() || !is_digit(text[i + 1])) {  // not a reference
         rewritten += text[i++];
         continue;
       }
-      std::size_t j = i + 1;
+      std::uint64_t j = i + 1;
       std::uint64_t id = 0;
       while (j < text.size() && is_digit(text[j])) id = id * 10 + static_cast<std::uint64_t>(text[j++] - '0');
-      const std::size_t k = index[id];
+      const std::size_t k = index[id];  // every reference outside strings and comments was resolved above
       if (!r.solid[k] || part_of[static_cast<std::size_t>(owner[k])] == p) {
         rewritten.append(text, i, j - i);
       } else if (j < text.size() && text[j] == ',') {

@@ -128,6 +128,9 @@ TEST(StepParts, StringsAndCommentsAreSkipped) {
   ASSERT_NE(solid, std::string::npos);
   text.insert(solid + std::string("MANIFOLD_SOLID_BREP('").size(), "it''s #7; /* not a comment */ ");
   text.insert(text.find("DATA;") + 5, "\n/* a comment with #1; in it */\n");
+  const auto representation = text.find("ADVANCED_BREP_SHAPE_REPRESENTATION('");  // a comment in the list it rewrites
+  ASSERT_NE(representation, std::string::npos);
+  text.insert(text.find("(#", representation) + 1, "/* #999999; */");
   std::ofstream(path) << text;
   const std::optional<StepParts> parts = split_step(path, 1);
   ASSERT_TRUE(parts);
