@@ -96,7 +96,7 @@ const std::array kSpecs = {
               &Params::jog_tolerance, 0.0},
     ParamSpec{"recover-distance", "", "simplify", "m",
               "a simplified vertex this close to a source vertex takes its coordinates, one near none the nearest "
-              "point of a source wall this close (0: off; default: 0.5 with --cluster on, 1 off)",
+              "point of a source wall this close (0: off; default: 0.5 with --cluster on, 1.5 off)",
               &Params::recover_distance, 0.0},
     ParamSpec{"regularise-angle", "", "simplify", "deg",
               "walls this close to their building's main direction, or its normal, are made exactly parallel or "

@@ -90,6 +90,26 @@ cv::Rect padded(const cv::Rect& r, int pad, const cv::Size& size) {
   return cv::Rect(r.x - pad, r.y - pad, r.width + 2 * pad, r.height + 2 * pad) & cv::Rect(cv::Point(0, 0), size);
 }
 
+// Gives back to `opened` the pieces of `before` the opening removed that stick out no more than `crumb_pixels`
+// from what stays (a corner's rounding, a pixel step). Returns how many pieces.
+std::size_t restore_crumbs(const cv::Mat& before, cv::Mat& opened, double crumb_pixels) {
+  cv::Mat removed = before & ~opened;
+  if (!cv::countNonZero(removed) || !cv::countNonZero(opened)) return 0;
+  cv::Mat pieces;
+  const int n = cv::connectedComponents(removed, pieces, 8, CV_32S);
+  std::vector<float> depth(static_cast<std::size_t>(n), 0.f);
+  NearestDistance to_opened(opened);
+  for (int r = 0; r < opened.rows; ++r)
+    for (int c = 0; c < opened.cols; ++c)
+      if (const int p = pieces.at<int>(r, c)) depth[p] = std::max(depth[p], to_opened.at(r, c));
+  for (int r = 0; r < opened.rows; ++r)
+    for (int c = 0; c < opened.cols; ++c)
+      if (const int p = pieces.at<int>(r, c); p && depth[p] <= crumb_pixels) opened.at<uchar>(r, c) = 255;
+  std::size_t restored = 0;
+  for (int p = 1; p < n; ++p) restored += depth[p] <= crumb_pixels;
+  return restored;
+}
+
 }  // namespace
 
 OpeningCounts open_labels(cv::Mat& labels, const cv::Mat& element, double crumb_pixels,
@@ -99,21 +119,7 @@ OpeningCounts open_labels(cv::Mat& labels, const cv::Mat& element, double crumb_
   cv::Mat before = labels != 0, built;
   cv::morphologyEx(before, built, cv::MORPH_OPEN, element, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
 
-  // Give back removed pieces that stick out no more than `crumb_pixels` from what stays.
-  cv::Mat removed = before & ~built;
-  if (cv::countNonZero(removed) && cv::countNonZero(built)) {
-    cv::Mat pieces;
-    const int n = cv::connectedComponents(removed, pieces, 8, CV_32S);
-    std::vector<float> depth(static_cast<std::size_t>(n), 0.f);
-    NearestDistance to_built(built);
-    for (int r = 0; r < labels.rows; ++r)
-      for (int c = 0; c < labels.cols; ++c)
-        if (const int p = pieces.at<int>(r, c)) depth[p] = std::max(depth[p], to_built.at(r, c));
-    for (int r = 0; r < labels.rows; ++r)
-      for (int c = 0; c < labels.cols; ++c)
-        if (const int p = pieces.at<int>(r, c); p && depth[p] <= crumb_pixels) built.at<uchar>(r, c) = 255;
-    for (int p = 1; p < n; ++p) counts.crumbs_restored += depth[p] <= crumb_pixels;
-  }
+  counts.crumbs_restored += restore_crumbs(before, built, crumb_pixels);
   counts.pixels_removed = static_cast<std::size_t>(cv::countNonZero(before & ~built));
 
   // Per label: the opening of its own pixels inside the built area.
@@ -126,6 +132,7 @@ OpeningCounts open_labels(cv::Mat& labels, const cv::Mat& element, double crumb_
     const cv::Rect roi = padded(boxes[k], pad, labels.size());
     cv::Mat own = (labels(roi) == k) & built(roi), opened;
     cv::morphologyEx(own, opened, cv::MORPH_OPEN, element, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
+    counts.crumbs_restored += restore_crumbs(own, opened, crumb_pixels);
     if (cv::countNonZero(opened)) {
       survivors(roi).setTo(k, opened);
       survived[k] = true;

@@ -34,8 +34,9 @@ struct OpeningCounts {
 
 // The opening, answering two questions with two openings by `element`. On the union mask: what is built
 // (fins and thin outliers go; removed pieces no deeper than `crumb_pixels` from what stays are given back, so
-// opening does not round corners). Per label: which buildings stay separate; pixels a label loses inside the
-// built area go to the nearest surviving label. A label the opening would erase keeps its pixels when
+// opening does not round corners). Per label: which buildings stay separate (the same shallow pieces given back,
+// so corners where neighbours meet stay square); pixels a label loses inside the built area go to the nearest
+// surviving label. A label the opening would erase keeps its pixels when
 // `keep[label]` is true (tall buildings). `labels` must be padded by at least the element's radius.
 OpeningCounts open_labels(cv::Mat& labels, const cv::Mat& element, double crumb_pixels, const std::vector<bool>& keep);
 

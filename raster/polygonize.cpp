@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <optional>
@@ -172,22 +173,22 @@ class WallIndex {
 
 class Network {
  public:
-  Network(const cv::Mat& regions, const Grid& grid) : grid_(grid) { trace(regions); }
+  // `anchored(p)`: whether a traced point would take a source vertex; closed boundaries prefer such points for the
+  // nodes they are given (nodes never move, so a node off a corner cuts it).
+  Network(const cv::Mat& regions, const Grid& grid, std::function<bool(const Point&)> anchored)
+      : grid_(grid), anchored_(std::move(anchored)) {
+    trace(regions);
+  }
 
   std::vector<Vertex> vertices;
   std::vector<Arc> arcs;
 
   void split_for_simplification(double tolerance) {
-    // Closed arcs first, at the vertex farthest from their start; then arcs sharing both ends with another.
+    // Closed arcs first, at the vertex farthest from their start (an anchored one if any); then arcs sharing both
+    // ends with another.
     for (std::size_t i = 0, n = arcs.size(); i < n; ++i)
-      if (arcs[i].raw.front() == arcs[i].raw.back() && arcs[i].raw.size() > 3) {
-        const Point& start = vertices[arcs[i].raw.front()].raw;
-        std::size_t far = 1;
-        double far_d = -1;
-        for (std::size_t k = 1; k + 1 < arcs[i].raw.size(); ++k)
-          if (double d = length(start, vertices[arcs[i].raw[k]].raw); d > far_d) far = k, far_d = d;
-        split(i, far);
-      }
+      if (arcs[i].raw.front() == arcs[i].raw.back() && arcs[i].raw.size() > 3)
+        split(i, farthest(arcs[i].raw, 1, arcs[i].raw.size() - 1));
     std::map<std::pair<int, int>, std::vector<std::size_t>> by_ends;
     for (std::size_t i = 0; i < arcs.size(); ++i) {
       const int a = arcs[i].raw.front(), b = arcs[i].raw.back();
@@ -289,13 +290,24 @@ class Network {
           }
   }
 
+  // Of ids[from, to), the position of the point farthest from ids[0], among those anchored when there are any.
+  std::size_t farthest(const std::vector<int>& ids, std::size_t from, std::size_t to) const {
+    const Point& start = vertices[ids.front()].raw;
+    std::size_t far = from;
+    double far_d = -1;
+    bool far_anchored = false;
+    for (std::size_t k = from; k < to; ++k) {
+      const Point& p = vertices[ids[k]].raw;
+      const bool a = anchored_(p);
+      const double d = length(start, p);
+      if ((a && !far_anchored) || (a == far_anchored && d > far_d)) far = k, far_d = d, far_anchored = a;
+    }
+    return far;
+  }
+
   void restart_loop(Arc& arc) {
     std::vector<int> ring(arc.raw.begin(), arc.raw.end() - 1);
-    const Point start = vertices[ring.front()].raw;
-    std::size_t far = 0;
-    double far_d = -1;
-    for (std::size_t k = 0; k < ring.size(); ++k)
-      if (double d = length(start, vertices[ring[k]].raw); d > far_d) far = k, far_d = d;
+    const std::size_t far = farthest(ring, 0, ring.size());
     vertices[ring.front()].node = false;
     std::rotate(ring.begin(), ring.begin() + static_cast<long>(far), ring.end());
     vertices[ring.front()].node = true;
@@ -304,6 +316,7 @@ class Network {
   }
 
   const Grid& grid_;
+  std::function<bool(const Point&)> anchored_;
 };
 
 // ---- simplification ------------------------------------------------------------------------------------
@@ -522,12 +535,18 @@ struct Segment2 {
   std::size_t raw_from, raw_to;  // the traced cracks it stands for: raw[raw_from..raw_to] of its arc
 };
 
+// An arc in conflict, and whether a segment at one of its ends (a node) is involved.
+struct Conflict {
+  bool any = false;
+  bool at_start = false, at_end = false;
+};
+
 // Arcs that cross, touch or overlap another arc (or themselves) anywhere but at a shared vertex, or whose
 // segments came closer than `clearance` to another arc's where the cracks they stand for were not that close.
-std::vector<bool> conflicting_arcs(const std::vector<Arc>& arcs, const std::vector<Vertex>& vertices,
-                                   double clearance) {
+std::vector<Conflict> conflicting_arcs(const std::vector<Arc>& arcs, const std::vector<Vertex>& vertices,
+                                       double clearance) {
   std::vector<Segment2> segs;
-  std::vector<bool> bad(arcs.size(), false);
+  std::vector<Conflict> bad(arcs.size());
   // Distance between the traced cracks two simplified segments stand for.
   auto raw_distance = [&](const Segment2& s, const Segment2& t) {
     double best = std::numeric_limits<double>::infinity();
@@ -553,7 +572,7 @@ std::vector<bool> conflicting_arcs(const std::vector<Arc>& arcs, const std::vect
       hi[k] = it != at.end() ? it->second : (k + 1 < n ? hi[k + 1] : arcs[i].raw.size() - 1);
     }
     for (std::size_t k = 0; k + 1 < n; ++k) {
-      if (arcs[i].pts[k] == arcs[i].pts[k + 1]) bad[i] = true;
+      if (arcs[i].pts[k] == arcs[i].pts[k + 1]) bad[i].any = true;
       segs.push_back({i, arcs[i].pts[k], arcs[i].pts[k + 1], arcs[i].ids[k], arcs[i].ids[k + 1],
                       std::min(lo[k], hi[k + 1]), std::max(lo[k], hi[k + 1])});
     }
@@ -592,7 +611,14 @@ std::vector<bool> conflicting_arcs(const std::vector<Arc>& arcs, const std::vect
         conflict = d2 < 1e-6 || (s.arc != t.arc && d2 < clearance * clearance && raw_distance(s, t) >= clearance);
       }
     }
-    if (conflict) bad[s.arc] = bad[t.arc] = true;
+    if (conflict)
+      for (const Segment2* g : {&s, &t}) {
+        Conflict& c = bad[g->arc];
+        c.any = true;
+        const Arc& arc = arcs[g->arc];
+        c.at_start = c.at_start || g->ia == arc.ids.front() || g->ib == arc.ids.front();
+        c.at_end = c.at_end || g->ia == arc.ids.back() || g->ib == arc.ids.back();
+      }
   });
   return bad;
 }
@@ -666,18 +692,25 @@ void unrecover(Vertex& v) {
   if (v.recovered) v.pos = v.raw, v.recovered = false;
 }
 
-// Shapes every arc, then lowers the level of the arcs that conflict (cross, touch, come too close) and shapes again,
-// until none does: an arc already raw gives up its recovered ends instead. At most 16 rounds.
+// Shapes every arc, then settles the arcs that conflict (cross, touch, come too close) and shapes again, until none
+// does. A conflict next to an end that took a source vertex gives that end up first (the node moved, its arcs
+// follow the cracks there: most crossings at a node are that move's, and lowering the level would not undo it);
+// otherwise the arc's level is lowered; an arc already raw gives up both ends. At most 16 rounds.
 void settle_arcs(Network& net, ArcShaper& shaper, double clearance, PolygonizeCounts& counts) {
   for (int round = 0; round < 16; ++round) {
     ++counts.rounds;
     for (Arc& arc : net.arcs) shaper.shape(arc);
-    const std::vector<bool> bad = conflicting_arcs(net.arcs, net.vertices, clearance);
+    const std::vector<Conflict> bad = conflicting_arcs(net.arcs, net.vertices, clearance);
     bool any = false;
     for (std::size_t i = 0; i < net.arcs.size(); ++i) {
-      if (!bad[i]) continue;
+      if (!bad[i].any) continue;
       any = true;
-      if (net.arcs[i].level > 0) {
+      Vertex& start = net.vertices[net.arcs[i].raw.front()];
+      Vertex& end = net.vertices[net.arcs[i].raw.back()];
+      if ((bad[i].at_start && start.recovered) || (bad[i].at_end && end.recovered)) {
+        if (bad[i].at_start) unrecover(start);
+        if (bad[i].at_end) unrecover(end);
+      } else if (net.arcs[i].level > 0) {
         --net.arcs[i].level;
       } else {
         for (int end : {net.arcs[i].raw.front(), net.arcs[i].raw.back()}) unrecover(net.vertices[end]);
@@ -794,11 +827,12 @@ void count_arcs(const Network& net, PolygonizeCounts& counts) {
 std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const Grid& grid,
                                   const std::vector<Point>& sources, const PolygonizeOptions& options,
                                   PolygonizeCounts& counts, const std::vector<Segment>& source_walls) {
-  Network net(regions, grid);
+  const SourceIndex index(sources, options.recover_distance);
+  Network net(regions, grid,
+              [&](const Point& p) { return options.nodes_at_source_vertices && index.nearest(p).has_value(); });
   net.split_for_simplification(options.arc_tolerance);
   counts.arcs = net.arcs.size();
   // Nodes take the nearest source vertex first; arcs are simplified between them.
-  const SourceIndex index(sources, options.recover_distance);
   for (Vertex& v : net.vertices)
     if (v.node)
       if (auto p = index.nearest(v.raw)) v.pos = *p, v.recovered = true;

@@ -52,7 +52,11 @@ RasterOptions raster_options(const Params& p) {
   // With clustering on, no simplified wall may come closer than T_gap to another that was not; without
   // it the input's own narrow gaps stay, for the repair stage.
   o.polygonize.clearance = o.cluster ? p.snap_tolerance : 0;
-  o.polygonize.recover_distance = p.recover_distance.value_or(o.cluster ? 0.5 : 1.0);
+  o.polygonize.recover_distance = p.recover_distance.value_or(o.cluster ? 0.5 : 1.5);
+  // Without clustering a closed outline is one building's, whose corners are source vertices: its nodes (which
+  // never move) go to one of them. A cluster's outline mostly is not the source's, and a source vertex near it is
+  // often a detail the clustering removed.
+  o.polygonize.nodes_at_source_vertices = !o.cluster;
   // Off by default: on the shared datasets it turns few walls and adds error (the README's figures).
   o.polygonize.regularise_angle = p.regularise_angle;
   return o;

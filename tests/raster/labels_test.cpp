@@ -43,5 +43,20 @@ TEST(NearestDistance, OnePixelFarAwayIsFoundByTheWholeTransform) {
   expect_same_as_distance_transform(to);
 }
 
+// Two 12 by 9 pixel buildings side by side and a third across their ends: the opening by a 7 pixel disc rounds
+// every corner of each label's own pixels, and the corners where they meet must come back to their own label (not
+// go to the neighbour nearest to them), so that every label keeps exactly its pixels.
+TEST(OpenLabels, CornersWhereNeighboursMeetStaySquare) {
+  cv::Mat labels = cv::Mat::zeros(40, 40, CV_32S);
+  labels(cv::Rect(8, 8, 12, 9)).setTo(1);
+  labels(cv::Rect(20, 8, 12, 9)).setTo(2);
+  labels(cv::Rect(8, 17, 24, 9)).setTo(3);
+  const cv::Mat before = labels.clone();
+  const cv::Mat element = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7));
+  const OpeningCounts counts = open_labels(labels, element, 1.5, std::vector<bool>(4, false));
+  EXPECT_EQ(cv::countNonZero(labels != before), 0);
+  EXPECT_EQ(counts.pixels_removed, 0u);
+}
+
 }  // namespace
 }  // namespace citymorph::raster

@@ -50,6 +50,27 @@ INSTANTIATE_TEST_SUITE_P(SimplifyData, SimplifyEveryDataset,
                          ::testing::Values("nyc-lower-manhattan", "swellendam-qgis", "hancock-ms", "city4cfd"),
                          test::dataset_name);
 
+// Without clustering (the paper's Table 1 setting) the raster stage leaves fewer edges and fewer edges < 5 m than
+// Douglas-Peucker at 1 m, and no traced outline stays a pixel staircase.
+TEST(SimplifyData, NycOsmUnclusteredLeavesFewerEdgesThanDouglasPeuckerAtOneMetre) {
+  CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
+  const Converted raster = test::convert_dataset("nyc-osm-valhalla", [](Params& p) { p.cluster = "off"; });
+  const Converted dp = test::convert_dataset("nyc-osm-valhalla", [](Params& p) {
+    p.simplify = "dp";
+    p.dp_tolerance = 1.0;
+  });
+  std::printf("nyc-osm: --cluster off %zu edges, %zu < 5 m; dp at 1 m %zu, %zu\n", raster.out.edges,
+              raster.out.short_edges, dp.out.edges, dp.out.short_edges);
+  EXPECT_LT(raster.out.edges, dp.out.edges);
+  EXPECT_LT(raster.out.short_edges, dp.out.short_edges);
+  for (const StageRecord& s : raster.report.stages) {
+    if (s.name == "simplify") {
+      EXPECT_EQ(s.counts.at("arcs_raw"), 0);
+    }
+  }
+  expect_clean(raster, "nyc-osm --cluster off");
+}
+
 // Without clustering, against the buildings that survive suppression, measured with GEOS.
 TEST(SimplifyData, NycOsmUnclusteredApproximationError) {
   CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
@@ -78,7 +99,7 @@ TEST(SimplifyData, NycOsmUnclusteredApproximationError) {
   const double with = ratio(std::nullopt), without = ratio(0.0);
   std::printf("nyc-osm --cluster off: symmetric difference %.2f%% with vertex recovery, %.2f%% without\n",
               100 * with, 100 * without);
-  EXPECT_LE(with, 0.05);
+  EXPECT_LE(with, 0.032);  // 3.01% measured on 2026-12-17 (3.4% before the nodes gave up recovery first)
   EXPECT_LT(with, without);
 }
 

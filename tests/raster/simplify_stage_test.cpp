@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/geometry_stats.h"
 #include "repair/validate_footprint.h"
 #include "repair/validate_partition.h"
@@ -194,8 +197,9 @@ RasterOptions cluster_off() {
   RasterOptions o;
   o.cluster = false;
   o.polygonize.arc_tolerance = 1.5;
-  o.polygonize.recover_distance = 1.0;
+  o.polygonize.recover_distance = 1.5;
   o.polygonize.clearance = 0;
+  o.polygonize.nodes_at_source_vertices = true;
   return o;
 }
 
