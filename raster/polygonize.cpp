@@ -705,11 +705,11 @@ void settle_arcs(Network& net, ArcShaper& shaper, double clearance, PolygonizeCo
     for (std::size_t i = 0; i < net.arcs.size(); ++i) {
       if (!bad[i].any) continue;
       any = true;
-      Vertex& start = net.vertices[net.arcs[i].raw.front()];
-      Vertex& end = net.vertices[net.arcs[i].raw.back()];
-      if ((bad[i].at_start && start.recovered) || (bad[i].at_end && end.recovered)) {
-        if (bad[i].at_start) unrecover(start);
-        if (bad[i].at_end) unrecover(end);
+      Vertex& first = net.vertices[net.arcs[i].raw.front()];
+      Vertex& last = net.vertices[net.arcs[i].raw.back()];
+      if ((bad[i].at_start && first.recovered) || (bad[i].at_end && last.recovered)) {
+        if (bad[i].at_start) unrecover(first);
+        if (bad[i].at_end) unrecover(last);
       } else if (net.arcs[i].level > 0) {
         --net.arcs[i].level;
       } else {
