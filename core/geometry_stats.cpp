@@ -60,11 +60,20 @@ ModelStats model_stats(const CityModel& model) {
   return s;
 }
 
+// The side of a ring by the parity of its crossings, what Polygon_2::bounded_side computes once it has checked that
+// the ring is simple: here a ring may not be (the repair asks about footprints it has not mended yet), and a
+// checked build would throw where a release build answers.
+namespace {
+CGAL::Bounded_side ring_side(const Ring& r, const Point& p) {
+  return CGAL::bounded_side_2(r.vertices_begin(), r.vertices_end(), p, r.traits_member());
+}
+}  // namespace
+
 CGAL::Bounded_side footprint_side(const Footprint& f, const Point& p) {
-  const auto outer = f.outer_boundary().bounded_side(p);
+  const auto outer = ring_side(f.outer_boundary(), p);
   if (outer != CGAL::ON_BOUNDED_SIDE) return outer;
   for (const Ring& h : f.holes()) {
-    const auto s = h.bounded_side(p);
+    const auto s = ring_side(h, p);
     if (s == CGAL::ON_BOUNDED_SIDE) return CGAL::ON_UNBOUNDED_SIDE;
     if (s == CGAL::ON_BOUNDARY) return CGAL::ON_BOUNDARY;
   }

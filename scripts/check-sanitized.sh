@@ -20,8 +20,6 @@ if grep -q "LeakSanitizer has encountered a fatal error" <<<"$probe"; then
 fi
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$here/tests/lsan-suppressions.txt}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-# LeavesFewerEdgesThanDouglasPeucker compares release-build figures: in this build (CGAL's preconditions checked)
-# Douglas-Peucker at 1 m leaves 7,937 edges on nyc-osm, not 9,900 (not yet explained).
-large='OpenFoamCase|Gmsh|FluidVolume|HtmlReport|Hancock|Boston|boston|hancock|Campus|EveryRawDataset|EveryDataset|NycOsmIsTheSameBytes|NycOsmFullPipeline|NycOsmWallGroups|LeavesFewerEdgesThanDouglasPeucker'
+large='OpenFoamCase|Gmsh|FluidVolume|HtmlReport|Hancock|Boston|boston|hancock|Campus|EveryRawDataset|EveryDataset|NycOsmIsTheSameBytes|NycOsmFullPipeline|NycOsmWallGroups'
 ctest --test-dir "$build" -j "$(nproc)" --output-on-failure -E "$large"
 "$here/scripts/fuzz.sh" "$seconds" "$build"
