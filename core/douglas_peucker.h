@@ -17,4 +17,9 @@ double distance_to_segment(const Point& p, const Point& a, const Point& b);
 // of the segment between the kept points around it.
 std::vector<std::size_t> douglas_peucker(const std::vector<Point>& points, double tolerance);
 
+// The same guarantee with as few points kept as any choice of them allows (Imai and Iri's shortest path over the
+// valid shortcuts); of the choices with that many, the one whose dropped points lie closest (least squares) to
+// the walls kept.
+std::vector<std::size_t> fewest_points(const std::vector<Point>& points, double tolerance);
+
 }  // namespace citymorph

@@ -98,6 +98,10 @@ struct Arc {
   std::vector<long> ids;  // vertex ids of pts; points built here get ids below zero
   std::size_t jogs = 0;
   std::size_t regularised = 0;  // walls made parallel or orthogonal to a region's main direction
+  // The last simplification of the traced points (indices into raw), for the tolerance and ends it was made with.
+  std::vector<std::size_t> kept;
+  double kept_tolerance = -1;
+  Point kept_first{0, 0}, kept_last{0, 0};
 };
 
 double length(const Point& a, const Point& b) { return std::hypot(b.x() - a.x(), b.y() - a.y()); }
@@ -336,6 +340,54 @@ void drop_collinear(std::vector<Point>& pts, std::vector<long>& ids) {
   }
   pts = std::move(p);
   ids = std::move(q);
+}
+
+// Moves each simplified corner from the traced point it kept to where the walls on either side, each fitted to
+// the traced points it stands for (least squares, through the middle of a staircase), meet: a wall kept from
+// point to point lies on one side of the cracks it replaces, so on a convex run every wall cuts inwards. The
+// walls at the arc's ends keep passing through its nodes. A corner moves only where its walls meet at a clear
+// angle, within `tolerance` of the point it kept.
+void fit_walls(const std::vector<Point>& raw, const std::vector<std::size_t>& kept, std::vector<Point>& pts,
+               double tolerance) {
+  constexpr double kClearSine = 0.26;  // about 15 degrees
+  const std::size_t walls = kept.size() - 1;
+  if (walls < 2) return;
+  struct Line {
+    double px, py, dx, dy;  // a point on it and its unit direction
+  };
+  std::vector<Line> lines(walls);
+  for (std::size_t w = 0; w < walls; ++w) {
+    const std::size_t a = kept[w], b = kept[w + 1];
+    // The centre: the points' mean, or the node for a wall at an end (its line must pass through the node).
+    double cx = 0, cy = 0;
+    if (w == 0) {
+      cx = raw[a].x(), cy = raw[a].y();
+    } else if (w + 1 == walls) {
+      cx = raw[b].x(), cy = raw[b].y();
+    } else {
+      for (std::size_t k = a; k <= b; ++k) cx += raw[k].x(), cy += raw[k].y();
+      cx /= static_cast<double>(b - a + 1), cy /= static_cast<double>(b - a + 1);
+    }
+    double sxx = 0, syy = 0, sxy = 0;
+    for (std::size_t k = a; k <= b; ++k) {
+      const double x = raw[k].x() - cx, y = raw[k].y() - cy;
+      sxx += x * x, syy += y * y, sxy += x * y;
+    }
+    // The principal direction of the scatter, turned to run from a to b.
+    const double angle = 0.5 * std::atan2(2 * sxy, sxx - syy);
+    double dx = std::cos(angle), dy = std::sin(angle);
+    if (dx * (raw[b].x() - raw[a].x()) + dy * (raw[b].y() - raw[a].y()) < 0) dx = -dx, dy = -dy;
+    lines[w] = {cx, cy, dx, dy};
+  }
+  for (std::size_t v = 1; v < walls; ++v) {
+    const Line& l = lines[v - 1];
+    const Line& m = lines[v];
+    const double den = l.dx * m.dy - l.dy * m.dx;
+    if (std::abs(den) < kClearSine) continue;
+    const double t = ((m.px - l.px) * m.dy - (m.py - l.py) * m.dx) / den;
+    const Point meet(l.px + t * l.dx, l.py + t * l.dy);
+    if (length(meet, raw[kept[v]]) <= tolerance) pts[v] = meet;
+  }
 }
 
 // Regularises walls around short pieces (up to `tolerance` long) between two longer walls. A jog (the walls
@@ -623,9 +675,10 @@ std::vector<Conflict> conflicting_arcs(const std::vector<Arc>& arcs, const std::
   return bad;
 }
 
-// Each arc's points at its level of simplification: Douglas-Peucker on the traced cracks (half the tolerance at
-// level 1, none at level 0), source vertices recovered (level 2 and up) unless that makes a new short wall, jogs
-// removed (level 3), walls made parallel or orthogonal to the regions' main directions (level 4).
+// Each arc's points at its level of simplification: the fewest points (or Douglas-Peucker) within the tolerance of
+// the traced cracks (half the tolerance at level 1, none at level 0), source vertices recovered (level 2 and up)
+// unless that makes a new short wall, jogs removed (level 3), walls made parallel or orthogonal to the regions' main
+// directions (level 4). The simplification is kept for the next round while its tolerance and ends stay.
 class ArcShaper {
  public:
   ArcShaper(const std::vector<Vertex>& vertices, const SourceIndex& index, const WallIndex& walls,
@@ -645,10 +698,15 @@ class ArcShaper {
       return;
     }
     const double tolerance = arc.level == 1 ? options_.arc_tolerance / 2 : options_.arc_tolerance;
-    for (std::size_t k : douglas_peucker(raw, tolerance)) {
+    if (arc.kept_tolerance != tolerance || arc.kept_first != raw.front() || arc.kept_last != raw.back()) {
+      arc.kept = options_.fewest_points ? fewest_points(raw, tolerance) : douglas_peucker(raw, tolerance);
+      arc.kept_tolerance = tolerance, arc.kept_first = raw.front(), arc.kept_last = raw.back();
+    }
+    for (std::size_t k : arc.kept) {
       arc.pts.push_back(raw[k]);
       arc.ids.push_back(arc.raw[k]);
     }
+    if (arc.level >= 2) fit_walls(raw, arc.kept, arc.pts, tolerance);
     // Recovery takes a source vertex unless that makes a wall piece shorter than kShortEdge that was not.
     auto shortens = [&](const Point& fixed, const Point& from, const Point& to) {
       return length(fixed, to) < kShortEdge && length(fixed, from) >= kShortEdge;

@@ -1,8 +1,9 @@
 // Polygons from a region image, traced along the cracks between pixels so that neighbours share exactly the
 // same boundary. The boundary network is cut into arcs between nodes (points where three regions meet); each
 // arc is simplified once and used by both of its sides, so shared walls stay conforming by construction.
-// Per arc: Douglas-Peucker on the midpoints of its unit crack edges, recovery of source vertices, removal of
-// jogs, walls made parallel or orthogonal to the main direction of the regions on either side. Arcs that would cross or touch another arc are simplified less, down to the raw cracks.
+// Per arc: the fewest points within the tolerance (or Douglas-Peucker) on the midpoints of its unit crack edges,
+// recovery of source vertices, removal of jogs, walls made parallel or orthogonal to the main direction of the
+// regions on either side. Arcs that would cross or touch another arc are simplified less, down to the raw cracks.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -16,7 +17,8 @@ namespace citymorph::raster {
 
 struct PolygonizeOptions {
   // The defaults are those of `citymorph convert` with clustering on.
-  double arc_tolerance = 2.5;     // metres: Douglas-Peucker tolerance per arc
+  double arc_tolerance = 2.5;     // metres: tolerance per arc
+  bool fewest_points = false;     // per arc, as few points as the tolerance allows (else Douglas-Peucker)
   double jog_tolerance = 3.0;     // metres: wall pieces up to this long are regularised (0: off)
   double recover_distance = 0.5;  // metres: simplified vertices this close to a source vertex take it, or else the
                                   // nearest point of a source wall this close (0: off)

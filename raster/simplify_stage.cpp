@@ -48,6 +48,7 @@ RasterOptions raster_options(const Params& p) {
   // Clustering simplifies for the mesher: coarser outlines, recovery only of source vertices that are very
   // close. Without it the run approximates the source (the paper's Table 1): finer outlines, more recovery.
   o.polygonize.arc_tolerance = p.arc_tolerance.value_or(o.cluster ? 2.5 : 1.5);
+  o.polygonize.fewest_points = p.arc_simplifier == "fewest";
   o.polygonize.jog_tolerance = p.jog_tolerance;
   // With clustering on, no simplified wall may come closer than T_gap to another that was not; without
   // it the input's own narrow gaps stay, for the repair stage.

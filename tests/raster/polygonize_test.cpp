@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <random>
 
@@ -107,6 +108,28 @@ TEST(Polygonize, RandomLabelImagesGiveAConformingPartition) {
                   x.code != Code::partition_corner_contact)
           << x.message;
   }
+}
+
+// A 30 m square turned 30 degrees, rasterized: its walls are staircases. Simplified walls are fitted through the
+// middle of the cracks they replace, so the outline's area is the square's within 1%; walls from kept crack point
+// to kept crack point lie on one side of each staircase (without the fit: 872 m2, -3.1%).
+TEST(Polygonize, TurnedSquareKeepsItsAreaWithoutSourceVertices) {
+  const double side = 30, turn = 30 * M_PI / 180, cx = 125, cy = 175;  // in the world frame of grid_of
+  cv::Mat m = cv::Mat::zeros(50, 50, CV_32S);
+  const Grid g = grid_of(m);
+  for (int r = 0; r < m.rows; ++r)
+    for (int c = 0; c < m.cols; ++c) {
+      const double x = g.x0 + c + 0.5 - cx, y = g.y0 - r - 0.5 - cy;
+      const double u = x * std::cos(turn) + y * std::sin(turn), v = -x * std::sin(turn) + y * std::cos(turn);
+      if (std::abs(u) < side / 2 && std::abs(v) < side / 2) m.at<int>(r, c) = 1;
+    }
+  PolygonizeOptions o;
+  o.recover_distance = 0;  // no source to recover: the walls come from the pixels alone
+  PolygonizeCounts counts;
+  const auto f = polygonize(m, 1, g, {}, o, counts);
+  EXPECT_LE(f[1].outer_boundary().size(), 5u);
+  EXPECT_NEAR(footprint_area(f[1]), side * side, 0.01 * side * side);
+  EXPECT_TRUE(repair::is_valid(repair::validate_footprint(f[1])));
 }
 
 }  // namespace
