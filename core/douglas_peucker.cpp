@@ -46,21 +46,17 @@ std::vector<std::size_t> douglas_peucker(const std::vector<Point>& points, doubl
   return out;
 }
 
-}  // namespace citymorph
-
-namespace citymorph {
 namespace {
 
-// Which shortcuts from each point are valid, by the cone of directions from it whose rays pass within
-// `tolerance` of every point on the way; the same sweep from the far end makes the ray a segment. A cone is its
-// two boundary directions (clockwise first), never wider than half a turn, so inclusion is two cross products.
-// row(i)[m]: the shortcut from i to its (m + 1)-th next point in sweep order keeps every point between within
-// the tolerance.
+// Directions from a point: a cone given by its two boundaries (clockwise first), never wider than half a turn,
+// so that holding a direction is two cross products.
 struct Cone {
   double rx, ry, lx, ly;
   bool holds(double x, double y) const { return rx * y - ry * x >= 0 && x * ly - y * lx >= 0; }
 };
 
+// row(i)[m]: whether the shortcut from point i to its (m + 1)-th next point in sweep order keeps every point
+// between within the tolerance of it.
 struct Shortcuts {
   std::vector<std::size_t> start;  // of each point's row, by index, and the end of the last
   std::vector<char> ok;
@@ -68,6 +64,8 @@ struct Shortcuts {
   const char* row(std::size_t i) const { return ok.data() + start[i]; }
 };
 
+// Which shortcuts from each point are valid, by the cone of directions from it whose rays pass within
+// `tolerance` of every point on the way; the same sweep from the far end makes the ray a segment.
 Shortcuts valid_shortcuts(const std::vector<double>& x, const std::vector<double>& y, const std::vector<char>& bends,
                           double tolerance, bool backward) {
   const long n = static_cast<long>(x.size());
@@ -128,7 +126,8 @@ Shortcuts valid_shortcuts(const std::vector<double>& x, const std::vector<double
     for (std::size_t i = 0; i < length.size(); ++i) reach.start[i + 1] = reach.start[i] + length[i];
     for (std::size_t i = 0; i < length.size(); ++i) {  // row i was written at sweep position n - 1 - i
       from -= length[i];
-      std::copy_n(out.begin() + static_cast<long>(from), length[i], by_index.begin() + static_cast<long>(reach.start[i]));
+      std::copy_n(out.begin() + static_cast<long>(from), length[i],
+                  by_index.begin() + static_cast<long>(reach.start[i]));
     }
     out.swap(by_index);
   }

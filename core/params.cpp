@@ -90,7 +90,7 @@ const std::array kSpecs = {
               0.0},
     ParamSpec{"fill-holes", "", "simplify", "m2", "enclosed courtyards up to this area are filled",
               &Params::fill_holes, 0.0},
-    ParamSpec{"arc-tolerance", "", "simplify", "m", "Douglas-Peucker tolerance for the traced outlines (default: 2.5 with --cluster on, 1.5 off)",
+    ParamSpec{"arc-tolerance", "", "simplify", "m", "tolerance of the traced outlines' simplification (default: 2.5 with --cluster on, 1.5 off)",
               &Params::arc_tolerance, 0.0},
     ParamSpec{"arc-simplifier", "", "simplify", "",
               "dp: Douglas-Peucker per arc; fewest: as few walls as the arc tolerance allows (more error)",

@@ -706,7 +706,7 @@ class ArcShaper {
       arc.pts.push_back(raw[k]);
       arc.ids.push_back(arc.raw[k]);
     }
-    if (arc.level >= 2) fit_walls(raw, arc.kept, arc.pts, tolerance);
+    if (options_.fit_walls && arc.level >= 2) fit_walls(raw, arc.kept, arc.pts, tolerance);
     // Recovery takes a source vertex unless that makes a wall piece shorter than kShortEdge that was not.
     auto shortens = [&](const Point& fixed, const Point& from, const Point& to) {
       return length(fixed, to) < kShortEdge && length(fixed, from) >= kShortEdge;

@@ -49,6 +49,10 @@ RasterOptions raster_options(const Params& p) {
   // close. Without it the run approximates the source (the paper's Table 1): finer outlines, more recovery.
   o.polygonize.arc_tolerance = p.arc_tolerance.value_or(o.cluster ? 2.5 : 1.5);
   o.polygonize.fewest_points = p.arc_simplifier == "fewest";
+  // Walls fitted through the cracks: closer to the source in every setting, and with clustering off also fewer
+  // edges; with clustering on after Douglas-Peucker they leave more short walls (nyc-osm 197 -> 290 below 5 m), so
+  // there only after `fewest` (the README's figures).
+  o.polygonize.fit_walls = !o.cluster || o.polygonize.fewest_points;
   o.polygonize.jog_tolerance = p.jog_tolerance;
   // With clustering on, no simplified wall may come closer than T_gap to another that was not; without
   // it the input's own narrow gaps stay, for the repair stage.

@@ -125,6 +125,7 @@ TEST(Polygonize, TurnedSquareKeepsItsAreaWithoutSourceVertices) {
     }
   PolygonizeOptions o;
   o.recover_distance = 0;  // no source to recover: the walls come from the pixels alone
+  o.fit_walls = true;
   PolygonizeCounts counts;
   const auto f = polygonize(m, 1, g, {}, o, counts);
   EXPECT_LE(f[1].outer_boundary().size(), 5u);

@@ -198,6 +198,7 @@ RasterOptions cluster_off() {
   o.cluster = false;
   o.polygonize.arc_tolerance = 1.5;
   o.polygonize.recover_distance = 1.5;
+  o.polygonize.fit_walls = true;
   o.polygonize.clearance = 0;
   o.polygonize.nodes_at_source_vertices = true;
   return o;
