@@ -37,6 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int n = raster::label_regions(m, regions, region_label);
   raster::PolygonizeOptions options;
   options.arc_tolerance = tolerance, options.jog_tolerance = tolerance, options.recover_distance = tolerance / 3;
+  options.fewest_points = (data[0] >> 6) & 1, options.fit_walls = (data[1] >> 6) & 1;
   raster::PolygonizeCounts counts;
   const std::vector<Footprint> f = raster::polygonize(regions, n, grid, sources, options, counts);
 
