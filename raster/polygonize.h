@@ -1,9 +1,9 @@
 // Polygons from a region image, traced along the cracks between pixels so that neighbours share exactly the
 // same boundary. The boundary network is cut into arcs between nodes (points where three regions meet); each
 // arc is simplified once and used by both of its sides, so shared walls stay conforming by construction.
-// Per arc: the fewest points within the tolerance (or Douglas-Peucker) on the midpoints of its unit crack edges,
-// recovery of source vertices, removal of jogs, walls made parallel or orthogonal to the main direction of the
-// regions on either side. Arcs that would cross or touch another arc are simplified less, down to the raw cracks.
+// Per arc: Douglas-Peucker (or the fewest points within the tolerance) on the midpoints of its unit crack edges,
+// walls fitted through the cracks they replace (when asked), recovery of source vertices, removal of jogs, walls
+// made parallel or orthogonal to the main direction of the regions on either side. Arcs that would cross or touch another arc are simplified less, down to the raw cracks.
 #pragma once
 
 #include <opencv2/core.hpp>
