@@ -677,9 +677,9 @@ std::vector<Conflict> conflicting_arcs(const std::vector<Arc>& arcs, const std::
 
 // Each arc's points at its level of simplification: Douglas-Peucker (or the fewest points) within the tolerance of
 // the traced cracks (half the tolerance at level 1, none at level 0), walls fitted to the cracks (level 2 and up,
-// when asked), source vertices recovered (level 2 and up)
-// unless that makes a new short wall, jogs removed (level 3), walls made parallel or orthogonal to the regions' main
-// directions (level 4). The simplification is kept for the next round while its tolerance and ends stay.
+// when asked), source vertices recovered (level 2 and up) unless that makes a new short wall, jogs removed (level
+// 3), walls made parallel or orthogonal to the regions' main directions (level 4). The simplification is kept for
+// the next round while its tolerance and ends stay.
 class ArcShaper {
  public:
   ArcShaper(const std::vector<Vertex>& vertices, const SourceIndex& index, const WallIndex& walls,
