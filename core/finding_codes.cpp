@@ -29,6 +29,9 @@ constexpr std::array kCodes = {
     CodeInfo{Code::partition_corner_contact, "partition_corner_contact", error,
              "two buildings touch at points only (non-manifold in 3D)"},
     CodeInfo{Code::partition_duplicate, "partition_duplicate", error, "two buildings have the same footprint"},
+    CodeInfo{Code::partition_pinch, "partition_pinch", error,
+             "two buildings that share a wall also touch at a point apart from it: the space between them is "
+             "pinched to a line (non-manifold in 3D)"},
     CodeInfo{Code::solid_invalid, "solid_invalid", error, "OpenCASCADE's BRepCheck_Analyzer rejects the solid"},
     CodeInfo{Code::solid_not_closed, "solid_not_closed", error, "a shell of the solid is open"},
     CodeInfo{Code::solid_non_manifold_edge, "solid_non_manifold_edge", error,

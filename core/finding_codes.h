@@ -29,6 +29,7 @@ enum class Code : int {
   partition_t_joint = 303,       // a vertex of one building on an edge of another that has no vertex there
   partition_corner_contact = 304,  // two buildings touch at points only (non-manifold in 3D)
   partition_duplicate = 305,     // two buildings with the same footprint
+  partition_pinch = 306,         // two buildings that share a wall also touch at a point apart from it
   // 4xx solid (STEP/IGES read back with OpenCASCADE)
   solid_invalid = 401,           // OpenCASCADE's BRepCheck_Analyzer rejects the solid
   solid_not_closed = 402,        // a shell of the solid is open

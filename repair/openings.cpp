@@ -24,10 +24,17 @@ bool open_between(CityModel& model, Report& report, const std::vector<Opening>& 
   for (auto [i, j, where, code] : openings) {
     if (gone[i] || gone[j] || bs[i].footprint.outer_boundary().is_empty() || bs[j].footprint.outer_boundary().is_empty())
       continue;
-    if (code == Code::partition_corner_contact) {  // an earlier cut may have changed the contact
+    if (code == Code::partition_corner_contact || code == Code::partition_pinch) {
+      // An earlier cut may have changed the contact; a pinch is a point contact beside a shared wall (the
+      // validator has let a sliver's overlap below kSliverArea pass).
       const PairContact c = pair_contact(bs[i].footprint, bs[j].footprint, 0);
-      if (c.overlap || c.shared_length > 0 || c.touch_points == 0) continue;
-      where = *c.where;
+      if (c.shared_length == 0 && c.touch_points > 0 && !c.overlap) {
+        code = Code::partition_corner_contact, where = *c.where;
+      } else if (!c.pinches.empty()) {
+        code = Code::partition_pinch, where = c.pinches.front();
+      } else {
+        continue;
+      }
     }
     const bool i_lower = bs[i].height < bs[j].height || (bs[i].height == bs[j].height && bs[i].id > bs[j].id);
     const std::size_t lo = i_lower ? i : j, hi = i_lower ? j : i;
@@ -43,11 +50,13 @@ bool open_between(CityModel& model, Report& report, const std::vector<Opening>& 
     std::erase_if(pieces, [](const Footprint& f) { return !is_valid(validate_footprint(f)); });
     double lost = footprint_area(lower.footprint);
     for (const Footprint& f : pieces) lost -= footprint_area(f);
-    const bool corner = code == Code::partition_corner_contact;
-    std::string message = (corner ? "corner-only contact with building " : "gap narrower than T_gap to building ") +
-                          std::to_string(higher.id) + (corner ? " opened" : " widened") +
+    const bool corner = code == Code::partition_corner_contact || code == Code::partition_pinch;
+    const char* what = code == Code::partition_corner_contact ? "corner-only contact with building "
+                       : code == Code::partition_pinch        ? "point contact beside the shared wall with building "
+                                                              : "gap narrower than T_gap to building ";
+    std::string message = what + std::to_string(higher.id) + (corner ? " opened" : " widened") +
                           ": what lies within T_gap of it cut from building " + std::to_string(lower.id);
-    ++(corner ? n.corner_contacts : n.gaps_widened);
+    ++(code == Code::partition_pinch ? n.pinches : corner ? n.corner_contacts : n.gaps_widened);
     cut = true;
     if (pieces.empty()) {
       gone[lo] = 1;
@@ -57,7 +66,9 @@ bool open_between(CityModel& model, Report& report, const std::vector<Opening>& 
         PartFate& f = report.fate(s);
         f.kind = FateKind::suppressed;
         f.building = std::nullopt;
-        f.rule = corner ? "corner-contact" : "narrow-gap";
+        f.rule = code == Code::partition_corner_contact ? "corner-contact"
+                 : code == Code::partition_pinch        ? "pinch"
+                                                        : "narrow-gap";
         f.value = lost;
         f.threshold = tol;
         f.reason = message;
@@ -81,10 +92,10 @@ bool open_between(CityModel& model, Report& report, const std::vector<Opening>& 
   return cut;
 }
 
-bool open_corner_contacts(CityModel& model, Report& report, double tol, int& next_id, RepairCounts& n) {
+bool open_point_contacts(CityModel& model, Report& report, double tol, int& next_id, RepairCounts& n) {
   std::vector<Opening> openings;
   for (auto [i, j] : box_pairs(model.buildings, 1e-6))
-    openings.push_back({i, j, Point(0, 0), Code::partition_corner_contact});  // each checked when its turn comes
+    openings.push_back({i, j, Point(0, 0), Code::partition_corner_contact});  // or a pinch: checked when its turn comes
   return open_between(model, report, openings, tol, next_id, n);
 }
 

@@ -10,7 +10,8 @@
 
 namespace citymorph::repair {
 
-// A contact to open between buildings i and j near `where`: a corner-only contact, or a gap narrower than T_gap.
+// A contact to open between buildings i and j near `where`: a corner-only contact, a pinch, or a gap narrower than
+// T_gap.
 struct Opening {
   std::size_t i, j;
   Point where;
@@ -22,7 +23,8 @@ struct Opening {
 bool open_between(CityModel& model, Report& report, const std::vector<Opening>& openings, double tol, int& next_id,
                   RepairCounts& n);
 
-// Opens every corner-only contact of the model. Returns whether anything was cut.
-bool open_corner_contacts(CityModel& model, Report& report, double tol, int& next_id, RepairCounts& n);
+// Opens every corner-only contact of the model, and every point contact beside a shared wall (a pinch). Returns
+// whether anything was cut.
+bool open_point_contacts(CityModel& model, Report& report, double tol, int& next_id, RepairCounts& n);
 
 }  // namespace citymorph::repair

@@ -15,6 +15,7 @@ struct RepairCounts {
   std::size_t split = 0;             // extra buildings from footprints cut in pieces
   std::size_t overlaps = 0;          // overlapping pairs resolved
   std::size_t corner_contacts = 0;   // corner-only contacts opened
+  std::size_t pinches = 0;           // point contacts beside a shared wall opened
   std::size_t gaps_widened = 0;      // gaps narrower than T_gap the snapping left, widened by a cut
   std::size_t repaired = 0;          // buildings that rounding made invalid, repaired
   std::size_t absorbed = 0;          // buildings entirely inside a taller one, merged into it

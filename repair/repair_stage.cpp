@@ -125,7 +125,7 @@ RepairCounts repair_buildings(CityModel& model, Report& report, double tolerance
   auto add = [&](const PartitionCounts& again) {
     p.overlaps += again.overlaps, p.split += again.split, p.absorbed += again.absorbed;
   };
-  for (int round = 0; round < 2 && open_corner_contacts(model, report, tolerance, next_id, n); ++round)
+  for (int round = 0; round < 2 && open_point_contacts(model, report, tolerance, next_id, n); ++round)
     add(build_partition(model, report));
   // Near T-joints left by refused snaps, rounding and cuts: insert the vertex, node those groups again.
   for (int round = 0; round < 2; ++round) {
@@ -169,7 +169,7 @@ void add_counts(RepairCounts& total, const RepairCounts& n) {
   total.vertex_clusters += n.vertex_clusters, total.vertices_moved += n.vertices_moved;
   total.edge_snaps += n.edge_snaps, total.t_joints += n.t_joints, total.refused += n.refused;
   total.reverted += n.reverted, total.split += n.split, total.overlaps += n.overlaps;
-  total.corner_contacts += n.corner_contacts, total.gaps_widened += n.gaps_widened;
+  total.corner_contacts += n.corner_contacts, total.pinches += n.pinches, total.gaps_widened += n.gaps_widened;
   total.repaired += n.repaired, total.absorbed += n.absorbed;
   total.micro_merged += n.micro_merged, total.grid_inserted += n.grid_inserted;
 }
@@ -376,7 +376,8 @@ void RepairStage::run(CityModel& model, Report& report, StageRecord& record) {
     std::vector<Opening> openings;
     for (const Finding& f : errors)
       if (f.buildings.size() == 2 && f.location &&
-          (f.code == Code::partition_narrow_gap || f.code == Code::partition_corner_contact))
+          (f.code == Code::partition_narrow_gap || f.code == Code::partition_corner_contact ||
+           f.code == Code::partition_pinch))
         openings.push_back({index.at(f.buildings[0]), index.at(f.buildings[1]), *f.location, f.code});
     if (!open_between(model, report, openings, tolerance_, next_id, n)) break;
     round_and_repair(model, report, next_id, threads_, n);
@@ -402,6 +403,7 @@ void RepairStage::run(CityModel& model, Report& report, StageRecord& record) {
   record.counts["split_pieces"] = static_cast<double>(n.split);
   record.counts["overlaps_resolved"] = static_cast<double>(n.overlaps);
   record.counts["corner_contacts_opened"] = static_cast<double>(n.corner_contacts);
+  record.counts["pinches_opened"] = static_cast<double>(n.pinches);
   record.counts["gaps_widened"] = static_cast<double>(n.gaps_widened);
   record.counts["repaired_after_snapping"] = static_cast<double>(n.repaired);
   record.counts["absorbed"] = static_cast<double>(n.absorbed);

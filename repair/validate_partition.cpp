@@ -1,5 +1,6 @@
 #include "repair/validate_partition.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -117,6 +118,7 @@ PairContact pair_contact(const Footprint& a, const Footprint& b, double near_dis
   }
   const std::vector<Segment> ea = oriented_edges(a), eb = oriented_edges(b);
   std::set<Point> touches;
+  std::vector<ESegment> walls;  // the pieces they share
   std::vector<std::pair<const Segment*, const Segment*>> near_edges;  // apart, but closer than near_distance
   double best2 = near_distance * near_distance;
   for (const Segment& s : ea) {
@@ -142,6 +144,7 @@ PairContact pair_contact(const Footprint& a, const Footprint& b, double near_dis
         const Point m(CGAL::to_double(CGAL::midpoint(shared->source(), shared->target()).x()),
                       CGAL::to_double(CGAL::midpoint(shared->source(), shared->target()).y()));
         if (same_direction) c.overlap = true, c.where = m;
+        walls.push_back(*shared);
         c.shared_length += std::sqrt(CGAL::to_double(shared->squared_length()));
         if (!c.where) c.where = m;
         continue;
@@ -175,8 +178,15 @@ PairContact pair_contact(const Footprint& a, const Footprint& b, double near_dis
     find_t_joints(ea, eb, c.t_joints);
     find_t_joints(eb, ea, c.t_joints);
   }
-  // Touch points that are ends of shared segments belong to the wall, not to a corner contact.
+  // Touch points that are ends of shared segments belong to the wall, not to a corner contact; off the walls,
+  // beside them, they pinch the space between the two.
   if (c.shared_length == 0) c.touch_points = touches.size();
+  else
+    for (const Point& q : touches) {
+      const EPoint p(q.x(), q.y());
+      if (std::none_of(walls.begin(), walls.end(), [&](const ESegment& w) { return w.has_on(p); }))
+        c.pinches.push_back(q);
+    }
   if (!c.where && !touches.empty()) c.where = *touches.begin();
   return c;
 }
@@ -245,6 +255,9 @@ std::vector<Finding> validate_partition(const CityModel& model, double gap_toler
       if (c.shared_length == 0)
         add(Code::partition_corner_contact, a, b, c.where, static_cast<double>(std::max<std::size_t>(c.touch_points, 1)),
             std::nullopt, who + " touch at points only");
+      else if (!c.pinches.empty())
+        add(Code::partition_pinch, a, b, c.pinches.front(), static_cast<double>(c.pinches.size()), std::nullopt,
+            who + " share a wall and also touch at a point apart from it");
       for (const Point& t : c.t_joints)
         add(Code::partition_t_joint, a, b, t, std::nullopt, kOnEdge, who + ": a vertex lies on the other's edge");
     } else if (c.distance < gap_tolerance) {

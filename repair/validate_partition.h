@@ -1,5 +1,5 @@
 // Validity of the partition between buildings (codes 3xx): overlaps, narrow gaps, T-joints,
-// corner-only contacts and duplicates, for every pair whose boxes come within the gap tolerance.
+// corner-only contacts, pinches beside a shared wall and duplicates, for every pair whose boxes come within the gap tolerance.
 #pragma once
 
 #include <map>
@@ -17,7 +17,8 @@ struct PairContact {
   bool overlap = false;          // interiors share area
   bool duplicate = false;        // same vertices in the same cyclic order
   double shared_length = 0;      // boundary length they share (walls)
-  std::size_t touch_points = 0;  // points where boundaries meet without sharing a segment
+  std::size_t touch_points = 0;  // points where boundaries meet without sharing a segment (when they share none)
+  std::vector<Point> pinches;    // when they share a wall: points where they also meet, off every shared segment
   std::optional<Point> where;    // a point of the contact (overlap, touch or nearest approach)
   double distance = 0;           // boundary distance when they do not meet
   // When they do not touch: from each vertex of one, the shortest segment to each edge of the other, where it is

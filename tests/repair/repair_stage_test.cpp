@@ -79,6 +79,28 @@ TEST(Snap, CornerOnlyContactIsOpened) {
   EXPECT_NEAR(footprint_area(f.model.buildings[1].footprint), 100.0, 1e-9);
 }
 
+// A pocket between two buildings that share a wall, pinched shut at A's corner (the pair of
+// ValidatePartition.APointContactBesideASharedWallIsAPinch): the lower one is cut back from the point.
+TEST(Snap, PinchBesideASharedWallIsOpened) {
+  Ring a, b;
+  for (Point p : {Point(0, 0), Point(10, 0), Point(10, 4), Point(10, 10), Point(0, 10)}) a.push_back(p);
+  for (Point p : {Point(10, 0), Point(20, 0), Point(20, 20), Point(10, 20), Point(10, 10), Point(14, 7), Point(10, 4)})
+    b.push_back(p);
+  Fixture f;
+  f.add(Footprint(a), 10);
+  f.add(Footprint(b), 25);
+  EXPECT_TRUE(errors_after_repair(f).empty());
+  ASSERT_EQ(f.model.buildings.size(), 2u);
+  const PairContact c = pair_contact(f.model.buildings[0].footprint, f.model.buildings[1].footprint, 1.5);
+  EXPECT_TRUE(c.pinches.empty());
+  EXPECT_GT(c.shared_length, 0);  // the wall is still shared
+  EXPECT_NEAR(footprint_area(f.model.buildings[1].footprint), 200.0 - 12.0, 1e-9);  // the taller unchanged
+  EXPECT_LT(footprint_area(f.model.buildings[0].footprint), 100.0);
+  bool reported = false;
+  for (const Finding& x : f.report.findings) reported |= x.code == Code::partition_pinch;
+  EXPECT_TRUE(reported);
+}
+
 // Perturbed rows of touching rectangles, replayable from the printed seed.
 TEST(Snap, RandomPerturbedTerracesRepairClean) {
   const unsigned seed = citymorph::test::random_seed();

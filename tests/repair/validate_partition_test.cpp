@@ -50,6 +50,32 @@ TEST(ValidatePartition, EachCode) {
   EXPECT_EQ(partition_codes({rect(0, 0, 10, 10), rect(0, 0, 10, 10)}), std::vector<Code>{Code::partition_duplicate});
 }
 
+// A pocket of air between two buildings that share a wall, closed by a point contact: B wraps round A's right
+// wall, shares its lower 4 m and comes back to A's upper corner. Without the point contact it is clean.
+Footprint polygon(std::initializer_list<Point> points) {
+  Ring r;
+  for (const Point& p : points) r.push_back(p);
+  return Footprint(r);
+}
+const Footprint kA = polygon({{0, 0}, {10, 0}, {10, 4}, {10, 10}, {0, 10}});
+
+TEST(ValidatePartition, APointContactBesideASharedWallIsAPinch) {
+  const Footprint b = polygon({{10, 0}, {20, 0}, {20, 20}, {10, 20}, {10, 10}, {14, 7}, {10, 4}});
+  EXPECT_EQ(partition_codes({kA, b}), std::vector<Code>{Code::partition_pinch});
+  const PairContact c = pair_contact(kA, b, 1.5);
+  ASSERT_EQ(c.pinches.size(), 1u);
+  EXPECT_EQ(c.pinches[0], Point(10, 10));
+  EXPECT_NEAR(c.shared_length, 4.0, 1e-12);
+  // B's end 1 m above A's corner: an open pocket (a gap narrower than T_gap, which only a pair apart can have).
+  EXPECT_TRUE(partition_codes({kA, polygon({{10, 0}, {20, 0}, {20, 20}, {10, 20}, {10, 11}, {14, 7}, {10, 4}})},
+                              0.5)
+                  .empty());
+  // Two walls and no point contact (a closed courtyard between them) are not a pinch.
+  EXPECT_TRUE(partition_codes({kA, polygon({{10, 0}, {20, 0}, {20, 20}, {0, 20}, {0, 10}, {10, 10}, {14, 7},
+                                            {10, 4}})})
+                  .empty());
+}
+
 // A corner that pokes a nanometre into its neighbour overlaps by less than the rounding sliver: the two meet at a
 // point, a corner contact (it was once reported as a narrow gap of 0 m).
 TEST(ValidatePartition, ACornerPokingANanometreInIsACornerContact) {

@@ -84,7 +84,7 @@ TEST(Cli, NycSuppressionAccountsForEveryBuilding) {
       } else if (p["rule"] == "feature-size") {
         EXPECT_LT(p["value"].get<double>(), 5.0);  // narrower than T_f: removed by the raster opening
         EXPECT_EQ(p["threshold"], 5.0);
-      } else if (p["rule"] == "corner-contact") {
+      } else if (p["rule"] == "corner-contact" || p["rule"] == "pinch") {
         EXPECT_EQ(p["threshold"], 1.5);  // nothing left after opening a corner contact to T_gap
       } else {
         EXPECT_EQ(p["rule"], "min-height");
