@@ -135,3 +135,45 @@ TEST(Polygonize, TurnedSquareKeepsItsAreaWithoutSourceVertices) {
 
 }  // namespace
 }  // namespace citymorph::raster
+
+namespace citymorph::raster {
+namespace {
+
+// A network large enough that its arcs are simplified on two threads (turned blocks of terraced houses, every wall
+// a staircase): the footprints are the same, bit for bit, as on one.
+TEST(Polygonize, ALargeNetworkIsTheSameOnOneThreadAndOnTwo) {
+  cv::Mat m = cv::Mat::zeros(700, 700, CV_32S);
+  const Grid g = grid_of(m);
+  const double turn = 17 * M_PI / 180;
+  for (int r = 0; r < m.rows; ++r)
+    for (int c = 0; c < m.cols; ++c) {
+      const double x = c + 0.5 - 350, y = r + 0.5 - 350;
+      const double u = x * std::cos(turn) + y * std::sin(turn) + 400, v = -x * std::sin(turn) + y * std::cos(turn) + 400;
+      const int block_u = static_cast<int>(u / 40), block_v = static_cast<int>(v / 30);
+      if (u - 40 * block_u < 4 || v - 30 * block_v < 5) continue;  // streets
+      if (std::hypot(x, y) > 330) continue;
+      m.at<int>(r, c) = 1 + (block_u * 7 + block_v * 3 + static_cast<int>((u - 40 * block_u) / 9)) % 5;  // houses
+    }
+  cv::Mat regions;
+  std::vector<int> region_label;
+  const int n = label_regions(m, regions, region_label);
+  PolygonizeOptions o;
+  o.fewest_points = o.fit_walls = true;
+  std::vector<std::vector<Footprint>> results;
+  std::size_t arcs = 0;
+  for (unsigned threads : {1u, 2u}) {
+    o.threads = threads;
+    PolygonizeCounts counts;
+    results.push_back(polygonize(regions, n, g, {}, o, counts));
+    arcs = counts.arcs;
+  }
+  EXPECT_GT(arcs, 1000u);
+  ASSERT_EQ(results[0].size(), results[1].size());
+  for (std::size_t r = 1; r < results[0].size(); ++r) {
+    EXPECT_TRUE(results[0][r].outer_boundary().container() == results[1][r].outer_boundary().container()) << r;
+    ASSERT_EQ(results[0][r].number_of_holes(), results[1][r].number_of_holes());
+  }
+}
+
+}  // namespace
+}  // namespace citymorph::raster
