@@ -2,7 +2,6 @@
 
 #include "core/douglas_peucker.h"
 #include "core/geometry_stats.h"
-#include "core/parallel.h"
 
 #include <CGAL/box_intersection_d.h>
 
@@ -687,30 +686,9 @@ class ArcShaper {
             const PolygonizeOptions& options)
       : vertices_(vertices), index_(index), walls_(walls), options_(options) {}
 
-  // The arc's points to simplify: its traced cracks between its nodes as they stand.
-  std::vector<Point> raw_points(const Arc& arc) const {
-    std::vector<Point> raw;
-    raw.reserve(arc.raw.size());
-    for (int id : arc.raw) raw.push_back(vertices_[id].node ? vertices_[id].pos : vertices_[id].raw);
-    return raw;
-  }
-  double tolerance(const Arc& arc) const { return arc.level == 1 ? options_.arc_tolerance / 2 : options_.arc_tolerance; }
-  // Whether the arc's kept points are those of an earlier tolerance or other ends.
-  bool stale(const Arc& arc, const std::vector<Point>& raw) const {
-    return arc.level > 0 &&
-           (arc.kept_tolerance != tolerance(arc) || arc.kept_first != raw.front() || arc.kept_last != raw.back());
-  }
-  // Chooses the arc's kept points anew when stale: the costly part of shaping, and the same whichever thread.
-  void keep_points(Arc& arc) const {
-    const std::vector<Point> raw = raw_points(arc);
-    if (!stale(arc, raw)) return;
-    const double t = tolerance(arc);
-    arc.kept = options_.fewest_points ? fewest_points(raw, t) : douglas_peucker(raw, t);
-    arc.kept_tolerance = t, arc.kept_first = raw.front(), arc.kept_last = raw.back();
-  }
-
   void shape(Arc& arc) {
-    const std::vector<Point> raw = raw_points(arc);
+    std::vector<Point> raw;
+    for (int id : arc.raw) raw.push_back(vertices_[id].node ? vertices_[id].pos : vertices_[id].raw);
     arc.pts.clear();
     arc.ids.clear();
     arc.jogs = 0;
@@ -720,8 +698,11 @@ class ArcShaper {
       drop_collinear(arc.pts, arc.ids);
       return;
     }
-    const double tolerance = this->tolerance(arc);
-    keep_points(arc);
+    const double tolerance = arc.level == 1 ? options_.arc_tolerance / 2 : options_.arc_tolerance;
+    if (arc.kept_tolerance != tolerance || arc.kept_first != raw.front() || arc.kept_last != raw.back()) {
+      arc.kept = options_.fewest_points ? fewest_points(raw, tolerance) : douglas_peucker(raw, tolerance);
+      arc.kept_tolerance = tolerance, arc.kept_first = raw.front(), arc.kept_last = raw.back();
+    }
     for (std::size_t k : arc.kept) {
       arc.pts.push_back(raw[k]);
       arc.ids.push_back(arc.raw[k]);
@@ -770,27 +751,13 @@ void unrecover(Vertex& v) {
   if (v.recovered) v.pos = v.raw, v.recovered = false;
 }
 
-// The kept points of every stale arc, on up to `threads` threads when there are enough points to pay for them.
-void keep_points(std::vector<Arc>& arcs, const ArcShaper& shaper, unsigned threads) {
-  constexpr std::size_t kPointsPerThread = 20000;  // traced points; below this, one thread is faster
-  std::vector<std::size_t> stale;
-  std::size_t points = 0;
-  for (std::size_t i = 0; i < arcs.size(); ++i)
-    if (arcs[i].level > 0 && shaper.stale(arcs[i], shaper.raw_points(arcs[i])))
-      stale.push_back(i), points += arcs[i].raw.size();
-  if (points < 2 * kPointsPerThread) return;  // shaping keeps them, one by one
-  parallel_for(stale.size(), std::min<unsigned>(thread_count(threads), static_cast<unsigned>(points / kPointsPerThread)),
-               [&](std::size_t k) { shaper.keep_points(arcs[stale[k]]); });
-}
-
 // Shapes every arc, then settles the arcs that conflict (cross, touch, come too close) and shapes again, until none
 // does. A conflict next to an end that took a source vertex gives that end up first (the node moved, its arcs
 // follow the cracks there: most crossings at a node are that move's, and lowering the level would not undo it);
 // otherwise the arc's level is lowered; an arc already raw gives up both ends. At most 16 rounds.
-void settle_arcs(Network& net, ArcShaper& shaper, double clearance, unsigned threads, PolygonizeCounts& counts) {
+void settle_arcs(Network& net, ArcShaper& shaper, double clearance, PolygonizeCounts& counts) {
   for (int round = 0; round < 16; ++round) {
     ++counts.rounds;
-    keep_points(net.arcs, shaper, threads);
     for (Arc& arc : net.arcs) shaper.shape(arc);
     const std::vector<Conflict> bad = conflicting_arcs(net.arcs, net.vertices, clearance);
     bool any = false;
@@ -940,7 +907,7 @@ std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const G
   // more attempts confirm.
   std::vector<Footprint> out;
   for (int attempt = 0; attempt < 3; ++attempt) {
-    settle_arcs(net, shaper, options.clearance, options.threads, counts);
+    settle_arcs(net, shaper, options.clearance, counts);
     out.assign(static_cast<std::size_t>(n_regions) + 1, Footprint());
     std::vector<bool> bad_region(static_cast<std::size_t>(n_regions) + 1, false);
     for (int region = 1; region <= n_regions; ++region) {

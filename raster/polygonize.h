@@ -28,8 +28,7 @@ struct PolygonizeOptions {
                                   // exactly (0: off), when turning them about their middle moves their ends at most
   double regularise_shift = 0.5;  // metres
   bool nodes_at_source_vertices = false;  // a closed outline's two nodes go where a source vertex is near, if any
-  unsigned threads = 1;           // a large network's arcs are simplified on up to this many (0: one per core); the
-                                  // result does not depend on it
+
 };
 
 struct PolygonizeCounts {

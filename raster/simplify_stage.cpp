@@ -88,26 +88,12 @@ std::vector<ClusterResult> simplify_clusters(const CityModel& model, const std::
                                              std::vector<std::string>& failures) {
   std::vector<ClusterResult> results(clusters.size());
   failures.assign(clusters.size(), {});
-  RasterOptions each = options;
-  each.polygonize.threads = threads;  // a large cluster's arcs on all of them (its tail runs alone)
-  // Largest first, so that the last to finish is a small one (and the largest run at once, as the memory
-  // estimate assumes).
-  std::vector<std::size_t> pixels(clusters.size()), order(clusters.size());
-  for (std::size_t i = 0; i < clusters.size(); ++i) {
-    std::vector<const Building*> members;
-    for (std::size_t k : clusters[i]) members.push_back(&model.buildings[k]);
-    const Grid g = cluster_grid(members, options);
-    pixels[i] = static_cast<std::size_t>(g.cols) * static_cast<std::size_t>(g.rows);
-    order[i] = i;
-  }
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return pixels[a] > pixels[b]; });
   std::atomic<std::size_t> done{0};
-  parallel_for(clusters.size(), threads, [&](std::size_t n) {
-    const std::size_t i = order[n];
+  parallel_for(clusters.size(), threads, [&](std::size_t i) {
     std::vector<const Building*> members;
     for (std::size_t k : clusters[i]) members.push_back(&model.buildings[k]);
     try {
-      results[i] = simplify_cluster(members, each);
+      results[i] = simplify_cluster(members, options);
     } catch (const std::exception& e) {
       failures[i] = e.what();
     } catch (...) {
