@@ -3,7 +3,7 @@
 // tolerance (b / 64 + 0.5 m), then one byte per pixel (its label, b % (labels + 1)); missing pixels are ground,
 // extra bytes are source vertices for recovery. The image is framed by two pixels of ground, as the stage's is.
 // Invariants: every region's footprint valid and non-empty, and the footprints a partition without overlaps,
-// T-joints or corner-only contacts.
+// T-joints, corner-only contacts or point contacts beside a shared wall.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -56,7 +56,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     model.buildings.push_back(b);
   }
   for (const Finding& x : repair::validate_partition(model, 0.0))
-    if (x.code == Code::partition_overlap || x.code == Code::partition_t_joint || x.code == Code::partition_corner_contact)
+    if (x.code == Code::partition_overlap || x.code == Code::partition_t_joint ||
+        x.code == Code::partition_corner_contact || x.code == Code::partition_pinch)
       fuzz::fail(x.message);
   return 0;
 }
