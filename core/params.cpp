@@ -95,7 +95,8 @@ const std::array kSpecs = {
     ParamSpec{"arc-simplifier", "", "simplify", "",
               "dp: Douglas-Peucker per arc; fewest: as few walls as the arc tolerance allows (more error)",
               &Params::arc_simplifier, std::nullopt, false, "dp|fewest"},
-    ParamSpec{"jog-tolerance", "", "simplify", "m", "wall offsets up to this are straightened (0: off)",
+    ParamSpec{"jog-tolerance", "", "simplify", "m",
+              "wall offsets up to this are straightened (0: off; default: 3 with --cluster on, the arc tolerance off)",
               &Params::jog_tolerance, 0.0},
     ParamSpec{"recover-distance", "", "simplify", "m",
               "a simplified vertex this close to a source vertex takes its coordinates, one near none the nearest "
@@ -265,7 +266,7 @@ void set_param(Params& params, const ParamSpec& spec, std::string_view text) {
 void size_to_mesh(Params& params, const std::vector<std::string>& given) {
   if (!params.building_cell_size) return;
   const double c = *params.building_cell_size;
-  auto unless_given = [&](const char* name, double& field, double value) {
+  auto unless_given = [&](const char* name, auto& field, double value) {
     if (std::find(given.begin(), given.end(), name) == given.end()) field = value;
   };
   unless_given("feature-size", params.feature_size, std::max(5.0, 2 * c));

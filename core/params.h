@@ -39,7 +39,7 @@ struct Params {
   double fill_holes = 25.0;
   std::optional<double> arc_tolerance;     // unset: by --cluster
   std::string arc_simplifier = "dp";
-  double jog_tolerance = 3.0;
+  std::optional<double> jog_tolerance;     // unset: by --cluster
   std::optional<double> recover_distance;  // unset: by --cluster
   double regularise_angle = 0.0;           // degrees; 0: off
   double dp_tolerance = 1.0;
