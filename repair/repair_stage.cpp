@@ -383,8 +383,9 @@ void RepairStage::run(CityModel& model, Report& report, StageRecord& record) {
     round_and_repair(model, report, next_id, threads_, n);
     wrong = buildings_in_error(model, tolerance_, threads_, checks, errors);
   }
-  // The last resort, never needed on the real datasets: what the rounds and the cuts could not mend is rejected (an
-  // invalid building; of a pair, the lower one), so that the result validates clean.
+  // The last resort (once needed by nyc-osm with clustering off: sliver overlaps that the rounding gave back each
+  // round): what the rounds and the cuts could not mend is rejected (an invalid building; of a pair, the lower
+  // one), so that the result validates clean.
   std::size_t given_up = 0;
   for (int pass = 0; pass < 4 && !wrong.empty(); ++pass) {
     given_up += reject_unmended(model, report, wrong, errors);

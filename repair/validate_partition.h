@@ -1,5 +1,5 @@
-// Validity of the partition between buildings (codes 3xx): overlaps, narrow gaps, T-joints,
-// corner-only contacts, pinches beside a shared wall and duplicates, for every pair whose boxes come within the gap tolerance.
+// Validity of the partition between buildings (codes 3xx): overlaps, narrow gaps, T-joints, corner-only contacts,
+// pinches beside a shared wall and duplicates, for every pair whose boxes come within the gap tolerance.
 #pragma once
 
 #include <map>

@@ -66,10 +66,9 @@ TEST(ValidatePartition, APointContactBesideASharedWallIsAPinch) {
   ASSERT_EQ(c.pinches.size(), 1u);
   EXPECT_EQ(c.pinches[0], Point(10, 10));
   EXPECT_NEAR(c.shared_length, 4.0, 1e-12);
-  // B's end 1 m above A's corner: an open pocket (a gap narrower than T_gap, which only a pair apart can have).
-  EXPECT_TRUE(partition_codes({kA, polygon({{10, 0}, {20, 0}, {20, 20}, {10, 20}, {10, 11}, {14, 7}, {10, 4}})},
-                              0.5)
-                  .empty());
+  // B's end 1 m above A's corner: the pocket is open (and a pair sharing a wall is not checked for gaps).
+  EXPECT_TRUE(
+      partition_codes({kA, polygon({{10, 0}, {20, 0}, {20, 20}, {10, 20}, {10, 11}, {14, 7}, {10, 4}})}).empty());
   // Two walls and no point contact (a closed courtyard between them) are not a pinch.
   EXPECT_TRUE(partition_codes({kA, polygon({{10, 0}, {20, 0}, {20, 20}, {0, 20}, {0, 10}, {10, 10}, {14, 7},
                                             {10, 4}})})
