@@ -13,6 +13,25 @@ namespace {
 
 constexpr double kCutMargin = 2 * kGrid;  // metres: what rounding both sides to the grid can take off a gap
 
+// How each kind of opening is told in the report and counted.
+struct OpeningKind {
+  const char* contact;  // the message's start, before the higher building's id
+  const char* done;     // what the cut did to it
+  const char* rule;     // the fate rule of a building cut away entirely
+  std::size_t RepairCounts::*count;
+};
+
+OpeningKind kind_of(Code code) {
+  switch (code) {
+    case Code::partition_corner_contact:
+      return {"corner-only contact with building ", " opened", "corner-contact", &RepairCounts::corner_contacts};
+    case Code::partition_pinch:
+      return {"point contact beside the shared wall with building ", " opened", "pinch", &RepairCounts::pinches};
+    default:
+      return {"gap narrower than T_gap to building ", " widened", "narrow-gap", &RepairCounts::gaps_widened};
+  }
+}
+
 }  // namespace
 
 bool open_between(CityModel& model, Report& report, const std::vector<Opening>& openings, double tol, int& next_id,
@@ -50,13 +69,10 @@ bool open_between(CityModel& model, Report& report, const std::vector<Opening>& 
     std::erase_if(pieces, [](const Footprint& f) { return !is_valid(validate_footprint(f)); });
     double lost = footprint_area(lower.footprint);
     for (const Footprint& f : pieces) lost -= footprint_area(f);
-    const bool corner = code == Code::partition_corner_contact || code == Code::partition_pinch;
-    const char* what = code == Code::partition_corner_contact ? "corner-only contact with building "
-                       : code == Code::partition_pinch        ? "point contact beside the shared wall with building "
-                                                              : "gap narrower than T_gap to building ";
-    std::string message = what + std::to_string(higher.id) + (corner ? " opened" : " widened") +
+    const OpeningKind kind = kind_of(code);
+    std::string message = kind.contact + std::to_string(higher.id) + kind.done +
                           ": what lies within T_gap of it cut from building " + std::to_string(lower.id);
-    ++(code == Code::partition_pinch ? n.pinches : corner ? n.corner_contacts : n.gaps_widened);
+    ++(n.*kind.count);
     cut = true;
     if (pieces.empty()) {
       gone[lo] = 1;
@@ -66,9 +82,7 @@ bool open_between(CityModel& model, Report& report, const std::vector<Opening>& 
         PartFate& f = report.fate(s);
         f.kind = FateKind::suppressed;
         f.building = std::nullopt;
-        f.rule = code == Code::partition_corner_contact ? "corner-contact"
-                 : code == Code::partition_pinch        ? "pinch"
-                                                        : "narrow-gap";
+        f.rule = kind.rule;
         f.value = lost;
         f.threshold = tol;
         f.reason = message;
