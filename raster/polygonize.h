@@ -3,7 +3,8 @@
 // arc is simplified once and used by both of its sides, so shared walls stay conforming by construction.
 // Per arc: Douglas-Peucker (or the fewest points within the tolerance) on the midpoints of its unit crack edges,
 // walls fitted through the cracks they replace (when asked), recovery of source vertices, removal of jogs, walls
-// made parallel or orthogonal to the main direction of the regions on either side. Arcs that would cross or touch another arc are simplified less, down to the raw cracks.
+// made parallel or orthogonal to the main direction of the regions on either side. Arcs that would cross or touch
+// another arc are simplified less, down to the raw cracks.
 #pragma once
 
 #include <opencv2/core.hpp>

@@ -17,9 +17,8 @@ namespace citymorph::repair {
 namespace {
 
 using test::Fixture;
+using test::polygon;
 using test::rect;
-
-Footprint polygon(std::initializer_list<Point> points) { return Footprint(Ring(points.begin(), points.end())); }
 
 bool on_grid(double v) {
   const double units = v / kGrid;

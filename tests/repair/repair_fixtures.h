@@ -1,6 +1,7 @@
 // Small synthetic models for the repair tests.
 #pragma once
 
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,8 @@ inline Footprint rect(double x0, double y0, double x1, double y1) {
   r.push_back(Point(x0, y1));
   return Footprint(r);
 }
+
+inline Footprint polygon(std::initializer_list<Point> points) { return Footprint(Ring(points.begin(), points.end())); }
 
 // A model of the given footprints and heights, each its own source "t:<i>", with a report that knows them.
 struct Fixture {

@@ -15,6 +15,7 @@ namespace citymorph::repair {
 namespace {
 
 using test::Fixture;
+using test::polygon;
 using test::rect;
 
 // Errors the validator still finds after repair.
@@ -82,13 +83,9 @@ TEST(Snap, CornerOnlyContactIsOpened) {
 // A pocket between two buildings that share a wall, pinched shut at A's corner (the pair of
 // ValidatePartition.APointContactBesideASharedWallIsAPinch): the lower one is cut back from the point.
 TEST(Snap, PinchBesideASharedWallIsOpened) {
-  Ring a, b;
-  for (Point p : {Point(0, 0), Point(10, 0), Point(10, 4), Point(10, 10), Point(0, 10)}) a.push_back(p);
-  for (Point p : {Point(10, 0), Point(20, 0), Point(20, 20), Point(10, 20), Point(10, 10), Point(14, 7), Point(10, 4)})
-    b.push_back(p);
   Fixture f;
-  f.add(Footprint(a), 10);
-  f.add(Footprint(b), 25);
+  f.add(polygon({{0, 0}, {10, 0}, {10, 4}, {10, 10}, {0, 10}}), 10);
+  f.add(polygon({{10, 0}, {20, 0}, {20, 20}, {10, 20}, {10, 10}, {14, 7}, {10, 4}}), 25);
   EXPECT_TRUE(errors_after_repair(f).empty());
   ASSERT_EQ(f.model.buildings.size(), 2u);
   const PairContact c = pair_contact(f.model.buildings[0].footprint, f.model.buildings[1].footprint, 1.5);

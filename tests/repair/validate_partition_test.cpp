@@ -8,6 +8,7 @@
 namespace citymorph::repair {
 namespace {
 
+using test::polygon;
 using test::rect;
 
 std::vector<Code> partition_codes(std::vector<Footprint> footprints, double gap = 1.5) {
@@ -52,11 +53,6 @@ TEST(ValidatePartition, EachCode) {
 
 // A pocket of air between two buildings that share a wall, closed by a point contact: B wraps round A's right
 // wall, shares its lower 4 m and comes back to A's upper corner. Without the point contact it is clean.
-Footprint polygon(std::initializer_list<Point> points) {
-  Ring r;
-  for (const Point& p : points) r.push_back(p);
-  return Footprint(r);
-}
 const Footprint kA = polygon({{0, 0}, {10, 0}, {10, 4}, {10, 10}, {0, 10}});
 
 TEST(ValidatePartition, APointContactBesideASharedWallIsAPinch) {
