@@ -1,9 +1,12 @@
 #include "repair/openings.h"
 
+#include <algorithm>
+
 #include "core/box_pairs.h"
 #include "core/geometry_stats.h"
 #include "core/pieces.h"
 #include "repair/grid_round.h"
+#include "repair/t_joints.h"
 #include "repair/polygon_ops.h"
 #include "repair/validate_footprint.h"
 #include "repair/validate_partition.h"
@@ -17,19 +20,54 @@ constexpr double kCutMargin = 2 * kGrid;  // metres: what rounding both sides to
 struct OpeningKind {
   const char* contact;  // the message's start, before the higher building's id
   const char* done;     // what the cut did to it
+  const char* cut;      // what was cut, before the lower building's id
   const char* rule;     // the fate rule of a building cut away entirely
   std::size_t RepairCounts::*count;
 };
 
 OpeningKind kind_of(Code code) {
+  constexpr const char* kNear = ": what lies within T_gap of it cut from building ";
   switch (code) {
     case Code::partition_corner_contact:
-      return {"corner-only contact with building ", " opened", "corner-contact", &RepairCounts::corner_contacts};
+      return {"corner-only contact with building ", " opened", kNear, "corner-contact", &RepairCounts::corner_contacts};
     case Code::partition_pinch:
-      return {"point contact beside the shared wall with building ", " opened", "pinch", &RepairCounts::pinches};
+      return {"point contact beside the shared wall with building ", " opened", kNear, "pinch", &RepairCounts::pinches};
+    case Code::partition_overlap:
+      return {"overlap with building ", " resolved", ": what lies inside it cut from building ", "overlap",
+              &RepairCounts::overlaps};
     default:
-      return {"gap narrower than T_gap to building ", " widened", "narrow-gap", &RepairCounts::gaps_widened};
+      return {"gap narrower than T_gap to building ", " widened", kNear, "narrow-gap", &RepairCounts::gaps_widened};
   }
+}
+
+// `lower` without what lies within `tol` (and the grid's rounding) of the part of `higher` inside `reach`.
+std::vector<Footprint> cut_near(const Footprint& lower, const Footprint& higher, const Footprint& reach, double tol) {
+  std::vector<Footprint> pieces{lower};
+  for (const Footprint& near : intersect(higher, reach)) {
+    const Footprint cutter = grow(near, tol + kCutMargin);
+    std::vector<Footprint> left;
+    for (const Footprint& piece : pieces)
+      for (Footprint& f : subtract(piece, cutter)) left.push_back(std::move(f));
+    pieces = std::move(left);
+  }
+  return pieces;
+}
+
+// What is left of `lower` once the opening is made: for an overlap, `lower` without `higher`; else without what
+// lies within `tol` of `higher`. Two buildings that share no wall are opened wherever they come that close (a gap
+// or a corner contact found at one place may run on along the walls); beside a shared wall only near the contact,
+// `where`, so that the wall stays. Where the wall does not stay (a short wall the cut took, an overlap that leaves
+// the two touching at points or barely), they are opened as a pair apart.
+std::vector<Footprint> opened(const Footprint& lower, const Footprint& higher, const Point& where, Code code,
+                              bool share_a_wall, double tol) {
+  const Footprint all_along = box_around(lower.outer_boundary().bbox(), 2 * (tol + kCutMargin));
+  if (!share_a_wall && code != Code::partition_overlap) return cut_near(lower, higher, all_along, tol);
+  std::vector<Footprint> pieces = code == Code::partition_overlap
+                                      ? subtract(lower, higher)
+                                      : cut_near(lower, higher, square_around(where, 3 * tol), tol);
+  auto keeps_the_wall = [&](const Footprint& f) { return pair_contact(f, higher, 0).shared_length > kNearVertex; };
+  if (std::none_of(pieces.begin(), pieces.end(), keeps_the_wall)) return cut_near(lower, higher, all_along, tol);
+  return pieces;
 }
 
 }  // namespace
@@ -43,10 +81,10 @@ bool open_between(CityModel& model, Report& report, const std::vector<Opening>& 
   for (auto [i, j, where, code] : openings) {
     if (gone[i] || gone[j] || bs[i].footprint.outer_boundary().is_empty() || bs[j].footprint.outer_boundary().is_empty())
       continue;
+    // An earlier cut may have changed the contact: it is checked again. A pinch is a point contact beside a
+    // shared wall (the validator has let a sliver's overlap below kSliverArea pass).
+    const PairContact c = pair_contact(bs[i].footprint, bs[j].footprint, 0);
     if (code == Code::partition_corner_contact || code == Code::partition_pinch) {
-      // An earlier cut may have changed the contact; a pinch is a point contact beside a shared wall (the
-      // validator has let a sliver's overlap below kSliverArea pass).
-      const PairContact c = pair_contact(bs[i].footprint, bs[j].footprint, 0);
       if (c.shared_length == 0 && c.touch_points > 0 && !c.overlap) {
         code = Code::partition_corner_contact, where = *c.where;
       } else if (!c.pinches.empty()) {
@@ -54,38 +92,42 @@ bool open_between(CityModel& model, Report& report, const std::vector<Opening>& 
       } else {
         continue;
       }
+    } else if (code == Code::partition_overlap && !c.overlap) {
+      continue;
     }
     const bool i_lower = bs[i].height < bs[j].height || (bs[i].height == bs[j].height && bs[i].id > bs[j].id);
     const std::size_t lo = i_lower ? i : j, hi = i_lower ? j : i;
     Building &lower = bs[lo], &higher = bs[hi];
-    std::vector<Footprint> pieces{lower.footprint};
-    for (const Footprint& near : intersect(higher.footprint, square_around(where, 3 * tol))) {
-      const Footprint cutter = grow(near, tol + kCutMargin);
-      std::vector<Footprint> left;
-      for (const Footprint& piece : pieces)
-        for (Footprint& f : subtract(piece, cutter)) left.push_back(std::move(f));
-      pieces = std::move(left);
-    }
+    std::vector<Footprint> pieces = opened(lower.footprint, higher.footprint, where, code, c.shared_length > 0, tol);
     std::erase_if(pieces, [](const Footprint& f) { return !is_valid(validate_footprint(f)); });
     double lost = footprint_area(lower.footprint);
     for (const Footprint& f : pieces) lost -= footprint_area(f);
     const OpeningKind kind = kind_of(code);
-    std::string message = kind.contact + std::to_string(higher.id) + kind.done +
-                          ": what lies within T_gap of it cut from building " + std::to_string(lower.id);
+    std::string message = kind.contact + std::to_string(higher.id) + kind.done + kind.cut + std::to_string(lower.id);
     ++(n.*kind.count);
     cut = true;
     if (pieces.empty()) {
       gone[lo] = 1;
       ++n.absorbed;
       message += "; nothing of building " + std::to_string(lower.id) + " is left";
+      const bool inside = code == Code::partition_overlap;  // all of it inside the higher one: merged into it
+      if (inside) message += ", it is merged into building " + std::to_string(higher.id);
       for (const SourceRef& s : lower.sources) {
         PartFate& f = report.fate(s);
-        f.kind = FateKind::suppressed;
-        f.building = std::nullopt;
         f.rule = kind.rule;
-        f.value = lost;
-        f.threshold = tol;
         f.reason = message;
+        if (inside) {
+          f.kind = FateKind::merged;
+          f.building = higher.id;
+          if (std::none_of(higher.sources.begin(), higher.sources.end(),
+                           [&](const SourceRef& r) { return r.feature == s.feature && r.part == s.part; }))
+            higher.sources.push_back(s);
+        } else {
+          f.kind = FateKind::suppressed;
+          f.building = std::nullopt;
+          f.value = lost;
+          f.threshold = tol;
+        }
       }
     } else {
       keep_largest_piece(lower, std::move(pieces), next_id, extra);

@@ -1,6 +1,7 @@
-// Opening a contact between two buildings: a corner-only contact (non-manifold in 3D), or a gap narrower than
-// T_gap, by cutting from the lower building what lies within T_gap of the higher one near the contact (the higher
-// one's nearby part grown by its Minkowski sum with a 16-gon). Each cut is a warning finding.
+// Opening a contact between two buildings: a corner-only contact (non-manifold in 3D), a point contact beside a
+// shared wall, or a gap narrower than T_gap, by cutting from the lower building what lies within T_gap of the
+// higher one (the higher one's Minkowski sum with a 16-gon); an overlap by cutting the higher one out of the lower.
+// Each cut is a warning finding.
 #pragma once
 
 #include <vector>
@@ -10,8 +11,8 @@
 
 namespace citymorph::repair {
 
-// A contact to open between buildings i and j near `where`: a corner-only contact, a pinch, or a gap narrower than
-// T_gap.
+// A contact to open between buildings i and j near `where`: a corner-only contact, a pinch, a gap narrower than
+// T_gap, or an overlap.
 struct Opening {
   std::size_t i, j;
   Point where;
@@ -19,7 +20,8 @@ struct Opening {
 };
 
 // Each opening cuts out of the lower building (ties: the higher id) everything within `tol` (and the grid's
-// rounding) of the higher building near the contact. Returns whether anything was cut.
+// rounding) of the higher building: all along the two when they share no wall, else near the contact. An overlap
+// cuts the higher building out of the lower one. Returns whether anything was cut.
 bool open_between(CityModel& model, Report& report, const std::vector<Opening>& openings, double tol, int& next_id,
                   RepairCounts& n);
 

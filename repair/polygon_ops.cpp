@@ -68,14 +68,16 @@ std::vector<Footprint> regions(const std::vector<Traits::Curve_2>& curves, Keep 
 
 }  // namespace
 
-Footprint square_around(const Point& c, double half) {
+Footprint box_around(const CGAL::Bbox_2& box, double margin) {
   Ring r;
-  r.push_back(Point(c.x() - half, c.y() - half));
-  r.push_back(Point(c.x() + half, c.y() - half));
-  r.push_back(Point(c.x() + half, c.y() + half));
-  r.push_back(Point(c.x() - half, c.y() + half));
+  r.push_back(Point(box.xmin() - margin, box.ymin() - margin));
+  r.push_back(Point(box.xmax() + margin, box.ymin() - margin));
+  r.push_back(Point(box.xmax() + margin, box.ymax() + margin));
+  r.push_back(Point(box.xmin() - margin, box.ymax() + margin));
   return Footprint(r);
 }
+
+Footprint square_around(const Point& c, double half) { return box_around(CGAL::Bbox_2(c.x(), c.y(), c.x(), c.y()), half); }
 
 Footprint close_pinches(Footprint f) {
   for (int round = 0;; ++round) {

@@ -17,6 +17,8 @@ std::vector<Footprint> repair_even_odd(const std::vector<Footprint>& inputs);
 
 // The axis-parallel square of half side `half` around c, counter-clockwise.
 Footprint square_around(const Point& c, double half);
+// The rectangle `box` grown by `margin` on every side, counter-clockwise.
+Footprint box_around(const CGAL::Bbox_2& box, double margin);
 
 // A footprint whose rings touch at points (valid for OGC; a pinch in its solid) made one whose rings do not: a hole
 // smaller than kFillHoleArea that touches another ring is filled, a larger one loses what lies within kPinchFill of

@@ -22,8 +22,7 @@
 namespace citymorph::repair {
 namespace {
 
-constexpr std::size_t kRepairRounds = 6;
-constexpr std::size_t kCutRounds = 3;
+constexpr std::size_t kOpeningRounds = 3;  // a safety net: on every shared dataset the first opening leaves nothing
 
 // Records a building's problem, already dealt with, as a warning: "<cause> (<problem>); <remedy>".
 void warn_fixed(Report& report, const Building& b, const Problem& problem, const std::string& cause,
@@ -136,7 +135,7 @@ RepairCounts repair_buildings(CityModel& model, Report& report, double tolerance
   // Vertices left a millimetre or two apart by the noding become one; rounding to the output grid then puts
   // every vertex near a wall into that wall.
   merge_near_vertices(model.buildings, kNearVertex, n);
-  n.overlaps = p.overlaps;
+  n.overlaps += p.overlaps;
   n.absorbed += p.absorbed;
   n.split = p.split;
   round_and_repair(model, report, next_id, 1, n);  // one thread: groups are repaired at once
@@ -351,41 +350,41 @@ void relink_fates(const CityModel& model, Report& report) {
 }  // namespace
 
 void RepairStage::run(CityModel& model, Report& report, StageRecord& record) {
-  // Snapping moves vertices that are close but already right (a wall's vertices 1 m apart), so it runs only
-  // where something is wrong: on the buildings in an error and the neighbours within reach of them. The
-  // others stay as they are (a partition with nothing to repair is left untouched). A repair can leave a new
-  // problem with a building just outside its reach: up to kRepairRounds rounds, each on what is still wrong.
+  // One pass. The whole model goes on the output grid (iterated snap rounding); then the buildings in an error and
+  // their neighbours within reach are repaired once (the paper's snapping, noding, openings): snapping moves
+  // vertices that are close but already right (a wall's vertices 1 m apart), so the others stay as they are. What
+  // that leaves (a gap the snapping could not close, a contact or overlap it made) is opened in one planned step,
+  // every pair at once by a cut and no snapping, and the model rounded again.
   RepairCounts n;
   int next_id = next_building_id(model.buildings);
-  round_and_repair(model, report, next_id, threads_, n);  // the whole model on the output grid, then repair what is wrong
+  round_and_repair(model, report, next_id, threads_, n);
   std::vector<Finding> errors;  // of the partition, as the last check found them
   PairChecks& checks = *checks_;
   std::set<int> wrong = buildings_in_error(model, tolerance_, threads_, checks, errors);
   record.counts["buildings_in_error"] = static_cast<double>(wrong.size());
-  std::size_t repaired = 0, rounds = 0;
-  for (; rounds < kRepairRounds && !wrong.empty(); ++rounds) {
+  std::size_t repaired = 0;
+  if (!wrong.empty()) {
     add_counts(n, repair_around(model, report, wrong, tolerance_, threads_, repaired));
     wrong = buildings_in_error(model, tolerance_, threads_, checks, errors);
   }
-  // The snapping of one round can narrow a gap another round widened. Gaps still narrower than T_gap, and corner
-  // contacts, are opened by a cut (no snapping), and the model rounded again.
-  for (std::size_t cut = 0; cut < kCutRounds && !wrong.empty(); ++cut) {
-    next_id = next_building_id(model.buildings);  // the rounds have made new buildings
+  record.counts["left_by_snapping"] = static_cast<double>(wrong.size());
+  std::size_t opening_rounds = 0;
+  for (; opening_rounds < kOpeningRounds && !wrong.empty(); ++opening_rounds) {
+    next_id = next_building_id(model.buildings);  // the repair has made new buildings
     std::map<int, std::size_t> index;
     for (std::size_t k = 0; k < model.buildings.size(); ++k) index[model.buildings[k].id] = k;
     std::vector<Opening> openings;
     for (const Finding& f : errors)
       if (f.buildings.size() == 2 && f.location &&
-          (f.code == Code::partition_narrow_gap || f.code == Code::partition_corner_contact ||
-           f.code == Code::partition_pinch))
+          (f.code == Code::partition_overlap || f.code == Code::partition_narrow_gap ||
+           f.code == Code::partition_corner_contact || f.code == Code::partition_pinch))
         openings.push_back({index.at(f.buildings[0]), index.at(f.buildings[1]), *f.location, f.code});
     if (!open_between(model, report, openings, tolerance_, next_id, n)) break;
     round_and_repair(model, report, next_id, threads_, n);
     wrong = buildings_in_error(model, tolerance_, threads_, checks, errors);
   }
-  // The last resort (once needed by nyc-osm with clustering off: sliver overlaps that the rounding gave back each
-  // round): what the rounds and the cuts could not mend is rejected (an invalid building; of a pair, the lower
-  // one), so that the result validates clean.
+  // The last resort: what the pass could not mend is rejected (an invalid building; of a pair, the lower one), so
+  // that the result validates clean.
   std::size_t given_up = 0;
   for (int pass = 0; pass < 4 && !wrong.empty(); ++pass) {
     given_up += reject_unmended(model, report, wrong, errors);
@@ -393,7 +392,7 @@ void RepairStage::run(CityModel& model, Report& report, StageRecord& record) {
   }
   record.counts["rejected_unmended"] = static_cast<double>(given_up);
   relink_fates(model, report);
-  record.counts["rounds"] = static_cast<double>(rounds);
+  record.counts["opening_rounds"] = static_cast<double>(opening_rounds);
   record.counts["buildings_repaired"] = static_cast<double>(repaired);
   record.counts["vertex_clusters"] = static_cast<double>(n.vertex_clusters);
   record.counts["vertices_moved"] = static_cast<double>(n.vertices_moved);

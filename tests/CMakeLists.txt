@@ -30,7 +30,8 @@ target_include_directories(test_io SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(test_io PRIVATE TKSTEP TKIGES TKXSBase TKPrim TKTopAlgo TKBRep TKGeomBase TKG3d TKMath TKernel)
 citymorph_test(test_repair repair/check_footprints_test.cpp repair/polygon_ops_test.cpp
                repair/validate_footprint_test.cpp repair/validate_partition_test.cpp repair/repair_stage_test.cpp
-               repair/grid_round_test.cpp repair/repair_stage_data_test.cpp repair/sanitize_test.cpp)
+               repair/grid_round_test.cpp repair/repair_stage_data_test.cpp repair/sanitize_test.cpp
+               repair/openings_test.cpp)
 citymorph_test(test_raster raster/simplify_stage_test.cpp raster/polygonize_test.cpp
                raster/simplify_stage_data_test.cpp raster/dp_simplify_test.cpp raster/labels_test.cpp)
 citymorph_test(test_tools tools/citymorph_test.cpp tools/pipeline/convert_pipeline_test.cpp

@@ -1,10 +1,13 @@
 // The repair on real data without simplification (--simplify none, the paper's T_gap of 1.5 m): every dataset in
 // ../shared/data, raw boston among them, comes out a valid, conforming partition on the 1 mm grid, checked by the
 // project's validator and by GEOS: 0 invalid, 0 overlapping pairs, 0 gaps narrower than T_gap, 0 T-joints, 0
-// corner-only contacts, and every source accounted for. One test per dataset.
+// corner-only contacts, and every source accounted for; in one pass (one snapping, one opening of what it left) and
+// without giving a building up. One test per dataset.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <string>
 
 #include "repair/grid_round.h"
 #include "tests/pipeline_check.h"
@@ -19,12 +22,17 @@ class RepairEveryRawDataset : public ::testing::TestWithParam<std::string> {};
 TEST_P(RepairEveryRawDataset, ComesOutClean) {
   CITYMORPH_NEEDS_DATASET({GetParam()});
   const test::Converted r = test::convert_dataset(GetParam(), [](Params& p) { p.simplify = "none"; });
-  double in_error = -1, rounds = -1;
+  std::map<std::string, double> counts;
   for (const StageRecord& s : r.report.stages)
-    if (s.name == "repair") in_error = s.counts.at("buildings_in_error"), rounds = s.counts.at("rounds");
-  std::printf("%s raw: %zu buildings, %.0f in an error before the repair (%.0f rounds), %zu after\n",
-              GetParam().c_str(), r.read.buildings, in_error, rounds, r.model.buildings.size());
-  EXPECT_GT(in_error, 0);  // there was something to repair
+    if (s.name == "repair") counts = s.counts;
+  std::printf("%s raw: %zu buildings, %.0f in an error before the repair, %.0f after its snapping, %.0f opening "
+              "round(s), %zu after\n",
+              GetParam().c_str(), r.read.buildings, counts.at("buildings_in_error"), counts.at("left_by_snapping"),
+              counts.at("opening_rounds"), r.model.buildings.size());
+  EXPECT_GT(counts.at("buildings_in_error"), 0);  // there was something to repair
+  // One pass: the snapping once, then one planned opening of what it left; nothing given up.
+  EXPECT_LE(counts.at("opening_rounds"), 1);
+  EXPECT_EQ(counts.at("rejected_unmended"), 0);
   test::expect_clean(r, GetParam());
   std::size_t off_grid = 0;
   for (const Building& b : r.model.buildings) {
