@@ -72,12 +72,12 @@ std::vector<Footprint> opened(const Footprint& lower, const Footprint& higher, c
 
 }  // namespace
 
-bool open_between(CityModel& model, Report& report, const std::vector<Opening>& openings, double tol, int& next_id,
-                  RepairCounts& n) {
+std::set<int> open_between(CityModel& model, Report& report, const std::vector<Opening>& openings, double tol,
+                           int& next_id, RepairCounts& n) {
   std::vector<Building>& bs = model.buildings;
   std::vector<char> gone(bs.size(), 0);
   std::vector<Building> extra;  // pieces cut off, appended at the end
-  bool cut = false;
+  std::vector<char> cut(bs.size(), 0);
   for (auto [i, j, where, code] : openings) {
     if (gone[i] || gone[j] || bs[i].footprint.outer_boundary().is_empty() || bs[j].footprint.outer_boundary().is_empty())
       continue;
@@ -105,7 +105,7 @@ bool open_between(CityModel& model, Report& report, const std::vector<Opening>& 
     const OpeningKind kind = kind_of(code);
     std::string message = kind.contact + std::to_string(higher.id) + kind.done + kind.cut + std::to_string(lower.id);
     ++(n.*kind.count);
-    cut = true;
+    cut[lo] = 1;
     if (pieces.empty()) {
       gone[lo] = 1;
       ++n.absorbed;
@@ -140,15 +140,21 @@ bool open_between(CityModel& model, Report& report, const std::vector<Opening>& 
     w.location = where;
     w.measured = lost;
   }
+  std::set<int> changed;
   std::vector<Building> kept;
-  for (std::size_t i = 0; i < bs.size(); ++i)
+  for (std::size_t i = 0; i < bs.size(); ++i) {
+    if (cut[i]) changed.insert(bs[i].id);
     if (!gone[i]) kept.push_back(std::move(bs[i]));
-  for (Building& e : extra) kept.push_back(std::move(e));
+  }
+  for (Building& e : extra) {
+    changed.insert(e.id);
+    kept.push_back(std::move(e));
+  }
   bs = std::move(kept);
-  return cut;
+  return changed;
 }
 
-bool open_point_contacts(CityModel& model, Report& report, double tol, int& next_id, RepairCounts& n) {
+std::set<int> open_point_contacts(CityModel& model, Report& report, double tol, int& next_id, RepairCounts& n) {
   std::vector<Opening> openings;
   for (auto [i, j] : box_pairs(model.buildings, 1e-6))
     openings.push_back({i, j, Point(0, 0), Code::partition_corner_contact});  // or a pinch: checked when its turn comes

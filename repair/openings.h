@@ -4,6 +4,7 @@
 // Each cut is a warning finding.
 #pragma once
 
+#include <set>
 #include <vector>
 
 #include "core/report.h"
@@ -21,12 +22,13 @@ struct Opening {
 
 // Each opening cuts out of the lower building (ties: the higher id) everything within `tol` (and the grid's
 // rounding) of the higher building: all along the two when they share no wall, else near the contact. An overlap
-// cuts the higher building out of the lower one. Returns whether anything was cut.
-bool open_between(CityModel& model, Report& report, const std::vector<Opening>& openings, double tol, int& next_id,
-                  RepairCounts& n);
+// cuts the higher building out of the lower one. Returns the ids of the buildings cut (those cut away entirely
+// among them) and of the pieces cut off them: empty when nothing was cut.
+std::set<int> open_between(CityModel& model, Report& report, const std::vector<Opening>& openings, double tol,
+                           int& next_id, RepairCounts& n);
 
 // Opens every corner-only contact of the model, and every point contact beside a shared wall (a pinch). Returns
-// whether anything was cut.
-bool open_point_contacts(CityModel& model, Report& report, double tol, int& next_id, RepairCounts& n);
+// what open_between returns.
+std::set<int> open_point_contacts(CityModel& model, Report& report, double tol, int& next_id, RepairCounts& n);
 
 }  // namespace citymorph::repair

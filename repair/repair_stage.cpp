@@ -91,6 +91,33 @@ void round_and_repair(CityModel& model, Report& report, int& next_id, unsigned t
   drop_collapsed(model, report);
 }
 
+// round_and_repair of the buildings `changed` names and of those within `reach` of them: the others are on the grid
+// already and far from anything new, so rounding the whole model would leave them as they are. The rounded
+// buildings keep their places in the model; pieces split off are appended.
+void round_near(CityModel& model, Report& report, const std::set<int>& changed, double reach, int& next_id,
+                unsigned threads, RepairCounts& n) {
+  std::vector<CGAL::Bbox_2> around;
+  for (const Building& b : model.buildings)
+    if (changed.count(b.id)) {
+      const CGAL::Bbox_2 box = b.footprint.outer_boundary().bbox();
+      around.emplace_back(box.xmin() - reach, box.ymin() - reach, box.xmax() + reach, box.ymax() + reach);
+    }
+  std::vector<std::size_t> near;
+  std::vector<Building> part;
+  for (std::size_t k = 0; k < model.buildings.size(); ++k) {
+    const CGAL::Bbox_2 box = model.buildings[k].footprint.outer_boundary().bbox();
+    if (std::any_of(around.begin(), around.end(), [&](const CGAL::Bbox_2& a) { return CGAL::do_overlap(a, box); })) {
+      near.push_back(k);
+      part.push_back(std::move(model.buildings[k]));
+    }
+  }
+  n.grid_inserted += round_to_grid(part, threads).vertices_inserted;
+  revalidate(part, report, next_id, threads, n);
+  for (std::size_t m = 0; m < near.size(); ++m) model.buildings[near[m]] = std::move(part[m]);
+  for (std::size_t m = near.size(); m < part.size(); ++m) model.buildings.push_back(std::move(part[m]));
+  drop_collapsed(model, report);
+}
+
 // Buildings that snapping made invalid go back to their shape before it.
 void revert_invalid(std::vector<Building>& buildings, const std::vector<Footprint>& before, Report& report,
                     RepairCounts& n) {
@@ -124,7 +151,7 @@ RepairCounts repair_buildings(CityModel& model, Report& report, double tolerance
   auto add = [&](const PartitionCounts& again) {
     p.overlaps += again.overlaps, p.split += again.split, p.absorbed += again.absorbed;
   };
-  for (int round = 0; round < 2 && open_point_contacts(model, report, tolerance, next_id, n); ++round)
+  for (int round = 0; round < 2 && !open_point_contacts(model, report, tolerance, next_id, n).empty(); ++round)
     add(build_partition(model, report));
   // Near T-joints left by refused snaps, rounding and cuts: insert the vertex, node those groups again.
   for (int round = 0; round < 2; ++round) {
@@ -354,7 +381,7 @@ void RepairStage::run(CityModel& model, Report& report, StageRecord& record) {
   // their neighbours within reach are repaired once (the paper's snapping, noding, openings): snapping moves
   // vertices that are close but already right (a wall's vertices 1 m apart), so the others stay as they are. What
   // that leaves (a gap the snapping could not close, a contact or overlap it made) is opened in one planned step,
-  // every pair at once by a cut and no snapping, and the model rounded again.
+  // every pair at once by a cut and no snapping, and what it cut rounded again with its neighbours.
   RepairCounts n;
   int next_id = next_building_id(model.buildings);
   round_and_repair(model, report, next_id, threads_, n);
@@ -379,8 +406,9 @@ void RepairStage::run(CityModel& model, Report& report, StageRecord& record) {
           (f.code == Code::partition_overlap || f.code == Code::partition_narrow_gap ||
            f.code == Code::partition_corner_contact || f.code == Code::partition_pinch))
         openings.push_back({index.at(f.buildings[0]), index.at(f.buildings[1]), *f.location, f.code});
-    if (!open_between(model, report, openings, tolerance_, next_id, n)) break;
-    round_and_repair(model, report, next_id, threads_, n);
+    const std::set<int> cut = open_between(model, report, openings, tolerance_, next_id, n);
+    if (cut.empty()) break;
+    round_near(model, report, cut, tolerance_, next_id, threads_, n);
     wrong = buildings_in_error(model, tolerance_, threads_, checks, errors);
   }
   // The last resort: what the pass could not mend is rejected (an invalid building; of a pair, the lower one), so

@@ -26,7 +26,7 @@ std::size_t errors_in(const Fixture& f) {
 bool open(Fixture& f, Point where, Code code) {
   int next_id = 3;
   RepairCounts n;
-  return open_between(f.model, f.report, {{0, 1, where, code}}, kTol, next_id, n);
+  return !open_between(f.model, f.report, {{0, 1, where, code}}, kTol, next_id, n).empty();
 }
 
 // Two 30 m blocks 1 m apart, the gap reported at its middle: one cut widens it to T_gap from end to end (a cut
