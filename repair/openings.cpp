@@ -6,8 +6,8 @@
 #include "core/geometry_stats.h"
 #include "core/pieces.h"
 #include "repair/grid_round.h"
-#include "repair/t_joints.h"
 #include "repair/polygon_ops.h"
+#include "repair/t_joints.h"
 #include "repair/validate_footprint.h"
 #include "repair/validate_partition.h"
 

@@ -22,7 +22,9 @@
 namespace citymorph::repair {
 namespace {
 
-constexpr std::size_t kOpeningRounds = 3;  // a safety net: on every shared dataset the first opening leaves nothing
+// A safety net: on every shared dataset with --simplify none the first opening leaves nothing (nyc-osm with
+// clustering off needs a second, for one pair whose wall a cut of the first took).
+constexpr std::size_t kOpeningRounds = 3;
 
 // Records a building's problem, already dealt with, as a warning: "<cause> (<problem>); <remedy>".
 void warn_fixed(Report& report, const Building& b, const Problem& problem, const std::string& cause,
