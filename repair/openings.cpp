@@ -78,7 +78,13 @@ std::set<int> open_between(CityModel& model, Report& report, const std::vector<O
   std::vector<char> gone(bs.size(), 0);
   std::vector<Building> extra;  // pieces cut off, appended at the end
   std::vector<char> cut(bs.size(), 0);
-  for (auto [i, j, where, code] : openings) {
+  // Openings of pairs apart first, overlaps last: a cut can take away a wall, or an overlap, that another pair's
+  // opening would otherwise rely on, and that opening then sees what the cut left.
+  auto rank = [](Code c) { return c == Code::partition_overlap ? 2 : c == Code::partition_pinch ? 1 : 0; };
+  std::vector<Opening> ordered = openings;
+  std::stable_sort(ordered.begin(), ordered.end(),
+                   [&](const Opening& a, const Opening& b) { return rank(a.code) < rank(b.code); });
+  for (auto [i, j, where, code] : ordered) {
     if (gone[i] || gone[j] || bs[i].footprint.outer_boundary().is_empty() || bs[j].footprint.outer_boundary().is_empty())
       continue;
     // An earlier cut may have changed the contact: it is checked again. A pinch is a point contact beside a
@@ -93,7 +99,11 @@ std::set<int> open_between(CityModel& model, Report& report, const std::vector<O
         continue;
       }
     } else if (code == Code::partition_overlap && !c.overlap) {
-      continue;
+      // A cut took the overlap away: what it left, a contact at points or a gap, is opened as such.
+      if (c.shared_length > 0) continue;
+      if (c.touch_points > 0) code = Code::partition_corner_contact;
+      else if (pair_contact(bs[i].footprint, bs[j].footprint, tol).distance < tol) code = Code::partition_narrow_gap;
+      else continue;
     }
     const bool i_lower = bs[i].height < bs[j].height || (bs[i].height == bs[j].height && bs[i].id > bs[j].id);
     const std::size_t lo = i_lower ? i : j, hi = i_lower ? j : i;

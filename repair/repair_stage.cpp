@@ -22,8 +22,8 @@
 namespace citymorph::repair {
 namespace {
 
-// A safety net: on every shared dataset with --simplify none the first opening leaves nothing (nyc-osm with
-// clustering off needs a second, for one pair whose wall a cut of the first took).
+// A safety net: on the shared datasets the first opening leaves nothing (--simplify none on all six; nyc-osm and
+// boston with --simplify dp and with clustering off).
 constexpr std::size_t kOpeningRounds = 3;
 
 // Records a building's problem, already dealt with, as a warning: "<cause> (<problem>); <remedy>".

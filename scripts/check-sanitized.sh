@@ -20,6 +20,6 @@ if grep -q "LeakSanitizer has encountered a fatal error" <<<"$probe"; then
 fi
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$here/tests/lsan-suppressions.txt}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-large='OpenFoamCase|Gmsh|FluidVolume|HtmlReport|Hancock|Boston|boston|hancock|Campus|EveryRawDataset|EveryDataset|NycOsmIsTheSameBytes|NycOsmFullPipeline|NycOsmWallGroups'
+large='OpenFoamCase|Gmsh|FluidVolume|HtmlReport|Hancock|Boston|boston|hancock|Campus|EveryRawDataset|EveryDataset|NycOsmIsTheSameBytes|NycOsmFullPipeline|NycOsmWallGroups|NycOsmClusterOffInOnePass'
 ctest --test-dir "$build" -j "$(nproc)" --output-on-failure -E "$large"
 "$here/scripts/fuzz.sh" "$seconds" "$build"

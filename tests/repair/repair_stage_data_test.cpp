@@ -43,6 +43,21 @@ TEST_P(RepairEveryRawDataset, ComesOutClean) {
   EXPECT_EQ(off_grid, 0u);
 }
 
+// nyc-osm simplified with clustering off: a pair whose overlap the snapping left lost it to another pair's cut in
+// the same opening step, which left the two a gap apart; the step opens overlaps last and opens such a pair as the
+// gap it now is, so one step is enough here too.
+TEST(RepairData, NycOsmClusterOffInOnePass) {
+  CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
+  const test::Converted r = test::convert_dataset("nyc-osm-valhalla", [](Params& p) { p.cluster = "off"; });
+  std::map<std::string, double> counts;
+  for (const StageRecord& s : r.report.stages)
+    if (s.name == "repair") counts = s.counts;
+  EXPECT_GT(counts.at("left_by_snapping"), 0);
+  EXPECT_EQ(counts.at("opening_rounds"), 1);
+  EXPECT_EQ(counts.at("rejected_unmended"), 0);
+  test::expect_clean(r, "nyc-osm-valhalla");
+}
+
 INSTANTIATE_TEST_SUITE_P(RepairData, RepairEveryRawDataset, ::testing::ValuesIn(test::dataset_names()),
                          test::dataset_name);
 
