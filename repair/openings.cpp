@@ -78,8 +78,8 @@ std::set<int> open_between(CityModel& model, Report& report, const std::vector<O
   std::vector<char> gone(bs.size(), 0);
   std::vector<Building> extra;  // pieces cut off, appended at the end
   std::vector<char> cut(bs.size(), 0);
-  // Openings of pairs apart first, overlaps last: a cut can take away a wall, or an overlap, that another pair's
-  // opening would otherwise rely on, and that opening then sees what the cut left.
+  // Pairs apart first (gaps, corner contacts), then pinches, overlaps last: a cut can take away a wall, or an
+  // overlap, that another pair's opening would rely on, and that opening then sees what the cut left.
   auto rank = [](Code c) { return c == Code::partition_overlap ? 2 : c == Code::partition_pinch ? 1 : 0; };
   std::vector<Opening> ordered = openings;
   std::stable_sort(ordered.begin(), ordered.end(),
