@@ -93,26 +93,36 @@ void round_and_repair(CityModel& model, Report& report, int& next_id, unsigned t
   drop_collapsed(model, report);
 }
 
+// For each building: whether `ids` names it or its box comes within `reach` of the box of one that `ids` names.
+std::vector<char> within_reach(const std::vector<Building>& buildings, const std::set<int>& ids, double reach) {
+  std::vector<CGAL::Bbox_2> around;
+  for (const Building& b : buildings)
+    if (ids.count(b.id)) {
+      const CGAL::Bbox_2 box = b.footprint.outer_boundary().bbox();
+      around.emplace_back(box.xmin() - reach, box.ymin() - reach, box.xmax() + reach, box.ymax() + reach);
+    }
+  std::vector<char> near(buildings.size(), 0);
+  for (std::size_t k = 0; k < buildings.size(); ++k) {
+    const CGAL::Bbox_2 box = buildings[k].footprint.outer_boundary().bbox();
+    near[k] = ids.count(buildings[k].id) > 0 ||
+              std::any_of(around.begin(), around.end(), [&](const CGAL::Bbox_2& a) { return CGAL::do_overlap(a, box); });
+  }
+  return near;
+}
+
 // round_and_repair of the buildings `changed` names and of those within `reach` of them: the others are on the grid
 // already and far from anything new, so rounding the whole model would leave them as they are. The rounded
 // buildings keep their places in the model; pieces split off are appended.
 void round_near(CityModel& model, Report& report, const std::set<int>& changed, double reach, int& next_id,
                 unsigned threads, RepairCounts& n) {
-  std::vector<CGAL::Bbox_2> around;
-  for (const Building& b : model.buildings)
-    if (changed.count(b.id)) {
-      const CGAL::Bbox_2 box = b.footprint.outer_boundary().bbox();
-      around.emplace_back(box.xmin() - reach, box.ymin() - reach, box.xmax() + reach, box.ymax() + reach);
-    }
+  const std::vector<char> in_reach = within_reach(model.buildings, changed, reach);
   std::vector<std::size_t> near;
   std::vector<Building> part;
-  for (std::size_t k = 0; k < model.buildings.size(); ++k) {
-    const CGAL::Bbox_2 box = model.buildings[k].footprint.outer_boundary().bbox();
-    if (std::any_of(around.begin(), around.end(), [&](const CGAL::Bbox_2& a) { return CGAL::do_overlap(a, box); })) {
+  for (std::size_t k = 0; k < model.buildings.size(); ++k)
+    if (in_reach[k]) {
       near.push_back(k);
       part.push_back(std::move(model.buildings[k]));
     }
-  }
   n.grid_inserted += round_to_grid(part, threads).vertices_inserted;
   revalidate(part, report, next_id, threads, n);
   for (std::size_t m = 0; m < near.size(); ++m) model.buildings[near[m]] = std::move(part[m]);
@@ -309,22 +319,12 @@ std::size_t reject_unmended(CityModel& model, Report& report, const std::set<int
 // One repair of the buildings in `wrong` and their neighbours within reach; the others are left as they are.
 RepairCounts repair_around(CityModel& model, Report& report, const std::set<int>& wrong, double tolerance,
                            unsigned threads, std::size_t& repaired) {
-  std::vector<CGAL::Bbox_2> reach;
-  for (const Building& b : model.buildings)
-    if (wrong.count(b.id)) {
-      const CGAL::Bbox_2 box = b.footprint.outer_boundary().bbox();
-      reach.emplace_back(box.xmin() - tolerance, box.ymin() - tolerance, box.xmax() + tolerance,
-                         box.ymax() + tolerance);
-    }
+  const std::vector<char> near = within_reach(model.buildings, wrong, tolerance);
   CityModel part;
   part.frame = model.frame;
   std::vector<Building> rest;
-  for (Building& b : model.buildings) {
-    bool near = wrong.count(b.id) > 0;
-    for (std::size_t k = 0; k < reach.size() && !near; ++k)
-      near = CGAL::do_overlap(reach[k], b.footprint.outer_boundary().bbox());
-    (near ? part.buildings : rest).push_back(std::move(b));
-  }
+  for (std::size_t k = 0; k < model.buildings.size(); ++k)
+    (near[k] ? part.buildings : rest).push_back(std::move(model.buildings[k]));
   repaired += part.buildings.size();
   // Each group of buildings within reach of each other is repaired on its own, groups in parallel: one that fails
   // is rejected, the others go on. Pieces split off in a group may have taken ids of other buildings: they get
