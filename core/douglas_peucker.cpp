@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 namespace citymorph {
 
@@ -52,87 +53,102 @@ namespace {
 // so that holding a direction is two cross products.
 struct Cone {
   double rx, ry, lx, ly;
-  bool holds(double x, double y) const { return rx * y - ry * x >= 0 && x * ly - y * lx >= 0; }
+  double right_of(double x, double y) const { return rx * y - ry * x; }  // >= 0: not clockwise of the cone
+  double left_of(double x, double y) const { return x * ly - y * lx; }   // >= 0: not anticlockwise of it
+  bool holds(double x, double y) const { return right_of(x, y) >= 0 && left_of(x, y) >= 0; }
 };
 
-// row(i)[m]: whether the shortcut from point i to its (m + 1)-th next point in sweep order keeps every point
-// between within the tolerance of it.
-struct Shortcuts {
-  std::vector<std::size_t> start;  // of each point's row, by index, and the end of the last
-  std::vector<char> ok;
-  std::size_t size(std::size_t i) const { return start[i + 1] - start[i]; }
-  const char* row(std::size_t i) const { return ok.data() + start[i]; }
+// The points of one arc and where its straight runs end: between two bends the points are collinear and in order.
+struct Polyline {
+  std::vector<double> x, y;
+  std::vector<char> bends;
+  std::vector<long> next_bend, previous_bend;  // by point: the nearest bend after it, before it
 };
 
-// Which shortcuts from each point are valid, by the cone of directions from it whose rays pass within
-// `tolerance` of every point on the way; the same sweep from the far end makes the ray a segment.
-Shortcuts valid_shortcuts(const std::vector<double>& x, const std::vector<double>& y, const std::vector<char>& bends,
-                          double tolerance, bool backward) {
+// Valid shortcuts from point i, one way (step +1 or -1): row[m] for the point m + 1 away, true when the ray from
+// i towards it passes within `tolerance` of every point on the way (by the cone of directions from i whose rays
+// do). Ends at its last valid shortcut: where the cone is empty none follows.
+void sweep(const Polyline& line, long i, long step, double tolerance, std::vector<char>& row) {
+  const std::vector<double>&x = line.x, &y = line.y;
   const long n = static_cast<long>(x.size());
-  Shortcuts reach;
-  std::vector<std::size_t> length(static_cast<std::size_t>(n), 0);
-  std::vector<char>& out = reach.ok;
-  const long step = backward ? -1 : 1;
   const double tol2 = tolerance * tolerance;
-  for (long s = 0; s < n; ++s) {
-    const long i = backward ? n - 1 - s : s;
-    const std::size_t before = out.size();
-    bool constrained = false;
-    Cone cone{0, 0, 0, 0};
-    double farthest2 = 0;
-    for (long j = i + step; j >= 0 && j < n; j += step) {
-      const double dx = x[j] - x[i], dy = y[j] - y[i], d2 = dx * dx + dy * dy;
-      bool ok;
-      if (j == i + step || (!constrained && d2 > 1e-18))
-        ok = true;
-      else if (d2 <= 1e-18)
-        ok = farthest2 <= tol2;
-      else
-        ok = cone.holds(dx, dy);
-      out.push_back(ok);
-      farthest2 = std::max(farthest2, d2);
-      // A point inside a straight run constrains nothing its run's ends do not: the distance to a segment is
-      // convex along the run.
-      if (!bends[static_cast<std::size_t>(j)]) continue;
-      if (d2 <= tol2) continue;  // every ray from i passes within the tolerance of this point
-      // The rays that do: within the angle whose sine is tolerance / distance either side of it (the boundaries
-      // scaled by the distance: only their directions count).
-      const double cs = std::sqrt(d2 - tol2);
-      const Cone next{dx * cs + dy * tolerance, dy * cs - dx * tolerance, dx * cs - dy * tolerance,
-                      dy * cs + dx * tolerance};
-      if (!constrained) {
-        constrained = true, cone = next;
+  const std::size_t begin = row.size();
+  std::size_t length = 0;  // of the row up to its last valid shortcut so far
+  bool constrained = false;
+  Cone cone{0, 0, 0, 0};
+  double farthest2 = 0;
+  auto emit = [&](long j, bool ok) {
+    if (!ok) return;
+    const std::size_t m = static_cast<std::size_t>(std::labs(j - i)) - 1;
+    row.resize(begin + m, 0);
+    row.push_back(1);
+    length = m + 1;
+  };
+  for (long j = i + step; j >= 0 && j < n; j += step) {
+    const double dx = x[j] - x[i], dy = y[j] - y[i], d2 = dx * dx + dy * dy;
+    const bool bend = line.bends[static_cast<std::size_t>(j)];
+    if (constrained && !bend && d2 > 1e-18) {
+      // Inside a straight run: the run's points lie between j and its end, so a boundary both are outside of
+      // has every point between outside it too; skip to the end.
+      const long end = step > 0 ? line.next_bend[static_cast<std::size_t>(j)] : line.previous_bend[static_cast<std::size_t>(j)];
+      const double ex = x[end] - x[i], ey = y[end] - y[i];
+      if ((cone.right_of(dx, dy) < 0 && cone.right_of(ex, ey) < 0) ||
+          (cone.left_of(dx, dy) < 0 && cone.left_of(ex, ey) < 0)) {
+        const long before = end - step;  // the run's last point: the farthest of the skipped from i
+        const double bx = x[before] - x[i], by = y[before] - y[i];
+        farthest2 = std::max({farthest2, d2, bx * bx + by * by});
+        j = before;
         continue;
       }
-      // Two cones narrower than half a turn meet in one cone (or none), bounded by one of the boundaries each.
-      Cone both{0, 0, 0, 0};
-      bool right = false, left = false;
-      if (next.holds(cone.rx, cone.ry)) both.rx = cone.rx, both.ry = cone.ry, right = true;
-      else if (cone.holds(next.rx, next.ry)) both.rx = next.rx, both.ry = next.ry, right = true;
-      if (next.holds(cone.lx, cone.ly)) both.lx = cone.lx, both.ly = cone.ly, left = true;
-      else if (cone.holds(next.lx, next.ly)) both.lx = next.lx, both.ly = next.ly, left = true;
-      if (!right || !left) break;
-      cone = both;
     }
-    length[static_cast<std::size_t>(i)] = out.size() - before;
-  }
-  // Rows were written in sweep order; index them by point.
-  reach.start.assign(static_cast<std::size_t>(n) + 1, 0);
-  if (!backward) {
-    for (std::size_t i = 0; i < length.size(); ++i) reach.start[i + 1] = reach.start[i] + length[i];
-  } else {
-    std::vector<char> by_index(out.size());
-    std::size_t from = out.size();
-    for (std::size_t i = 0; i < length.size(); ++i) reach.start[i + 1] = reach.start[i] + length[i];
-    for (std::size_t i = 0; i < length.size(); ++i) {  // row i was written at sweep position n - 1 - i
-      from -= length[i];
-      std::copy_n(out.begin() + static_cast<long>(from), length[i],
-                  by_index.begin() + static_cast<long>(reach.start[i]));
+    bool ok;
+    if (j == i + step || (!constrained && d2 > 1e-18))
+      ok = true;
+    else if (d2 <= 1e-18)
+      ok = farthest2 <= tol2;
+    else
+      ok = cone.holds(dx, dy);
+    emit(j, ok);
+    farthest2 = std::max(farthest2, d2);
+    // A point inside a straight run constrains nothing its run's ends do not: the distance to a segment is
+    // convex along the run.
+    if (!bend) continue;
+    if (d2 <= tol2) continue;  // every ray from i passes within the tolerance of this point
+    // The rays that do: within the angle whose sine is tolerance / distance either side of it (the boundaries
+    // scaled by the distance: only their directions count).
+    const double cs = std::sqrt(d2 - tol2);
+    const Cone next{dx * cs + dy * tolerance, dy * cs - dx * tolerance, dx * cs - dy * tolerance,
+                    dy * cs + dx * tolerance};
+    if (!constrained) {
+      constrained = true, cone = next;
+      continue;
     }
-    out.swap(by_index);
+    // Two cones narrower than half a turn meet in one cone (or none), bounded by one of the boundaries each.
+    Cone both{0, 0, 0, 0};
+    bool right = false, left = false;
+    if (next.holds(cone.rx, cone.ry)) both.rx = cone.rx, both.ry = cone.ry, right = true;
+    else if (cone.holds(next.rx, next.ry)) both.rx = next.rx, both.ry = next.ry, right = true;
+    if (next.holds(cone.lx, cone.ly)) both.lx = cone.lx, both.ly = cone.ly, left = true;
+    else if (cone.holds(next.lx, next.ly)) both.lx = next.lx, both.ly = next.ly, left = true;
+    if (!right || !left) break;
+    cone = both;
   }
-  return reach;
+  row.resize(begin + length);
 }
+
+// Each point's row of valid shortcuts one way, indexed by point.
+struct Shortcuts {
+  std::vector<std::size_t> start;  // of each point's row, and the end of the last
+  std::vector<char> ok;
+  Shortcuts(const Polyline& line, long step, double tolerance) : start(line.x.size() + 1, 0) {
+    for (std::size_t i = 0; i < line.x.size(); ++i) {
+      sweep(line, static_cast<long>(i), step, tolerance, ok);
+      start[i + 1] = ok.size();
+    }
+  }
+  // Whether the shortcut from point i to the point m + 1 away (the sweep's way) is valid.
+  bool valid(std::size_t i, std::size_t m) const { return m < start[i + 1] - start[i] && ok[start[i] + m]; }
+};
 
 }  // namespace
 
@@ -162,25 +178,29 @@ std::vector<std::size_t> fewest_points(const std::vector<Point>& points, double 
     const double c = -(nx * x[i] + ny * y[i]);
     return nx * nx * Sxx + ny * ny * Syy + 2 * nx * ny * Sxy + 2 * c * (nx * Sx + ny * Sy) + m * c * c;
   };
-  std::vector<char> bends(n, 1);
+  Polyline line{x, y, std::vector<char>(n, 1), std::vector<long>(n), std::vector<long>(n)};
   for (std::size_t k = 1; k + 1 < n; ++k)
-    bends[k] = !CGAL::collinear(points[k - 1], points[k], points[k + 1]) ||
-               !CGAL::collinear_are_ordered_along_line(points[k - 1], points[k], points[k + 1]);
-  const auto forward = valid_shortcuts(x, y, bends, tolerance, false);
-  const auto backward = valid_shortcuts(x, y, bends, tolerance, true);
+    line.bends[k] = !CGAL::collinear(points[k - 1], points[k], points[k + 1]) ||
+                    !CGAL::collinear_are_ordered_along_line(points[k - 1], points[k], points[k + 1]);
+  for (std::size_t k = n; k-- > 0;)
+    line.next_bend[k] = k + 1 < n && !line.bends[k + 1] ? line.next_bend[k + 1] : static_cast<long>(std::min(k + 1, n - 1));
+  for (std::size_t k = 0; k < n; ++k)
+    line.previous_bend[k] = k > 0 && !line.bends[k - 1] ? line.previous_bend[k - 1] : static_cast<long>(k > 0 ? k - 1 : 0);
+  // A shortcut keeps the points between within the tolerance of it when the ray from each end does: the
+  // forward sweep from i and the backward sweep from j.
+  const Shortcuts forward(line, 1, tolerance), backward(line, -1, tolerance);
+  // Shortest path by count, then least spread; of equal ones the last point before j wins.
   std::vector<std::size_t> count(n, n + 1), from(n, 0);
   std::vector<double> cost(n, 0);
   count[0] = 0;
-  for (std::size_t j = 1; j < n; ++j) {
-    const char* back = backward.row(j);
-    for (std::size_t m = 0, w = backward.size(j); m < w; ++m) {
-      if (!back[m]) continue;
-      const std::size_t i = j - 1 - m;
-      if (m >= forward.size(i) || !forward.row(i)[m]) continue;
-      const std::size_t c = count[i] + 1;
-      if (c > count[j]) continue;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const std::size_t c = count[i] + 1;
+    for (std::size_t m = 0, w = forward.start[i + 1] - forward.start[i]; m < w; ++m) {
+      const std::size_t j = i + 1 + m;
+      if (!forward.ok[forward.start[i] + m] || !backward.valid(j, m)) continue;
+      if (c > count[j] || (c == count[j] && cost[i] > cost[j])) continue;  // the spread is not negative
       const double e = cost[i] + spread(i, j);
-      if (c < count[j] || (c == count[j] && e < cost[j])) count[j] = c, cost[j] = e, from[j] = i;
+      if (c < count[j] || e <= cost[j]) count[j] = c, cost[j] = e, from[j] = i;
     }
   }
   std::vector<std::size_t> out;

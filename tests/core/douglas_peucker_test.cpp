@@ -89,6 +89,31 @@ TEST(FewestPoints, LongOutlinesStayWithinTheTolerance) {
   }
 }
 
+// Long outlines as the tracer gives them: the midpoints of unit cracks, walls of a few to tens of metres between
+// turns, so that most points lie inside straight runs.
+TEST(FewestPoints, CrackOutlinesWithLongStraightRunsKeepAsFewAsAnyChoice) {
+  std::mt19937 rng(11);
+  for (int c = 0; c < 40; ++c) {
+    std::vector<Point> pts;
+    double x = 0.5, y = 0;
+    int heading = 0;  // 0 east, 1 north, 2 west, 3 south
+    while (pts.size() < 150) {
+      const int run = 1 + static_cast<int>(rng() % (c % 2 ? 30 : 6));
+      for (int k = 0; k < run; ++k) {
+        pts.emplace_back(x, y);
+        x += heading == 0 ? 1 : heading == 2 ? -1 : 0, y += heading == 1 ? 1 : heading == 3 ? -1 : 0;
+      }
+      heading = (heading + (rng() % 2 ? 1 : 3)) % 4;  // turn left or right
+      if (heading == 2) heading = 0;                  // mostly onwards: never back west
+    }
+    for (double tolerance : {1.0, 2.5}) {
+      const std::vector<std::size_t> kept = fewest_points(pts, tolerance);
+      EXPECT_TRUE(within(pts, kept, tolerance));
+      EXPECT_EQ(kept.size(), fewest_by_brute_force(pts, tolerance)) << "outline " << c << ", tolerance " << tolerance;
+    }
+  }
+}
+
 TEST(FewestPoints, StraightStaircaseIsOneWall) {
   std::vector<Point> pts;
   for (int k = 0; k <= 40; ++k) pts.emplace_back(k + 0.5, 0.5 * (k % 2));  // 40 m of half-metre steps
