@@ -65,9 +65,13 @@ struct Polyline {
   std::vector<long> next_bend, previous_bend;  // by point: the nearest bend after it, before it
 };
 
-// Valid shortcuts from point i, one way (step +1 or -1): row[m] for the point m + 1 away, true when the ray from
-// i towards it passes within `tolerance` of every point on the way (by the cone of directions from i whose rays
-// do). Ends at its last valid shortcut: where the cone is empty none follows.
+// A shortcut's entry in its row: not valid; valid; valid as a ray, but a point on the way lies farther from the
+// start than the shortcut's end, so it may lie past the end: the sweep the other way decides.
+constexpr char kInvalid = 0, kValid = 1, kPastTheEnd = 2;
+
+// Valid shortcuts from point i, one way (step +1 or -1): row[m] for the point m + 1 away, not kInvalid when the ray
+// from i towards it passes within `tolerance` of every point on the way (by the cone of directions from i whose
+// rays do). Ends at its last valid shortcut: where the cone is empty none follows.
 void sweep(const Polyline& line, long i, long step, double tolerance, std::vector<char>& row) {
   const std::vector<double>&x = line.x, &y = line.y;
   const long n = static_cast<long>(x.size());
@@ -77,11 +81,11 @@ void sweep(const Polyline& line, long i, long step, double tolerance, std::vecto
   bool constrained = false;
   Cone cone{0, 0, 0, 0};
   double farthest2 = 0;
-  auto emit = [&](long j, bool ok) {
+  auto emit = [&](long j, bool ok, double d2) {
     if (!ok) return;
     const std::size_t m = static_cast<std::size_t>(std::labs(j - i)) - 1;
     row.resize(begin + m, 0);
-    row.push_back(1);
+    row.push_back(farthest2 > d2 ? kPastTheEnd : kValid);
     length = m + 1;
   };
   for (long j = i + step; j >= 0 && j < n; j += step) {
@@ -108,7 +112,7 @@ void sweep(const Polyline& line, long i, long step, double tolerance, std::vecto
       ok = farthest2 <= tol2;
     else
       ok = cone.holds(dx, dy);
-    emit(j, ok);
+    emit(j, ok, d2);
     farthest2 = std::max(farthest2, d2);
     // A point inside a straight run constrains nothing its run's ends do not: the distance to a segment is
     // convex along the run.
@@ -136,13 +140,14 @@ void sweep(const Polyline& line, long i, long step, double tolerance, std::vecto
   row.resize(begin + length);
 }
 
-// Each point's row of valid shortcuts one way, indexed by point.
+// Each point's row of valid shortcuts one way, indexed by point; only for the points `wanted` (all if empty).
 struct Shortcuts {
   std::vector<std::size_t> start;  // of each point's row, and the end of the last
   std::vector<char> ok;
-  Shortcuts(const Polyline& line, long step, double tolerance) : start(line.x.size() + 1, 0) {
+  Shortcuts(const Polyline& line, long step, double tolerance, const std::vector<char>& wanted = {})
+      : start(line.x.size() + 1, 0) {
     for (std::size_t i = 0; i < line.x.size(); ++i) {
-      sweep(line, static_cast<long>(i), step, tolerance, ok);
+      if (wanted.empty() || wanted[i]) sweep(line, static_cast<long>(i), step, tolerance, ok);
       start[i + 1] = ok.size();
     }
   }
@@ -187,8 +192,14 @@ std::vector<std::size_t> fewest_points(const std::vector<Point>& points, double 
   for (std::size_t k = 0; k < n; ++k)
     line.previous_bend[k] = k > 0 && !line.bends[k - 1] ? line.previous_bend[k - 1] : static_cast<long>(k > 0 ? k - 1 : 0);
   // A shortcut keeps the points between within the tolerance of it when the ray from each end does: the
-  // forward sweep from i and the backward sweep from j.
-  const Shortcuts forward(line, 1, tolerance), backward(line, -1, tolerance);
+  // forward sweep from i and the backward sweep from j. Where no point on the way lies farther from i than j,
+  // none lies past j, and the ray from i is enough: the backward sweep runs only from the ends of the others.
+  const Shortcuts forward(line, 1, tolerance);
+  std::vector<char> past_the_end(n, 0);
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    for (std::size_t m = 0, w = forward.start[i + 1] - forward.start[i]; m < w; ++m)
+      if (forward.ok[forward.start[i] + m] == kPastTheEnd) past_the_end[i + 1 + m] = 1;
+  const Shortcuts backward(line, -1, tolerance, past_the_end);
   // Shortest path by count, then least spread; of equal ones the last point before j wins.
   std::vector<std::size_t> count(n, n + 1), from(n, 0);
   std::vector<double> cost(n, 0);
@@ -197,7 +208,8 @@ std::vector<std::size_t> fewest_points(const std::vector<Point>& points, double 
     const std::size_t c = count[i] + 1;
     for (std::size_t m = 0, w = forward.start[i + 1] - forward.start[i]; m < w; ++m) {
       const std::size_t j = i + 1 + m;
-      if (!forward.ok[forward.start[i] + m] || !backward.valid(j, m)) continue;
+      const char entry = forward.ok[forward.start[i] + m];
+      if (entry == kInvalid || (entry == kPastTheEnd && !backward.valid(j, m))) continue;
       if (c > count[j] || (c == count[j] && cost[i] > cost[j])) continue;  // the spread is not negative
       const double e = cost[i] + spread(i, j);
       if (c < count[j] || e <= cost[j]) count[j] = c, cost[j] = e, from[j] = i;
