@@ -93,8 +93,9 @@ const std::array kSpecs = {
     ParamSpec{"arc-tolerance", "", "simplify", "m", "tolerance of the traced outlines' simplification (default: 2.5 with --cluster on, 1.5 off)",
               &Params::arc_tolerance, 0.0},
     ParamSpec{"arc-simplifier", "", "simplify", "",
-              "dp: Douglas-Peucker per arc; fewest: as few walls as the arc tolerance allows (slower)",
-              &Params::arc_simplifier, std::nullopt, false, "dp|fewest"},
+              "dp: Douglas-Peucker per arc; fewest: as few walls as the arc tolerance allows; auto: fewest with "
+              "--cluster on, dp off (fewest leaves fewer walls and less error with clustering, more error without)",
+              &Params::arc_simplifier, std::nullopt, false, "auto|dp|fewest"},
     ParamSpec{"jog-tolerance", "", "simplify", "m",
               "wall offsets up to this are straightened (0: off; default: 3 with --cluster on, the arc tolerance off)",
               &Params::jog_tolerance, 0.0},

@@ -38,7 +38,7 @@ struct Params {
   std::optional<double> keep_tall = 20.0;
   double fill_holes = 25.0;
   std::optional<double> arc_tolerance;     // unset: by --cluster
-  std::string arc_simplifier = "dp";
+  std::string arc_simplifier = "auto";
   std::optional<double> jog_tolerance;     // unset: by --cluster
   std::optional<double> recover_distance;  // unset: by --cluster
   double regularise_angle = 0.0;           // degrees; 0: off

@@ -48,7 +48,9 @@ RasterOptions raster_options(const Params& p) {
   // Clustering simplifies for the mesher: coarser outlines, recovery only of source vertices that are very
   // close. Without it the run approximates the source (the paper's Table 1): finer outlines, more recovery.
   o.polygonize.arc_tolerance = p.arc_tolerance.value_or(o.cluster ? 2.5 : 1.5);
-  o.polygonize.fewest_points = p.arc_simplifier == "fewest";
+  // As few walls as the tolerance allows leaves fewer walls and less error than Douglas-Peucker with clustering,
+  // and more error without it (the README's figures).
+  o.polygonize.fewest_points = p.arc_simplifier == "fewest" || (p.arc_simplifier == "auto" && o.cluster);
   // Walls fitted through the cracks: closer to the source in every setting, and with clustering off also fewer
   // edges; with clustering on after Douglas-Peucker they leave more short walls (nyc-osm 197 -> 290 below 5 m), so
   // there only after `fewest` (the README's figures).
