@@ -213,20 +213,35 @@ TEST(Simplify, StaircaseWallOfOneMetreStepsBecomesOneEdge) {
   }
   r.push_back(Point(0, 40));
   ASSERT_EQ(r.size(), 64u);
-  Fixture f;
-  f.add(Footprint(r), 12);
-  simplify(f, cluster_off());
-  ASSERT_EQ(f.model.buildings.size(), 1u);
-  const Ring& out = f.model.buildings[0].footprint.outer_boundary();
-  EXPECT_LE(out.size(), 6u) << out;
-  std::size_t slanted = 0;  // the staircase's one edge; the other walls run along the axes
-  for (auto e = out.edges_begin(); e != out.edges_end(); ++e)
-    if (e->source().x() != e->target().x() && e->source().y() != e->target().y()) {
-      ++slanted;
-      EXPECT_NEAR(std::sqrt(e->squared_length()), 30 * std::sqrt(2.0), 1.5) << out;
-    }
-  EXPECT_EQ(slanted, 1u) << out;
-  expect_clean_partition(f);
+  // Without clustering, and with the tool's defaults (clustering on, arcs to the fewest walls).
+  for (const RasterOptions& o : {cluster_off(), raster_options(Params{})}) {
+    Fixture f;
+    f.add(Footprint(r), 12);
+    simplify(f, o);
+    ASSERT_EQ(f.model.buildings.size(), 1u);
+    const Ring& out = f.model.buildings[0].footprint.outer_boundary();
+    EXPECT_LE(out.size(), 6u) << out;
+    std::size_t slanted = 0;  // the staircase's one edge; the other walls run along the axes
+    for (auto e = out.edges_begin(); e != out.edges_end(); ++e)
+      if (e->source().x() != e->target().x() && e->source().y() != e->target().y()) {
+        ++slanted;
+        EXPECT_NEAR(std::sqrt(e->squared_length()), 30 * std::sqrt(2.0), 1.5) << out;
+      }
+    EXPECT_EQ(slanted, 1u) << "cluster " << o.cluster << ": " << out;
+    expect_clean_partition(f);
+  }
+}
+
+TEST(Simplify, ArcsGoToTheFewestWallsByDefaultOnlyWithClustering) {
+  Params p;
+  EXPECT_TRUE(raster_options(p).polygonize.fewest_points);
+  p.cluster = "off";
+  EXPECT_FALSE(raster_options(p).polygonize.fewest_points);
+  p.arc_simplifier = "fewest";
+  EXPECT_TRUE(raster_options(p).polygonize.fewest_points);
+  p.cluster = "on";
+  p.arc_simplifier = "dp";
+  EXPECT_FALSE(raster_options(p).polygonize.fewest_points);
 }
 
 TEST(Simplify, LShapeOneAndAHalfDegreesOffOrthogonalIsMadeOrthogonal) {
