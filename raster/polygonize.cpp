@@ -175,6 +175,8 @@ class WallIndex {
   NearestIndex<Segment> index_;
 };
 
+using Simplifier = std::function<std::vector<std::size_t>(const std::vector<Point>&)>;
+
 class Network {
  public:
   // `anchored(p)`: whether a traced point would take a source vertex; closed boundaries prefer such points for the
@@ -187,12 +189,20 @@ class Network {
   std::vector<Vertex> vertices;
   std::vector<Arc> arcs;
 
-  void split_for_simplification(double tolerance) {
-    // Closed arcs first, at the vertex farthest from their start (an anchored one if any); then arcs sharing both
-    // ends with another.
+  // `simplify(points)`: the points an arc keeps (indices, both ends among them). Empty: a closed boundary is cut at
+  // its traced start and the point farthest from it.
+  void split_for_simplification(double tolerance, const Simplifier& simplify) {
+    // Closed arcs first: at two corners (see move_loop_nodes_to_corners), or at the vertex farthest from their start
+    // (an anchored one if any); then arcs sharing both ends with another.
     for (std::size_t i = 0, n = arcs.size(); i < n; ++i)
-      if (arcs[i].raw.front() == arcs[i].raw.back() && arcs[i].raw.size() > 3)
+      if (arcs[i].raw.front() == arcs[i].raw.back() && arcs[i].raw.size() > 3) {
+        if (simplify)
+          if (std::optional<std::size_t> at = move_loop_nodes_to_corners(arcs[i], simplify)) {
+            split(i, *at);
+            continue;
+          }
         split(i, farthest(arcs[i].raw, 1, arcs[i].raw.size() - 1));
+      }
     std::map<std::pair<int, int>, std::vector<std::size_t>> by_ends;
     for (std::size_t i = 0; i < arcs.size(); ++i) {
       const int a = arcs[i].raw.front(), b = arcs[i].raw.back();
@@ -307,6 +317,56 @@ class Network {
       if ((a && !far_anchored) || (a == far_anchored && d > far_d)) far = k, far_d = d, far_anchored = a;
     }
     return far;
+  }
+
+  // A closed boundary's nodes never move, so a node where the simplification would cut a corner (the end of a
+  // chamfer at an acute corner the opening rounded, a point on a straight wall) keeps that cut. The loop is
+  // simplified once as it is, and its two nodes go to the two corners of the result that stand clearest: the
+  // shorter of the walls beside them the longer, the turn the clearer, convex corners of 90 degrees or more
+  // first; the two apart by at least one other corner on each side. Restarts the loop at the first and returns
+  // where the second now is; nullopt (nothing changed) for a loop simplified to fewer than four corners.
+  std::optional<std::size_t> move_loop_nodes_to_corners(Arc& arc, const Simplifier& simplify) {
+    std::vector<Point> pts;
+    for (int id : arc.raw) pts.push_back(vertices[id].raw);
+    std::vector<std::size_t> kept = simplify(pts);
+    kept.pop_back();  // the start again
+    const std::size_t m = kept.size();
+    if (m < 4) return std::nullopt;
+    double twice_area = 0;  // positive when the loop runs counter-clockwise
+    for (std::size_t j = 0; j < m; ++j) {
+      const Point &o = pts[kept[0]], &a = pts[kept[j]], &b = pts[kept[(j + 1) % m]];
+      twice_area += (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+    }
+    std::vector<double> score(m);
+    for (std::size_t j = 0; j < m; ++j) {
+      const Point &a = pts[kept[(j + m - 1) % m]], &b = pts[kept[j]], &c = pts[kept[(j + 1) % m]];
+      const double ux = b.x() - a.x(), uy = b.y() - a.y(), vx = c.x() - b.x(), vy = c.y() - b.y();
+      const double lu = std::hypot(ux, uy), lv = std::hypot(vx, vy);
+      const double sine = (ux * vy - uy * vx) / (lu * lv), cosine = (ux * vx + uy * vy) / (lu * lv);
+      const bool convex = (sine > 0) == (twice_area > 0);
+      // A convex corner of 90 degrees or more comes through the opening sharp (what it rounds off there is given
+      // back); an acute one is rounded, and so, by the closing, is a concave one.
+      const double weight = convex && cosine >= 0 ? 1 : convex ? 0.25 : 0.5;
+      score[j] = std::min(lu, lv) * std::abs(sine) * weight;
+    }
+    std::size_t first = 0;
+    for (std::size_t j = 1; j < m; ++j)
+      if (score[j] > score[first]) first = j;
+    std::optional<std::size_t> second;
+    for (std::size_t j = 0; j < m; ++j) {
+      const std::size_t apart = (j + m - first) % m;
+      if (apart < 2 || apart > m - 2) continue;
+      if (!second || score[j] > score[*second]) second = j;
+    }
+    if (!second) return std::nullopt;
+    const std::size_t start = kept[first], split_at = kept[*second], n = arc.raw.size() - 1;
+    std::vector<int> ring(arc.raw.begin(), arc.raw.end() - 1);
+    vertices[ring.front()].node = false;
+    std::rotate(ring.begin(), ring.begin() + static_cast<long>(start), ring.end());
+    vertices[ring.front()].node = true;
+    ring.push_back(ring.front());
+    arc.raw = std::move(ring);
+    return (split_at + n - start) % n;
   }
 
   void restart_loop(Arc& arc) {
@@ -889,7 +949,15 @@ std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const G
   const SourceIndex index(sources, options.recover_distance);
   Network net(regions, grid,
               [&](const Point& p) { return options.nodes_at_source_vertices && index.nearest(p).has_value(); });
-  net.split_for_simplification(options.arc_tolerance);
+  // With the nodes at source corners (clustering off) a closed boundary keeps them; otherwise they go to the corners
+  // the arcs' own simplifier finds on it (Douglas-Peucker's serve `fewest` less well: the README's figures).
+  Simplifier corners;
+  if (!options.nodes_at_source_vertices)
+    corners = [&](const std::vector<Point>& pts) {
+      return options.fewest_points ? fewest_points(pts, options.arc_tolerance)
+                                   : douglas_peucker(pts, options.arc_tolerance);
+    };
+  net.split_for_simplification(options.arc_tolerance, corners);
   counts.arcs = net.arcs.size();
   // Nodes take the nearest source vertex first; arcs are simplified between them.
   for (Vertex& v : net.vertices)

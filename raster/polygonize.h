@@ -28,7 +28,9 @@ struct PolygonizeOptions {
   double regularise_angle = 0;    // degrees: walls this close to their region's main direction or its normal take it
                                   // exactly (0: off), when turning them about their middle moves their ends at most
   double regularise_shift = 0.5;  // metres
-  bool nodes_at_source_vertices = false;  // a closed outline's two nodes go where a source vertex is near, if any
+  // A closed outline's two nodes go where a source vertex is near, if any; without, to its clearest corners as
+  // simplified.
+  bool nodes_at_source_vertices = false;
 
 };
 

@@ -232,6 +232,27 @@ TEST(Simplify, StaircaseWallOfOneMetreStepsBecomesOneEdge) {
   }
 }
 
+TEST(Simplify, AParallelogramKeepsItsAcuteCornersWithTheDefaults) {
+  // 60 and 120 degree corners: the opening rounds the acute ones, which are also the outline's farthest-apart
+  // points, where a lone outline's nodes used to go (and nodes never move, so the rounding stayed as a chamfer).
+  const double h = 20 * std::sin(M_PI / 3), run = 20 * std::cos(M_PI / 3);
+  const Footprint parallelogram = polygon({{0, 0}, {40, 0}, {40 + run, h}, {run, h}});
+  for (const char* simplifier : {"fewest", "dp"}) {
+    Params p;
+    p.arc_simplifier = simplifier;
+    Fixture f;
+    f.add(parallelogram, 12);
+    simplify(f, raster_options(p));
+    ASSERT_EQ(f.model.buildings.size(), 1u);
+    const Ring& out = f.model.buildings[0].footprint.outer_boundary();
+    EXPECT_EQ(out.size(), 4u) << simplifier << ": " << out;
+    // With the default's walls fitted through the cracks the tips come back to within a metre (92% before).
+    if (p.arc_simplifier == "fewest") {
+      EXPECT_GT(footprint_area(f.model.buildings[0].footprint), 0.95 * 40 * h) << out;
+    }
+  }
+}
+
 TEST(Simplify, ArcsGoToTheFewestWallsByDefaultOnlyWithClustering) {
   Params p;
   EXPECT_TRUE(raster_options(p).polygonize.fewest_points);
