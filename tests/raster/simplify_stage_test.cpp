@@ -246,7 +246,7 @@ TEST(Simplify, AParallelogramKeepsItsAcuteCornersWithTheDefaults) {
     ASSERT_EQ(f.model.buildings.size(), 1u);
     const Ring& out = f.model.buildings[0].footprint.outer_boundary();
     EXPECT_EQ(out.size(), 4u) << simplifier << ": " << out;
-    // With the default's walls fitted through the cracks the tips come back to within a metre (92% before).
+    // With the default's walls fitted through the cracks the tips come back to within a metre (93% before).
     if (p.arc_simplifier == "fewest") {
       EXPECT_GT(footprint_area(f.model.buildings[0].footprint), 0.95 * 40 * h) << out;
     }
