@@ -360,20 +360,17 @@ class Network {
     }
     if (!second) return std::nullopt;
     const std::size_t start = kept[first], split_at = kept[*second], n = arc.raw.size() - 1;
-    std::vector<int> ring(arc.raw.begin(), arc.raw.end() - 1);
-    vertices[ring.front()].node = false;
-    std::rotate(ring.begin(), ring.begin() + static_cast<long>(start), ring.end());
-    vertices[ring.front()].node = true;
-    ring.push_back(ring.front());
-    arc.raw = std::move(ring);
+    start_loop_at(arc, start);
     return (split_at + n - start) % n;
   }
 
-  void restart_loop(Arc& arc) {
+  void restart_loop(Arc& arc) { start_loop_at(arc, farthest(arc.raw, 0, arc.raw.size() - 1)); }
+
+  // A closed arc started again at its point `at`, which becomes its node instead of the old start.
+  void start_loop_at(Arc& arc, std::size_t at) {
     std::vector<int> ring(arc.raw.begin(), arc.raw.end() - 1);
-    const std::size_t far = farthest(ring, 0, ring.size());
     vertices[ring.front()].node = false;
-    std::rotate(ring.begin(), ring.begin() + static_cast<long>(far), ring.end());
+    std::rotate(ring.begin(), ring.begin() + static_cast<long>(at), ring.end());
     vertices[ring.front()].node = true;
     ring.push_back(ring.front());
     arc.raw = std::move(ring);
@@ -384,6 +381,12 @@ class Network {
 };
 
 // ---- simplification ------------------------------------------------------------------------------------
+
+// The points a polyline keeps within `tolerance` (indices, both ends among them): as few as it allows, or
+// Douglas-Peucker's.
+std::vector<std::size_t> kept_points(const std::vector<Point>& pts, double tolerance, bool fewest) {
+  return fewest ? fewest_points(pts, tolerance) : douglas_peucker(pts, tolerance);
+}
 
 void drop_collinear(std::vector<Point>& pts, std::vector<long>& ids) {
   std::vector<Point> p;
@@ -760,7 +763,7 @@ class ArcShaper {
     }
     const double tolerance = arc.level == 1 ? options_.arc_tolerance / 2 : options_.arc_tolerance;
     if (arc.kept_tolerance != tolerance || arc.kept_first != raw.front() || arc.kept_last != raw.back()) {
-      arc.kept = options_.fewest_points ? fewest_points(raw, tolerance) : douglas_peucker(raw, tolerance);
+      arc.kept = kept_points(raw, tolerance, options_.fewest_points);
       arc.kept_tolerance = tolerance, arc.kept_first = raw.front(), arc.kept_last = raw.back();
     }
     for (std::size_t k : arc.kept) {
@@ -954,8 +957,7 @@ std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const G
   Simplifier corners;
   if (!options.nodes_at_source_vertices)
     corners = [&](const std::vector<Point>& pts) {
-      return options.fewest_points ? fewest_points(pts, options.arc_tolerance)
-                                   : douglas_peucker(pts, options.arc_tolerance);
+      return kept_points(pts, options.arc_tolerance, options.fewest_points);
     };
   net.split_for_simplification(options.arc_tolerance, corners);
   counts.arcs = net.arcs.size();
