@@ -124,7 +124,7 @@ void morphology(cv::Mat& labels, const std::vector<const Building*>& buildings, 
   if (o.cluster) result.closed_pixels = close_labels(labels, disc(o.cluster_gap, o.pixel));
   std::vector<bool> keep(buildings.size() + 1, false);
   for (std::size_t k = 0; k < buildings.size(); ++k) keep[k + 1] = o.keep_tall && buildings[k]->height >= *o.keep_tall;
-  const OpeningCounts opening = open_labels(labels, disc(o.feature_size, o.pixel), kCrumbDepth / o.pixel, keep);
+  const OpeningCounts opening = open_labels(labels, disc(o.feature_size, o.pixel), crumb_depth(o) / o.pixel, keep);
   result.kept_tall = opening.kept_tall;
   result.crumbs_restored = opening.crumbs_restored;
   result.holes_filled = fill_small_holes(labels, static_cast<int>(std::floor(o.fill_holes / (o.pixel * o.pixel))));

@@ -11,7 +11,8 @@
 
 namespace citymorph::raster {
 
-// Removed pieces of an outline no deeper than this are given back after the opening (metres).
+// With clustering on, removed pieces of an outline no deeper than this are given back after the opening
+// (metres); see crumb_depth.
 inline constexpr double kCrumbDepth = 1.5;
 
 struct RasterOptions {
@@ -25,6 +26,11 @@ struct RasterOptions {
   double min_area = 10;           // m2: pieces smaller than this join a neighbour
   PolygonizeOptions polygonize;
 };
+
+// How deep a piece the opening removed may be and still be given back (metres). Without clustering the run
+// follows each source outline, so what sticks out no more than the disc's radius comes back: that is the rounding
+// of every convex corner of 60 degrees or more, which the opening would otherwise leave as a chamfer.
+inline double crumb_depth(const RasterOptions& o) { return o.cluster ? kCrumbDepth : o.feature_size / 2; }
 
 struct ClusterMetrics {
   double area_in = 0, area_out = 0;  // m2, on the metric grid (half a pixel)

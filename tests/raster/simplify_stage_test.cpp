@@ -253,6 +253,31 @@ TEST(Simplify, AParallelogramKeepsItsAcuteCornersWithTheDefaults) {
   }
 }
 
+TEST(Simplify, WithoutClusteringCornersDownToSixtyDegreesComeBackSharpAndFinsStillGo) {
+  // The opening's disc (radius T_f / 2) rounds a convex corner of angle a by r (1 / sin(a / 2) - 1): r at 60
+  // degrees. Without clustering that much is given back, so the corner stays a corner (a 65 degree one used to
+  // come out as a chamfer, 6 corners, and the 60 degree tips were cut: 97.5% of the area).
+  Params p;
+  p.cluster = "off";
+  for (double degrees : {60.0, 65.0}) {
+    const double a = degrees * M_PI / 180, h = 20 * std::sin(a), run = 20 * std::cos(a);
+    Fixture f;
+    f.add(polygon({{0, 0}, {40, 0}, {40 + run, h}, {run, h}}), 12);
+    simplify(f, raster_options(p));
+    ASSERT_EQ(f.model.buildings.size(), 1u);
+    const Ring& out = f.model.buildings[0].footprint.outer_boundary();
+    EXPECT_EQ(out.size(), 4u) << degrees << ": " << out;
+    EXPECT_NEAR(footprint_area(f.model.buildings[0].footprint), 40 * h, 0.005 * 40 * h) << degrees << ": " << out;
+    expect_clean_partition(f);
+  }
+  // A fin 4 m wide that sticks out 8 m, deeper than the disc's radius, still goes.
+  Fixture fin;
+  fin.add(polygon({{0, 0}, {30, 0}, {30, 20}, {17, 20}, {17, 28}, {13, 28}, {13, 20}, {0, 20}}), 15);
+  simplify(fin, raster_options(p));
+  ASSERT_EQ(fin.model.buildings.size(), 1u);
+  EXPECT_NEAR(max_y(fin.model.buildings[0].footprint), 20, 1.0) << fin.model.buildings[0].footprint.outer_boundary();
+}
+
 TEST(Simplify, ArcsGoToTheFewestWallsByDefaultOnlyWithClustering) {
   Params p;
   EXPECT_TRUE(raster_options(p).polygonize.fewest_points);
