@@ -125,15 +125,21 @@ TEST(Simplify, ChainOfSmallStepsDoesNotCollapseIntoOneBuilding) {
 }
 
 TEST(Simplify, FourMetreFinDisappearsSixMetreWingStays) {
-  Fixture fin, wing;
-  fin.add(polygon({{0, 0}, {30, 0}, {30, 20}, {17, 20}, {17, 28}, {13, 28}, {13, 20}, {0, 20}}), 15);
-  wing.add(polygon({{0, 0}, {30, 0}, {30, 20}, {18, 20}, {18, 28}, {12, 28}, {12, 20}, {0, 20}}), 15);
-  simplify(fin);
-  simplify(wing);
-  ASSERT_EQ(fin.model.buildings.size(), 1u);
-  ASSERT_EQ(wing.model.buildings.size(), 1u);
-  EXPECT_NEAR(max_y(fin.model.buildings[0].footprint), 20, 1.0) << CGAL::Polygon_2<Kernel>(fin.model.buildings[0].footprint.outer_boundary());
-  EXPECT_NEAR(max_y(wing.model.buildings[0].footprint), 28, 1.0);
+  // Without clustering too: the fin sticks out 8 m, deeper than what the opening gives back there (T_f / 2).
+  Params off;
+  off.cluster = "off";
+  for (const RasterOptions& o : {RasterOptions{}, raster_options(off)}) {
+    Fixture fin, wing;
+    fin.add(polygon({{0, 0}, {30, 0}, {30, 20}, {17, 20}, {17, 28}, {13, 28}, {13, 20}, {0, 20}}), 15);
+    wing.add(polygon({{0, 0}, {30, 0}, {30, 20}, {18, 20}, {18, 28}, {12, 28}, {12, 20}, {0, 20}}), 15);
+    simplify(fin, o);
+    simplify(wing, o);
+    ASSERT_EQ(fin.model.buildings.size(), 1u);
+    ASSERT_EQ(wing.model.buildings.size(), 1u);
+    EXPECT_NEAR(max_y(fin.model.buildings[0].footprint), 20, 1.0)
+        << o.cluster << ": " << CGAL::Polygon_2<Kernel>(fin.model.buildings[0].footprint.outer_boundary());
+    EXPECT_NEAR(max_y(wing.model.buildings[0].footprint), 28, 1.0) << o.cluster;
+  }
 }
 
 TEST(Simplify, ThinHouseBetweenOthersIsAbsorbedWithoutANotch) {
@@ -253,10 +259,11 @@ TEST(Simplify, AParallelogramKeepsItsAcuteCornersWithTheDefaults) {
   }
 }
 
-TEST(Simplify, WithoutClusteringCornersDownToSixtyDegreesComeBackSharpAndFinsStillGo) {
+TEST(Simplify, WithoutClusteringCornersDownToSixtyDegreesComeBackSharp) {
   // The opening's disc (radius T_f / 2) rounds a convex corner of angle a by r (1 / sin(a / 2) - 1): r at 60
   // degrees. Without clustering that much is given back, so the corner stays a corner (a 65 degree one used to
-  // come out as a chamfer, 6 corners, and the 60 degree tips were cut: 97.5% of the area).
+  // come out as a chamfer, 6 corners, and the 60 degree tips were cut: 97.5% of the area). Fins still go:
+  // FourMetreFinDisappearsSixMetreWingStays.
   Params p;
   p.cluster = "off";
   for (double degrees : {60.0, 65.0}) {
@@ -270,12 +277,6 @@ TEST(Simplify, WithoutClusteringCornersDownToSixtyDegreesComeBackSharpAndFinsSti
     EXPECT_NEAR(footprint_area(f.model.buildings[0].footprint), 40 * h, 0.005 * 40 * h) << degrees << ": " << out;
     expect_clean_partition(f);
   }
-  // A fin 4 m wide that sticks out 8 m, deeper than the disc's radius, still goes.
-  Fixture fin;
-  fin.add(polygon({{0, 0}, {30, 0}, {30, 20}, {17, 20}, {17, 28}, {13, 28}, {13, 20}, {0, 20}}), 15);
-  simplify(fin, raster_options(p));
-  ASSERT_EQ(fin.model.buildings.size(), 1u);
-  EXPECT_NEAR(max_y(fin.model.buildings[0].footprint), 20, 1.0) << fin.model.buildings[0].footprint.outer_boundary();
 }
 
 TEST(Simplify, ArcsGoToTheFewestWallsByDefaultOnlyWithClustering) {
