@@ -16,6 +16,8 @@
 namespace citymorph::raster {
 namespace {
 
+constexpr int kMaxSlotPasses = 64;
+
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -224,9 +226,11 @@ void polygonize_groups(cv::Mat& labels, const Grid& grid, const std::vector<cons
     if (!small) break;
   }
   // The opening can cut a thin bridge and leave its two ends a pixel apart: slots narrower than the gap
-  // tolerance between any two pieces fill, so the pieces touch (a shared wall) instead.
+  // tolerance between any two pieces fill, so the pieces touch (a shared wall) instead. Filling one slot can
+  // leave a narrower one beside it, so passes go on until none fills (nyc-osm at a 4 m gap needs up to 8; the
+  // cap only bounds the loop).
   const int max_gap = static_cast<int>(std::ceil(o.polygonize.clearance / o.pixel)) - 1;
-  for (int pass = 0; pass < 3; ++pass) {
+  for (int pass = 0; pass < kMaxSlotPasses; ++pass) {
     const std::size_t filled = fill_narrow_slots(labels, max_gap);
     result.slot_pixels += filled;
     result.corner_fixes += resolve_corner_contacts(labels);

@@ -71,6 +71,25 @@ TEST(SimplifyData, NycOsmUnclusteredLeavesFewerEdgesThanDouglasPeuckerAtOneMetre
   expect_clean(raster, "nyc-osm --cluster off");
 }
 
+// Sized to a 4 m wall cell (`--building-cell-size 4`: T_c and T_f 8 m, T_gap 4 m) the stage's own output has no
+// gap narrower than that T_gap left for the repair to close: its slots are filled until none is left (three passes
+// left buildings 2 m apart here).
+TEST(SimplifyData, NycOsmSizedToFourMetreCellsLeavesNoNarrowGapForTheRepair) {
+  CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
+  const Converted r = test::convert_dataset("nyc-osm-valhalla", [](Params& p) {
+    p.cell_size = 16;
+    p.building_cell_size = 4;
+    size_to_mesh(p, {});  // as the tool does with --building-cell-size
+    p.repair = "none";
+  });
+  ASSERT_EQ(r.report.params.snap_tolerance, 4.0);
+  Report check;
+  for (const SourceRecord& s : r.report.sources()) check.add_source(s.id, s.file, s.fid);
+  EXPECT_EQ(repair::validate_model(r.model, check, r.report.params.snap_tolerance), 0u);
+  for (const Finding& f : check.findings)
+    if (f.severity == Severity::error) ADD_FAILURE() << f.message;
+}
+
 // Without clustering, against the buildings that survive suppression, measured with GEOS.
 TEST(SimplifyData, NycOsmUnclusteredApproximationError) {
   CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
