@@ -97,7 +97,7 @@ TEST(OpenFoamCase, TheSampleMeshesAndRunsTwentyIterations) {
   EXPECT_NE(run.find("Time = 20\n"), std::string::npos);
 }
 
-// nyc-osm, the 250 m around its densest part (77 buildings after simplification) at 16 m background and 4 m wall
+// nyc-osm, the 250 m around its densest part (73 buildings after simplification) at 16 m background and 4 m wall
 // cells: the building surface is closed with no illegal triangle, and the case meshes.
 TEST(OpenFoamCase, NycOsmSurfaceIsClosedAndMeshes) {
   CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
