@@ -73,7 +73,7 @@ TEST(SimplifyData, NycOsmUnclusteredLeavesFewerEdgesThanDouglasPeuckerAtOneMetre
 
 // Sized to a 4 m wall cell (`--building-cell-size 4`: T_c and T_f 8 m, T_gap 4 m) the stage's own output has no
 // gap narrower than that T_gap left for the repair to close: its slots are filled until none is left (three passes
-// left buildings 2 m apart here).
+// left two buildings 1.3 m apart here).
 TEST(SimplifyData, NycOsmSizedToFourMetreCellsLeavesNoNarrowGapForTheRepair) {
   CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
   const Converted r = test::convert_dataset("nyc-osm-valhalla", [](Params& p) {
