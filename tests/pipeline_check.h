@@ -49,14 +49,19 @@ inline CityModel repaired_sample() {
   return convert({CITYMORPH_SAMPLE}, p).model;
 }
 
-// The result validates clean (project validator and GEOS) and every source is accounted for.
-inline void expect_clean(const Converted& r, const std::string& name) {
-  // The project's validator on the result (the report also holds the input's own errors: rejected features).
+// The project's validator finds no error in the result at the gap tolerance (a fresh report: the run's own also
+// holds the input's errors, the rejected features).
+inline void expect_validates(const Converted& r, double gap_tolerance) {
   Report check;
   for (const SourceRecord& s : r.report.sources()) check.add_source(s.id, s.file, s.fid);
-  EXPECT_EQ(repair::validate_model(r.model, check, 1.5), 0u);
+  EXPECT_EQ(repair::validate_model(r.model, check, gap_tolerance), 0u);
   for (const Finding& f : check.findings)
     if (f.severity == Severity::error) ADD_FAILURE() << f.message;
+}
+
+// The result validates clean (project validator and GEOS) and every source is accounted for.
+inline void expect_clean(const Converted& r, const std::string& name) {
+  expect_validates(r, 1.5);
   // GEOS.
   const check::OracleCounts g = check::geos_check(r.model, 1.5);
   std::printf("%s GEOS: %zu invalid, %zu overlaps, %zu corner contacts, %zu gaps < 1.5 m\n", name.c_str(), g.invalid,

@@ -83,11 +83,7 @@ TEST(SimplifyData, NycOsmSizedToFourMetreCellsLeavesNoNarrowGapForTheRepair) {
     p.repair = "none";
   });
   ASSERT_EQ(r.report.params.snap_tolerance, 4.0);
-  Report check;
-  for (const SourceRecord& s : r.report.sources()) check.add_source(s.id, s.file, s.fid);
-  EXPECT_EQ(repair::validate_model(r.model, check, r.report.params.snap_tolerance), 0u);
-  for (const Finding& f : check.findings)
-    if (f.severity == Severity::error) ADD_FAILURE() << f.message;
+  test::expect_validates(r, r.report.params.snap_tolerance);
 }
 
 // Without clustering, against the buildings that survive suppression, measured with GEOS.
