@@ -86,7 +86,7 @@ struct Vertex {
   Point raw;
   Point pos;
   bool node = false;
-  bool recovered = false;
+  bool recovered = false;  // a node off its cracks: on a source vertex, or where the arc it cuts had the point
 };
 
 struct Arc {
@@ -189,6 +189,24 @@ class Network {
   std::vector<Vertex> vertices;
   std::vector<Arc> arcs;
 
+  // Arc i cut at its traced points `cuts` (indices into its raw, increasing, none at its ends), each a new node
+  // that stays where the arc's shape has it now. Returns the pieces' arc indices in order along the arc, i first;
+  // each keeps the arc's level.
+  std::vector<std::size_t> cut(std::size_t i, const std::vector<std::size_t>& cuts) {
+    for (std::size_t at : cuts) {
+      Vertex& v = vertices[arcs[i].raw[at]];
+      const auto k = std::find(arcs[i].ids.begin(), arcs[i].ids.end(), arcs[i].raw[at]);
+      if (k != arcs[i].ids.end()) v.pos = arcs[i].pts[static_cast<std::size_t>(k - arcs[i].ids.begin())];
+      v.recovered = v.pos != v.raw;  // so that giving up the node's position puts it back on the cracks
+    }
+    std::vector<std::size_t> pieces(cuts.size() + 1, i);
+    for (std::size_t c = cuts.size(); c-- > 0;) {
+      split(i, cuts[c]);
+      pieces[c + 1] = arcs.size() - 1;
+    }
+    return pieces;
+  }
+
   // `simplify(points)`: the points an arc keeps (indices, both ends among them). Empty: a closed boundary is cut at
   // its traced start and the point farthest from it.
   void split_for_simplification(double tolerance, const Simplifier& simplify) {
@@ -237,6 +255,7 @@ class Network {
     Arc tail;
     tail.right = arcs[i].right;
     tail.left = arcs[i].left;
+    tail.level = arcs[i].level;
     tail.raw.assign(arcs[i].raw.begin() + static_cast<long>(at), arcs[i].raw.end());
     arcs[i].raw.resize(at + 1);
     vertices[arcs[i].raw.back()].node = true;
@@ -650,10 +669,12 @@ struct Segment2 {
   std::size_t raw_from, raw_to;  // the traced cracks it stands for: raw[raw_from..raw_to] of its arc
 };
 
-// An arc in conflict, and whether a segment at one of its ends (a node) is involved.
+// An arc in conflict, whether a segment at one of its ends (a node) is involved, and the traced cracks its
+// conflicting segments stand for (raw index spans).
 struct Conflict {
   bool any = false;
   bool at_start = false, at_end = false;
+  std::vector<std::pair<std::size_t, std::size_t>> spans;
 };
 
 // Arcs that cross, touch or overlap another arc (or themselves) anywhere but at a shared vertex, or whose
@@ -687,7 +708,10 @@ std::vector<Conflict> conflicting_arcs(const std::vector<Arc>& arcs, const std::
       hi[k] = it != at.end() ? it->second : (k + 1 < n ? hi[k + 1] : arcs[i].raw.size() - 1);
     }
     for (std::size_t k = 0; k + 1 < n; ++k) {
-      if (arcs[i].pts[k] == arcs[i].pts[k + 1]) bad[i].any = true;
+      if (arcs[i].pts[k] == arcs[i].pts[k + 1]) {
+        bad[i].any = true;
+        bad[i].spans.emplace_back(std::min(lo[k], hi[k + 1]), std::max(lo[k], hi[k + 1]));
+      }
       segs.push_back({i, arcs[i].pts[k], arcs[i].pts[k + 1], arcs[i].ids[k], arcs[i].ids[k + 1],
                       std::min(lo[k], hi[k + 1]), std::max(lo[k], hi[k + 1])});
     }
@@ -733,6 +757,7 @@ std::vector<Conflict> conflicting_arcs(const std::vector<Arc>& arcs, const std::
         const Arc& arc = arcs[g->arc];
         c.at_start = c.at_start || g->ia == arc.ids.front() || g->ib == arc.ids.front();
         c.at_end = c.at_end || g->ia == arc.ids.back() || g->ib == arc.ids.back();
+        c.spans.emplace_back(g->raw_from, g->raw_to);
       }
   });
   return bad;
@@ -814,17 +839,30 @@ void unrecover(Vertex& v) {
   if (v.recovered) v.pos = v.raw, v.recovered = false;
 }
 
+// The parts of an arc that its conflicts lie in: the spans (of traced points) merged where they overlap or touch, in
+// order.
+std::vector<std::pair<std::size_t, std::size_t>> conflict_parts(std::vector<std::pair<std::size_t, std::size_t>> spans) {
+  std::sort(spans.begin(), spans.end());
+  std::vector<std::pair<std::size_t, std::size_t>> parts;
+  for (const auto& s : spans)
+    if (!parts.empty() && s.first <= parts.back().second) parts.back().second = std::max(parts.back().second, s.second);
+    else parts.push_back(s);
+  return parts;
+}
+
 // Shapes every arc, then settles the arcs that conflict (cross, touch, come too close) and shapes again, until none
 // does. A conflict next to an end that took a source vertex gives that end up first (the node moved, its arcs
 // follow the cracks there: most crossings at a node are that move's, and lowering the level would not undo it);
-// otherwise the arc's level is lowered; an arc already raw gives up both ends. At most 16 rounds.
+// otherwise the part of the arc the conflict is in is lowered a level: the arc is cut where that part begins and
+// ends, so that one touch does not put a whole outline back on its cracks; an arc already raw gives up both ends.
+// At most 16 rounds.
 void settle_arcs(Network& net, ArcShaper& shaper, double clearance, PolygonizeCounts& counts) {
   for (int round = 0; round < 16; ++round) {
     ++counts.rounds;
     for (Arc& arc : net.arcs) shaper.shape(arc);
     const std::vector<Conflict> bad = conflicting_arcs(net.arcs, net.vertices, clearance);
     bool any = false;
-    for (std::size_t i = 0; i < net.arcs.size(); ++i) {
+    for (std::size_t i = 0; i < bad.size(); ++i) {
       if (!bad[i].any) continue;
       any = true;
       Vertex& first = net.vertices[net.arcs[i].raw.front()];
@@ -833,7 +871,24 @@ void settle_arcs(Network& net, ArcShaper& shaper, double clearance, PolygonizeCo
         if (bad[i].at_start) unrecover(first);
         if (bad[i].at_end) unrecover(last);
       } else if (net.arcs[i].level > 0) {
-        --net.arcs[i].level;
+        const std::size_t end = net.arcs[i].raw.size() - 1;
+        const auto parts = conflict_parts(bad[i].spans);
+        std::vector<std::size_t> cuts;
+        for (const auto& [from, to] : parts)
+          for (std::size_t at : {from, to})
+            if (at > 0 && at < end && (cuts.empty() || cuts.back() != at)) cuts.push_back(at);
+        const std::vector<std::size_t> pieces = net.cut(i, cuts);
+        counts.arc_cuts += cuts.size();
+        // Piece p runs from bounds[p] to bounds[p + 1]; it is lowered when it lies in a part.
+        std::vector<std::size_t> bounds{0};
+        bounds.insert(bounds.end(), cuts.begin(), cuts.end());
+        bounds.push_back(end);
+        for (std::size_t p = 0; p < pieces.size(); ++p)
+          for (const auto& [from, to] : parts)
+            if (from <= bounds[p] && bounds[p + 1] <= to) {
+              --net.arcs[pieces[p]].level;
+              break;
+            }
       } else {
         for (int end : {net.arcs[i].raw.front(), net.arcs[i].raw.back()}) unrecover(net.vertices[end]);
       }
@@ -967,7 +1022,6 @@ std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const G
       if (auto p = index.nearest(v.raw)) v.pos = *p, v.recovered = true;
   const WallIndex walls(source_walls, options.recover_distance);
   ArcShaper shaper(net.vertices, index, walls, options);
-  const Sides sides = region_sides(net.arcs, n_regions);
   if (options.regularise_angle > 0) {  // the main directions of the regions as simplified without regularisation
     for (Arc& arc : net.arcs) shaper.shape(arc);
     shaper.set_directions(region_directions(net.arcs, n_regions));
@@ -978,6 +1032,7 @@ std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const G
   std::vector<Footprint> out;
   for (int attempt = 0; attempt < 3; ++attempt) {
     settle_arcs(net, shaper, options.clearance, counts);
+    const Sides sides = region_sides(net.arcs, n_regions);  // after settling, which cuts arcs
     out.assign(static_cast<std::size_t>(n_regions) + 1, Footprint());
     std::vector<bool> bad_region(static_cast<std::size_t>(n_regions) + 1, false);
     for (int region = 1; region <= n_regions; ++region) {

@@ -38,6 +38,7 @@ struct PolygonizeCounts {
   std::size_t arcs = 0;
   std::size_t arcs_lowered = 0;   // simplified less than asked, to avoid a crossing
   std::size_t arcs_raw = 0;       // left as traced
+  std::size_t arc_cuts = 0;       // arcs cut where a conflict's part of them begins or ends (each cut a node)
   std::size_t recovered = 0;      // vertices moved onto a source vertex
   std::size_t jogs_removed = 0;
   std::size_t walls_regularised = 0;  // made parallel or orthogonal to their region's main direction

@@ -262,6 +262,7 @@ class Assembly {
     c["arcs"] += static_cast<double>(res.polygonize.arcs);
     c["arcs_simplified_less"] += static_cast<double>(res.polygonize.arcs_lowered);
     c["arcs_raw"] += static_cast<double>(res.polygonize.arcs_raw);
+    c["arc_cuts"] += static_cast<double>(res.polygonize.arc_cuts);
     c["vertices_recovered"] += static_cast<double>(res.polygonize.recovered);
     c["jogs_removed"] += static_cast<double>(res.polygonize.jogs_removed);
     c["walls_regularised"] += static_cast<double>(res.polygonize.walls_regularised);

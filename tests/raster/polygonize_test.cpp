@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <random>
 
 #include "core/geometry_stats.h"
@@ -110,19 +111,28 @@ TEST(Polygonize, RandomLabelImagesGiveAConformingPartition) {
   }
 }
 
-// A 30 m square turned 30 degrees, rasterized: its walls are staircases. Simplified walls are fitted through the
-// middle of the cracks they replace, so the outline's area is the square's within 1%; walls from kept crack point
-// to kept crack point lie on one side of each staircase (without the fit: 872 m2, -3.1%).
-TEST(Polygonize, TurnedSquareKeepsItsAreaWithoutSourceVertices) {
-  const double side = 30, turn = 30 * M_PI / 180, cx = 125, cy = 175;  // in the world frame of grid_of
-  cv::Mat m = cv::Mat::zeros(50, 50, CV_32S);
+// A `side` m square centred at (cx, cy) in the world frame of grid_of, turned by `turn` radians, rasterized as
+// region 1 of `m`: its walls are staircases. `left_out(u, v)`: whether a point in the square's own frame (u along its
+// first wall's normal) stays ground.
+void rasterize_turned_square(cv::Mat& m, double side, double turn, double cx, double cy,
+                             const std::function<bool(double, double)>& left_out = {}) {
   const Grid g = grid_of(m);
   for (int r = 0; r < m.rows; ++r)
     for (int c = 0; c < m.cols; ++c) {
       const double x = g.x0 + c + 0.5 - cx, y = g.y0 - r - 0.5 - cy;
       const double u = x * std::cos(turn) + y * std::sin(turn), v = -x * std::sin(turn) + y * std::cos(turn);
-      if (std::abs(u) < side / 2 && std::abs(v) < side / 2) m.at<int>(r, c) = 1;
+      if (std::abs(u) < side / 2 && std::abs(v) < side / 2 && !(left_out && left_out(u, v))) m.at<int>(r, c) = 1;
     }
+}
+
+// A 30 m square turned 30 degrees, rasterized: its walls are staircases. Simplified walls are fitted through the
+// middle of the cracks they replace, so the outline's area is the square's within 1%; walls from kept crack point
+// to kept crack point lie on one side of each staircase (without the fit: 872 m2, -3.1%).
+TEST(Polygonize, TurnedSquareKeepsItsAreaWithoutSourceVertices) {
+  const double side = 30;
+  cv::Mat m = cv::Mat::zeros(50, 50, CV_32S);
+  rasterize_turned_square(m, side, 30 * M_PI / 180, 125, 175);
+  const Grid g = grid_of(m);
   PolygonizeOptions o;
   o.recover_distance = 0;  // no source to recover: the walls come from the pixels alone
   o.fit_walls = true;
@@ -131,6 +141,32 @@ TEST(Polygonize, TurnedSquareKeepsItsAreaWithoutSourceVertices) {
   EXPECT_LE(f[1].outer_boundary().size(), 5u);
   EXPECT_NEAR(footprint_area(f[1]), side * side, 0.01 * side * side);
   EXPECT_TRUE(repair::is_valid(repair::validate_footprint(f[1])));
+}
+
+// The same kind of turned square (40 m, 30 degrees) with a narrow wedge cut 12 m into one wall, 2 m wide at the
+// wall: simplified, the outline runs into the wedge's tip and must follow its cracks more closely there. Only that
+// part is simplified less: the outline keeps its three other walls as one edge each. (Lowering the whole arc put the half of
+// the outline around the wedge back on its staircase: 32 corners.)
+TEST(Polygonize, AConflictSimplifiesLessOnlyWhereItIs) {
+  const double side = 40, depth = 12, width = 2;
+  cv::Mat m = cv::Mat::zeros(64, 64, CV_32S);
+  rasterize_turned_square(m, side, 30 * M_PI / 180, 130, 170, [&](double u, double v) {
+    const double in = side / 2 - u;  // how far into the building from the wall at u = side / 2
+    return in < depth && std::abs(v - 3) < width / 2 * (depth - in) / depth;
+  });
+  const Grid g = grid_of(m);
+  PolygonizeOptions o;  // as without clustering
+  o.arc_tolerance = 1.5, o.jog_tolerance = 1.5, o.clearance = 0, o.recover_distance = 0, o.fit_walls = true;
+  PolygonizeCounts counts;
+  const auto f = polygonize(m, 1, g, {}, o, counts);
+  EXPECT_GT(counts.arc_cuts, 0u);
+  EXPECT_TRUE(repair::is_valid(repair::validate_footprint(f[1])));
+  std::size_t long_walls = 0;
+  const auto& outer = f[1].outer_boundary();
+  for (auto e = outer.edges_begin(); e != outer.edges_end(); ++e)
+    long_walls += std::sqrt(CGAL::to_double(e->squared_length())) > 30;
+  EXPECT_EQ(long_walls, 3u) << f[1];  // the fourth is the wall the wedge cuts in two
+  EXPECT_LE(outer.size(), 10u) << f[1];
 }
 
 }  // namespace
