@@ -407,7 +407,11 @@ std::vector<std::size_t> kept_points(const std::vector<Point>& pts, double toler
   return fewest ? fewest_points(pts, tolerance) : douglas_peucker(pts, tolerance);
 }
 
+// Drops the points of a polyline (not its ends) that lie on the segment between the point kept before them and the
+// next one: exactly, or within a micrometre, as a point recovered onto a source wall between two corners on that
+// wall does (its coordinates rounded), which would otherwise stay as a corner that turns by nothing.
 void drop_collinear(std::vector<Point>& pts, std::vector<long>& ids) {
+  constexpr double kOnLine = 1e-6;  // metres
   std::vector<Point> p;
   std::vector<long> q;
   for (std::size_t k = 0; k < pts.size(); ++k) {
@@ -416,6 +420,7 @@ void drop_collinear(std::vector<Point>& pts, std::vector<long>& ids) {
       if (CGAL::collinear(p.back(), pts[k], pts[k + 1]) &&
           CGAL::collinear_are_ordered_along_line(p.back(), pts[k], pts[k + 1]))
         continue;
+      if (distance_to_segment(pts[k], p.back(), pts[k + 1]) < kOnLine) continue;
     }
     p.push_back(pts[k]);
     q.push_back(ids[k]);
@@ -472,10 +477,12 @@ void fit_walls(const std::vector<Point>& raw, const std::vector<std::size_t>& ke
   }
 }
 
-// Regularises walls around short pieces (up to `tolerance` long) between two longer walls. A jog (the walls
-// near-parallel, going the same way): the shorter wall moves onto the line of the longer one where the next
-// wall lets it, otherwise one slanted piece cuts the jog. A chamfer (the walls at a clear angle): the corner
-// where the two wall lines meet replaces the short piece. Arc ends (nodes) never move.
+// Regularises walls around short pieces between two longer walls. A jog (the walls near-parallel, going the same
+// way, the piece up to `tolerance` long): the shorter wall moves onto the line of the longer one where the next
+// wall lets it, otherwise one slanted piece cuts the jog. A chamfer (the walls at a clear angle): the corner where
+// the two wall lines meet replaces the piece when that corner is within `tolerance` of it, as far as the arcs' own
+// simplification may move a wall (a chamfer across a right angle up to twice the tolerance long). Arc ends
+// (nodes) never move.
 std::size_t remove_jogs(std::vector<Point>& pts, std::vector<long>& ids, double tolerance, long& fresh_id) {
   constexpr double kSinParallel = 0.26;  // about 15 degrees
   std::size_t removed = 0;
@@ -498,7 +505,7 @@ std::size_t remove_jogs(std::vector<Point>& pts, std::vector<long>& ids, double 
     changed = false;
     for (std::size_t i = 1; i + 2 < pts.size() && !changed; ++i) {
       const double s = length(pts[i], pts[i + 1]);
-      if (s > tolerance) continue;
+      if (s > 2 * tolerance) continue;
       const double ax = pts[i].x() - pts[i - 1].x(), ay = pts[i].y() - pts[i - 1].y();
       const double bx = pts[i + 2].x() - pts[i + 1].x(), by = pts[i + 2].y() - pts[i + 1].y();
       const double la = std::hypot(ax, ay), lb = std::hypot(bx, by);
@@ -506,13 +513,14 @@ std::size_t remove_jogs(std::vector<Point>& pts, std::vector<long>& ids, double 
       const bool parallel = std::abs(ax * by - ay * bx) <= kSinParallel * la * lb;
       if (!parallel) {  // chamfer
         if (auto x = line_meet(pts[i - 1], pts[i], pts[i + 1], pts[i + 2]);
-            x && length(*x, pts[i]) <= tolerance && length(*x, pts[i + 1]) <= tolerance) {
+            x && distance_to_segment(*x, pts[i], pts[i + 1]) <= tolerance) {
           replace(i, 2, *x);
           ++removed, changed = true;
         }
         continue;
       }
       if (ax * bx + ay * by <= 0) continue;  // a notch or a bump, not a jog
+      if (s > tolerance) continue;
       std::optional<Point> moved;
       if (la >= lb && i + 3 < pts.size()) {
         moved = line_meet(pts[i - 1], pts[i], pts[i + 2], pts[i + 3]);

@@ -21,7 +21,8 @@ struct PolygonizeOptions {
   double arc_tolerance = 2.5;     // metres: tolerance per arc
   bool fewest_points = false;     // per arc, as few points as the tolerance allows (else Douglas-Peucker)
   bool fit_walls = false;         // simplified corners move to where the walls, fitted to the cracks, meet
-  double jog_tolerance = 3.0;     // metres: wall pieces up to this long are regularised (0: off)
+  double jog_tolerance = 3.0;     // metres: jogs up to this long, and chamfers whose corner is this close, are
+                                  // regularised (0: off)
   double recover_distance = 0.5;  // metres: simplified vertices this close to a source vertex take it, or else the
                                   // nearest point of a source wall this close (0: off)
   double clearance = 1.5;         // metres: arcs apart by more than this stay so (T_gap)

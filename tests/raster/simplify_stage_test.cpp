@@ -279,6 +279,39 @@ TEST(Simplify, WithoutClusteringCornersDownToSixtyDegreesComeBackSharp) {
   }
 }
 
+TEST(Simplify, WithoutClusteringTurnedRectanglesKeepFourCorners) {
+  // Rectangles 30 to 80 m long, 12 or 20 m wide, turned 7 to 84 degrees: four source corners, traced as staircases.
+  // A corner split in two by a short piece across it, the corner within the 1.5 m tolerance of that piece, is cut
+  // back to the corner; a point recovered onto a source wall between two corners on that wall is dropped. Without
+  // those two rules 54 of the 66 kept four corners; the one that does not now (50 x 12 m at 13 degrees) keeps a 4.3 m
+  // piece across a corner 1.8 m off it, further than the tolerance.
+  Params p;
+  p.cluster = "off";
+  std::size_t four = 0, cases = 0;
+  std::string others;
+  for (const double length : {30.0, 50.0, 80.0})
+    for (const double width : {12.0, 20.0})
+      for (const double degrees : {7.0, 13.0, 22.0, 31.0, 38.0, 44.0, 51.0, 58.0, 63.0, 72.0, 84.0}) {
+        const double a = degrees * M_PI / 180, c = std::cos(a), s = std::sin(a);
+        Ring r;
+        for (auto [x, y] : {std::pair{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}})
+          r.push_back(Point(std::round(1000 * (0.3 + x * length * c - y * width * s)) / 1000,
+                            std::round(1000 * (0.7 + x * length * s + y * width * c)) / 1000));
+        Fixture f;
+        f.add(Footprint(r), 12);
+        simplify(f, raster_options(p));
+        ASSERT_EQ(f.model.buildings.size(), 1u);
+        const Ring& out = f.model.buildings[0].footprint.outer_boundary();
+        ++cases;
+        if (out.size() == 4) ++four;
+        else others += " " + std::to_string(int(length)) + "x" + std::to_string(int(width)) + "@" +
+                       std::to_string(int(degrees)) + ": " + std::to_string(out.size());
+        expect_clean_partition(f);
+      }
+  std::printf("four corners: %zu of %zu;%s\n", four, cases, others.c_str());
+  EXPECT_GE(four, cases - 1) << others;
+}
+
 TEST(Simplify, ArcsGoToTheFewestWallsByDefaultOnlyWithClustering) {
   Params p;
   EXPECT_TRUE(raster_options(p).polygonize.fewest_points);
