@@ -677,12 +677,15 @@ struct Segment2 {
   std::size_t raw_from, raw_to;  // the traced cracks it stands for: raw[raw_from..raw_to] of its arc
 };
 
+// Traced points from .first to .second of an arc (indices into its raw).
+using Span = std::pair<std::size_t, std::size_t>;
+
 // An arc in conflict, whether a segment at one of its ends (a node) is involved, and the traced cracks its
-// conflicting segments stand for (raw index spans).
+// conflicting segments stand for.
 struct Conflict {
   bool any = false;
   bool at_start = false, at_end = false;
-  std::vector<std::pair<std::size_t, std::size_t>> spans;
+  std::vector<Span> spans;
 };
 
 // Arcs that cross, touch or overlap another arc (or themselves) anywhere but at a shared vertex, or whose
@@ -849,10 +852,10 @@ void unrecover(Vertex& v) {
 
 // The parts of an arc that its conflicts lie in: the spans (of traced points) merged where they overlap or touch, in
 // order.
-std::vector<std::pair<std::size_t, std::size_t>> conflict_parts(std::vector<std::pair<std::size_t, std::size_t>> spans) {
+std::vector<Span> conflict_parts(std::vector<Span> spans) {
   std::sort(spans.begin(), spans.end());
-  std::vector<std::pair<std::size_t, std::size_t>> parts;
-  for (const auto& s : spans)
+  std::vector<Span> parts;
+  for (const Span& s : spans)
     if (!parts.empty() && s.first <= parts.back().second) parts.back().second = std::max(parts.back().second, s.second);
     else parts.push_back(s);
   return parts;

@@ -145,8 +145,8 @@ TEST(Polygonize, TurnedSquareKeepsItsAreaWithoutSourceVertices) {
 
 // The same kind of turned square (40 m, 30 degrees) with a narrow wedge cut 12 m into one wall, 2 m wide at the
 // wall: simplified, the outline runs into the wedge's tip and must follow its cracks more closely there. Only that
-// part is simplified less: the outline keeps its three other walls as one edge each. (Lowering the whole arc put the half of
-// the outline around the wedge back on its staircase: 32 corners.)
+// part is simplified less: the outline keeps its three other walls as one edge each. (Lowering the whole arc put
+// the half of the outline around the wedge back on its staircase: 32 corners.)
 TEST(Polygonize, AConflictSimplifiesLessOnlyWhereItIs) {
   const double side = 40, depth = 12, width = 2;
   cv::Mat m = cv::Mat::zeros(64, 64, CV_32S);

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "core/geometry_stats.h"
 #include "repair/validate_footprint.h"
