@@ -408,7 +408,7 @@ std::vector<std::size_t> kept_points(const std::vector<Point>& pts, double toler
 }
 
 // Drops the points of a polyline (not its ends) that lie on the segment between the point kept before them and the
-// next one: exactly, or within a micrometre, as a point recovered onto a source wall between two corners on that
+// next one, to within a micrometre: exactly, or as a point recovered onto a source wall between two corners on that
 // wall does (its coordinates rounded), which would otherwise stay as a corner that turns by nothing.
 void drop_collinear(std::vector<Point>& pts, std::vector<long>& ids) {
   constexpr double kOnLine = 1e-6;  // metres
@@ -417,9 +417,6 @@ void drop_collinear(std::vector<Point>& pts, std::vector<long>& ids) {
   for (std::size_t k = 0; k < pts.size(); ++k) {
     if (k > 0 && k + 1 < pts.size()) {
       if (pts[k] == p.back()) continue;
-      if (CGAL::collinear(p.back(), pts[k], pts[k + 1]) &&
-          CGAL::collinear_are_ordered_along_line(p.back(), pts[k], pts[k + 1]))
-        continue;
       if (distance_to_segment(pts[k], p.back(), pts[k + 1]) < kOnLine) continue;
     }
     p.push_back(pts[k]);
@@ -719,12 +716,12 @@ std::vector<Conflict> conflicting_arcs(const std::vector<Arc>& arcs, const std::
       hi[k] = it != at.end() ? it->second : (k + 1 < n ? hi[k + 1] : arcs[i].raw.size() - 1);
     }
     for (std::size_t k = 0; k + 1 < n; ++k) {
+      const std::size_t from = std::min(lo[k], hi[k + 1]), to = std::max(lo[k], hi[k + 1]);
       if (arcs[i].pts[k] == arcs[i].pts[k + 1]) {
         bad[i].any = true;
-        bad[i].spans.emplace_back(std::min(lo[k], hi[k + 1]), std::max(lo[k], hi[k + 1]));
+        bad[i].spans.emplace_back(from, to);
       }
-      segs.push_back({i, arcs[i].pts[k], arcs[i].pts[k + 1], arcs[i].ids[k], arcs[i].ids[k + 1],
-                      std::min(lo[k], hi[k + 1]), std::max(lo[k], hi[k + 1])});
+      segs.push_back({i, arcs[i].pts[k], arcs[i].pts[k + 1], arcs[i].ids[k], arcs[i].ids[k + 1], from, to});
     }
   }
   using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 2, std::size_t,
@@ -861,6 +858,29 @@ std::vector<Span> conflict_parts(std::vector<Span> spans) {
   return parts;
 }
 
+// Lowers arc i a level where its conflicts are: cut where each conflicting part begins and ends (not at the arc's
+// ends), the pieces inside a part lowered. Returns how many cuts it made.
+std::size_t lower_where_in_conflict(Network& net, std::size_t i, const std::vector<Span>& spans) {
+  const std::size_t end = net.arcs[i].raw.size() - 1;
+  const std::vector<Span> parts = conflict_parts(spans);
+  std::vector<std::size_t> cuts;
+  for (const auto& [from, to] : parts)
+    for (std::size_t at : {from, to})
+      if (at > 0 && at < end && (cuts.empty() || cuts.back() != at)) cuts.push_back(at);
+  const std::vector<std::size_t> pieces = net.cut(i, cuts);
+  // Piece p runs from bounds[p] to bounds[p + 1]; it is lowered when it lies in a part.
+  std::vector<std::size_t> bounds{0};
+  bounds.insert(bounds.end(), cuts.begin(), cuts.end());
+  bounds.push_back(end);
+  for (std::size_t p = 0; p < pieces.size(); ++p)
+    for (const auto& [from, to] : parts)
+      if (from <= bounds[p] && bounds[p + 1] <= to) {
+        --net.arcs[pieces[p]].level;
+        break;
+      }
+  return cuts.size();
+}
+
 // Shapes every arc, then settles the arcs that conflict (cross, touch, come too close) and shapes again, until none
 // does. A conflict next to an end that took a source vertex gives that end up first (the node moved, its arcs
 // follow the cracks there: most crossings at a node are that move's, and lowering the level would not undo it);
@@ -882,24 +902,7 @@ void settle_arcs(Network& net, ArcShaper& shaper, double clearance, PolygonizeCo
         if (bad[i].at_start) unrecover(first);
         if (bad[i].at_end) unrecover(last);
       } else if (net.arcs[i].level > 0) {
-        const std::size_t end = net.arcs[i].raw.size() - 1;
-        const auto parts = conflict_parts(bad[i].spans);
-        std::vector<std::size_t> cuts;
-        for (const auto& [from, to] : parts)
-          for (std::size_t at : {from, to})
-            if (at > 0 && at < end && (cuts.empty() || cuts.back() != at)) cuts.push_back(at);
-        const std::vector<std::size_t> pieces = net.cut(i, cuts);
-        counts.arc_cuts += cuts.size();
-        // Piece p runs from bounds[p] to bounds[p + 1]; it is lowered when it lies in a part.
-        std::vector<std::size_t> bounds{0};
-        bounds.insert(bounds.end(), cuts.begin(), cuts.end());
-        bounds.push_back(end);
-        for (std::size_t p = 0; p < pieces.size(); ++p)
-          for (const auto& [from, to] : parts)
-            if (from <= bounds[p] && bounds[p + 1] <= to) {
-              --net.arcs[pieces[p]].level;
-              break;
-            }
+        counts.arc_cuts += lower_where_in_conflict(net, i, bad[i].spans);
       } else {
         for (int end : {net.arcs[i].raw.front(), net.arcs[i].raw.back()}) unrecover(net.vertices[end]);
       }
