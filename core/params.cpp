@@ -98,7 +98,7 @@ const std::array kSpecs = {
               &Params::arc_simplifier, std::nullopt, false, "auto|dp|fewest"},
     ParamSpec{"jog-tolerance", "", "simplify", "m",
               "wall offsets up to this are straightened, and corner chamfers whose corner is this close cut back "
-              "to it (0: off; default: 3 with --cluster on, the arc tolerance off)",
+              "to it (0: off; default: 3 with --cluster on, half the feature size off)",
               &Params::jog_tolerance, 0.0},
     ParamSpec{"recover-distance", "", "simplify", "m",
               "a simplified vertex this close to a source vertex takes its coordinates, one near none the nearest "

@@ -55,8 +55,10 @@ RasterOptions raster_options(const Params& p) {
   // edges; with clustering on after Douglas-Peucker they leave more short walls (nyc-osm 197 -> 290 below 5 m), so
   // there only after `fewest` (the README's figures).
   o.polygonize.fit_walls = !o.cluster || o.polygonize.fewest_points;
-  // Without clustering a wall offset is straightened only when the walls' own tolerance would not keep it.
-  o.polygonize.jog_tolerance = p.jog_tolerance.value_or(o.cluster ? 3.0 : o.polygonize.arc_tolerance);
+  // Without clustering a wall offset is straightened up to half the feature size: the opening's radius, as deep as
+  // the pieces it gives back (crumb_depth), so a step no deeper is a detail of the size the opening takes. At the
+  // arc tolerance (1.5 m) Douglas-Peucker at the same error left fewer short walls on boston (the README's figures).
+  o.polygonize.jog_tolerance = p.jog_tolerance.value_or(o.cluster ? 3.0 : o.feature_size / 2);
   // With clustering on, no simplified wall may come closer than T_gap to another that was not; without
   // it the input's own narrow gaps stay, for the repair stage.
   o.polygonize.clearance = o.cluster ? p.snap_tolerance : 0;

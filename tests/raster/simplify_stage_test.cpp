@@ -283,10 +283,10 @@ TEST(Simplify, WithoutClusteringCornersDownToSixtyDegreesComeBackSharp) {
 
 TEST(Simplify, WithoutClusteringTurnedRectanglesKeepFourCorners) {
   // Rectangles 30 to 80 m long, 12 or 20 m wide, turned 7 to 84 degrees: four source corners, traced as staircases.
-  // A corner split in two by a short piece across it, the corner within the 1.5 m tolerance of that piece, is cut
+  // A corner split in two by a short piece across it, the corner within the jog tolerance of that piece, is cut
   // back to the corner; a point recovered onto a source wall between two corners on that wall is dropped. Without
-  // those two rules 54 of the 66 kept four corners; the one that does not now (50 x 12 m at 13 degrees) keeps a 4.3 m
-  // piece across a corner 1.8 m off it, further than the tolerance.
+  // those two rules 54 of the 66 kept four corners (jog tolerance 1.5 m); with them 65 at 1.5 m (50 x 12 m at 13
+  // degrees kept a 4.3 m piece across a corner 1.8 m off it), and all 66 at the default, half of T_f (2.5 m).
   Params p;
   p.cluster = "off";
   std::size_t four = 0, cases = 0;
@@ -311,7 +311,7 @@ TEST(Simplify, WithoutClusteringTurnedRectanglesKeepFourCorners) {
         expect_clean_partition(f);
       }
   std::printf("four corners: %zu of %zu;%s\n", four, cases, others.c_str());
-  EXPECT_GE(four, cases - 1) << others;
+  EXPECT_EQ(four, cases) << others;
 }
 
 TEST(Simplify, ArcsGoToTheFewestWallsByDefaultOnlyWithClustering) {
