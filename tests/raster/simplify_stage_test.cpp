@@ -326,6 +326,17 @@ TEST(Simplify, ArcsGoToTheFewestWallsByDefaultOnlyWithClustering) {
   EXPECT_FALSE(raster_options(p).polygonize.fewest_points);
 }
 
+TEST(Simplify, WithoutClusteringJogsAreStraightenedUpToHalfTheFeatureSize) {
+  Params p;
+  EXPECT_EQ(raster_options(p).polygonize.jog_tolerance, 3.0);  // clustering on: its own 3 m
+  p.cluster = "off";
+  EXPECT_EQ(raster_options(p).polygonize.jog_tolerance, 2.5);  // T_f / 2, the opening's radius
+  p.feature_size = 8;
+  EXPECT_EQ(raster_options(p).polygonize.jog_tolerance, 4.0);
+  p.jog_tolerance = 1.5;
+  EXPECT_EQ(raster_options(p).polygonize.jog_tolerance, 1.5);
+}
+
 TEST(Simplify, LShapeOneAndAHalfDegreesOffOrthogonalIsMadeOrthogonal) {
   const double off = 10 * std::tan(1.5 * M_PI / 180);  // the east wall leans 1.5 degrees
   const Footprint l = polygon({{0, 0}, {30, 0}, {30 + off, 10}, {12, 10}, {12, 20}, {0, 20}});
