@@ -1,6 +1,7 @@
 #include "core/geometry_stats.h"
 
 #include <cmath>
+#include <vector>
 
 namespace citymorph {
 namespace {
@@ -67,9 +68,15 @@ namespace {
 CGAL::Bounded_side ring_side(const Ring& r, const Point& p) {
   return CGAL::bounded_side_2(r.vertices_begin(), r.vertices_end(), p, r.traits_member());
 }
-}  // namespace
+CGAL::Bounded_side ring_side(const Ring& r, const ExactKernel::Point_2& p) {
+  std::vector<ExactKernel::Point_2> exact;
+  exact.reserve(r.size());
+  for (const Point& v : r) exact.emplace_back(v.x(), v.y());
+  return CGAL::bounded_side_2(exact.begin(), exact.end(), p, ExactKernel());
+}
 
-CGAL::Bounded_side footprint_side(const Footprint& f, const Point& p) {
+template <class P>
+CGAL::Bounded_side side_of(const Footprint& f, const P& p) {
   const auto outer = ring_side(f.outer_boundary(), p);
   if (outer != CGAL::ON_BOUNDED_SIDE) return outer;
   for (const Ring& h : f.holes()) {
@@ -79,5 +86,9 @@ CGAL::Bounded_side footprint_side(const Footprint& f, const Point& p) {
   }
   return CGAL::ON_BOUNDED_SIDE;
 }
+}  // namespace
+
+CGAL::Bounded_side footprint_side(const Footprint& f, const Point& p) { return side_of(f, p); }
+CGAL::Bounded_side footprint_side(const Footprint& f, const ExactKernel::Point_2& p) { return side_of(f, p); }
 
 }  // namespace citymorph

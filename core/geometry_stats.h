@@ -20,6 +20,8 @@ double footprint_area(const Footprint& f);  // outer minus holes
 Point footprint_centroid(const Footprint& f);  // the area centroid (holes taken out)
 // Where p lies: inside the footprint, on its boundary (outer ring or a hole's), or outside (a hole's inside too).
 CGAL::Bounded_side footprint_side(const Footprint& f, const Point& p);
+// The same for a point built exactly (a midpoint), whose rounding to doubles could move it across a wall.
+CGAL::Bounded_side footprint_side(const Footprint& f, const ExactKernel::Point_2& p);
 std::size_t edge_count(const Footprint& f);
 std::size_t short_edge_count(const Footprint& f, double shorter_than = kShortEdge);
 ModelStats model_stats(const CityModel& model);

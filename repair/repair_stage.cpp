@@ -163,20 +163,31 @@ RepairCounts repair_buildings(CityModel& model, Report& report, double tolerance
   auto add = [&](const PartitionCounts& again) {
     p.overlaps += again.overlaps, p.split += again.split, p.absorbed += again.absorbed;
   };
-  for (int round = 0; round < 2 && !open_point_contacts(model, report, tolerance, next_id, n).empty(); ++round)
-    add(build_partition(model, report));
   // Near T-joints left by refused snaps, rounding and cuts: insert the vertex, node those groups again.
-  for (int round = 0; round < 2; ++round) {
-    const std::set<int> changed = insert_near_t_joints(model.buildings, n);
-    if (changed.empty()) break;
-    add(build_partition(model, report, &changed));
+  auto node_near_t_joints = [&] {
+    for (int round = 0; round < 2; ++round) {
+      const std::set<int> changed = insert_near_t_joints(model.buildings, n);
+      if (changed.empty()) break;
+      add(build_partition(model, report, &changed));
+    }
+  };
+  // Vertices left a millimetre or two apart by the noding become one.
+  auto settle = [&] {
+    node_near_t_joints();
+    merge_near_vertices(model.buildings, kNearVertex, n);
+  };
+  // Two cuts that end on a wall two buildings share each put their own vertex there, off the wall and off each
+  // other's by rounding: they are made one before the contacts are checked again, or the two buildings would
+  // touch at a point only and the lower one lose a strip along the whole wall.
+  for (int round = 0; round < 2 && !open_point_contacts(model, report, tolerance, next_id, n).empty(); ++round) {
+    add(build_partition(model, report));
+    if (round == 0) settle();
   }
-  // Vertices left a millimetre or two apart by the noding become one; rounding to the output grid then puts
-  // every vertex near a wall into that wall.
-  merge_near_vertices(model.buildings, kNearVertex, n);
+  settle();
   n.overlaps += p.overlaps;
   n.absorbed += p.absorbed;
   n.split = p.split;
+  // Rounding to the output grid then puts every vertex near a wall into that wall.
   round_and_repair(model, report, next_id, 1, n);  // one thread: groups are repaired at once
   return n;
 }

@@ -161,11 +161,17 @@ PairContact pair_contact(const Footprint& a, const Footprint& b, double near_dis
     }
   }
   if (!c.overlap) {
-    // One inside the other, or crossing at vertices: a vertex or edge midpoint strictly inside the other.
+    // One inside the other, or crossing at vertices: a vertex or edge midpoint strictly inside the other. The
+    // midpoint rounded to doubles can fall a hair inside across a wall both share, so that one is confirmed
+    // exactly.
     auto inside = [&](const std::vector<Segment>& edges, const Footprint& other) -> std::optional<Point> {
-      for (const Segment& s : edges)
-        for (const Point& p : {s.source(), midpoint(s)})
-          if (footprint_side(other, p) == CGAL::ON_BOUNDED_SIDE) return p;
+      for (const Segment& s : edges) {
+        if (footprint_side(other, s.source()) == CGAL::ON_BOUNDED_SIDE) return s.source();
+        const Point m = midpoint(s);
+        if (footprint_side(other, m) != CGAL::ON_BOUNDED_SIDE) continue;
+        const EPoint from(s.source().x(), s.source().y()), to(s.target().x(), s.target().y());
+        if (footprint_side(other, CGAL::midpoint(from, to)) == CGAL::ON_BOUNDED_SIDE) return m;
+      }
       return std::nullopt;
     };
     if (auto p = inside(ea, b)) c.overlap = true, c.where = p;

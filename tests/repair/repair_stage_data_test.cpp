@@ -30,8 +30,12 @@ TEST_P(RepairEveryRawDataset, ComesOutClean) {
               GetParam().c_str(), r.read.buildings, counts.at("buildings_in_error"), counts.at("left_by_snapping"),
               counts.at("opening_rounds"), r.model.buildings.size());
   EXPECT_GT(counts.at("buildings_in_error"), 0);  // there was something to repair
-  // One pass: the snapping once, then one planned opening of what it left; nothing given up.
-  EXPECT_LE(counts.at("opening_rounds"), 1);
+  // One pass: the snapping once, then one planned opening of what it left; nothing given up. On raw nyc-osm a
+  // second: the first step's cut that widens a gap (buildings 425 and 345) leaves 425 a point contact with a third
+  // building, 346, and the next step opens it (9 m2). The first step leaves that gap because two buildings, 345
+  // and 346, now keep the wall they share where two cuts end on it (RepairStage.CutsEndingOnASharedWallKeepItShared)
+  // instead of 345 losing a 14.5 m2 strip along it.
+  EXPECT_LE(counts.at("opening_rounds"), GetParam() == "nyc-osm-valhalla" ? 2 : 1);
   EXPECT_EQ(counts.at("rejected_unmended"), 0);
   test::expect_clean(r, GetParam());
   std::size_t off_grid = 0;

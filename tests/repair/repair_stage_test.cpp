@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+#include <string>
 
 #include "repair/validate_model.h"
 #include "repair/validate_partition.h"
@@ -145,6 +147,50 @@ TEST(RepairStage, TheValidationAfterItFindsWithTheKeptChecksWhatItFindsAlone) {
   EXPECT_NE(alone[0].find("closer than T_gap"), std::string::npos);
   EXPECT_EQ(messages(checks), alone);
   EXPECT_EQ(messages(checks), alone);  // the stage emptied the checks: this one checks everything again
+}
+
+// A low house A and a taller B share a 20 m wall; a tower C comes within T_gap of the wall's end, so the repair
+// cuts both back from it and each cut ends on the shared wall with a vertex of its own, off the wall and off the
+// other's by rounding. Turned by any angle, the two still share the wall afterwards and A loses nothing: before,
+// they were found touching at the wall's far end only, and A lost a 1.5 m strip along the whole wall (up to 30 m2)
+// in 77 of these 270 cases.
+TEST(RepairStage, CutsEndingOnASharedWallKeepItShared) {
+  int cases = 0, kept = 0;
+  for (const double y0 : {10.6, 11.0, 11.5})
+    for (const double gap : {0.5, 0.8})
+      for (int degrees = 1; degrees < 90; degrees += 2) {
+        const double t = degrees * M_PI / 180, c = std::cos(t), s = std::sin(t);
+        auto at = [&](double x, double y) { return Point(1000 + c * x - s * y, 2000 + s * x + c * y); };
+        Fixture f;
+        f.add(polygon({at(0, 0), at(20, 0), at(20, 10), at(0, 10)}), 8);
+        f.add(polygon({at(0, 10), at(20, 10), at(20, 20), at(0, 20)}), 18);
+        f.add(polygon({at(20 + gap, y0), at(30, y0), at(30, 22), at(22 + gap, 22)}), 25);
+        RepairStage stage(1.5, 1);
+        StageRecord record;
+        stage.run(f.model, f.report, record);
+        const std::string where = std::to_string(degrees) + " degrees, C at " + std::to_string(y0) + " m, gap " +
+                                  std::to_string(gap) + " m";
+        Report check;
+        for (const SourceRecord& r : f.report.sources()) check.add_source(r.id, r.file, r.fid);
+        validate_model(f.model, check, 1.5);
+        std::size_t errors = 0;
+        for (const Finding& x : check.findings) errors += x.severity == Severity::error;
+        EXPECT_EQ(errors, 0u) << where;
+        const Building* a = nullptr;
+        const Building* b = nullptr;
+        for (const Building& x : f.model.buildings) {
+          if (x.id == 1) a = &x;
+          if (x.id == 2) b = &x;
+        }
+        ASSERT_TRUE(a && b) << where;
+        const double area = footprint_area(a->footprint);
+        const double shared = pair_contact(a->footprint, b->footprint, 1.5).shared_length;
+        EXPECT_GT(area, 199.9) << where;  // the snapping may move its corner towards C
+        EXPECT_GT(shared, 18.0) << where;
+        ++cases;
+        kept += area > 199.9 && shared > 18.0;
+      }
+  EXPECT_EQ(kept, cases);
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "tests/repair/repair_fixtures.h"
 
 namespace citymorph::repair {
@@ -126,6 +128,24 @@ TEST(ValidatePartition, KeptPairChecksAreReusedOnlyForUnchangedFootprints) {
   const Building& b = m.buildings[1];
   EXPECT_NE(checks.find(a.id, a.footprint, b.id, b.footprint, 1.5), nullptr);
   EXPECT_EQ(checks.find(a.id, negative_zero, b.id, b.footprint, 1.5), nullptr);
+}
+
+// Two houses turned by any angle that share a wall exactly (the same two vertices) meet along it and do not
+// overlap: the midpoint of the shared wall, rounded to doubles, can land a hair inside the neighbour, so it is
+// checked exactly before it counts.
+TEST(ValidatePartition, AnExactlySharedTurnedWallIsNoOverlap) {
+  int turned = 0;
+  for (int degrees = 1; degrees < 90; ++degrees) {
+    const double t = degrees * M_PI / 180, c = std::cos(t), s = std::sin(t);
+    auto at = [&](double x, double y) { return Point(1000 + c * x - s * y, 2000 + s * x + c * y); };
+    const Footprint a = polygon({at(0, 0), at(20, 0), at(20, 10), at(0, 10)});
+    const Footprint b = polygon({at(0, 10), at(20, 10), at(20, 20), at(0, 20)});
+    const PairContact contact = pair_contact(a, b, 1.5);
+    EXPECT_FALSE(contact.overlap) << degrees << " degrees";
+    EXPECT_NEAR(contact.shared_length, 20.0, 1e-9) << degrees << " degrees";
+    turned += contact.overlap ? 0 : 1;
+  }
+  EXPECT_EQ(turned, 89);
 }
 
 }  // namespace
