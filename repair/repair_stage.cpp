@@ -176,9 +176,10 @@ RepairCounts repair_buildings(CityModel& model, Report& report, double tolerance
     node_near_t_joints();
     merge_near_vertices(model.buildings, kNearVertex, n);
   };
-  // Two cuts that end on a wall two buildings share each put their own vertex there, off the wall and off each
-  // other's by rounding: they are made one before the contacts are checked again, or the two buildings would
+  // Contacts are judged on a settled partition: a wall two buildings share, whose vertices the snapping or two
+  // cuts that end on it left off the wall and off each other's by rounding, is made one first, or the two would
   // touch at a point only and the lower one lose a strip along the whole wall.
+  settle();
   for (int round = 0; round < 2 && !open_point_contacts(model, report, tolerance, next_id, n).empty(); ++round) {
     add(build_partition(model, report));
     if (round == 0) settle();
