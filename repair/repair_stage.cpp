@@ -182,9 +182,8 @@ RepairCounts repair_buildings(CityModel& model, Report& report, double tolerance
   settle();
   for (int round = 0; round < 2 && !open_point_contacts(model, report, tolerance, next_id, n).empty(); ++round) {
     add(build_partition(model, report));
-    if (round == 0) settle();
+    settle();
   }
-  settle();
   n.overlaps += p.overlaps;
   n.absorbed += p.absorbed;
   n.split = p.split;

@@ -44,6 +44,9 @@ bool same_cycle(const Ring& a, const Ring& b) {
 }
 
 Point midpoint(const Segment& s) { return CGAL::midpoint(s.source(), s.target()); }
+ESegment exact(const Segment& s) {
+  return ESegment(EPoint(s.source().x(), s.source().y()), EPoint(s.target().x(), s.target().y()));
+}
 
 // Vertices of `from` inside an edge of `to` (within kOnEdge) with no vertex of `to` near them.
 void find_t_joints(const std::vector<Segment>& from, const std::vector<Segment>& to, std::vector<Point>& out) {
@@ -135,8 +138,7 @@ PairContact pair_contact(const Footprint& a, const Footprint& b, double near_dis
         continue;
       }
       best2 = 0;
-      const ESegment xs(EPoint(s.source().x(), s.source().y()), EPoint(s.target().x(), s.target().y()));
-      const ESegment xt(EPoint(t.source().x(), t.source().y()), EPoint(t.target().x(), t.target().y()));
+      const ESegment xs = exact(s), xt = exact(t);
       auto hit = CGAL::intersection(xs, xt);
       if (const ESegment* shared = boost::get<ESegment>(&*hit)) {
         // A shared piece is a wall when the interiors lie on opposite sides (edges run opposite ways).
@@ -169,8 +171,8 @@ PairContact pair_contact(const Footprint& a, const Footprint& b, double near_dis
         if (footprint_side(other, s.source()) == CGAL::ON_BOUNDED_SIDE) return s.source();
         const Point m = midpoint(s);
         if (footprint_side(other, m) != CGAL::ON_BOUNDED_SIDE) continue;
-        const EPoint from(s.source().x(), s.source().y()), to(s.target().x(), s.target().y());
-        if (footprint_side(other, CGAL::midpoint(from, to)) == CGAL::ON_BOUNDED_SIDE) return m;
+        const ESegment e = exact(s);
+        if (footprint_side(other, CGAL::midpoint(e.source(), e.target())) == CGAL::ON_BOUNDED_SIDE) return m;
       }
       return std::nullopt;
     };
