@@ -33,7 +33,8 @@ citymorph_test(test_repair repair/check_footprints_test.cpp repair/polygon_ops_t
                repair/grid_round_test.cpp repair/repair_stage_data_test.cpp repair/sanitize_test.cpp
                repair/openings_test.cpp)
 citymorph_test(test_raster raster/simplify_stage_test.cpp raster/polygonize_test.cpp
-               raster/simplify_stage_data_test.cpp raster/dp_simplify_test.cpp raster/labels_test.cpp)
+               raster/simplify_stage_data_test.cpp raster/dp_simplify_test.cpp raster/labels_test.cpp
+               raster/merge_test.cpp)
 citymorph_test(test_tools tools/citymorph_test.cpp tools/pipeline/convert_pipeline_test.cpp
                tools/pipeline/convert_pipeline_fallback_test.cpp tools/pipeline/convert_pipeline_extremes_test.cpp)
 
