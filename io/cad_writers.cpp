@@ -8,12 +8,14 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include "core/solids/extrude.h"
 #include "core/solids/solids_stage.h"
 #include "core/solids/triangulate.h"
+#include "io/frame.h"
 
 namespace citymorph::io {
 
@@ -76,13 +78,28 @@ class Output {
 
 // ---- STEP -------------------------------------------------------------------------------------------
 
+// A STEP string's content: an apostrophe doubled, a backslash too, and anything but printable ASCII as '?'.
+std::string step_string(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c < 0x20 || c > 0x7e) c = '?';
+    if (c == '\'' || c == '\\') out += c;
+    out += c;
+  }
+  return out;
+}
+
 class StepWriter {
  public:
   StepWriter(std::ostream& out, StepSchema schema) : out_(out), schema_(schema) {}
 
-  void header(const std::string& name) {
+  // `notes` (the frame) go into the file description after the first line.
+  void header(const std::string& file_name, const std::vector<std::string>& notes) {
     const bool ap214 = schema_ == StepSchema::ap214;
-    out_ << "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION(('citymorph buildings as manifold solid B-reps'),'2;1');\n"
+    const std::string name = step_string(file_name);
+    out_ << "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION(('citymorph buildings as manifold solid B-reps'";
+    for (const std::string& note : notes) out_ << ",\n  '" << step_string(note) << "'";
+    out_ << "),'2;1');\n"
          << "FILE_NAME('" << name << "','2000-01-01T00:00:00',(''),(''),'citymorph','citymorph','');\n"
          << "FILE_SCHEMA(('" << (ap214 ? "AUTOMOTIVE_DESIGN { 1 0 10303 214 1 1 1 1 }" : "CONFIG_CONTROL_DESIGN")
          << "'));\nENDSEC;\nDATA;\n";
@@ -316,9 +333,11 @@ class IgesWriter {
 
   // After the last solid: writes the start, global and directory sections, the parameter data and the terminate
   // line.
-  void finish(const std::string& name, double max_coordinate) {
-    std::vector<std::string> start{"citymorph: buildings as manifold solid B-reps (entity 186); metres"};
-    for (const std::string& line : start) record(line, 'S', ++s_);
+  // `notes` (the frame) follow the first line of the start section, wrapped at its 72 columns.
+  void finish(const std::string& name, double max_coordinate, const std::vector<std::string>& notes) {
+    record("citymorph: buildings as manifold solid B-reps (entity 186); metres", 'S', ++s_);
+    for (const std::string& note : notes)
+      for (const std::string& line : wrap_words(note, 72)) record(line, 'S', ++s_);
     auto hollerith = [](const std::string& t) { return std::to_string(t.size()) + "H" + t; };
     const std::vector<std::string> global = {
         "1H,", "1H;", hollerith(name), hollerith(name + ".igs"), hollerith("citymorph"), hollerith("citymorph 0.1"),
@@ -370,6 +389,25 @@ class IgesWriter {
       if (lines.back().size() + token.size() > width) lines.emplace_back();
       lines.back() += token;
     }
+    return lines;
+  }
+
+  // Splits text into lines of at most `width` characters at spaces (a word longer than a line is cut).
+  static std::vector<std::string> wrap_words(const std::string& text, std::size_t width) {
+    std::vector<std::string> lines;
+    std::string line, word;
+    std::istringstream words(text);
+    while (words >> word) {
+      while (word.size() > width) {
+        if (!line.empty()) lines.push_back(line), line.clear();
+        lines.push_back(word.substr(0, width));
+        word.erase(0, width);
+      }
+      if (!line.empty() && line.size() + 1 + word.size() > width) lines.push_back(line), line.clear();
+      if (!line.empty()) line += ' ';
+      line += word;
+    }
+    if (!line.empty()) lines.push_back(line);
     return lines;
   }
 
@@ -546,8 +584,9 @@ void write_stl(std::ostream& out, const EachSolid& each, const VertexMap* to_fra
   });
 }
 
-void write_obj(std::ostream& out, const EachSolid& each) {
-  out << "# citymorph: one object per solid, metres, local frame\n";
+void write_obj(std::ostream& out, const EachSolid& each, const std::vector<std::string>& notes) {
+  out << "# citymorph: one object per solid\n";
+  for (const std::string& note : notes) out << "# " << note << '\n';
   std::size_t offset = 1;
   each([&](const Solid& s) {
     const Mesh m = mesh_of(s);
@@ -559,12 +598,15 @@ void write_obj(std::ostream& out, const EachSolid& each) {
 }
 
 // The solids in the format the extension names.
-void write_each(const std::string& path, StepSchema schema, const EachSolid& each) {
+// `notes` (the frame) go where the format has room for text: STEP's file description, IGES's start section, OBJ's
+// comments; ASCII STL has none (its solid names are the patch names meshers read).
+void write_each(const std::string& path, StepSchema schema, const EachSolid& each,
+                const std::vector<std::string>& notes) {
   const std::string ext = lower_extension(path);
   Output out(path);
   if (ext == ".step" || ext == ".stp") {
     StepWriter w(out.stream(), schema);
-    w.header(std::filesystem::path(path).stem().string());
+    w.header(std::filesystem::path(path).stem().string(), notes);
     each([&](const Solid& s) { w.solid(s); });
     w.footer();
   } else if (ext == ".igs" || ext == ".iges") {
@@ -576,11 +618,11 @@ void write_each(const std::string& path, StepSchema schema, const EachSolid& eac
         for (double c : v) max_coordinate = std::max(max_coordinate, std::abs(c));
       w.solid(s);
     });
-    w.finish(std::filesystem::path(path).stem().string(), max_coordinate);
+    w.finish(std::filesystem::path(path).stem().string(), max_coordinate, notes);
   } else if (ext == ".stl") {
     write_stl(out.stream(), each);
   } else if (ext == ".obj") {
-    write_obj(out.stream(), each);
+    write_obj(out.stream(), each, notes);
   } else {
     throw std::runtime_error(path + ": unknown CAD format");
   }
@@ -624,14 +666,18 @@ void write_cad(const CityModel& model, const std::vector<SolidUnit>& plan, const
       });
     };
   }
-  write_or_remove(path, [&] { write_each(path, schema, each); });
+  write_or_remove(path, [&] { write_each(path, schema, each, frame_notes(model.frame)); });
 }
 
-void write_cad(const std::vector<Solid>& list, const std::string& path, StepSchema schema) {
+void write_cad(const std::vector<Solid>& list, const std::string& path, const std::vector<std::string>& notes,
+               StepSchema schema) {
   write_or_remove(path, [&] {
-    write_each(path, schema, [&list](const std::function<void(const Solid&)>& fn) {
-      for (const Solid& s : list) fn(s);
-    });
+    write_each(
+        path, schema,
+        [&list](const std::function<void(const Solid&)>& fn) {
+          for (const Solid& s : list) fn(s);
+        },
+        notes);
   });
 }
 

@@ -1,6 +1,7 @@
 // Streaming writers for the 3D model: STEP (AP214, or AP203), IGES 5.3 B-rep, ASCII STL and OBJ. Each building
 // is extruded and written as it comes, so time and memory are linear in the number of faces.
-// Units are metres, coordinates in the local frame (the origin offset and the CRS are in the report).
+// Units are metres, coordinates in the local frame; STEP, IGES and OBJ say so in their header, with the origin
+// offset and the CRS (io/frame.h: frame_notes), as the report does.
 #pragma once
 
 #include <array>
@@ -36,8 +37,10 @@ using VertexMap = std::function<std::array<double, 3>(const std::array<double, 3
 void write_stl(const CityModel& model, const std::vector<SolidUnit>& plan, const std::string& path,
                const VertexMap& to_frame);
 
-// Solids made elsewhere (the fluid), in STEP or IGES, with each face's name.
-void write_cad(const std::vector<solids::Solid>& solids, const std::string& path, StepSchema schema = StepSchema::ap214);
+// Solids made elsewhere (the fluid), in STEP or IGES, with each face's name; `notes` say what their coordinates
+// are (frame_notes).
+void write_cad(const std::vector<solids::Solid>& solids, const std::string& path, const std::vector<std::string>& notes,
+               StepSchema schema = StepSchema::ap214);
 
 // Tests only: a lower limit than IGES's 9,999,999 lines per section, so that a file over it is quick to make
 // (0 restores the format's own). Not reachable from the command line.

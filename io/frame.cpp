@@ -3,10 +3,54 @@
 #include <GeographicLib/TransverseMercator.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <sstream>
 
 namespace citymorph::io {
+
+namespace {
+
+// The shortest text that reads back as the same double.
+std::string exact(double v) {
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, end);
+}
+
+// Printable ASCII only: a CRS name in another script becomes '?', so every format can hold the line.
+std::string ascii(const std::string& text) {
+  std::string out = text;
+  for (char& c : out)
+    if (c < 0x20 || c > 0x7e) c = '?';
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> frame_notes(const Frame& f, const WindFrame* wind) {
+  std::vector<std::string> notes;
+  if (wind) {
+    notes.push_back("coordinates in metres in the wind frame (wind from " + exact(wind->wind_direction) +
+                    " deg): x along the flow, y to its left, z up from the ground");
+    notes.push_back("local frame (east, north) = (ux x - uy y, uy x + ux y), with ux = " + exact(wind->ux) +
+                    ", uy = " + exact(wind->uy));
+  } else {
+    notes.push_back("coordinates in metres in the local frame: x east, y north, z up from the ground");
+  }
+  std::string projected = "projected CRS coordinates";
+  if (f.unit_to_metre != 1) projected += " times " + exact(f.unit_to_metre) + " (its unit in metres)";
+  notes.push_back(projected + " = local + origin offset (" + exact(f.origin_x) + ", " + exact(f.origin_y) + ")");
+  const std::string source = f.source_crs_name.empty() ? "none given" : f.source_crs_name;
+  const std::string assumed = f.crs_assumed ? " (assumed)" : "";
+  if (f.projected_crs == f.source_crs_name) {
+    notes.push_back(ascii("projected CRS: " + source + assumed));
+  } else {
+    notes.push_back(ascii("projected CRS: " + f.projected_crs));
+    notes.push_back(ascii("source CRS: " + source + assumed));
+  }
+  return notes;
+}
 
 void Bounds::add(double x, double y) {
   min_x = std::min(min_x, x);

@@ -2,8 +2,11 @@
 #pragma once
 
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "core/city_model.h"
+#include "core/flow_domain.h"
 
 namespace GeographicLib {
 class TransverseMercator;
@@ -21,6 +24,11 @@ struct Bounds {
 Frame geographic_frame(const Bounds& lonlat, double semi_major, double inv_flattening);
 // Projected input: coordinates stay in metres (scaled by unit_to_metre), origin at the rounded centre.
 Frame projected_frame(const Bounds& xy, double unit_to_metre);
+
+// What a file in metres says about its coordinates, one short line each (printable ASCII): the axes, how the
+// local frame follows from the projected CRS (the origin offset), the projected CRS and the source's. With `wind`,
+// the coordinates are the wind frame's (a CFD case's), and a line says how they turn into the local frame.
+std::vector<std::string> frame_notes(const Frame& frame, const WindFrame* wind = nullptr);
 
 // Converts between source coordinates (lon/lat degrees or projected units) and local metres.
 class FrameTransform {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "io/cad_writers.h"
+#include "io/frame.h"
 
 namespace citymorph::io {
 namespace {
@@ -46,10 +47,13 @@ std::string dictionary(const std::string& cls, const std::string& object, const 
   return s + "    object      " + object + ";\n}\n\n" + body;
 }
 
-std::string block_mesh(const Domain& d) {
+// `notes`: the case's frame (frame_notes), as comments before the vertices.
+std::string block_mesh(const Domain& d, const std::vector<std::string>& notes) {
   const auto& n = d.mesh.cells;
   std::ostringstream os;
-  os << "scale 1;\n\n// the flow domain in the wind frame: x along the flow, y to its left, z up (metres)\nvertices\n(\n";
+  os << "scale 1;\n\n// the flow domain; its\n";
+  for (const std::string& note : notes) os << "// " << note << "\n";
+  os << "vertices\n(\n";
   for (double z : {d.z0, d.z1})
     for (auto [x, y] : {std::pair{d.x0, d.y0}, {d.x1, d.y0}, {d.x1, d.y1}, {d.x0, d.y1}})
       os << "    " << vec(x, y, z) << "\n";
@@ -265,7 +269,7 @@ void write_openfoam_case(const CityModel& model, const std::vector<SolidUnit>& p
   const fs::path dir = case_folder(path);
   const std::string name = fs::path(path).stem().string();
   write_file(dir / (name + ".foam"), "");
-  write_file(dir / "system/blockMeshDict", block_mesh(d));
+  write_file(dir / "system/blockMeshDict", block_mesh(d, frame_notes(model.frame, &d.frame)));
   write_file(dir / "system/snappyHexMeshDict", snappy(d));
   write_file(dir / "system/meshQualityDict", mesh_quality());
   write_file(dir / "system/surfaceFeatureExtractDict", feature_extract());

@@ -10,6 +10,7 @@
 #include "core/solids/solids_stage.h"
 #include "io/cad_writers.h"
 #include "io/footprint_writer.h"
+#include "io/frame.h"
 #include "io/gmsh_script.h"
 #include "io/openfoam_case.h"
 
@@ -84,7 +85,8 @@ std::size_t WriteStage::write_fluid(const CityModel& given, const std::vector<So
     solids::for_each_solid(model, plan, nullptr,
                            [&](const solids::Solid& s) { list.push_back(solids::in_wind_frame(s, model.domain->frame)); });
   list.push_back(fluid.solid);
-  write_cad(list, path_, params_.step_schema == "ap203" ? StepSchema::ap203 : StepSchema::ap214);
+  write_cad(list, path_, frame_notes(model.frame, &model.domain->frame),
+            params_.step_schema == "ap203" ? StepSchema::ap203 : StepSchema::ap214);
   if (geo_script_) write_fluid_geo(path_, *model.domain, params_.body == "both");
   record.counts["domain_volume"] = fluid.domain_volume;
   record.counts["buildings_volume"] = fluid.buildings_volume;

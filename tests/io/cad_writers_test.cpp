@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 #include <iterator>
+#include <sstream>
 
 #include "core/geometry_stats.h"
 #include "io/cad_shape.h"
@@ -70,6 +71,45 @@ TEST(CadWriters, StepAndIgesReadBackAsValidClosedSolidsWithTheRightVolumes) {
   const std::string first = bytes((dir / "city.step").string());
   write_cad(m, (dir / "city.step").string());
   EXPECT_TRUE(bytes((dir / "city.step").string()) == first);
+}
+
+// STEP's file description, IGES's start section and OBJ's comments say where the coordinates are (frame_notes), and
+// the files still read back whole: a CRS name with an apostrophe, a backslash and a letter outside ASCII, notes
+// longer than an IGES line.
+TEST(CadWriters, StepIgesAndObjSayWhereTheirCoordinatesAre) {
+  CityModel m = repaired_sample();
+  m.frame.source_crs_name = m.frame.projected_crs = "Bob's \\ grid \xc3\xa9";
+  m.frame.origin_x = 329543.25;
+  m.frame.origin_y = 4690819.125;
+  const auto dir = test::scratch_dir();
+  const std::string offset = "local + origin offset (329543.25, 4690819.125)";
+  for (const char* name : {"city.step", "city.igs", "city.obj"}) {
+    const std::string path = (dir / name).string();
+    write_cad(m, path);
+    const std::string text = bytes(path);
+    if (std::string(name) == "city.step") {
+      EXPECT_NE(text.find(offset + "'"), std::string::npos);
+      EXPECT_NE(text.find("'projected CRS: Bob''s \\\\ grid ??'"), std::string::npos);
+    } else if (std::string(name) == "city.igs") {
+      std::string start;  // the start section's text, its lines joined
+      std::istringstream lines(text);
+      for (std::string line; std::getline(lines, line);) {
+        ASSERT_EQ(line.size(), 80u) << line;
+        if (line[72] != 'S') continue;
+        std::string t = line.substr(0, 72);
+        t.erase(t.find_last_not_of(' ') + 1);
+        start += t + " ";
+      }
+      EXPECT_NE(start.find(offset), std::string::npos) << start;
+      EXPECT_NE(start.find("projected CRS: Bob's \\ grid ??"), std::string::npos) << start;
+    } else {
+      EXPECT_NE(text.find("\n# projected CRS coordinates = " + offset + "\n"), std::string::npos);
+      continue;
+    }
+    const ReadBack r = read_back(path);
+    EXPECT_EQ(r.solids, static_cast<int>(m.buildings.size())) << path;
+    EXPECT_EQ(r.invalid, 0) << path;
+  }
 }
 
 // Every solid of an ASCII STL: closed (each directed edge once, its reverse once) and oriented outwards

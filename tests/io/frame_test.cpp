@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 namespace citymorph::io {
 namespace {
@@ -48,6 +49,48 @@ TEST(Frame, ProjectedKeepsMetresAndShiftsToARoundOrigin) {
   const Frame feet = projected_frame(b, 0.3048006096012192);
   const FrameTransform tf2(feet);
   EXPECT_NEAR(tf2.to_local(1000, 0).x() - tf2.to_local(0, 0).x(), 304.8006096, 1e-6);
+}
+
+// The notes each CAD header carries: enough to put the file back where it was (the exact origin offset, the
+// projected CRS, the source's), in printable ASCII.
+TEST(Frame, NotesSayHowTheCoordinatesGoBackToTheCrs) {
+  Bounds b;
+  b.add(-74.02, 40.70);
+  b.add(-73.98, 40.78);
+  Frame f = geographic_frame(b, 6378137.0, 298.257223563);
+  f.source_crs_name = "WGS 84";
+  auto joined = [](const std::vector<std::string>& notes) {
+    std::string all;
+    for (const std::string& n : notes) {
+      for (char c : n) EXPECT_TRUE(c >= 0x20 && c <= 0x7e) << n;
+      all += n + "\n";
+    }
+    return all;
+  };
+  std::string all = joined(frame_notes(f));
+  EXPECT_NE(all.find("x east, y north, z up"), std::string::npos) << all;
+  // The offset as the shortest text that reads back as the same double.
+  const std::string offset = "origin offset (" + std::to_string(static_cast<int>(f.origin_x)) + ", ";
+  EXPECT_NE(all.find(offset), std::string::npos) << all;
+  const std::size_t at = all.find(offset) + offset.size();
+  EXPECT_EQ(std::stod(all.substr(at)), f.origin_y) << all;
+  EXPECT_NE(all.find("projected CRS: " + f.projected_crs + "\n"), std::string::npos) << all;
+  EXPECT_NE(all.find("source CRS: WGS 84\n"), std::string::npos) << all;
+
+  // Projected in feet, its name not in ASCII, assumed: one CRS line, the unit said.
+  Frame feet = projected_frame(b, 0.3048006096012192);
+  feet.source_crs_name = feet.projected_crs = "R\xc3\xa9seau";
+  feet.crs_assumed = true;
+  all = joined(frame_notes(feet));
+  EXPECT_NE(all.find("times 0.3048006096012192"), std::string::npos) << all;
+  EXPECT_NE(all.find("projected CRS: R??seau (assumed)\n"), std::string::npos) << all;
+  EXPECT_EQ(all.find("source CRS"), std::string::npos) << all;
+
+  // A case's wind frame: how its x and y turn back into east and north.
+  const WindFrame wind(225);
+  all = joined(frame_notes(f, &wind));
+  EXPECT_NE(all.find("wind frame (wind from 225 deg): x along the flow"), std::string::npos) << all;
+  EXPECT_NE(all.find("ux = " + std::to_string(wind.ux).substr(0, 6)), std::string::npos) << all;
 }
 
 }  // namespace
