@@ -76,6 +76,9 @@ class Output {
   std::ofstream out_;
 };
 
+constexpr const char* kStepFirstDescription = "citymorph buildings as manifold solid B-reps";
+constexpr const char* kIgesFirstStartLine = "citymorph: buildings as manifold solid B-reps (entity 186); metres";
+
 // ---- STEP -------------------------------------------------------------------------------------------
 
 // A STEP string's content: an apostrophe doubled, a backslash too, and anything but printable ASCII as '?'.
@@ -97,7 +100,7 @@ class StepWriter {
   void header(const std::string& file_name, const std::vector<std::string>& notes) {
     const bool ap214 = schema_ == StepSchema::ap214;
     const std::string name = step_string(file_name);
-    out_ << "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION(('citymorph buildings as manifold solid B-reps'";
+    out_ << "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION(('" << kStepFirstDescription << "'";
     for (const std::string& note : notes) out_ << ",\n  '" << step_string(note) << "'";
     out_ << "),'2;1');\n"
          << "FILE_NAME('" << name << "','2000-01-01T00:00:00',(''),(''),'citymorph','citymorph','');\n"
@@ -333,11 +336,14 @@ class IgesWriter {
 
   // After the last solid: writes the start, global and directory sections, the parameter data and the terminate
   // line.
-  // `notes` (the frame) follow the first line of the start section, wrapped at its 72 columns.
+  // `notes` (the frame) follow the first line of the start section, wrapped at its 72 columns, a note's
+  // continuation lines indented by two spaces (read_cad_notes joins them again).
   void finish(const std::string& name, double max_coordinate, const std::vector<std::string>& notes) {
-    record("citymorph: buildings as manifold solid B-reps (entity 186); metres", 'S', ++s_);
-    for (const std::string& note : notes)
-      for (const std::string& line : wrap_words(note, 72)) record(line, 'S', ++s_);
+    record(kIgesFirstStartLine, 'S', ++s_);
+    for (const std::string& note : notes) {
+      const std::vector<std::string> lines = wrap_words(note, 70);
+      for (std::size_t i = 0; i < lines.size(); ++i) record((i ? "  " : "") + lines[i], 'S', ++s_);
+    }
     auto hollerith = [](const std::string& t) { return std::to_string(t.size()) + "H" + t; };
     const std::vector<std::string> global = {
         "1H,", "1H;", hollerith(name), hollerith(name + ".igs"), hollerith("citymorph"), hollerith("citymorph 0.1"),
@@ -689,6 +695,51 @@ void write_stl(const CityModel& model, const std::vector<SolidUnit>& plan, const
     write_stl(out.stream(), plan_solids_of(model, plan, &splits), &to_frame);
     out.close();
   });
+}
+
+std::vector<std::string> read_cad_notes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<std::string> notes;
+  const std::string ext = lower_extension(path);
+  if (ext == ".step" || ext == ".stp") {
+    // The file description's strings after the first, up to the end of its list.
+    std::string head(1 << 16, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    const std::string start = std::string("FILE_DESCRIPTION(('") + kStepFirstDescription + "'";
+    std::size_t i = head.find(start);
+    if (i == std::string::npos) return notes;
+    i += start.size();
+    while (i < head.size()) {
+      while (i < head.size() && (head[i] == ',' || head[i] == '\n' || head[i] == ' ')) ++i;
+      if (i >= head.size() || head[i] != '\'') break;
+      std::string text;
+      for (++i; i < head.size(); ++i) {
+        if (head[i] == '\'' && i + 1 < head.size() && head[i + 1] == '\'') text += head[++i];
+        else if (head[i] == '\\' && i + 1 < head.size() && head[i + 1] == '\\') text += head[++i];
+        else if (head[i] == '\'') break;
+        else text += head[i];
+      }
+      ++i;
+      notes.push_back(text);
+    }
+  } else if (ext == ".igs" || ext == ".iges") {
+    std::string line;
+    bool first = true;
+    while (std::getline(in, line) && line.size() >= 73 && line[72] == 'S') {
+      std::string text = line.substr(0, 72);
+      text.erase(text.find_last_not_of(' ') + 1);
+      if (first) {
+        if (text != kIgesFirstStartLine) return notes;
+        first = false;
+      } else if (text.rfind("  ", 0) == 0 && !notes.empty()) {
+        notes.back() += " " + text.substr(2);
+      } else {
+        notes.push_back(text);
+      }
+    }
+  }
+  return notes;
 }
 
 void write_cad(const CityModel& model, const std::string& path, StepSchema schema, Walls walls) {

@@ -7,6 +7,7 @@
 #include <array>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "core/city_model.h"
 #include "core/progress.h"
@@ -41,6 +42,10 @@ void write_stl(const CityModel& model, const std::vector<SolidUnit>& plan, const
 // are (frame_notes).
 void write_cad(const std::vector<solids::Solid>& solids, const std::string& path, const std::vector<std::string>& notes,
                StepSchema schema = StepSchema::ap214);
+
+// The notes (frame_notes) in the header of a STEP or IGES file written here, as they were given; empty for any
+// other file, or one without.
+std::vector<std::string> read_cad_notes(const std::string& path);
 
 // Tests only: a lower limit than IGES's 9,999,999 lines per section, so that a file over it is quick to make
 // (0 restores the format's own). Not reachable from the command line.

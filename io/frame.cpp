@@ -52,6 +52,54 @@ std::vector<std::string> frame_notes(const Frame& f, const WindFrame* wind) {
   return notes;
 }
 
+std::optional<Frame> frame_from_notes(const std::vector<std::string>& notes) {
+  Frame f;
+  bool offset = false, source = false;
+  // The number that `text` holds from `at` on, and where it ends.
+  auto number = [](const std::string& text, std::size_t& at) {
+    double v = 0;
+    const auto [end, ec] = std::from_chars(text.data() + at, text.data() + text.size(), v);
+    at = static_cast<std::size_t>(end - text.data());
+    return ec == std::errc() ? std::optional<double>(v) : std::nullopt;
+  };
+  auto crs = [&f](std::string name) {
+    const std::string assumed = " (assumed)";
+    if (name.size() > assumed.size() && name.compare(name.size() - assumed.size(), assumed.size(), assumed) == 0) {
+      f.crs_assumed = true;
+      name.resize(name.size() - assumed.size());
+    }
+    return name;
+  };
+  for (const std::string& note : notes) {
+    if (note.rfind("coordinates in metres in the wind frame", 0) == 0) return std::nullopt;  // not the local frame
+    if (std::size_t at = note.find("origin offset ("); at != std::string::npos) {
+      at += 15;
+      const auto x = number(note, at);
+      if (at + 2 > note.size() || note.compare(at, 2, ", ") != 0) continue;
+      at += 2;
+      const auto y = number(note, at);
+      if (!x || !y) continue;
+      f.origin_x = *x, f.origin_y = *y, offset = true;
+      if (std::size_t u = note.find(" times "); u != std::string::npos) {
+        u += 7;
+        if (const auto unit = number(note, u)) f.unit_to_metre = *unit;
+      }
+    } else if (note.rfind("projected CRS: ", 0) == 0) {
+      f.projected_crs = crs(note.substr(15));
+    } else if (note.rfind("source CRS: ", 0) == 0) {
+      f.source_crs_name = crs(note.substr(12));
+      source = true;
+    }
+  }
+  if (!offset) return std::nullopt;
+  // Geographic input is the one whose projected CRS (the transverse Mercator made for it) is not the source's.
+  f.geographic = source;
+  if (!source) f.source_crs_name = f.projected_crs;
+  for (std::string* name : {&f.projected_crs, &f.source_crs_name})
+    if (*name == "none given") name->clear();
+  return f;
+}
+
 void Bounds::add(double x, double y) {
   min_x = std::min(min_x, x);
   min_y = std::min(min_y, y);

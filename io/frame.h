@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,10 @@ Frame projected_frame(const Bounds& xy, double unit_to_metre);
 // local frame follows from the projected CRS (the origin offset), the projected CRS and the source's. With `wind`,
 // the coordinates are the wind frame's (a CFD case's), and a line says how they turn into the local frame.
 std::vector<std::string> frame_notes(const Frame& frame, const WindFrame* wind = nullptr);
+
+// The frame that `frame_notes` described (its origin offset, projected and source CRS, the unit, whether the
+// input was geographic), read back from the notes; nullopt when they give no origin offset or describe a wind frame.
+std::optional<Frame> frame_from_notes(const std::vector<std::string>& notes);
 
 // Converts between source coordinates (lon/lat degrees or projected units) and local metres.
 class FrameTransform {

@@ -197,6 +197,9 @@ int validate(const CommandLine& cl, const Params& params) {
                 errors);
   else
     std::printf("%zu solids, %zu findings, %zu errors\n", solids, run.report.findings.size(), errors);
+  if (const Frame& f = run.report.frame; run.report.stages.front().name != "read" && !f.projected_crs.empty())
+    std::printf("local frame (from the header): %s, origin offset (%.3f, %.3f)\n", f.projected_crs.c_str(), f.origin_x,
+                f.origin_y);
   print_findings(run.report, 50);
   std::printf(errors ? "INVALID\n" : "VALID\n");
   return errors ? exit_invalid : exit_ok;

@@ -19,6 +19,7 @@
 
 #include "core/geometry_stats.h"
 #include "io/cad_shape.h"
+#include "io/frame.h"
 #include "tests/pipeline_check.h"
 
 namespace citymorph::io {
@@ -98,6 +99,7 @@ TEST(CadWriters, StepIgesAndObjSayWhereTheirCoordinatesAre) {
         if (line[72] != 'S') continue;
         std::string t = line.substr(0, 72);
         t.erase(t.find_last_not_of(' ') + 1);
+        t.erase(0, t.find_first_not_of(' '));  // a note's continuation lines are indented
         start += t + " ";
       }
       EXPECT_NE(start.find(offset), std::string::npos) << start;
@@ -106,6 +108,7 @@ TEST(CadWriters, StepIgesAndObjSayWhereTheirCoordinatesAre) {
       EXPECT_NE(text.find("\n# projected CRS coordinates = " + offset + "\n"), std::string::npos);
       continue;
     }
+    EXPECT_EQ(read_cad_notes(path), frame_notes(m.frame)) << path;
     const ReadBack r = read_back(path);
     EXPECT_EQ(r.solids, static_cast<int>(m.buildings.size())) << path;
     EXPECT_EQ(r.invalid, 0) << path;

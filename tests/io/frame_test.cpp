@@ -51,14 +51,24 @@ TEST(Frame, ProjectedKeepsMetresAndShiftsToARoundOrigin) {
   EXPECT_NEAR(tf2.to_local(1000, 0).x() - tf2.to_local(0, 0).x(), 304.8006096, 1e-6);
 }
 
-// The notes each CAD header carries: enough to put the file back where it was (the exact origin offset, the
-// projected CRS, the source's), in printable ASCII.
-TEST(Frame, NotesSayHowTheCoordinatesGoBackToTheCrs) {
+// Manhattan's bounds in lon/lat, and the frame made for them from WGS 84.
+Bounds manhattan() {
   Bounds b;
   b.add(-74.02, 40.70);
   b.add(-73.98, 40.78);
-  Frame f = geographic_frame(b, 6378137.0, 298.257223563);
+  return b;
+}
+Frame manhattan_frame() {
+  Frame f = geographic_frame(manhattan(), 6378137.0, 298.257223563);
   f.source_crs_name = "WGS 84";
+  return f;
+}
+
+// The notes each CAD header carries: enough to put the file back where it was (the exact origin offset, the
+// projected CRS, the source's), in printable ASCII.
+TEST(Frame, NotesSayHowTheCoordinatesGoBackToTheCrs) {
+  const Bounds b = manhattan();
+  const Frame f = manhattan_frame();
   auto joined = [](const std::vector<std::string>& notes) {
     std::string all;
     for (const std::string& n : notes) {
@@ -91,6 +101,30 @@ TEST(Frame, NotesSayHowTheCoordinatesGoBackToTheCrs) {
   all = joined(frame_notes(f, &wind));
   EXPECT_NE(all.find("wind frame (wind from 225 deg): x along the flow"), std::string::npos) << all;
   EXPECT_NE(all.find("ux = " + std::to_string(wind.ux).substr(0, 6)), std::string::npos) << all;
+}
+
+// What the notes say is read back as the frame they came from; a wind frame's notes are not the local frame's.
+TEST(Frame, NotesReadBackAsTheirFrame) {
+  const Bounds b = manhattan();
+  const Frame geographic = manhattan_frame();
+  Frame feet = projected_frame(b, 0.3048006096012192);
+  feet.source_crs_name = feet.projected_crs = "NAD83 / Massachusetts Mainland (ftUS)";
+  feet.crs_assumed = true;
+  Frame none = projected_frame(b, 1);
+  for (const Frame& f : {geographic, feet, none}) {
+    const auto back = frame_from_notes(frame_notes(f));
+    ASSERT_TRUE(back) << f.projected_crs;
+    EXPECT_EQ(back->origin_x, f.origin_x);
+    EXPECT_EQ(back->origin_y, f.origin_y);
+    EXPECT_EQ(back->unit_to_metre, f.unit_to_metre);
+    EXPECT_EQ(back->projected_crs, f.projected_crs);
+    EXPECT_EQ(back->source_crs_name, f.source_crs_name);
+    EXPECT_EQ(back->crs_assumed, f.crs_assumed);
+    EXPECT_EQ(back->geographic, f.geographic);
+  }
+  const WindFrame wind(225);
+  EXPECT_FALSE(frame_from_notes(frame_notes(geographic, &wind)));
+  EXPECT_FALSE(frame_from_notes({"projected CRS: WGS 84"}));
 }
 
 }  // namespace

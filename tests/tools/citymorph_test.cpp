@@ -259,10 +259,16 @@ TEST(Cli, CampusSolidsValidateCleanPerBuildingAndPerGroup) {
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const auto j = read_json(dir / "r.json");
     const double solids = stage(j, "solids")["counts"]["solids"];
-    const auto v = run_citymorph("validate " + step.string() + " " + igs.string());
+    const auto v = run_citymorph("validate " + step.string() + " " + igs.string() + " --report " +
+                                 (dir / "v.json").string());
     EXPECT_EQ(v.exit_code, 0) << v.output;
     EXPECT_NE(v.output.find(std::to_string(static_cast<int>(2 * solids)) + " solids, 0 findings"), std::string::npos)
         << v.output;
+    // The files say where they are: validate's report has the frame the conversion used.
+    const auto vj = read_json(dir / "v.json");
+    for (const char* key : {"source_crs", "projected_crs", "origin_offset", "geographic_input", "crs_assumed"})
+      EXPECT_EQ(vj["frame"][key], j["frame"][key]) << key;
+    EXPECT_NE(v.output.find("local frame (from the header): "), std::string::npos) << v.output;
     if (std::string(mode) == "group") {
       std::set<int> in_groups;
       for (const auto& g : j["solids"])

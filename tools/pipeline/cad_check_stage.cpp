@@ -3,6 +3,8 @@
 #include <regex>
 
 #include "io/cad_reader.h"
+#include "io/cad_writers.h"
+#include "io/frame.h"
 #include "repair/validate_partition.h"
 
 namespace citymorph {
@@ -17,6 +19,9 @@ void CadCheckStage::run(CityModel&, Report& report, StageRecord& record) {
     f.message = path_ + ": " + std::regex_replace(f.message, std::regex("^buildings"), "solids");
     report.findings.push_back(std::move(f));
   }
+  // A file written here says in its header where its coordinates are: the report's frame (the first file's).
+  if (report.frame.projected_crs.empty())
+    if (auto frame = io::frame_from_notes(io::read_cad_notes(path_))) report.frame = *frame;
   record.counts["solids"] = static_cast<double>(check.solids);
   record.counts["volume_m3"] = check.volume;
   record.counts["parts"] = static_cast<double>(check.parts);
