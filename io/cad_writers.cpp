@@ -345,9 +345,14 @@ class IgesWriter {
       for (std::size_t i = 0; i < lines.size(); ++i) record((i ? "  " : "") + lines[i], 'S', ++s_);
     }
     auto hollerith = [](const std::string& t) { return std::to_string(t.size()) + "H" + t; };
+    // The product and file names as printable ASCII, cut to fit a 72-column line (a long file name once made
+    // global lines wider than IGES's 80 columns).
+    std::string id = name.substr(0, 48);
+    for (char& c : id)
+      if (c < 0x20 || c > 0x7e) c = '?';
     const std::vector<std::string> global = {
-        "1H,", "1H;", hollerith(name), hollerith(name + ".igs"), hollerith("citymorph"), hollerith("citymorph 0.1"),
-        "32", "38", "6", "308", "15", hollerith(name), "1.", "6", hollerith("M"), "1", "1.", hollerith("20000101.000000"),
+        "1H,", "1H;", hollerith(id), hollerith(id + ".igs"), hollerith("citymorph"), hollerith("citymorph 0.1"),
+        "32", "38", "6", "308", "15", hollerith(id), "1.", "6", hollerith("M"), "1", "1.", hollerith("20000101.000000"),
         "1.E-06", real(max_coordinate), hollerith("citymorph"), hollerith("citymorph"), "11", "0", hollerith("20000101.000000")};
     for (const std::string& line : wrap(global, 72)) record(line, 'G', ++g_);
     long parameter_lines = 0;

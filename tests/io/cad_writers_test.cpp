@@ -115,6 +115,19 @@ TEST(CadWriters, StepIgesAndObjSayWhereTheirCoordinatesAre) {
   }
 }
 
+// A file name longer than an IGES line, and one outside ASCII: every line still 80 columns, the file read back whole.
+TEST(CadWriters, IgesLinesStayEightyColumnsWhateverTheFileName) {
+  const CityModel m = repaired_sample();
+  const auto dir = test::scratch_dir();
+  for (const std::string stem : {std::string(100, 'a'), std::string("d\xc3\xa9j\xc3\xa0 vu")}) {
+    const std::string path = (dir / (stem + ".igs")).string();
+    write_cad(m, path);
+    std::istringstream lines(bytes(path));
+    for (std::string line; std::getline(lines, line);) ASSERT_EQ(line.size(), 80u) << line;
+    EXPECT_EQ(read_back(path).solids, static_cast<int>(m.buildings.size())) << path;
+  }
+}
+
 // Every solid of an ASCII STL: closed (each directed edge once, its reverse once) and oriented outwards
 // (positive volume equal to area x height).
 TEST(CadWriters, StlSolidsAreClosedAndOrientedOutwards) {
