@@ -100,12 +100,14 @@ std::size_t distinct_colours(const fs::path& png, std::size_t cap = 1000) {
 }
 
 // Opens the report in headless Chromium: no console message at all, the page ready, a screenshot with content.
-void expect_page_works(const fs::path& html) {
+// Returns the page as drawn.
+std::string expect_page_works(const fs::path& html) {
   const fs::path dir = html.parent_path();
   const std::string chromium = "chromium --headless --no-sandbox --disable-gpu --enable-logging=stderr --v=0 "
                                "--user-data-dir=" + (dir / "profile").string() + " ";
   const auto dom = test::run_shell(chromium + "--dump-dom file://" + html.string());
-  ASSERT_EQ(dom.exit_code, 0) << dom.output.substr(0, 2000);
+  EXPECT_EQ(dom.exit_code, 0) << dom.output.substr(0, 2000);
+  if (dom.exit_code != 0) return dom.output;
   EXPECT_NE(dom.output.find("data-status=\"ready\""), std::string::npos) << "the page did not finish drawing";
   EXPECT_EQ(dom.output.find("data-errors="), std::string::npos);
   EXPECT_EQ(dom.output.find(":CONSOLE"), std::string::npos) << "console messages:\n" << [&] {
@@ -121,16 +123,25 @@ void expect_page_works(const fs::path& html) {
   const fs::path png = dir / "shot.png";
   const auto shot =
       test::run_shell(chromium + "--window-size=1280,1000 --screenshot=" + png.string() + " file://" + html.string());
-  ASSERT_EQ(shot.exit_code, 0) << shot.output.substr(0, 2000);
-  EXPECT_GT(distinct_colours(png), 50u) << "the screenshot is (nearly) blank";
+  EXPECT_EQ(shot.exit_code, 0) << shot.output.substr(0, 2000);
+  if (shot.exit_code == 0) EXPECT_GT(distinct_colours(png), 50u) << "the screenshot is (nearly) blank";
+  return dom.output;
 }
 
 TEST(HtmlReport, TheSamplePageWorksInChromium) {
   const fs::path dir = test::scratch_dir();
   const auto r = test::run_citymorph(std::string("convert ") + CITYMORPH_SAMPLE + " -o " + (dir / "d.step").string() +
-                                     " --report " + (dir / "r.html").string() + " --no-progress");
+                                     " --report " + (dir / "r.html").string() + " --report " +
+                                     (dir / "r.json").string() + " --no-progress");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  expect_page_works(dir / "r.html");
+  const std::string page = expect_page_works(dir / "r.html");
+  // The summary says how the CAD files' coordinates go back to the CRS: the report's origin offset.
+  std::ifstream in(dir / "r.json");
+  const auto offset = nlohmann::json::parse(in)["frame"]["origin_offset"];
+  char expected[96];
+  std::snprintf(expected, sizeof expected, "projected = local + (%.3f, %.3f) m", offset[0].get<double>(),
+                offset[1].get<double>());
+  EXPECT_NE(page.find(expected), std::string::npos) << expected;
 }
 
 TEST(HtmlReport, TheNycOsmPageWorksInChromium) {
