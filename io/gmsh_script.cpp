@@ -23,7 +23,8 @@ bool writes_geo(const std::string& cad_path, const std::vector<std::string>& out
   });
 }
 
-void write_fluid_geo(const std::string& cad_path, const Domain& d, bool with_buildings) {
+void write_fluid_geo(const std::string& cad_path, const Domain& d, bool with_buildings,
+                     const std::vector<std::string>& notes) {
   std::ostringstream g;
   g.precision(12);
   const double e = 1e-3;  // metres: a boundary's plane found within this
@@ -37,8 +38,9 @@ void write_fluid_geo(const std::string& cad_path, const Domain& d, bool with_bui
   };
   g << "// Written by citymorph: the fluid volume of " << std::filesystem::path(cad_path).filename().string()
     << " with its boundaries as physical groups (wind frame: x along the flow, z up, metres).\n"
-    << "// Mesh it with: gmsh " << std::filesystem::path(geo_path(cad_path)).filename().string() << " -3\n"
-    << "SetFactory(\"OpenCASCADE\");\n"
+    << "// Mesh it with: gmsh " << std::filesystem::path(geo_path(cad_path)).filename().string() << " -3\n";
+  for (const std::string& note : notes) g << "// " << note << "\n";
+  g << "SetFactory(\"OpenCASCADE\");\n"
     << "Geometry.OCCScaling = 0.001;  // OpenCASCADE reads STEP and IGES in millimetres: back to metres\n"
     << "v() = ShapeFromFile(\"" << std::filesystem::path(cad_path).filename().string() << "\");\n"
     << "fluid = v(#v() - 1);  // " << (with_buildings ? "the last volume: the buildings come first" : "the only volume")

@@ -18,7 +18,9 @@ std::string geo_path(const std::string& cad_path);
 bool writes_geo(const std::string& cad_path, const std::vector<std::string>& outputs);
 
 // Writes the script for the fluid of `domain` in `cad_path` (which also holds the buildings' solids when
-// `with_buildings`: the fluid is then the last volume). Throws std::runtime_error naming the file on failure.
-void write_fluid_geo(const std::string& cad_path, const Domain& domain, bool with_buildings);
+// `with_buildings`: the fluid is then the last volume), `notes` (the frame: frame_notes) as comments at its head.
+// Throws std::runtime_error naming the file on failure.
+void write_fluid_geo(const std::string& cad_path, const Domain& domain, bool with_buildings,
+                     const std::vector<std::string>& notes);
 
 }  // namespace citymorph::io

@@ -85,9 +85,9 @@ std::size_t WriteStage::write_fluid(const CityModel& given, const std::vector<So
     solids::for_each_solid(model, plan, nullptr,
                            [&](const solids::Solid& s) { list.push_back(solids::in_wind_frame(s, model.domain->frame)); });
   list.push_back(fluid.solid);
-  write_cad(list, path_, frame_notes(model.frame, &model.domain->frame),
-            params_.step_schema == "ap203" ? StepSchema::ap203 : StepSchema::ap214);
-  if (geo_script_) write_fluid_geo(path_, *model.domain, params_.body == "both");
+  const std::vector<std::string> notes = frame_notes(model.frame, &model.domain->frame);
+  write_cad(list, path_, notes, params_.step_schema == "ap203" ? StepSchema::ap203 : StepSchema::ap214);
+  if (geo_script_) write_fluid_geo(path_, *model.domain, params_.body == "both", notes);
   record.counts["domain_volume"] = fluid.domain_volume;
   record.counts["buildings_volume"] = fluid.buildings_volume;
   record.counts["fluid_volume"] = fluid.fluid_volume();
