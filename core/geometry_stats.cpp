@@ -71,7 +71,7 @@ CGAL::Bounded_side ring_side(const Ring& r, const Point& p) {
 CGAL::Bounded_side ring_side(const Ring& r, const ExactKernel::Point_2& p) {
   std::vector<ExactKernel::Point_2> exact;
   exact.reserve(r.size());
-  for (const Point& v : r) exact.emplace_back(v.x(), v.y());
+  for (const Point& v : r) exact.push_back(to_exact(v));
   return CGAL::bounded_side_2(exact.begin(), exact.end(), p, ExactKernel());
 }
 

@@ -18,4 +18,7 @@ using Segment = Kernel::Segment_2;
 using Ring = CGAL::Polygon_2<Kernel>;
 using Footprint = CGAL::Polygon_with_holes_2<Kernel>;
 
+// A stored point in the exact kernel: the same coordinates, nothing rounded.
+inline ExactKernel::Point_2 to_exact(const Point& p) { return ExactKernel::Point_2(p.x(), p.y()); }
+
 }  // namespace citymorph

@@ -84,8 +84,7 @@ constexpr const char* kIgesFirstStartLine = "citymorph: buildings as manifold so
 // A STEP string's content: an apostrophe doubled, a backslash too, and anything but printable ASCII as '?'.
 std::string step_string(const std::string& text) {
   std::string out;
-  for (char c : text) {
-    if (c < 0x20 || c > 0x7e) c = '?';
+  for (char c : printable_ascii(text)) {
     if (c == '\'' || c == '\\') out += c;
     out += c;
   }
@@ -347,9 +346,7 @@ class IgesWriter {
     auto hollerith = [](const std::string& t) { return std::to_string(t.size()) + "H" + t; };
     // The product and file names as printable ASCII, cut to fit a 72-column line (a long file name once made
     // global lines wider than IGES's 80 columns).
-    std::string id = name.substr(0, 48);
-    for (char& c : id)
-      if (c < 0x20 || c > 0x7e) c = '?';
+    const std::string id = printable_ascii(name.substr(0, 48));
     const std::vector<std::string> global = {
         "1H,", "1H;", hollerith(id), hollerith(id + ".igs"), hollerith("citymorph"), hollerith("citymorph 0.1"),
         "32", "38", "6", "308", "15", hollerith(id), "1.", "6", hollerith("M"), "1", "1.", hollerith("20000101.000000"),

@@ -18,15 +18,13 @@ std::string exact(double v) {
   return std::string(buf, end);
 }
 
-// Printable ASCII only: a CRS name in another script becomes '?', so every format can hold the line.
-std::string ascii(const std::string& text) {
-  std::string out = text;
-  for (char& c : out)
-    if (c < 0x20 || c > 0x7e) c = '?';
-  return out;
-}
-
 }  // namespace
+
+std::string printable_ascii(std::string text) {
+  for (char& c : text)
+    if (c < 0x20 || c > 0x7e) c = '?';
+  return text;
+}
 
 std::vector<std::string> frame_notes(const Frame& f, const WindFrame* wind) {
   std::vector<std::string> notes;
@@ -44,10 +42,10 @@ std::vector<std::string> frame_notes(const Frame& f, const WindFrame* wind) {
   const std::string source = f.source_crs_name.empty() ? "none given" : f.source_crs_name;
   const std::string assumed = f.crs_assumed ? " (assumed)" : "";
   if (f.projected_crs == f.source_crs_name) {
-    notes.push_back(ascii("projected CRS: " + source + assumed));
+    notes.push_back(printable_ascii("projected CRS: " + source + assumed));
   } else {
-    notes.push_back(ascii("projected CRS: " + f.projected_crs));
-    notes.push_back(ascii("source CRS: " + source + assumed));
+    notes.push_back(printable_ascii("projected CRS: " + f.projected_crs));
+    notes.push_back(printable_ascii("source CRS: " + source + assumed));
   }
   return notes;
 }

@@ -26,6 +26,10 @@ Frame geographic_frame(const Bounds& lonlat, double semi_major, double inv_flatt
 // Projected input: coordinates stay in metres (scaled by unit_to_metre), origin at the rounded centre.
 Frame projected_frame(const Bounds& xy, double unit_to_metre);
 
+// `text` with anything but printable ASCII as '?' (a CRS or file name in another script), so every CAD header
+// can hold it.
+std::string printable_ascii(std::string text);
+
 // What a file in metres says about its coordinates, one short line each (printable ASCII): the axes, how the
 // local frame follows from the projected CRS (the origin offset), the projected CRS and the source's. With `wind`,
 // the coordinates are the wind frame's (a CFD case's), and a line says how they turn into the local frame.

@@ -149,7 +149,7 @@ Footprint grow(const Footprint& f, double distance) {
   auto exact = [](const Ring& r) {
     EPolygon p;
     for (std::size_t i = 0; i < r.size(); ++i)
-      if (r[i] != r[(i + 1) % r.size()]) p.push_back(EPoint(r[i].x(), r[i].y()));
+      if (r[i] != r[(i + 1) % r.size()]) p.push_back(to_exact(r[i]));
     return p;
   };
   if (exact(f.outer_boundary()).size() < 3) return f;

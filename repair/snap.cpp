@@ -11,7 +11,6 @@ namespace {
 using EPoint = ExactKernel::Point_2;
 
 Point rounded(const EPoint& p) { return Point(CGAL::to_double(p.x()), CGAL::to_double(p.y())); }
-EPoint exact(const Point& p) { return EPoint(p.x(), p.y()); }
 
 struct Occurrence {
   std::uint32_t ring, index;
@@ -101,7 +100,7 @@ void snap_to_edges(Rings& r, double tol, RepairCounts& n) {
       const auto [ring, k] = edges[*best];
       const Point &a = r.pts[ring][k], &b = r.pts[ring][(k + 1) % r.pts[ring].size()];
       // Exact projection onto the line through a and b, kept only when it falls inside the edge.
-      const EPoint ea = exact(a), eb = exact(b), ep = exact(p);
+      const EPoint ea = to_exact(a), eb = to_exact(b), ep = to_exact(p);
       const auto ab = eb - ea;
       const auto t = ((ep - ea) * ab) / ab.squared_length();
       if (t <= 0 || t >= 1) continue;

@@ -69,7 +69,7 @@ std::optional<Problem> check_ring(const Ring& ring, const std::string& which, bo
 
 ERing exact(const Ring& r) {
   ERing e;
-  for (const Point& p : r) e.push_back(EPoint(p.x(), p.y()));
+  for (const Point& p : r) e.push_back(to_exact(p));
   return e;
 }
 

@@ -45,7 +45,7 @@ bool same_cycle(const Ring& a, const Ring& b) {
 
 Point midpoint(const Segment& s) { return CGAL::midpoint(s.source(), s.target()); }
 ESegment exact(const Segment& s) {
-  return ESegment(EPoint(s.source().x(), s.source().y()), EPoint(s.target().x(), s.target().y()));
+  return ESegment(to_exact(s.source()), to_exact(s.target()));
 }
 
 // Vertices of `from` inside an edge of `to` (within kOnEdge) with no vertex of `to` near them.

@@ -90,7 +90,7 @@ TEST(CadWriters, StepIgesAndObjSayWhereTheirCoordinatesAre) {
     const std::string text = bytes(path);
     if (std::string(name) == "city.step") {
       EXPECT_NE(text.find(offset + "'"), std::string::npos);
-      EXPECT_NE(text.find("'projected CRS: Bob''s \\\\ grid ??'"), std::string::npos);
+      EXPECT_NE(text.find("'projected CRS: Bob''s \\\\ grid ?\?'"), std::string::npos);
     } else if (std::string(name) == "city.igs") {
       std::string start;  // the start section's text, its lines joined
       std::istringstream lines(text);
@@ -119,7 +119,7 @@ TEST(CadWriters, StepIgesAndObjSayWhereTheirCoordinatesAre) {
 TEST(CadWriters, IgesLinesStayEightyColumnsWhateverTheFileName) {
   const CityModel m = repaired_sample();
   const auto dir = test::scratch_dir();
-  for (const std::string stem : {std::string(100, 'a'), std::string("d\xc3\xa9j\xc3\xa0 vu")}) {
+  for (const std::string& stem : {std::string(100, 'a'), std::string("d\xc3\xa9j\xc3\xa0 vu")}) {
     const std::string path = (dir / (stem + ".igs")).string();
     write_cad(m, path);
     std::istringstream lines(bytes(path));
