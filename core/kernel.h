@@ -20,5 +20,7 @@ using Footprint = CGAL::Polygon_with_holes_2<Kernel>;
 
 // A stored point in the exact kernel: the same coordinates, nothing rounded.
 inline ExactKernel::Point_2 to_exact(const Point& p) { return ExactKernel::Point_2(p.x(), p.y()); }
+// An exact point stored: each coordinate rounded to the nearest double.
+inline Point from_exact(const ExactKernel::Point_2& p) { return Point(CGAL::to_double(p.x()), CGAL::to_double(p.y())); }
 
 }  // namespace citymorph

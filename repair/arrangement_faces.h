@@ -90,7 +90,7 @@ ExactKernel::FT face_area(FaceHandle f) {
 
 inline Ring to_ring(const std::vector<EPoint>& cycle) {
   Ring r;
-  for (const EPoint& p : cycle) r.push_back(Point(CGAL::to_double(p.x()), CGAL::to_double(p.y())));
+  for (const EPoint& p : cycle) r.push_back(from_exact(p));
   return r;
 }
 

@@ -167,7 +167,7 @@ Footprint grow(const Footprint& f, double distance) {
   const auto sum = CGAL::minkowski_sum_2(shape, disc);
   auto rounded = [](const EPolygon& p) {
     Ring r;
-    for (const EPoint& v : p) r.push_back(Point(CGAL::to_double(v.x()), CGAL::to_double(v.y())));
+    for (const EPoint& v : p) r.push_back(from_exact(v));
     return r;
   };
   std::vector<Ring> out_holes;

@@ -10,7 +10,6 @@ namespace {
 
 using EPoint = ExactKernel::Point_2;
 
-Point rounded(const EPoint& p) { return Point(CGAL::to_double(p.x()), CGAL::to_double(p.y())); }
 
 struct Occurrence {
   std::uint32_t ring, index;
@@ -47,7 +46,7 @@ void snap_vertices(Rings& r, double tol, RepairCounts& n) {
     for (auto& [b, e] : nearest) members.push_back(e.second);
     ExactKernel::FT sx = 0, sy = 0;
     for (std::uint32_t m : members) sx += pos(m).x(), sy += pos(m).y();
-    const Point t = rounded(EPoint(sx / static_cast<int>(members.size()), sy / static_cast<int>(members.size())));
+    const Point t = from_exact(EPoint(sx / static_cast<int>(members.size()), sy / static_cast<int>(members.size())));
     // The move is made only when every ring it touches stays valid.
     std::map<std::uint32_t, std::vector<Point>> changed;
     for (std::uint32_t m : members) {
@@ -104,7 +103,7 @@ void snap_to_edges(Rings& r, double tol, RepairCounts& n) {
       const auto ab = eb - ea;
       const auto t = ((ep - ea) * ab) / ab.squared_length();
       if (t <= 0 || t >= 1) continue;
-      const Point q = rounded(ea + t * ab);
+      const Point q = from_exact(ea + t * ab);
       if (CGAL::to_double(CGAL::squared_distance(q, a)) <= kOnEdge * kOnEdge ||
           CGAL::to_double(CGAL::squared_distance(q, b)) <= kOnEdge * kOnEdge || moved.count(q))
         continue;

@@ -120,7 +120,6 @@ std::optional<EPoint> first_with_side(const ERing& a, const ERing& b, CGAL::Boun
   return std::nullopt;
 }
 
-Point inexact(const EPoint& p) { return Point(CGAL::to_double(p.x()), CGAL::to_double(p.y())); }
 
 // Rings of a polygon with valid rings: holes inside the shell, not nested, rings not crossing, interior connected.
 std::vector<Problem> check_polygon(const Footprint& f) {
@@ -149,29 +148,29 @@ std::vector<Problem> check_polygon(const Footprint& f) {
     for (std::size_t j = std::max<std::size_t>(i + 1, 1); j < rings.size(); ++j) {
       const RingContact c = contact(rings[i], rings[j]);
       if (c.cross) {
-        problems.push_back({Code::polygon_rings_cross, inexact(*c.cross_at), std::nullopt,
+        problems.push_back({Code::polygon_rings_cross, from_exact(*c.cross_at), std::nullopt,
                             ring_name(i) + " and " + ring_name(j) + " cross or share a segment"});
         continue;
       }
       if (i == 0) {
         if (auto p = first_with_side(rings[0], rings[j], CGAL::ON_UNBOUNDED_SIDE))
-          problems.push_back({Code::polygon_hole_outside, inexact(*p), std::nullopt,
+          problems.push_back({Code::polygon_hole_outside, from_exact(*p), std::nullopt,
                               ring_name(j) + " lies (partly) outside the outer ring"});
       } else {
         auto p = first_with_side(rings[i], rings[j], CGAL::ON_BOUNDED_SIDE);
         if (!p) p = first_with_side(rings[j], rings[i], CGAL::ON_BOUNDED_SIDE);
         if (p)
-          problems.push_back({Code::polygon_nested_holes, inexact(*p), std::nullopt,
+          problems.push_back({Code::polygon_nested_holes, from_exact(*p), std::nullopt,
                               ring_name(i) + " and " + ring_name(j) + " overlap or nest"});
       }
       for (const EPoint& t : c.touches)
         if (!link(i, t) || !link(j, t)) {
-          problems.push_back({Code::polygon_disconnected_interior, inexact(t), std::nullopt,
+          problems.push_back({Code::polygon_disconnected_interior, from_exact(t), std::nullopt,
                               "rings touch in a loop at this point: the interior is not connected"});
           return problems;
         }
       if (!c.touches.empty() && !touch)
-        touch = Problem{Code::polygon_rings_touch, inexact(*c.touches.begin()), static_cast<double>(c.touches.size()),
+        touch = Problem{Code::polygon_rings_touch, from_exact(*c.touches.begin()), static_cast<double>(c.touches.size()),
                         ring_name(i) + " and " + ring_name(j) + " touch at a point: the solid would pinch there"};
     }
   if (touch) problems.push_back(*touch);
@@ -208,7 +207,7 @@ std::vector<RingTouch> ring_touches(const Footprint& f) {
   std::vector<RingTouch> out;
   for (std::size_t i = 0; i < rings.size(); ++i)
     for (std::size_t j = i + 1; j < rings.size(); ++j)
-      for (const EPoint& t : contact(rings[i], rings[j]).touches) out.push_back(RingTouch{i, j, inexact(t)});
+      for (const EPoint& t : contact(rings[i], rings[j]).touches) out.push_back(RingTouch{i, j, from_exact(t)});
   return out;
 }
 
