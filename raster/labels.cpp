@@ -7,6 +7,8 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <unordered_map>
+#include <vector>
 
 namespace citymorph::raster {
 
@@ -280,19 +282,29 @@ std::size_t fill_narrow_slots(cv::Mat& labels, int max_gap_pixels) {
   const std::vector<cv::Rect> boxes = label_boxes(regions, n);
   std::set<std::pair<int, int>> touching;  // regions sharing a wall are not across a slot from each other
   for (const Contact& c : label_contacts(regions)) touching.emplace(c.a, c.b);
+  // Every pair of regions that reach a pixel is judged, not only pairs with the first to reach it: where a
+  // third building's corner sits between two others, it reaches the ground beside it first.
   cv::Mat first = cv::Mat::zeros(labels.size(), CV_32S), slots = cv::Mat::zeros(labels.size(), CV_8U);
+  std::unordered_map<long, std::vector<int>> later;  // pixel (row * cols + col) -> the other regions reaching it
   for (int k = 1; k <= n; ++k) {
     const cv::Rect roi = padded(boxes[k], radius, labels.size());
     cv::Mat own = regions(roi) == k, reach;
     cv::dilate(own, reach, element);
     for (int r = 0; r < roi.height; ++r)
       for (int c = 0; c < roi.width; ++c) {
-        if (!reach.at<uchar>(r, c) || labels.at<int>(roi.y + r, roi.x + c)) continue;
-        int& f = first.at<int>(roi.y + r, roi.x + c);
-        if (!f) f = k;
-        else if (f != k && (!touching.count({std::min(f, k), std::max(f, k)}) ||
-                            between(regions, roi.y + r, roi.x + c, f, k)))
-          slots.at<uchar>(roi.y + r, roi.x + c) = 255;
+        const int row = roi.y + r, col = roi.x + c;
+        if (!reach.at<uchar>(r, c) || labels.at<int>(row, col)) continue;
+        int& f = first.at<int>(row, col);
+        if (!f) {
+          f = k;
+          continue;
+        }
+        std::vector<int>& others = later[static_cast<long>(row) * labels.cols + col];
+        auto across = [&](int o) {
+          return !touching.count({std::min(o, k), std::max(o, k)}) || between(regions, row, col, o, k);
+        };
+        if (across(f) || std::any_of(others.begin(), others.end(), across)) slots.at<uchar>(row, col) = 255;
+        others.push_back(k);
       }
   }
   const std::size_t filled = static_cast<std::size_t>(cv::countNonZero(slots));

@@ -686,11 +686,23 @@ struct Conflict {
 };
 
 // Arcs that cross, touch or overlap another arc (or themselves) anywhere but at a shared vertex, or whose
-// segments came closer than `clearance` to another arc's where the cracks they stand for were not that close.
+// segments came closer than `clearance` to another arc's where the cracks they stand for were not that close, or
+// (two buildings facing each other across open ground) closer than those cracks were.
 std::vector<Conflict> conflicting_arcs(const std::vector<Arc>& arcs, const std::vector<Vertex>& vertices,
                                        double clearance) {
   std::vector<Segment2> segs;
   std::vector<Conflict> bad(arcs.size());
+  // Two arcs on open ground whose buildings differ and share no wall: closer than the clearance only where
+  // their cracks already were (around the corner of a third building between them), and no closer than that.
+  std::set<std::pair<int, int>> touching;
+  for (const Arc& a : arcs)
+    if (a.left > 0 && a.right > 0) touching.insert(std::minmax(a.left, a.right));
+  auto across_ground = [&](std::size_t i, std::size_t j) {
+    const Arc &a = arcs[i], &b = arcs[j];
+    if ((a.left > 0) == (a.right > 0) || (b.left > 0) == (b.right > 0)) return false;
+    const int p = std::max(a.left, a.right), q = std::max(b.left, b.right);
+    return p != q && !touching.count(std::minmax(p, q));
+  };
   // Distance between the traced cracks two simplified segments stand for.
   auto raw_distance = [&](const Segment2& s, const Segment2& t) {
     double best = std::numeric_limits<double>::infinity();
@@ -755,7 +767,12 @@ std::vector<Conflict> conflicting_arcs(const std::vector<Arc>& arcs, const std::
       if (!conflict) {
         // Closer than a millimetre is touching, for the validator (a T-joint): always a conflict.
         const double d2 = CGAL::squared_distance(ss, ts);
-        conflict = d2 < 1e-6 || (s.arc != t.arc && d2 < clearance * clearance && raw_distance(s, t) >= clearance);
+        if (d2 < 1e-6) {
+          conflict = true;
+        } else if (s.arc != t.arc && d2 < clearance * clearance) {
+          const double raw = raw_distance(s, t);
+          conflict = raw >= clearance || (across_ground(s.arc, t.arc) && std::sqrt(d2) < raw - 1e-6);
+        }
       }
     }
     if (conflict)

@@ -58,5 +58,37 @@ TEST(OpenLabels, CornersWhereNeighboursMeetStaySquare) {
   EXPECT_EQ(counts.pixels_removed, 0u);
 }
 
+cv::Mat label_image(const std::vector<std::vector<int>>& rows) {
+  cv::Mat labels(static_cast<int>(rows.size()), static_cast<int>(rows[0].size()), CV_32S);
+  for (int r = 0; r < labels.rows; ++r)
+    for (int c = 0; c < labels.cols; ++c) labels.at<int>(r, c) = rows[r][c];
+  return labels;
+}
+
+// One pixel of open ground between two buildings fills; the ground at the end of a wall they share does not.
+TEST(FillNarrowSlots, OnePixelGapFillsButNotTheGroundBesideASharedWall) {
+  cv::Mat apart = label_image({{1, 1, 0, 2, 2},  //
+                               {1, 1, 0, 2, 2}});
+  EXPECT_EQ(fill_narrow_slots(apart, 1), 2u);
+  EXPECT_EQ(cv::countNonZero(apart == 0), 0);
+  cv::Mat sharing = label_image({{1, 1, 2, 2},  //
+                                 {1, 0, 0, 2},  //
+                                 {0, 0, 0, 0}});
+  EXPECT_EQ(fill_narrow_slots(sharing, 1), 0u);
+}
+
+// Building 1 shares a wall with 2 above and 3 below; the ground at (2, 3) is one pixel from both 2 and 3, which
+// share none. 1 reaches that pixel first, and it sits at the end of 1's walls with both: the pair 2-3 must be
+// judged too (it was not, and the rotated lower Manhattan left 149 and 335 1 m apart for the repair).
+TEST(FillNarrowSlots, GroundBesideAThirdBuildingsCornerFills) {
+  cv::Mat labels = label_image({{1, 1, 1, 2, 2, 2},  //
+                                {1, 1, 1, 2, 2, 2},  //
+                                {1, 1, 1, 0, 0, 0},  //
+                                {1, 1, 3, 0, 0, 0},  //
+                                {3, 3, 3, 3, 3, 3}});
+  fill_narrow_slots(labels, 1);
+  EXPECT_NE(labels.at<int>(2, 3), 0);
+}
+
 }  // namespace
 }  // namespace citymorph::raster

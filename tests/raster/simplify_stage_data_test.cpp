@@ -3,6 +3,8 @@
 // by the project's validator and by GEOS, and the approximation error without clustering.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/geometry_stats.h"
 #include "raster/simplify_stage.h"
 #include "repair/validate_footprint.h"
@@ -84,6 +86,51 @@ TEST(SimplifyData, NycOsmSizedToFourMetreCellsLeavesNoNarrowGapForTheRepair) {
   });
   ASSERT_EQ(r.report.params.snap_tolerance, 4.0);
   test::expect_validates(r, r.report.params.snap_tolerance);
+}
+
+// The model turned by `degrees` about the centre of its box (the pixel grid then runs across its streets).
+CityModel rotated(CityModel model, double degrees) {
+  CGAL::Bbox_2 box;
+  for (const Building& b : model.buildings) box += b.footprint.outer_boundary().bbox();
+  const double cx = (box.xmin() + box.xmax()) / 2, cy = (box.ymin() + box.ymax()) / 2;
+  const double c = std::cos(degrees * M_PI / 180), s = std::sin(degrees * M_PI / 180);
+  auto turn = [&](Ring& ring) {
+    for (Point& p : ring.container())
+      p = Point(cx + c * (p.x() - cx) - s * (p.y() - cy), cy + s * (p.x() - cx) + c * (p.y() - cy));
+  };
+  for (Building& b : model.buildings) {
+    turn(b.footprint.outer_boundary());
+    for (Ring& h : b.footprint.holes()) turn(h);
+  }
+  return model;
+}
+
+// Turned off the pixel grid, the clustered stage's own output still leaves no gap narrower than T_gap for the repair
+// to close. Before the slot filling judged every pair of buildings that reach a pixel (not only pairs with the
+// first), and before arcs on open ground were kept from coming closer than their cracks where two buildings face
+// each other around a third one's corner, ANGLES left such gaps (1 to 1.4 m) on nyc-osm and lower Manhattan.
+TEST(SimplifyData, RotatedCitiesLeaveNoNarrowGapForTheRepair) {
+  CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla", "nyc-lower-manhattan"});
+  const std::vector<std::pair<std::string, std::vector<double>>> runs = {
+      {"nyc-osm-valhalla", {5, 11, 23, 29}}, {"nyc-lower-manhattan", {3, 17, 37, 45}}};
+  for (const auto& [name, angles] : runs) {
+    const Converted input = test::convert_dataset(name, [](Params& p) {
+      p.simplify = "none";
+      p.repair = "none";
+    });
+    for (double angle : angles) {
+      Converted r{rotated(input.model, angle), input.report, {}, {}};
+      StageRecord record;
+      SimplifyStage(raster_options(input.report.params)).run(r.model, r.report, record);
+      Report check;
+      for (const SourceRecord& s : r.report.sources()) check.add_source(s.id, s.file, s.fid);
+      const std::size_t errors = repair::validate_model(r.model, check, input.report.params.snap_tolerance);
+      std::printf("%s turned %g degrees: %zu buildings, %zu errors\n", name.c_str(), angle, r.model.buildings.size(), errors);
+      EXPECT_EQ(errors, 0u) << name << " turned " << angle << " degrees";
+      for (const Finding& f : check.findings)
+        if (f.severity == Severity::error) ADD_FAILURE() << name << " turned " << angle << ": " << f.message;
+    }
+  }
 }
 
 // Without clustering, against the buildings that survive suppression, measured with GEOS.
