@@ -74,12 +74,15 @@ Point nearest_on(const Segment& s, const Point& p) {
   return s.supporting_line().projection(p);
 }
 
-// From each end point of s and of t, the shortest segment to the other, where shorter than `limit`.
+// From each end point and the midpoint of s and of t, the shortest segment to the other, where shorter than
+// `limit` (the midpoints find a slot whose ends other buildings close).
 void add_approaches(const Segment& s, const Segment& t, double limit, std::vector<Segment>& out) {
+  const Point ms = CGAL::midpoint(s.source(), s.target()), mt = CGAL::midpoint(t.source(), t.target());
   for (const Segment& candidate : {Segment(s.source(), nearest_on(t, s.source())),
                                    Segment(s.target(), nearest_on(t, s.target())),
                                    Segment(nearest_on(s, t.source()), t.source()),
-                                   Segment(nearest_on(s, t.target()), t.target())})
+                                   Segment(nearest_on(s, t.target()), t.target()), Segment(ms, nearest_on(t, ms)),
+                                   Segment(nearest_on(s, mt), mt)})
     if (CGAL::to_double(candidate.squared_length()) < limit * limit) out.push_back(candidate);
 }
 
@@ -219,11 +222,14 @@ std::vector<Finding> validate_partition(const CityModel& model, double gap_toler
       if (near(h)) return true;
     return false;
   };
-  // The midpoint of the first approach between i and j that no other building covers: the empty space.
+  // The midpoint of the first approach between i and j that no other building covers: the empty space. An
+  // approach whose midpoint lies inside i or j runs through one of them (to a far wall), not across a gap.
   auto empty_between = [&](std::size_t i, std::size_t j, const std::vector<Segment>& approaches) -> std::optional<Point> {
     for (const Segment& way : approaches) {
       const Point p = CGAL::midpoint(way.source(), way.target());
       bool covered = false;
+      for (std::size_t side : {i, j})
+        covered = covered || footprint_side(model.buildings[side].footprint, p) == CGAL::ON_BOUNDED_SIDE;
       for (std::size_t side : {i, j})
         for (std::size_t k : neighbours[side])
           if (!covered && k != i && k != j) covered = held(model.buildings[k].footprint, p);

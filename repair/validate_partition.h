@@ -57,7 +57,8 @@ class PairChecks {
 
 // Findings for every offending pair; `gap_tolerance` is T_gap. Two buildings closer than T_gap are a narrow
 // gap only where the space between them is empty: where the midpoint of one of their approaches is covered by
-// no other building (a building filling the slot, or a short wall of two neighbours between them, is no gap).
+// no other building and lies inside neither of the two (a building filling the slot, a short wall of two
+// neighbours between them, or a way through one of them to a far wall, is no gap).
 // The pairs are checked on up to `threads` threads (0: one per core); the findings do not depend on them.
 // With `checks`, the pairs it holds unchanged are not checked again, and it then holds this call's.
 std::vector<Finding> validate_partition(const CityModel& model, double gap_tolerance, unsigned threads = 0,

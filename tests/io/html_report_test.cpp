@@ -124,7 +124,9 @@ std::string expect_page_works(const fs::path& html) {
   const auto shot =
       test::run_shell(chromium + "--window-size=1280,1000 --screenshot=" + png.string() + " file://" + html.string());
   EXPECT_EQ(shot.exit_code, 0) << shot.output.substr(0, 2000);
-  if (shot.exit_code == 0) EXPECT_GT(distinct_colours(png), 50u) << "the screenshot is (nearly) blank";
+  if (shot.exit_code == 0) {
+    EXPECT_GT(distinct_colours(png), 50u) << "the screenshot is (nearly) blank";
+  }
   return dom.output;
 }
 

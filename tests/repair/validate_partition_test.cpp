@@ -41,6 +41,19 @@ TEST(ValidatePartition, AGapFilledByAnotherBuildingIsNoGap) {
             (std::vector<Code>{Code::partition_narrow_gap, Code::partition_t_joint, Code::partition_t_joint}));
 }
 
+// A 1 m strip between a lower and an upper building, closed by a building at each end, at a 4 m gap tolerance:
+// the way from the lower one's corner to the upper one's sloping roof line runs through the upper one, not across
+// empty space, so it is no gap (it was: nyc-osm turned 29 degrees, sized to 4 m cells).
+TEST(ValidatePartition, AWayThroughOneOfThePairIsNoGap) {
+  const Footprint lower = rect(0, -2, 10, 0), strip = rect(0, 0, 10, 1);
+  const Footprint upper = polygon({{0, 1}, {10, 1}, {10, 2.9}, {0, 3}});
+  const Footprint left = polygon({{-3, -2}, {0, -2}, {0, 0}, {0, 1}, {0, 3}, {0, 4}, {-3, 4}});
+  const Footprint right = polygon({{10, -2}, {13, -2}, {13, 4}, {10, 4}, {10, 2.9}, {10, 1}, {10, 0}});
+  EXPECT_TRUE(partition_codes({lower, strip, upper, left, right}, 4.0).empty());
+  // Without the strip the 1 m between them is a gap, though the ways from the corners run along the end buildings.
+  EXPECT_EQ(partition_codes({lower, upper, left, right}, 4.0), std::vector<Code>{Code::partition_narrow_gap});
+}
+
 TEST(ValidatePartition, EachCode) {
   EXPECT_EQ(partition_codes({rect(0, 0, 10, 10), rect(9, 0, 20, 10)}), std::vector<Code>{Code::partition_overlap});
   EXPECT_EQ(partition_codes({rect(0, 0, 10, 10), rect(10.5, 0, 20, 10)}),
