@@ -270,6 +270,22 @@ bool between(const cv::Mat& regions, int r, int c, int a, int b) {
          pair(at(r - 1, c - 1), at(r + 1, c + 1)) || pair(at(r - 1, c + 1), at(r + 1, c - 1));
 }
 
+// True when a pixel of region a and one of region b within `radius` of the pixel lie on opposite sides of it (at
+// more than a right angle): the ground there is between them, not beyond the end of something that parts them.
+bool opposite(const cv::Mat& regions, int r, int c, int a, int b, int radius) {
+  std::vector<cv::Point> of_a, of_b;
+  for (int y = std::max(0, r - radius); y <= std::min(regions.rows - 1, r + radius); ++y)
+    for (int x = std::max(0, c - radius); x <= std::min(regions.cols - 1, c + radius); ++x) {
+      const int k = regions.at<int>(y, x);
+      if (k == a) of_a.emplace_back(x - c, y - r);
+      else if (k == b) of_b.emplace_back(x - c, y - r);
+    }
+  for (const cv::Point& p : of_a)
+    for (const cv::Point& q : of_b)
+      if (p.dot(q) < 0) return true;
+  return false;
+}
+
 }  // namespace
 
 std::size_t fill_narrow_slots(cv::Mat& labels, int max_gap_pixels) {
@@ -301,7 +317,8 @@ std::size_t fill_narrow_slots(cv::Mat& labels, int max_gap_pixels) {
         }
         std::vector<int>& others = later[static_cast<long>(row) * labels.cols + col];
         auto across = [&](int o) {
-          return !touching.count({std::min(o, k), std::max(o, k)}) || between(regions, row, col, o, k);
+          return touching.count({std::min(o, k), std::max(o, k)}) ? between(regions, row, col, o, k)
+                                                                  : opposite(regions, row, col, o, k, radius);
         };
         if (across(f) || std::any_of(others.begin(), others.end(), across)) slots.at<uchar>(row, col) = 255;
         others.push_back(k);

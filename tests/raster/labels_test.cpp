@@ -90,5 +90,20 @@ TEST(FillNarrowSlots, GroundBesideAThirdBuildingsCornerFills) {
   EXPECT_NE(labels.at<int>(2, 3), 0);
 }
 
+// Three one-pixel rows that end side by side, at a 3 pixel gap (T_gap 4 m at 1 m pixels): the outer two share no
+// wall and both reach the ground beyond the ends, but from the same side, across the middle one: no slot. The rows
+// used to grow a pixel or two per pass until the image ended (lower Manhattan turned 23 degrees at 4 m cells: three
+// rows 12 m into a building of another cluster). Ground 3 pixels wide between two buildings still fills.
+TEST(FillNarrowSlots, TheGroundBeyondTheEndsOfThinRowsIsNoSlot) {
+  cv::Mat rows = cv::Mat::zeros(5, 20, CV_32S);
+  for (int r = 1; r <= 3; ++r) rows(cv::Rect(0, r, 6, 1)).setTo(r);
+  EXPECT_EQ(fill_narrow_slots(rows, 3), 0u);
+  cv::Mat apart = label_image({{1, 1, 0, 0, 0, 2, 2},  //
+                               {1, 1, 0, 0, 0, 2, 2}});
+  for (int pass = 0; pass < 4 && fill_narrow_slots(apart, 3); ++pass) {
+  }
+  EXPECT_EQ(cv::countNonZero(apart == 0), 0);
+}
+
 }  // namespace
 }  // namespace citymorph::raster
