@@ -10,7 +10,6 @@ namespace {
 
 using EPoint = ExactKernel::Point_2;
 
-
 struct Occurrence {
   std::uint32_t ring, index;
 };

@@ -120,7 +120,6 @@ std::optional<EPoint> first_with_side(const ERing& a, const ERing& b, CGAL::Boun
   return std::nullopt;
 }
 
-
 // Rings of a polygon with valid rings: holes inside the shell, not nested, rings not crossing, interior connected.
 std::vector<Problem> check_polygon(const Footprint& f) {
   std::vector<ERing> rings{exact(f.outer_boundary())};

@@ -77,7 +77,7 @@ Point nearest_on(const Segment& s, const Point& p) {
 // From each end point and the midpoint of s and of t, the shortest segment to the other, where shorter than
 // `limit` (the midpoints find a slot whose ends other buildings close).
 void add_approaches(const Segment& s, const Segment& t, double limit, std::vector<Segment>& out) {
-  const Point ms = CGAL::midpoint(s.source(), s.target()), mt = CGAL::midpoint(t.source(), t.target());
+  const Point ms = midpoint(s), mt = midpoint(t);
   for (const Segment& candidate : {Segment(s.source(), nearest_on(t, s.source())),
                                    Segment(s.target(), nearest_on(t, s.target())),
                                    Segment(nearest_on(s, t.source()), t.source()),
@@ -146,8 +146,7 @@ PairContact pair_contact(const Footprint& a, const Footprint& b, double near_dis
       if (const ESegment* shared = boost::get<ESegment>(&*hit)) {
         // A shared piece is a wall when the interiors lie on opposite sides (edges run opposite ways).
         const bool same_direction = CGAL::angle(s.to_vector(), t.to_vector()) == CGAL::ACUTE;
-        const Point m(CGAL::to_double(CGAL::midpoint(shared->source(), shared->target()).x()),
-                      CGAL::to_double(CGAL::midpoint(shared->source(), shared->target()).y()));
+        const Point m = from_exact(CGAL::midpoint(shared->source(), shared->target()));
         if (same_direction) c.overlap = true, c.where = m;
         walls.push_back(*shared);
         c.shared_length += std::sqrt(CGAL::to_double(shared->squared_length()));
@@ -226,7 +225,7 @@ std::vector<Finding> validate_partition(const CityModel& model, double gap_toler
   // approach whose midpoint lies inside i or j runs through one of them (to a far wall), not across a gap.
   auto empty_between = [&](std::size_t i, std::size_t j, const std::vector<Segment>& approaches) -> std::optional<Point> {
     for (const Segment& way : approaches) {
-      const Point p = CGAL::midpoint(way.source(), way.target());
+      const Point p = midpoint(way);
       bool covered = false;
       for (std::size_t side : {i, j})
         covered = covered || footprint_side(model.buildings[side].footprint, p) == CGAL::ON_BOUNDED_SIDE;

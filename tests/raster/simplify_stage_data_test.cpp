@@ -108,7 +108,7 @@ CityModel rotated(CityModel model, double degrees) {
 // Turned off the pixel grid, the clustered stage's own output still leaves no gap narrower than T_gap for the repair
 // to close. Before the slot filling judged every pair of buildings that reach a pixel (not only pairs with the
 // first), and before arcs on open ground were kept from coming closer than their cracks where two buildings face
-// each other around a third one's corner, ANGLES left such gaps (1 to 1.4 m) on nyc-osm and lower Manhattan.
+// each other around a third one's corner, these angles left such gaps (1 to 1.4 m) on nyc-osm and lower Manhattan.
 TEST(SimplifyData, RotatedCitiesLeaveNoNarrowGapForTheRepair) {
   CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla", "nyc-lower-manhattan"});
   const std::vector<std::pair<std::string, std::vector<double>>> runs = {
@@ -122,13 +122,9 @@ TEST(SimplifyData, RotatedCitiesLeaveNoNarrowGapForTheRepair) {
       Converted r{rotated(input.model, angle), input.report, {}, {}};
       StageRecord record;
       SimplifyStage(raster_options(input.report.params)).run(r.model, r.report, record);
-      Report check;
-      for (const SourceRecord& s : r.report.sources()) check.add_source(s.id, s.file, s.fid);
-      const std::size_t errors = repair::validate_model(r.model, check, input.report.params.snap_tolerance);
-      std::printf("%s turned %g degrees: %zu buildings, %zu errors\n", name.c_str(), angle, r.model.buildings.size(), errors);
-      EXPECT_EQ(errors, 0u) << name << " turned " << angle << " degrees";
-      for (const Finding& f : check.findings)
-        if (f.severity == Severity::error) ADD_FAILURE() << name << " turned " << angle << ": " << f.message;
+      std::printf("%s turned %g degrees: %zu buildings\n", name.c_str(), angle, r.model.buildings.size());
+      SCOPED_TRACE(name + " turned " + std::to_string(angle) + " degrees");
+      test::expect_validates(r, input.report.params.snap_tolerance);
     }
   }
 }
