@@ -85,6 +85,10 @@ const std::array kSpecs = {
     ParamSpec{"merge-tolerance", "T_m", "simplify", "m",
               "touching buildings whose heights differ by at most this merge (area-weighted height)",
               &Params::merge_tolerance, 0.0},
+    ParamSpec{"merge-limit", "", "simplify", "",
+              "span: no merged group's heights differ by more than T_m; change: no building's height is changed by "
+              "more than T_m (a group may span up to twice T_m: fewer buildings, larger height errors)",
+              &Params::merge_limit, std::nullopt, false, "span|change"},
     ParamSpec{"keep-tall", "", "simplify", "m",
               "a building the opening would erase is kept when at least this tall ('off': never)", &Params::keep_tall,
               0.0},

@@ -35,6 +35,7 @@ struct Params {
   double cluster_gap = 5.0;
   double feature_size = 5.0;
   double merge_tolerance = 10.0;
+  std::string merge_limit = "span";
   std::optional<double> keep_tall = 20.0;
   double fill_holes = 25.0;
   std::optional<double> arc_tolerance;     // unset: by --cluster

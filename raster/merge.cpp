@@ -21,7 +21,7 @@ struct Group {
 }  // namespace
 
 std::vector<MergeGroup> merge_by_height(const std::vector<MergeItem>& items, const std::vector<Contact>& contacts,
-                                        double tolerance) {
+                                        double tolerance, MergeLimit limit) {
   std::vector<Group> groups(items.size());
   for (std::size_t i = 0; i < items.size(); ++i) {
     Group& g = groups[i];
@@ -41,7 +41,13 @@ std::vector<MergeGroup> merge_by_height(const std::vector<MergeItem>& items, con
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
   auto push = [&](int a, int b) {
     const Group &ga = groups[a], &gb = groups[b];
-    if (std::max(ga.highest, gb.highest) - std::min(ga.lowest, gb.lowest) > tolerance) return;
+    const double lowest = std::min(ga.lowest, gb.lowest), highest = std::max(ga.highest, gb.highest);
+    if (limit == MergeLimit::span && highest - lowest > tolerance) return;
+    if (limit == MergeLimit::change) {
+      const double area = ga.area + gb.area;
+      const double merged = area > 0 ? (ga.area_height + gb.area_height) / area : lowest;  // as Group::height()
+      if (highest - merged > tolerance || merged - lowest > tolerance) return;
+    }
     const double diff = std::abs(ga.height() - gb.height());
     if (diff > tolerance) return;
     queue.emplace(diff, std::min(ga.min_id, gb.min_id), std::max(ga.min_id, gb.min_id), a, b);

@@ -200,7 +200,7 @@ void merge(cv::Mat& labels, const cv::Mat& source, const std::vector<const Build
   if (o.cluster) {
     std::vector<MergeItem> items(n);
     for (int k = 0; k < n; ++k) items[k] = {buildings[k]->id, area[k], buildings[k]->height};
-    groups = merge_by_height(items, label_contacts(labels), o.merge_tolerance);
+    groups = merge_by_height(items, label_contacts(labels), o.merge_tolerance, o.merge_limit);
   } else {
     for (int k = 0; k < n; ++k) groups.push_back({{k}, buildings[k]->height});
   }

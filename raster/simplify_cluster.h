@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/city_model.h"
+#include "raster/merge.h"
 #include "raster/polygonize.h"
 
 namespace citymorph::raster {
@@ -21,6 +22,7 @@ struct RasterOptions {
   double cluster_gap = 5;         // T_c
   double feature_size = 5;        // T_f
   double merge_tolerance = 10;    // T_m
+  MergeLimit merge_limit = MergeLimit::span;
   std::optional<double> keep_tall;  // a building the opening would erase is kept when at least this tall
   double fill_holes = 25;         // m2: enclosed open ground up to this becomes built
   double min_area = 10;           // m2: pieces smaller than this join a neighbour

@@ -42,6 +42,7 @@ RasterOptions raster_options(const Params& p) {
   o.cluster_gap = p.cluster_gap;
   o.feature_size = p.feature_size;
   o.merge_tolerance = p.merge_tolerance;
+  o.merge_limit = p.merge_limit == "change" ? MergeLimit::change : MergeLimit::span;
   o.keep_tall = p.keep_tall;
   o.fill_holes = p.fill_holes;
   o.min_area = p.min_area;

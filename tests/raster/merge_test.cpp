@@ -29,9 +29,26 @@ TEST(MergeByHeight, SmallestDifferenceFirstAndNoGroupSpanningMoreThanTheToleranc
   EXPECT_DOUBLE_EQ(groups[0].height, 12.5);
 }
 
-// Random contact graphs: every building in exactly one group, every group one piece spanning at most the
-// tolerance with its area-weighted height, and no two touching groups left that could merge.
-TEST(MergeByHeight, RandomContactsEndInConnectedGroupsWithinTheTolerance) {
+TEST(MergeByHeight, TheChangeLimitLetsAGroupSpanMoreThanTheToleranceButMovesNoHeightFurther) {
+  // The same row: 10 and 15 merge (12.5 m), then 21 joins, as no height moves by more than 10 m (15.33 m: 10 m
+  // up 5.33, 21 m down 5.67), though the group spans 11 m.
+  const auto together = merge_by_height(items_of_heights({10, 15, 21}), {{1, 2, 10}, {2, 3, 10}}, 10,
+                                        MergeLimit::change);
+  EXPECT_EQ(members_of(together), (std::vector<std::vector<int>>{{0, 1, 2}}));
+  EXPECT_DOUBLE_EQ(together[0].height, 46.0 / 3);
+  // A chain that drifts: a small 5 m shed beside a 12 m house beside a 20 m tower (areas 20, 100, 400 m2). The shed
+  // and the house differ least and merge (10.8 m); the tower is within 10 m of that, but would take the group to
+  // 17.9 m, 12.9 m above the shed, so it stays apart.
+  std::vector<MergeItem> row = items_of_heights({5, 12, 20});
+  row[0].area = 20, row[2].area = 400;
+  const auto apart = merge_by_height(row, {{1, 2, 4}, {2, 3, 10}}, 10, MergeLimit::change);
+  EXPECT_EQ(members_of(apart), (std::vector<std::vector<int>>{{0, 1}, {2}}));
+}
+
+// Random contact graphs: every building in exactly one group, every group one piece within the limit (span: its
+// heights differ by at most the tolerance; change: each lies within the tolerance of the group's height) with its
+// area-weighted height, and no two touching groups left that could merge.
+void expect_random_contacts_end_in_connected_groups_within(MergeLimit limit) {
   std::mt19937 random(7);
   for (int trial = 0; trial < 200; ++trial) {
     const int n = 2 + static_cast<int>(random() % 40);
@@ -48,7 +65,7 @@ TEST(MergeByHeight, RandomContactsEndInConnectedGroupsWithinTheTolerance) {
     const double tolerance = 10;
     auto items = items_of_heights(heights);
     for (MergeItem& item : items) item.area = 20 + static_cast<double>(random() % 500);
-    const auto groups = merge_by_height(items, contacts, tolerance);
+    const auto groups = merge_by_height(items, contacts, tolerance, limit);
 
     std::vector<int> group_of(n, -1);
     for (std::size_t g = 0; g < groups.size(); ++g)
@@ -73,21 +90,29 @@ TEST(MergeByHeight, RandomContactsEndInConnectedGroupsWithinTheTolerance) {
       }
       return reached.size() == members.size();
     };
+    // Whether a group of these heights, at this area-weighted height, is within the limit.
+    auto within = [&](double lo, double hi, double height) {
+      return limit == MergeLimit::span ? hi - lo <= tolerance : hi - height <= tolerance && height - lo <= tolerance;
+    };
     for (const MergeGroup& g : groups) {
       const auto [lo, hi] = std::minmax_element(g.members.begin(), g.members.end(),
                                                 [&](int a, int b) { return heights[a] < heights[b]; });
-      EXPECT_LE(heights[*hi] - heights[*lo], tolerance) << "trial " << trial;
+      EXPECT_TRUE(within(heights[*lo], heights[*hi], g.height)) << "trial " << trial;
       EXPECT_TRUE(connected(g.members)) << "trial " << trial;
     }
     // No two touching groups left that could merge.
     for (const Contact& c : contacts) {
       const int ga = group_of[c.a - 1], gb = group_of[c.b - 1];
       if (ga == gb) continue;
-      double lo = 1e9, hi = -1e9;
+      double lo = 1e9, hi = -1e9, area = 0, area_height = 0;
       for (int g : {ga, gb})
-        for (int j : groups[g].members) lo = std::min(lo, heights[j]), hi = std::max(hi, heights[j]);
+        for (int j : groups[g].members) {
+          lo = std::min(lo, heights[j]), hi = std::max(hi, heights[j]);
+          area += items[j].area, area_height += items[j].area * heights[j];
+        }
       const double diff = std::abs(groups[ga].height - groups[gb].height);
-      EXPECT_TRUE(hi - lo > tolerance || diff > tolerance) << "trial " << trial << ": groups " << ga << ", " << gb;
+      EXPECT_TRUE(!within(lo, hi, area_height / area) || diff > tolerance)
+          << "trial " << trial << ": groups " << ga << ", " << gb;
     }
     // Heights area-weighted.
     for (const MergeGroup& g : groups) {
@@ -96,6 +121,14 @@ TEST(MergeByHeight, RandomContactsEndInConnectedGroupsWithinTheTolerance) {
       EXPECT_NEAR(g.height, area_height / area, 1e-9) << "trial " << trial;
     }
   }
+}
+
+TEST(MergeByHeight, RandomContactsEndInConnectedGroupsWithinTheSpanLimit) {
+  expect_random_contacts_end_in_connected_groups_within(MergeLimit::span);
+}
+
+TEST(MergeByHeight, RandomContactsEndInConnectedGroupsWithinTheChangeLimit) {
+  expect_random_contacts_end_in_connected_groups_within(MergeLimit::change);
 }
 
 }  // namespace

@@ -3,7 +3,9 @@
 // by the project's validator and by GEOS, and the approximation error without clustering.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "core/geometry_stats.h"
 #include "raster/simplify_stage.h"
@@ -127,6 +129,50 @@ TEST(SimplifyData, RotatedCitiesLeaveNoNarrowGapForTheRepair) {
       test::expect_validates(r, input.report.params.snap_tolerance);
     }
   }
+}
+
+// The height limits on nyc-osm, whose neighbours' heights vary most: with `--merge-limit span` (the default) no
+// building's members span more than T_m; with `change` groups do (up to twice T_m), which leaves fewer buildings and
+// edges, but no member's height moves by more than T_m. Both come out clean.
+TEST(SimplifyData, NycOsmTheChangeLimitMergesMoreAndMovesNoHeightByMoreThanTm) {
+  CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
+  const Converted input = test::convert_dataset("nyc-osm-valhalla", [](Params& p) {
+    p.simplify = "none";
+    p.repair = "none";
+  });
+  std::map<std::string, double> height_of;
+  for (const Building& b : input.model.buildings)
+    for (const SourceRef& s : b.sources) height_of[s.feature] = b.height;
+  const double tolerance = input.report.params.merge_tolerance;
+  // The largest span of a building's members, and the largest change of a member's height (heights are kept to the
+  // millimetre, so a merged height may be half a millimetre further).
+  auto extremes = [&](const Converted& r) {
+    double most_span = 0, most_change = 0;
+    for (const Building& b : r.model.buildings) {
+      double lo = b.height, hi = b.height;
+      for (const SourceRef& s : b.sources) {
+        const double h = height_of.at(s.feature);
+        lo = std::min(lo, h), hi = std::max(hi, h);
+        most_change = std::max(most_change, std::abs(h - b.height));
+      }
+      most_span = std::max(most_span, hi - lo);
+    }
+    return std::pair(most_span, most_change);
+  };
+  const Converted span = test::convert_dataset("nyc-osm-valhalla", [](Params&) {});
+  const Converted change = test::convert_dataset("nyc-osm-valhalla", [](Params& p) { p.merge_limit = "change"; });
+  const auto [span_span, span_change] = extremes(span);
+  const auto [change_span, change_change] = extremes(change);
+  std::printf("nyc-osm --merge-limit span: %zu buildings, %zu edges, largest span %.2f m, change %.2f m; "
+              "change: %zu, %zu, %.2f m, %.2f m\n",
+              span.out.buildings, span.out.edges, span_span, span_change, change.out.buildings, change.out.edges,
+              change_span, change_change);
+  EXPECT_LE(span_span, tolerance + 0.0005);
+  EXPECT_GT(change_span, tolerance);
+  EXPECT_LE(change_change, tolerance + 0.0005);
+  EXPECT_LT(change.out.buildings, span.out.buildings);
+  EXPECT_LT(change.out.edges, span.out.edges);
+  expect_clean(change, "nyc-osm --merge-limit change");
 }
 
 // Without clustering, against the buildings that survive suppression, measured with GEOS.
