@@ -195,6 +195,46 @@ MeshSizes size_mesh(const Domain& d, const CityModel& model, const Params& param
   return m;
 }
 
+namespace {
+
+// The closest points of two segments that do not cross (an end point of one and its nearest point on the other).
+std::pair<Point, Point> closest_points(const Segment& s, const Segment& t) {
+  auto nearest_on = [](const Segment& seg, const Point& p) {
+    const double ax = seg.source().x(), ay = seg.source().y();
+    const double dx = seg.target().x() - ax, dy = seg.target().y() - ay, length2 = dx * dx + dy * dy;
+    const double u = length2 > 0 ? std::clamp(((p.x() - ax) * dx + (p.y() - ay) * dy) / length2, 0.0, 1.0) : 0.0;
+    return Point(ax + u * dx, ay + u * dy);
+  };
+  std::pair<Point, Point> best{s.source(), nearest_on(t, s.source())};
+  double best2 = CGAL::to_double(CGAL::squared_distance(best.first, best.second));
+  auto consider = [&](const Point& p, const Point& q) {
+    const double d2 = CGAL::to_double(CGAL::squared_distance(p, q));
+    if (d2 < best2) best2 = d2, best = {p, q};
+  };
+  consider(s.target(), nearest_on(t, s.target()));
+  consider(nearest_on(s, t.source()), t.source());
+  consider(nearest_on(s, t.target()), t.target());
+  return best;
+}
+
+// Whether the segment pq is blocked by a footprint: its middle lies inside or on a wall, or it crosses a wall.
+bool blocked_by(const Footprint& f, const Point& p, const Point& q) {
+  if (footprint_side(f, CGAL::midpoint(p, q)) != CGAL::ON_UNBOUNDED_SIDE) return true;
+  auto crosses = [&](const Ring& r) {
+    for (auto e = r.edges_begin(); e != r.edges_end(); ++e)
+      if (CGAL::orientation(p, q, e->source()) * CGAL::orientation(p, q, e->target()) < 0 &&
+          CGAL::orientation(e->source(), e->target(), p) * CGAL::orientation(e->source(), e->target(), q) < 0)
+        return true;
+    return false;
+  };
+  if (crosses(f.outer_boundary())) return true;
+  for (const Ring& h : f.holes())
+    if (crosses(h)) return true;
+  return false;
+}
+
+}  // namespace
+
 MeshFeatures mesh_features(const CityModel& model, double cell) {
   MeshFeatures f;
   auto note = [cell](Feature& feature, double size, const Point& where) {
@@ -211,7 +251,18 @@ MeshFeatures mesh_features(const CityModel& model, double cell) {
     for (const Ring& h : b.footprint.holes()) ring(h);
   }
   // Pairs within reach of a cell: touching (a shared point) is a roof step when the heights differ, apart a gap.
-  for (auto [i, j] : box_pairs(model.buildings, cell / 2)) {
+  // Two buildings facing each other across a third (through it, or along its wall with a corner of each on it) have
+  // no gap of air between them: what lies between it and each of the two is a gap of its own or a shared wall.
+  const auto pairs = box_pairs(model.buildings, cell / 2);
+  std::vector<std::vector<std::size_t>> near(model.buildings.size());
+  for (auto [i, j] : pairs) near[i].push_back(j), near[j].push_back(i);
+  auto across_another = [&](std::size_t i, std::size_t j, const Point& p, const Point& q) {
+    for (std::size_t side : {i, j})
+      for (std::size_t k : near[side])
+        if (k != i && k != j && blocked_by(model.buildings[k].footprint, p, q)) return true;
+    return false;
+  };
+  for (auto [i, j] : pairs) {
     const Building &a = model.buildings[i], &b = model.buildings[j];
     double best = std::numeric_limits<double>::infinity();
     Point where(0, 0);
@@ -229,7 +280,13 @@ MeshFeatures mesh_features(const CityModel& model, double cell) {
             tb.ymin() - cell > sb.ymax())
           continue;
         const double d2 = CGAL::to_double(CGAL::squared_distance(s, t));
-        if (d2 < best) best = d2, where = CGAL::midpoint(s.source(), t.source());
+        if (d2 >= best) continue;
+        if (d2 == 0) {
+          best = 0, where = CGAL::midpoint(s.source(), t.source());
+          continue;
+        }
+        const auto [p, q] = closest_points(s, t);
+        if (!across_another(i, j, p, q)) best = d2, where = CGAL::midpoint(p, q);
       }
     }
     if (best == 0)
