@@ -169,8 +169,8 @@ TEST(Domain, FeaturesBelowTheWallCellAreWarnings502) {
 TEST(Domain, AGapAcrossAThirdBuildingIsNoGap) {
   CityModel m;
   m.buildings = {test::rect_building(1, 0, 0, 10, 10, 12), test::rect_building(2, -5, 2, 0, 8, 20),
-                 test::rect_building(3, 1, 10, 9, 15, 20),  test::rect_building(4, 12, 0, 20, 10, 12),
-                 test::rect_building(5, 30, 0, 33, 5, 12),  test::rect_building(6, 26, 0, 30, 5, 20),
+                 test::rect_building(3, 1, 10, 9, 15, 20), test::rect_building(4, 12, 0, 20, 10, 12),
+                 test::rect_building(5, 30, 0, 33, 5, 12), test::rect_building(6, 26, 0, 30, 5, 20),
                  test::rect_building(7, 33, 0, 37, 5, 20)};
   const MeshFeatures f = mesh_features(m, 4.0);
   EXPECT_DOUBLE_EQ(f.narrowest_gap.size, 2.0);  // between 1 and 4
