@@ -9,6 +9,7 @@
 
 #include "core/box_pairs.h"
 #include "core/geometry_stats.h"
+#include "core/segment_geometry.h"
 
 namespace citymorph {
 namespace {
@@ -199,12 +200,6 @@ namespace {
 
 // The closest points of two segments that do not cross (an end point of one and its nearest point on the other).
 std::pair<Point, Point> closest_points(const Segment& s, const Segment& t) {
-  auto nearest_on = [](const Segment& seg, const Point& p) {
-    const double ax = seg.source().x(), ay = seg.source().y();
-    const double dx = seg.target().x() - ax, dy = seg.target().y() - ay, length2 = dx * dx + dy * dy;
-    const double u = length2 > 0 ? std::clamp(((p.x() - ax) * dx + (p.y() - ay) * dy) / length2, 0.0, 1.0) : 0.0;
-    return Point(ax + u * dx, ay + u * dy);
-  };
   std::pair<Point, Point> best{s.source(), nearest_on(t, s.source())};
   double best2 = CGAL::to_double(CGAL::squared_distance(best.first, best.second));
   auto consider = [&](const Point& p, const Point& q) {

@@ -8,6 +8,7 @@
 #include "core/box_pairs.h"
 #include "core/geometry_stats.h"
 #include "core/parallel.h"
+#include "core/segment_geometry.h"
 #include "repair/polygon_ops.h"
 
 namespace citymorph::repair {
@@ -65,13 +66,6 @@ void find_t_joints(const std::vector<Segment>& from, const std::vector<Segment>&
       break;
     }
   }
-}
-
-// The point of segment s nearest to p.
-Point nearest_on(const Segment& s, const Point& p) {
-  if (CGAL::squared_distance(p, s) == CGAL::squared_distance(p, s.source())) return s.source();
-  if (CGAL::squared_distance(p, s) == CGAL::squared_distance(p, s.target())) return s.target();
-  return s.supporting_line().projection(p);
 }
 
 // From each end point and the midpoint of s and of t, the shortest segment to the other, where shorter than

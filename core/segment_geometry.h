@@ -1,0 +1,15 @@
+// Small constructions on segments shared by the stages that measure distances between walls.
+#pragma once
+
+#include "core/kernel.h"
+
+namespace citymorph {
+
+// The point of segment s nearest to p.
+inline Point nearest_on(const Segment& s, const Point& p) {
+  if (CGAL::squared_distance(p, s) == CGAL::squared_distance(p, s.source())) return s.source();
+  if (CGAL::squared_distance(p, s) == CGAL::squared_distance(p, s.target())) return s.target();
+  return s.supporting_line().projection(p);
+}
+
+}  // namespace citymorph
