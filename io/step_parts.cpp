@@ -104,146 +104,157 @@ struct Records {
   std::uint64_t data_begin = 0, data_end = 0;
 };
 
-// Scans the file's data section; false when it is not a plain exchange file (one data section, records "#n=...;").
-bool scan(MappedFile& file, Records& r) {
-  const char* s = file.data();
-  const std::uint64_t n = file.size();
-  std::uint64_t i = 0;
-  auto skip_string_or_comment = [&] { return skip_string_or_comment_at(std::string_view(s, n), i); };
-  auto at_word = [&](const char* word) {
+// A cursor over the mapped file, with the lexical steps the scan takes.
+struct Cursor {
+  const char* s;
+  std::uint64_t n, i = 0;
+
+  bool skip_string_or_comment() { return skip_string_or_comment_at(std::string_view(s, n), i); }
+  bool at_word(const char* word) const {
     const std::size_t len = std::strlen(word);
     return i + len <= n && std::memcmp(s + i, word, len) == 0;
-  };
-  auto skip_blank = [&]() -> bool {
+  }
+  // Past blanks and comments; false when a comment does not end.
+  bool skip_blank() {
     while (i < n && (is_space(s[i]) || (s[i] == '/' && i + 1 < n && s[i + 1] == '*')))
       if (is_space(s[i])) ++i;
       else if (!skip_string_or_comment()) return false;
     return true;
-  };
-  // The header: up to the first "DATA;" outside strings and comments.
+  }
+  // A decimal number of at most kMaxId at i (i past it); false when there is none or it is larger.
+  bool number(std::uint64_t& value) {
+    value = 0;
+    if (i >= n || !is_digit(s[i])) return false;
+    while (i < n && is_digit(s[i])) {
+      value = value * 10 + static_cast<std::uint64_t>(s[i++] - '0');
+      if (value > kMaxId) return false;
+    }
+    return true;
+  }
+};
+
+// The header: up to the first "DATA;" outside strings and comments. The cursor ends after it.
+bool skip_header(Cursor& c) {
   while (true) {
-    if (i >= n) return false;
-    if (s[i] == '\'' || s[i] == '/') {
-      const std::uint64_t before = i;
-      if (!skip_string_or_comment()) return false;
-      if (i == before) ++i;
+    if (c.i >= c.n) return false;
+    if (c.s[c.i] == '\'' || c.s[c.i] == '/') {
+      const std::uint64_t before = c.i;
+      if (!c.skip_string_or_comment()) return false;
+      if (c.i == before) ++c.i;
       continue;
     }
-    if (at_word("DATA") && (i == 0 || !std::isalnum(static_cast<unsigned char>(s[i - 1])))) {
-      i += 4;
-      if (!skip_blank()) return false;
-      if (i < n && s[i] == ';') {
-        r.data_begin = ++i;
-        break;
+    if (c.at_word("DATA") && (c.i == 0 || !std::isalnum(static_cast<unsigned char>(c.s[c.i - 1])))) {
+      c.i += 4;
+      if (!c.skip_blank()) return false;
+      if (c.i < c.n && c.s[c.i] == ';') {
+        ++c.i;
+        return true;
       }
       continue;
     }
-    ++i;
+    ++c.i;
   }
+}
+
+// One record "#id=TYPE(...);" at the cursor, added to r with the ids it refers to; the cursor ends after it.
+bool scan_record(Cursor& c, Records& r) {
+  const std::uint64_t begin = c.i++;
+  std::uint64_t id = 0;
+  if (!c.number(id)) return false;
+  if (!c.skip_blank() || c.i >= c.n || c.s[c.i] != '=') return false;
+  ++c.i;
+  if (!c.skip_blank() || c.i >= c.n) return false;
+  const std::uint64_t name = c.i;
+  while (c.i < c.n && (std::isalnum(static_cast<unsigned char>(c.s[c.i])) || c.s[c.i] == '_')) ++c.i;
+  const std::string_view type(c.s + name, c.i - name);
+  r.solid.push_back(type == "MANIFOLD_SOLID_BREP" || type == "BREP_WITH_VOIDS");
+  if (r.refs.size() > kMaxId) return false;
+  r.refs_begin.push_back(static_cast<std::uint32_t>(r.refs.size()));
+  while (true) {
+    while (c.i < c.n && !kSpecial[static_cast<unsigned char>(c.s[c.i])]) ++c.i;
+    if (c.i >= c.n) return false;
+    const char ch = c.s[c.i];
+    if (ch == ';') break;
+    if (ch == '\'' || ch == '/') {
+      const std::uint64_t before = c.i;
+      if (!c.skip_string_or_comment()) return false;
+      if (c.i == before) ++c.i;
+      continue;
+    }
+    if (ch == '#') {
+      ++c.i;
+      std::uint64_t ref = 0;
+      const std::uint64_t digits_at = c.i;
+      if (c.number(ref)) r.refs.push_back(static_cast<std::uint32_t>(ref));
+      else if (c.i != digits_at) return false;  // a reference larger than kMaxId
+      continue;
+    }
+    ++c.i;
+  }
+  if (++c.i - begin > kMaxId) return false;
+  r.begin.push_back(begin);
+  r.length.push_back(static_cast<std::uint32_t>(c.i - begin));
+  r.id.push_back(static_cast<std::uint32_t>(id));
+  return true;
+}
+
+// Scans the file's data section; false when it is not a plain exchange file (one data section, records "#n=...;").
+bool scan(MappedFile& file, Records& r) {
+  Cursor c{file.data(), file.size()};
+  if (!skip_header(c)) return false;
+  r.data_begin = c.i;
   constexpr std::uint64_t kDropEvery = 64u << 20;
   std::uint64_t next_drop = kDropEvery;
   while (true) {
-    if (!skip_blank() || i >= n) return false;
-    if (at_word("ENDSEC")) {
-      r.data_end = i;
+    if (!c.skip_blank() || c.i >= c.n) return false;
+    if (c.at_word("ENDSEC")) {
+      r.data_end = c.i;
       break;
     }
-    if (s[i] != '#') return false;
-    const std::uint64_t begin = i++;
-    std::uint64_t id = 0;
-    if (i >= n || !is_digit(s[i])) return false;
-    while (i < n && is_digit(s[i])) {
-      id = id * 10 + static_cast<std::uint64_t>(s[i++] - '0');
-      if (id > kMaxId) return false;
-    }
-    if (!skip_blank() || i >= n || s[i] != '=') return false;
-    ++i;
-    if (!skip_blank() || i >= n) return false;
-    std::uint64_t name = i;
-    while (i < n && (std::isalnum(static_cast<unsigned char>(s[i])) || s[i] == '_')) ++i;
-    const std::string_view type(s + name, i - name);
-    r.solid.push_back(type == "MANIFOLD_SOLID_BREP" || type == "BREP_WITH_VOIDS");
-    if (r.refs.size() > kMaxId) return false;
-    r.refs_begin.push_back(static_cast<std::uint32_t>(r.refs.size()));
-    while (true) {
-      while (i < n && !kSpecial[static_cast<unsigned char>(s[i])]) ++i;
-      if (i >= n) return false;
-      const char c = s[i];
-      if (c == ';') break;
-      if (c == '\'' || c == '/') {
-        const std::uint64_t before = i;
-        if (!skip_string_or_comment()) return false;
-        if (i == before) ++i;
-        continue;
-      }
-      if (c == '#') {
-        ++i;
-        std::uint64_t ref = 0;
-        bool digits = false;
-        while (i < n && is_digit(s[i])) {
-          ref = ref * 10 + static_cast<std::uint64_t>(s[i++] - '0');
-          digits = true;
-          if (ref > kMaxId) return false;
-        }
-        if (digits) r.refs.push_back(static_cast<std::uint32_t>(ref));
-        continue;
-      }
-      ++i;
-    }
-    if (++i - begin > kMaxId) return false;
-    r.begin.push_back(begin);
-    r.length.push_back(static_cast<std::uint32_t>(i - begin));
-    r.id.push_back(static_cast<std::uint32_t>(id));
-    if (i > next_drop) {
-      file.drop_before(i);
-      next_drop = i + kDropEvery;
+    if (c.s[c.i] != '#' || !scan_record(c, r)) return false;
+    if (c.i > next_drop) {
+      file.drop_before(c.i);
+      next_drop = c.i + kDropEvery;
     }
   }
   r.refs_begin.push_back(static_cast<std::uint32_t>(r.refs.size()));
   // The trailer: "ENDSEC;" and the end of the exchange file, nothing else (no second data section).
-  i += 6;
-  if (!skip_blank() || i >= n || s[i] != ';') return false;
-  ++i;
-  if (!skip_blank() || !at_word("END-ISO-10303-21")) return false;
-  return true;
+  c.i += 6;
+  if (!c.skip_blank() || c.i >= c.n || c.s[c.i] != ';') return false;
+  ++c.i;
+  return c.skip_blank() && c.at_word("END-ISO-10303-21");
 }
 
 constexpr std::int32_t kNoOwner = -1, kShared = -2;
 constexpr std::uint32_t kNone = 0xffffffffu;
 
-}  // namespace
-
-std::optional<StepParts> split_step(const std::string& path, std::uint64_t part_bytes) {
-  MappedFile file(path);
-  if (!file.size()) return std::nullopt;
-  Records r;
-  if (!scan(file, r) || r.id.empty()) return std::nullopt;
+// Entity ids to record indices, and every reference turned into the index of the record it names; nullopt when
+// ids are too sparse (at worst a few times over; else the file is read whole), given twice, or a reference names
+// nothing.
+std::optional<std::vector<std::uint32_t>> resolve_references(Records& r) {
   const std::size_t records = r.id.size();
-
-  // Entity ids to record indices (ids are sparse at worst a few times over; else the file is read whole).
   const std::uint64_t max_id = *std::max_element(r.id.begin(), r.id.end());
   if (max_id > 16 * static_cast<std::uint64_t>(records) + 1024 || records >= kMaxId) return std::nullopt;
   std::vector<std::uint32_t> index(max_id + 1, kNone);
   for (std::size_t k = 0; k < records; ++k) {
-    if (index[r.id[k]] != kNone) return std::nullopt;  // an id given twice
+    if (index[r.id[k]] != kNone) return std::nullopt;
     index[r.id[k]] = static_cast<std::uint32_t>(k);
   }
   for (std::uint32_t& ref : r.refs) {
-    if (ref > max_id || index[ref] == kNone) return std::nullopt;  // a reference to nothing
+    if (ref > max_id || index[ref] == kNone) return std::nullopt;
     ref = index[ref];
   }
+  return index;
+}
 
-  // Each record's owner: the one solid whose entities it is among, kShared for two or more, kNoOwner for none.
-  std::vector<std::size_t> solid_records;
-  for (std::size_t k = 0; k < records; ++k)
-    if (r.solid[k]) solid_records.push_back(k);
-  if (solid_records.empty()) return std::nullopt;
-  if (solid_records.size() > 0x7fffffffu) return std::nullopt;
-  std::vector<std::int32_t> owner(records, kNoOwner);
+// Each record's owner: the one solid (its number in solid_records) whose entities it is among, kShared for two or
+// more, kNoOwner for none; nullopt when a solid lies inside another.
+std::optional<std::vector<std::int32_t>> assign_owners(const Records& r, const std::vector<std::size_t>& solid_records) {
+  std::vector<std::int32_t> owner(r.id.size(), kNoOwner);
   std::vector<std::uint32_t> stack;
   for (std::size_t s = 0; s < solid_records.size(); ++s) {
     const std::size_t root = solid_records[s];
-    if (owner[root] != kNoOwner) return std::nullopt;  // a solid inside another solid
+    if (owner[root] != kNoOwner) return std::nullopt;
     owner[root] = static_cast<std::int32_t>(s);
     stack.assign(1, static_cast<std::uint32_t>(root));
     while (!stack.empty()) {
@@ -259,25 +270,31 @@ std::optional<StepParts> split_step(const std::string& path, std::uint64_t part_
       }
     }
   }
+  return owner;
+}
 
-  // The one record outside the solids that refers into them: the representation listing every solid once.
+// The one record outside the solids that refers into them: the representation listing every solid once. Returns
+// its index and the solid numbers in its order; nullopt when there is none, two, or it lists a solid twice or not
+// at all, or a record outside refers to a solid's entity other than the solid itself.
+std::optional<std::pair<std::size_t, std::vector<std::size_t>>> find_representation(
+    const Records& r, const std::vector<std::int32_t>& owner, std::size_t solids) {
   std::int64_t representation = -1;
-  for (std::size_t k = 0; k < records; ++k) {
+  for (std::size_t k = 0; k < r.id.size(); ++k) {
     if (owner[k] != kNoOwner) continue;
     bool into_solids = false;
     for (std::uint32_t e = r.refs_begin[k]; e < r.refs_begin[k + 1]; ++e) {
       const std::uint32_t child = r.refs[e];
       if (owner[child] == kNoOwner) continue;
-      if (!r.solid[child]) return std::nullopt;  // refers to a solid's entity other than the solid itself
+      if (!r.solid[child]) return std::nullopt;
       into_solids = true;
     }
     if (!into_solids) continue;
-    if (representation >= 0) return std::nullopt;  // two records list solids
+    if (representation >= 0) return std::nullopt;
     representation = static_cast<std::int64_t>(k);
   }
   if (representation < 0) return std::nullopt;
-  std::vector<std::size_t> order;  // solid numbers (as in solid_records) in the representation's order
-  std::vector<char> listed(solid_records.size(), 0);
+  std::vector<std::size_t> order;
+  std::vector<char> listed(solids, 0);
   const std::size_t rep = static_cast<std::size_t>(representation);
   for (std::uint32_t e = r.refs_begin[rep]; e < r.refs_begin[rep + 1]; ++e) {
     const std::uint32_t child = r.refs[e];
@@ -286,19 +303,18 @@ std::optional<StepParts> split_step(const std::string& path, std::uint64_t part_
     if (listed[s]++) return std::nullopt;
     order.push_back(s);
   }
-  if (order.size() != solid_records.size()) return std::nullopt;
+  if (order.size() != solids) return std::nullopt;
+  return std::make_pair(rep, std::move(order));
+}
 
-  // Parts: runs of solids in the representation's order, each of about part_bytes of the solids' own entities.
-  std::vector<std::uint64_t> solid_bytes(solid_records.size(), 0);
-  for (std::size_t k = 0; k < records; ++k)
+// Parts: runs of solids in the representation's order, each of about part_bytes of the solids' own entities.
+// Returns each solid's part.
+std::vector<std::size_t> plan_parts(const Records& r, const std::vector<std::int32_t>& owner,
+                                    const std::vector<std::size_t>& order, std::uint64_t part_bytes, StepParts& out) {
+  std::vector<std::uint64_t> solid_bytes(order.size(), 0);
+  for (std::size_t k = 0; k < r.id.size(); ++k)
     if (owner[k] >= 0) solid_bytes[static_cast<std::size_t>(owner[k])] += r.length[k];
-  StepParts out;
-  out.path = path;
-  out.data_begin = r.data_begin;
-  out.data_end = r.data_end;
-  out.size = file.size();
-  out.solids = order.size();
-  std::vector<std::size_t> part_of(solid_records.size(), 0);
+  std::vector<std::size_t> part_of(order.size(), 0);
   std::uint64_t bytes = 0;
   for (std::size_t pos = 0; pos < order.size(); ++pos) {
     if (out.parts.empty() || (bytes >= part_bytes && part_bytes > 0)) {
@@ -310,9 +326,14 @@ std::optional<StepParts> split_step(const std::string& path, std::uint64_t part_
     bytes += solid_bytes[order[pos]];
     part_of[order[pos]] = out.parts.size() - 1;
   }
+  return part_of;
+}
 
-  // Each part's byte ranges: its solids' records and every record of no solid or of several, in the file's order
-  // (consecutive records in one range: what lies between them is only blanks and comments).
+// Each part's byte ranges: its solids' records and every record of no solid or of several, in the file's order
+// (consecutive records in one range: what lies between them is only blanks and comments). The representation is
+// left out: each part gets its own.
+void part_spans(const Records& r, const std::vector<std::int32_t>& owner, const std::vector<std::size_t>& part_of,
+                std::size_t rep, StepParts& out) {
   std::vector<std::int64_t> last(out.parts.size(), -2);
   auto add = [&](std::size_t p, std::size_t k) {
     auto& spans = out.parts[p].spans;
@@ -320,43 +341,77 @@ std::optional<StepParts> split_step(const std::string& path, std::uint64_t part_
     else spans.emplace_back(r.begin[k], r.end(k));
     last[p] = static_cast<std::int64_t>(k);
   };
-  for (std::size_t k = 0; k < records; ++k) {
+  for (std::size_t k = 0; k < r.id.size(); ++k) {
     if (k == rep) continue;
     if (owner[k] >= 0) add(part_of[static_cast<std::size_t>(owner[k])], k);
     else
       for (std::size_t p = 0; p < out.parts.size(); ++p) add(p, k);
   }
+}
 
-  // The representation rewritten per part: references to other parts' solids left out of its list.
-  const std::string text(file.data() + r.begin[rep], r.length[rep]);
-  for (std::size_t p = 0; p < out.parts.size(); ++p) {
-    std::string& rewritten = out.parts[p].representation;
-    for (std::uint64_t i = 0; i < text.size();) {
-      if (text[i] == '\'' || text[i] == '/') {  // a string or a comment, copied as it is
-        const std::uint64_t from = i;
-        skip_string_or_comment_at(text, i);  // ends: the scan saw this record end
-        if (i == from) ++i;
-        rewritten.append(text, from, i - from);
-        continue;
-      }
-      if (text[i] != '#' || i == 0 || i + 1 >= text.size() || !is_digit(text[i + 1])) {  // not a reference
-        rewritten += text[i++];
-        continue;
-      }
-      std::uint64_t j = i + 1;
-      std::uint64_t id = 0;
-      while (j < text.size() && is_digit(text[j])) id = id * 10 + static_cast<std::uint64_t>(text[j++] - '0');
-      const std::size_t k = index[id];  // every reference outside strings and comments was resolved above
-      if (!r.solid[k] || part_of[static_cast<std::size_t>(owner[k])] == p) {
-        rewritten.append(text, i, j - i);
-      } else if (j < text.size() && text[j] == ',') {
-        ++j;  // "#a,": the reference and its comma
-      } else if (!rewritten.empty() && rewritten.back() == ',') {
-        rewritten.pop_back();  // ",#z)": the last of the list, with the comma before it
-      }
-      i = j;
+// The representation's text for part p: references to other parts' solids left out of its list.
+std::string representation_of_part(const std::string& text, std::size_t p, const Records& r,
+                                   const std::vector<std::uint32_t>& index, const std::vector<std::int32_t>& owner,
+                                   const std::vector<std::size_t>& part_of) {
+  std::string rewritten;
+  for (std::uint64_t i = 0; i < text.size();) {
+    if (text[i] == '\'' || text[i] == '/') {  // a string or a comment, copied as it is
+      const std::uint64_t from = i;
+      skip_string_or_comment_at(text, i);  // ends: the scan saw this record end
+      if (i == from) ++i;
+      rewritten.append(text, from, i - from);
+      continue;
     }
+    if (text[i] != '#' || i == 0 || i + 1 >= text.size() || !is_digit(text[i + 1])) {  // not a reference
+      rewritten += text[i++];
+      continue;
+    }
+    std::uint64_t j = i + 1;
+    std::uint64_t id = 0;
+    while (j < text.size() && is_digit(text[j])) id = id * 10 + static_cast<std::uint64_t>(text[j++] - '0');
+    const std::size_t k = index[id];  // every reference outside strings and comments was resolved
+    if (!r.solid[k] || part_of[static_cast<std::size_t>(owner[k])] == p) {
+      rewritten.append(text, i, j - i);
+    } else if (j < text.size() && text[j] == ',') {
+      ++j;  // "#a,": the reference and its comma
+    } else if (!rewritten.empty() && rewritten.back() == ',') {
+      rewritten.pop_back();  // ",#z)": the last of the list, with the comma before it
+    }
+    i = j;
   }
+  return rewritten;
+}
+
+}  // namespace
+
+std::optional<StepParts> split_step(const std::string& path, std::uint64_t part_bytes) {
+  MappedFile file(path);
+  if (!file.size()) return std::nullopt;
+  Records r;
+  if (!scan(file, r) || r.id.empty()) return std::nullopt;
+  const auto index = resolve_references(r);
+  if (!index) return std::nullopt;
+  std::vector<std::size_t> solid_records;
+  for (std::size_t k = 0; k < r.id.size(); ++k)
+    if (r.solid[k]) solid_records.push_back(k);
+  if (solid_records.empty() || solid_records.size() > 0x7fffffffu) return std::nullopt;
+  const auto owner = assign_owners(r, solid_records);
+  if (!owner) return std::nullopt;
+  const auto representation = find_representation(r, *owner, solid_records.size());
+  if (!representation) return std::nullopt;
+  const auto& [rep, order] = *representation;
+
+  StepParts out;
+  out.path = path;
+  out.data_begin = r.data_begin;
+  out.data_end = r.data_end;
+  out.size = file.size();
+  out.solids = order.size();
+  const std::vector<std::size_t> part_of = plan_parts(r, *owner, order, part_bytes, out);
+  part_spans(r, *owner, part_of, rep, out);
+  const std::string text(file.data() + r.begin[rep], r.length[rep]);
+  for (std::size_t p = 0; p < out.parts.size(); ++p)
+    out.parts[p].representation = representation_of_part(text, p, r, *index, *owner, part_of);
   return out;
 }
 
