@@ -580,6 +580,8 @@ std::vector<double> region_directions(const std::vector<Arc>& arcs, int n_region
 // replaces (the first and the last through the arc's ends, which never move); the corners are where the new wall
 // lines meet. Returns how many walls turned; none (the points unchanged) when a corner would move more than
 // `max_move`, two wall lines would meet at a glancing angle, or a wall would turn round.
+// One function: the walls' runs, their new lines and the corners where those meet are one plan, checked as a whole
+// before any point moves (all of it or nothing).
 std::size_t regularise(std::vector<Point>& pts, std::vector<long>& ids, const std::vector<double>& directions,
                        double max_angle, double max_shift, double max_move, long& fresh_id) {
   constexpr double kQuarter = M_PI / 2;
@@ -688,6 +690,8 @@ struct Conflict {
 // Arcs that cross, touch or overlap another arc (or themselves) anywhere but at a shared vertex, or whose
 // segments came closer than `clearance` to another arc's where the cracks they stand for were not that close, or
 // (two buildings facing each other across open ground) closer than those cracks were.
+// One function: the segment index, the arcs' buildings and the traced cracks are built once here and shared by the
+// three tests each candidate pair goes through (crossing, clearance, open ground across a third building's corner).
 std::vector<Conflict> conflicting_arcs(const std::vector<Arc>& arcs, const std::vector<Vertex>& vertices,
                                        double clearance) {
   std::vector<Segment2> segs;

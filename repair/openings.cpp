@@ -70,6 +70,54 @@ std::vector<Footprint> opened(const Footprint& lower, const Footprint& higher, c
   return pieces;
 }
 
+// An opening planned before the cuts, checked again on the footprints as earlier cuts left them: false when there
+// is nothing left to open, else `code` and `where` say what to open. A pinch is a point contact beside a shared wall
+// (the validator has let a sliver's overlap below kSliverArea pass).
+bool recheck_opening(const Footprint& a, const Footprint& b, const PairContact& c, double tol, Code& code,
+                     Point& where) {
+  if (code == Code::partition_corner_contact || code == Code::partition_pinch) {
+    if (c.shared_length == 0 && c.touch_points > 0 && !c.overlap) {
+      code = Code::partition_corner_contact, where = *c.where;
+    } else if (!c.pinches.empty()) {
+      code = Code::partition_pinch, where = c.pinches.front();
+    } else {
+      return false;
+    }
+  } else if (code == Code::partition_overlap && !c.overlap) {
+    // A cut took the overlap away: what it left, a contact at points or a gap, is opened as such.
+    if (c.shared_length > 0) return false;
+    if (c.touch_points > 0) code = Code::partition_corner_contact;
+    else if (pair_contact(a, b, tol).distance < tol) code = Code::partition_narrow_gap;
+    else return false;
+  }
+  return true;
+}
+
+// The fates of a lower building the cut left nothing of: merged into the higher one when it lay all inside it
+// (`inside`: an overlap), else suppressed by the opening's rule with the area lost. `message` gets the reason.
+void record_nothing_left(Report& report, const Building& lower, Building& higher, bool inside, const std::string& rule,
+                         double lost, double tol, std::string& message) {
+  message += "; nothing of building " + std::to_string(lower.id) + " is left";
+  if (inside) message += ", it is merged into building " + std::to_string(higher.id);
+  for (const SourceRef& s : lower.sources) {
+    PartFate& f = report.fate(s);
+    f.rule = rule;
+    f.reason = message;
+    if (inside) {
+      f.kind = FateKind::merged;
+      f.building = higher.id;
+      if (std::none_of(higher.sources.begin(), higher.sources.end(),
+                       [&](const SourceRef& r) { return r.feature == s.feature && r.part == s.part; }))
+        higher.sources.push_back(s);
+    } else {
+      f.kind = FateKind::suppressed;
+      f.building = std::nullopt;
+      f.value = lost;
+      f.threshold = tol;
+    }
+  }
+}
+
 }  // namespace
 
 std::set<int> open_between(CityModel& model, Report& report, const std::vector<Opening>& openings, double tol,
@@ -87,24 +135,8 @@ std::set<int> open_between(CityModel& model, Report& report, const std::vector<O
   for (auto [i, j, where, code] : ordered) {
     if (gone[i] || gone[j] || bs[i].footprint.outer_boundary().is_empty() || bs[j].footprint.outer_boundary().is_empty())
       continue;
-    // An earlier cut may have changed the contact: it is checked again. A pinch is a point contact beside a
-    // shared wall (the validator has let a sliver's overlap below kSliverArea pass).
     const PairContact c = pair_contact(bs[i].footprint, bs[j].footprint, 0);
-    if (code == Code::partition_corner_contact || code == Code::partition_pinch) {
-      if (c.shared_length == 0 && c.touch_points > 0 && !c.overlap) {
-        code = Code::partition_corner_contact, where = *c.where;
-      } else if (!c.pinches.empty()) {
-        code = Code::partition_pinch, where = c.pinches.front();
-      } else {
-        continue;
-      }
-    } else if (code == Code::partition_overlap && !c.overlap) {
-      // A cut took the overlap away: what it left, a contact at points or a gap, is opened as such.
-      if (c.shared_length > 0) continue;
-      if (c.touch_points > 0) code = Code::partition_corner_contact;
-      else if (pair_contact(bs[i].footprint, bs[j].footprint, tol).distance < tol) code = Code::partition_narrow_gap;
-      else continue;
-    }
+    if (!recheck_opening(bs[i].footprint, bs[j].footprint, c, tol, code, where)) continue;
     const bool i_lower = bs[i].height < bs[j].height || (bs[i].height == bs[j].height && bs[i].id > bs[j].id);
     const std::size_t lo = i_lower ? i : j, hi = i_lower ? j : i;
     Building &lower = bs[lo], &higher = bs[hi];
@@ -119,26 +151,7 @@ std::set<int> open_between(CityModel& model, Report& report, const std::vector<O
     if (pieces.empty()) {
       gone[lo] = 1;
       ++n.absorbed;
-      message += "; nothing of building " + std::to_string(lower.id) + " is left";
-      const bool inside = code == Code::partition_overlap;  // all of it inside the higher one: merged into it
-      if (inside) message += ", it is merged into building " + std::to_string(higher.id);
-      for (const SourceRef& s : lower.sources) {
-        PartFate& f = report.fate(s);
-        f.rule = kind.rule;
-        f.reason = message;
-        if (inside) {
-          f.kind = FateKind::merged;
-          f.building = higher.id;
-          if (std::none_of(higher.sources.begin(), higher.sources.end(),
-                           [&](const SourceRef& r) { return r.feature == s.feature && r.part == s.part; }))
-            higher.sources.push_back(s);
-        } else {
-          f.kind = FateKind::suppressed;
-          f.building = std::nullopt;
-          f.value = lost;
-          f.threshold = tol;
-        }
-      }
+      record_nothing_left(report, lower, higher, code == Code::partition_overlap, kind.rule, lost, tol, message);
     } else {
       keep_largest_piece(lower, std::move(pieces), next_id, extra);
     }

@@ -109,6 +109,8 @@ void PairChecks::keep(std::map<std::pair<int, int>, Check> checks, double gap_to
   gap_tolerance_ = gap_tolerance;
 }
 
+// One function: a single walk over the pairs of edges gathers everything the partition checks need of a pair at
+// once (shared walls, touches, crossings, the nearest approach); the steps after it read what that walk gathered.
 PairContact pair_contact(const Footprint& a, const Footprint& b, double near_distance) {
   PairContact c;
   if (same_cycle(a.outer_boundary(), b.outer_boundary()) && a.number_of_holes() == b.number_of_holes()) {
@@ -195,6 +197,8 @@ PairContact pair_contact(const Footprint& a, const Footprint& b, double near_dis
   return c;
 }
 
+// One function: the candidate pairs, the neighbour lists and the "held by another building" test are shared by the
+// per-pair check, which runs in parallel slots whose findings are gathered here in the pairs' order.
 std::vector<Finding> validate_partition(const CityModel& model, double gap_tolerance, unsigned threads,
                                         PairChecks* checks) {
   // Sorted: the same order of findings every run.
