@@ -182,8 +182,7 @@ MeshSizes size_mesh(const Domain& d, const CityModel& model, const Params& param
     auto ring = [&](const Ring& r) {
       for (auto e = r.edges_begin(); e != r.edges_end(); ++e) perimeter += std::sqrt(CGAL::to_double(e->squared_length()));
     };
-    ring(bu.footprint.outer_boundary());
-    for (const Ring& hole : bu.footprint.holes()) ring(hole);
+    for_each_ring(bu.footprint, ring);
     surface += perimeter * bu.height + footprint_area(bu.footprint);
   }
   m.estimated_cells = background + box_volume / std::pow(m.cell, 3) * (std::pow(8.0, box_level) - 1) +
@@ -242,8 +241,7 @@ MeshFeatures mesh_features(const CityModel& model, double cell) {
       for (auto e = r.edges_begin(); e != r.edges_end(); ++e)
         note(f.shortest_wall, std::sqrt(CGAL::to_double(e->squared_length())), CGAL::midpoint(e->source(), e->target()));
     };
-    ring(b.footprint.outer_boundary());
-    for (const Ring& h : b.footprint.holes()) ring(h);
+    for_each_ring(b.footprint, ring);
   }
   // Pairs within reach of a cell: touching (a shared point) is a roof step when the heights differ, apart a gap.
   // Two buildings facing each other across a third (through it, or along its wall with a corner of each on it) have

@@ -32,8 +32,7 @@ Point footprint_centroid(const Footprint& f) {
       a += cross, cx += (p.x() + q.x()) * cross, cy += (p.y() + q.y()) * cross;
     }
   };
-  add(f.outer_boundary());
-  for (const Ring& h : f.holes()) add(h);
+  for_each_ring(f, add);
   if (a == 0) return f.outer_boundary().is_empty() ? Point(0, 0) : f.outer_boundary()[0];
   return Point(cx / (3 * a), cy / (3 * a));
 }

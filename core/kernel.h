@@ -18,6 +18,13 @@ using Segment = Kernel::Segment_2;
 using Ring = CGAL::Polygon_2<Kernel>;
 using Footprint = CGAL::Polygon_with_holes_2<Kernel>;
 
+// Calls fn with the footprint's outer ring, then with each of its holes in order.
+template <typename FootprintType, typename Fn>
+void for_each_ring(FootprintType& footprint, Fn&& fn) {
+  fn(footprint.outer_boundary());
+  for (auto& hole : footprint.holes()) fn(hole);
+}
+
 // A stored point in the exact kernel: the same coordinates, nothing rounded.
 inline ExactKernel::Point_2 to_exact(const Point& p) { return ExactKernel::Point_2(p.x(), p.y()); }
 // An exact point stored: each coordinate rounded to the nearest double.

@@ -30,8 +30,7 @@ std::vector<std::size_t> edge_histogram(const CityModel& m) {
     }
   };
   for (const Building& b : m.buildings) {
-    add_ring(b.footprint.outer_boundary());
-    for (const Ring& h : b.footprint.holes()) add_ring(h);
+    for_each_ring(b.footprint, add_ring);
   }
   return counts;
 }

@@ -48,8 +48,7 @@ void scan_footprint(const Footprint& f, const Grid& g, Visit visit) {
   for (int r = r0; r <= r1; ++r) {
     const double yc = g.y0 - (r + 0.5) * g.pixel;
     xs.clear();
-    add_ring(f.outer_boundary(), yc);
-    for (const Ring& h : f.holes()) add_ring(h, yc);
+    for_each_ring(f, [&](const Ring& ring) { add_ring(ring, yc); });
     std::sort(xs.begin(), xs.end());
     for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
       const int c0 = std::max(0, static_cast<int>(std::ceil((xs[k] - g.x0) / g.pixel - 0.5)));

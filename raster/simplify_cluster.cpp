@@ -246,8 +246,7 @@ void polygonize_groups(cv::Mat& labels, const Grid& grid, const std::vector<cons
     for (auto e = ring.edges_begin(); e != ring.edges_end(); ++e) walls.push_back(*e);
   };
   for (const Building* b : buildings) {
-    add_ring(b->footprint.outer_boundary());
-    for (const Ring& h : b->footprint.holes()) add_ring(h);
+    for_each_ring(b->footprint, add_ring);
   }
   std::vector<Footprint> footprints =
       polygonize(regions, n_regions, grid, sources, o.polygonize, result.polygonize, walls);

@@ -161,8 +161,7 @@ GridCounts round_to_grid(std::vector<Building>& buildings, unsigned threads) {
   };
   for (const Building& b : buildings) {
     if (b.footprint.outer_boundary().is_empty()) continue;
-    add(b.footprint.outer_boundary());
-    for (const Ring& h : b.footprint.holes()) add(h);
+    for_each_ring(b.footprint, add);
   }
   const HotPoints hot(rounded);
   // Each building alone against the hot points, its counts in its own slot.
@@ -179,8 +178,7 @@ GridCounts round_to_grid(std::vector<Building>& buildings, unsigned threads) {
       if (r.is_empty()) ++counts[k].rings_collapsed;
       rings.push_back(std::move(r));
     };
-    round_ring(b.footprint.outer_boundary());
-    for (const Ring& h : b.footprint.holes()) round_ring(h);
+    for_each_ring(b.footprint, round_ring);
     if (rings.front().is_empty()) {
       b.footprint = Footprint();
       return;

@@ -51,8 +51,7 @@ void node_group(const std::vector<Building>& bs, const std::vector<std::size_t>&
   std::vector<Traits::Curve_2> curves;
   for (std::size_t k = 0; k < group.size(); ++k) {
     const Footprint& f = bs[group[k]].footprint;
-    add_ring(f.outer_boundary(), static_cast<int>(k), curves);
-    for (const Ring& h : f.holes()) add_ring(h, static_cast<int>(k), curves);
+    for_each_ring(f, [&](const Ring& r) { add_ring(r, static_cast<int>(k), curves); });
   }
   CGAL::insert(arr, curves.begin(), curves.end());
   faces::flood_faces(arr, Owners{}, FlipOwners());

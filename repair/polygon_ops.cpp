@@ -40,8 +40,7 @@ void add_ring(const Ring& ring, std::vector<Traits::Curve_2>& curves, int owner 
 }
 
 void add_footprint(const Footprint& f, std::vector<Traits::Curve_2>& curves, int owner = 1) {
-  add_ring(f.outer_boundary(), curves, owner);
-  for (const Ring& h : f.holes()) add_ring(h, curves, owner);
+  for_each_ring(f, [&](const Ring& r) { add_ring(r, curves, owner); });
 }
 
 // The polygons formed by the faces whose owner mask `keep` accepts, adjacent kept faces merged.

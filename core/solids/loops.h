@@ -18,8 +18,7 @@ void for_each_edge(const Footprint& f, F fn) {
   auto ring = [&](const Ring& r) {
     for (std::size_t i = 0; i < r.size(); ++i) fn(r[i], r[(i + 1) % r.size()]);
   };
-  ring(f.outer_boundary());
-  for (const Ring& h : f.holes()) ring(h);
+  for_each_ring(f, ring);
 }
 
 // Directed edges with the interior on their left, chained into closed loops. Where parts of the region meet at a

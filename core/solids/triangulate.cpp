@@ -51,8 +51,7 @@ void mark_nesting(Cdt& cdt) {
 std::vector<std::array<Point, 3>> triangulate(const Footprint& footprint) {
   Cdt cdt;
   auto add = [&](const Ring& r) { cdt.insert_constraint(r.vertices_begin(), r.vertices_end(), /*close=*/true); };
-  add(footprint.outer_boundary());
-  for (const Ring& h : footprint.holes()) add(h);
+  for_each_ring(footprint, add);
   mark_nesting(cdt);
   std::vector<std::array<Point, 3>> out;
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)

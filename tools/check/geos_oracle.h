@@ -23,8 +23,7 @@ inline std::unique_ptr<OGRPolygon> ogr_polygon(const Footprint& f) {
     ring->closeRings();
     poly->addRingDirectly(ring.release());
   };
-  add(f.outer_boundary());
-  for (const Ring& h : f.holes()) add(h);
+  for_each_ring(f, add);
   return poly;
 }
 
