@@ -59,6 +59,8 @@ endif()
 # Where the shared real-data sets live (tests and benchmarks read them; they are never copied in).
 set(CITYMORPH_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "shared footprint datasets")
 
+include(tools/check_includes.cmake)  # the rooms' layering (citymorph_may_include)
+
 add_subdirectory(core)
 add_subdirectory(raster)
 add_subdirectory(repair)

@@ -6,14 +6,13 @@ add_library(citymorph_core
   pipeline.cpp
   progress.cpp
   report.cpp
-  summary.cpp
-  suppress.cpp
-  command_line.cpp
-  domain.cpp
+  suppress_stage.cpp
+  domain_stage.cpp
   douglas_peucker.cpp
   box_pairs.cpp
 )
 target_include_directories(citymorph_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(citymorph_core PUBLIC CGAL::CGAL citymorph_flags)
+citymorph_may_include()
 
 add_subdirectory(solids)

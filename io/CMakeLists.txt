@@ -9,6 +9,7 @@ add_library(citymorph_io
   ogr_reader.cpp
   openfoam_case.cpp
   osm_tags.cpp
+  read_stage.cpp
   region_stage.cpp
   report_json.cpp
   sample_district.cpp
@@ -18,6 +19,7 @@ add_library(citymorph_io
 )
 target_include_directories(citymorph_io PRIVATE ${GEOGRAPHICLIB_INCLUDE_DIR})
 target_link_libraries(citymorph_io PUBLIC citymorph_core citymorph_solids PRIVATE GDAL::GDAL ${GEOGRAPHICLIB_LIBRARY} nlohmann_json::nlohmann_json)
+citymorph_may_include(core core/solids)
 # OpenCASCADE is the reference reader: `citymorph validate` reads STEP and IGES back with it.
 target_include_directories(citymorph_io SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(citymorph_io PRIVATE TKSTEP TKIGES TKXSBase TKTopAlgo TKBRep TKGeomBase TKG3d TKMath TKernel)

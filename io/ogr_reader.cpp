@@ -897,14 +897,4 @@ std::vector<LayerInfo> describe_layers(const std::string& path, const Params& pa
   return out;
 }
 
-void ReadStage::check() const {
-  if (paths_.empty()) throw ParamError("give at least one input file");
-}
-
-void ReadStage::run(CityModel& model, Report& report, StageRecord& record) {
-  model = read_footprints(paths_, params_, report, heights_, ticker("features"));
-  record.counts["features"] = static_cast<double>(report.sources().size());
-  record.counts["rejected"] = static_cast<double>(report.count(FateKind::rejected));
-}
-
 }  // namespace citymorph::io

@@ -1,6 +1,6 @@
-// An OpenFOAM case (v1912) for the model in its flow domain (core/domain.h), ready for blockMesh, surfaceFeatureExtract,
-// snappyHexMesh, checkMesh and simpleFoam without a change. Asked for by an output named NAME.foam: the case is the
-// folder NAME/ beside it, and NAME/NAME.foam is the empty file ParaView opens.
+// An OpenFOAM case (v1912) for the model in its flow domain (core/domain_stage.h), ready for blockMesh,
+// surfaceFeatureExtract, snappyHexMesh, checkMesh and simpleFoam without a change. Asked for by an output named
+// NAME.foam: the case is the folder NAME/ beside it, and NAME/NAME.foam is the empty file ParaView opens.
 //
 // The case's coordinates are the wind frame: x along the flow (inlet at the smallest x), y to its left, z up, the
 // origin the local frame's (the report gives the rotation and the origin offset to the input's CRS). Files:

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "core/geometry_stats.h"
-#include "core/suppress.h"
+#include "core/suppress_stage.h"
 #include "io/frame.h"
 #include "io/gdal_util.h"
 

@@ -1,8 +1,9 @@
 add_library(citymorph_repair
-  check_footprints.cpp
+  check_stage.cpp
+  dp_simplify_stage.cpp
   validate_footprint.cpp
   polygon_ops.cpp
-  sanitize.cpp
+  sanitize_stage.cpp
   grid_round.cpp
   openings.cpp
   repair_stage.cpp
@@ -11,6 +12,7 @@ add_library(citymorph_repair
   t_joints.cpp
   partition.cpp
   validate_partition.cpp
-  validate_model.cpp
+  validate_stage.cpp
 )
 target_link_libraries(citymorph_repair PUBLIC citymorph_core)
+citymorph_may_include(core)

@@ -5,7 +5,7 @@ include(GoogleTest)
 function(citymorph_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE citymorph_pipeline citymorph_check citymorph_io citymorph_raster
+  target_link_libraries(${name} PRIVATE citymorph_pipeline citymorph_cli citymorph_check citymorph_io citymorph_raster
                         citymorph_repair citymorph_solids citymorph_core GDAL::GDAL nlohmann_json::nlohmann_json
                         GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
@@ -16,8 +16,8 @@ function(citymorph_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endfunction()
 
-citymorph_test(test_core core/params_test.cpp core/command_line_test.cpp core/suppress_test.cpp core/report_test.cpp
-               core/douglas_peucker_test.cpp core/box_pairs_test.cpp core/pipeline_test.cpp core/domain_test.cpp
+citymorph_test(test_core core/params_test.cpp core/suppress_stage_test.cpp core/report_test.cpp
+               core/douglas_peucker_test.cpp core/box_pairs_test.cpp core/pipeline_test.cpp core/domain_stage_test.cpp
                core/progress_test.cpp core/parallel_test.cpp)
 citymorph_test(test_solids core/solids/extrude_test.cpp core/solids/solids_stage_test.cpp core/solids/fluid_test.cpp
                core/solids/loops_test.cpp core/solids/open_contacts_test.cpp)
@@ -28,14 +28,15 @@ citymorph_test(test_io io/frame_test.cpp io/ogr_reader_test.cpp io/ogr_reader_ba
                io/ogr_reader_osm_test.cpp io/html_report_test.cpp io/step_parts_test.cpp)
 target_include_directories(test_io SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(test_io PRIVATE TKSTEP TKIGES TKXSBase TKPrim TKTopAlgo TKBRep TKGeomBase TKG3d TKMath TKernel)
-citymorph_test(test_repair repair/check_footprints_test.cpp repair/polygon_ops_test.cpp
+citymorph_test(test_repair repair/check_stage_test.cpp repair/polygon_ops_test.cpp
                repair/validate_footprint_test.cpp repair/validate_partition_test.cpp repair/repair_stage_test.cpp
-               repair/grid_round_test.cpp repair/repair_stage_data_test.cpp repair/sanitize_test.cpp
+               repair/grid_round_test.cpp repair/repair_stage_data_test.cpp repair/sanitize_stage_test.cpp
+               repair/dp_simplify_stage_test.cpp
                repair/openings_test.cpp)
 citymorph_test(test_raster raster/simplify_stage_test.cpp raster/polygonize_test.cpp
-               raster/simplify_stage_data_test.cpp raster/dp_simplify_test.cpp raster/labels_test.cpp
+               raster/simplify_stage_data_test.cpp raster/labels_test.cpp
                raster/merge_test.cpp)
-citymorph_test(test_tools tools/citymorph_test.cpp tools/pipeline/convert_pipeline_test.cpp
+citymorph_test(test_tools tools/citymorph_test.cpp tools/cli/command_line_test.cpp tools/pipeline/convert_pipeline_test.cpp
                tools/pipeline/convert_pipeline_fallback_test.cpp tools/pipeline/convert_pipeline_extremes_test.cpp)
 
 # The fuzz targets (tests/fuzz) replayed on their seed corpora and on every input a fuzzer found that broke an
@@ -49,3 +50,14 @@ foreach(target geojson_pipeline_fuzz footprints_repair_fuzz polygonize_fuzz)
   add_test(NAME Fuzz.${target}_corpus_and_regressions
            COMMAND ${target}_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target} ${regressions})
 endforeach()
+
+# The rooms' layering (tools/check_includes.cmake, also run at configure time for every library): raster/ includes
+# no repair/ header, and the check refuses a source that does.
+add_test(NAME Layering.RasterIncludesOnlyCoreAndItself
+         COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_SOURCE_DIR}/raster -DROOT=${CMAKE_SOURCE_DIR} -DMAY=raster,core
+                 -P ${CMAKE_SOURCE_DIR}/tools/check_includes.cmake)
+add_test(NAME Layering.AnIncludeOfAnotherRoomIsRefused
+         COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/tools/layering_fixture -DROOT=${CMAKE_SOURCE_DIR}
+                 -DMAY=raster,core -P ${CMAKE_SOURCE_DIR}/tools/check_includes.cmake)
+set_tests_properties(Layering.AnIncludeOfAnotherRoomIsRefused PROPERTIES
+                     PASS_REGULAR_EXPRESSION "raster_source.cpp: #include \"repair/validate_footprint.h\"")

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "repair/validate_model.h"
+#include "repair/validate_stage.h"
 #include "tests/accounting.h"
 #include "tests/test_support.h"
 #include "tools/check/datasets.h"

@@ -1,12 +1,14 @@
-# Libraries: the pipeline facade (every command's stages) and the judges the tests and the benchmark share.
+# Libraries: the pipeline facade (every command's stages), the tool's command line, and the judges the tests and
+# the benchmark share.
 add_subdirectory(pipeline)
+add_subdirectory(cli)
 if(CITYMORPH_TESTS)
   add_subdirectory(check)
 endif()
 
 # Programs: thin main()s.
 add_executable(citymorph citymorph.cpp)
-target_link_libraries(citymorph PRIVATE citymorph_pipeline)
+target_link_libraries(citymorph PRIVATE citymorph_pipeline citymorph_cli)
 target_compile_definitions(citymorph PRIVATE CITYMORPH_VERSION="${PROJECT_VERSION}")
 # The tool's allocator is jemalloc (Debian's libjemalloc): the exact geometry and OpenCASCADE's reader make millions of
 # small allocations, which it serves faster than glibc's (README, "Speed targets"); the outputs are the same bytes.

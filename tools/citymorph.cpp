@@ -9,9 +9,10 @@
 
 #include <unistd.h>
 
-#include "core/command_line.h"
+#include "tools/cli/command_line.h"
+#include "tools/cli/reference.h"
 #include "core/peak_memory.h"
-#include "core/summary.h"
+#include "tools/cli/summary.h"
 #include "io/html_report.h"
 #include "io/ogr_reader.h"
 #include "io/report_json.h"
@@ -175,13 +176,6 @@ int info(const CommandLine& cl, const Params& params) {
   return exit_ok;
 }
 
-void list_errors() {
-  std::printf("%-5s %-30s %-8s %s\n", "code", "name", "severity", "meaning");
-  for (const CodeInfo& c : all_codes())
-    std::printf("%-5d %-30s %-8s %s\n", static_cast<int>(c.code), std::string(c.name).c_str(),
-                std::string(severity_name(c.severity)).c_str(), std::string(c.description).c_str());
-}
-
 int validate(const CommandLine& cl, const Params& params) {
   Run run(cl, validate_pipeline(params, cl.inputs));
   run.go();
@@ -248,8 +242,12 @@ int main(int argc, char** argv) {
     // --quiet: errors only. Everything but errors goes to stdout, so stdout goes nowhere.
     if (cl.quiet && !std::freopen("/dev/null", "w", stdout)) throw std::runtime_error("--quiet: cannot close stdout");
     if (cl.command == "version") return std::puts("citymorph " CITYMORPH_VERSION), exit_ok;
-    if (cl.command == "help" || cl.help) return std::fputs(usage(cl.command).c_str(), stdout), exit_ok;
-    if (cl.list_errors) return list_errors(), exit_ok;
+    if (cl.command == "help" || cl.help) {
+      const std::string text = cl.markdown && cl.command == "help" ? reference_markdown() : usage(cl.command);
+      return std::fputs(text.c_str(), stdout), exit_ok;
+    }
+    if (cl.list_errors)
+      return std::fputs((cl.markdown ? finding_codes_markdown() : finding_codes_text()).c_str(), stdout), exit_ok;
     if (cl.inputs.empty()) throw ParamError(cl.command + " needs at least one input file");
     Params params;
     std::vector<std::string> given;  // the parameters the user set: sizing to the mesh leaves them as they are

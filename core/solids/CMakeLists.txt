@@ -9,3 +9,4 @@ add_library(citymorph_solids
   triangulate.cpp
 )
 target_link_libraries(citymorph_solids PUBLIC citymorph_core)
+citymorph_may_include(core)

@@ -9,8 +9,8 @@
 #include <string>
 
 #include "repair/repair_stage.h"
-#include "repair/sanitize.h"
-#include "repair/validate_model.h"
+#include "repair/sanitize_stage.h"
+#include "repair/validate_stage.h"
 #include "tests/fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "io/html_report.h"
-#include "io/ogr_reader.h"
+#include "io/read_stage.h"
 #include "tests/pipeline_check.h"
 #include "tests/test_support.h"
 

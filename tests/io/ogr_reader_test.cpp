@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "core/geometry_stats.h"
-#include "core/summary.h"
+#include "tools/cli/summary.h"
 #include "io/ogr_reader.h"
 #include "tests/test_support.h"
 #include "tools/pipeline/convert_pipeline.h"

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/geometry_stats.h"
-#include "repair/validate_model.h"
+#include "repair/validate_stage.h"
 #include "repair/validate_partition.h"
 #include "tests/repair/repair_fixtures.h"
 

@@ -8,7 +8,7 @@
 #include <random>
 #include <string>
 
-#include "repair/validate_model.h"
+#include "repair/validate_stage.h"
 #include "repair/validate_partition.h"
 #include "tests/repair/repair_fixtures.h"
 #include "tests/test_support.h"

@@ -3,3 +3,4 @@
 add_library(citymorph_check datasets.cpp)
 target_compile_definitions(citymorph_check PRIVATE CITYMORPH_SHARED_DATA="${CITYMORPH_SHARED_DATA}")
 target_link_libraries(citymorph_check PUBLIC citymorph_core GDAL::GDAL ${GEOS_C_LIBRARY})
+citymorph_may_include(core)

@@ -5,3 +5,4 @@ add_library(citymorph_pipeline
 )
 target_link_libraries(citymorph_pipeline PUBLIC citymorph_io citymorph_raster citymorph_repair citymorph_solids
                       citymorph_core)
+citymorph_may_include(core core/solids raster repair io)

@@ -3,23 +3,23 @@
 #include <algorithm>
 #include <memory>
 
-#include "core/domain.h"
+#include "core/domain_stage.h"
 #include "core/solids/solids_stage.h"
-#include "core/suppress.h"
+#include "core/suppress_stage.h"
 #include "io/cad_reader.h"
 #include "io/cad_writers.h"
 #include "io/frame.h"
 #include "io/gmsh_script.h"
-#include "io/ogr_reader.h"
+#include "io/read_stage.h"
 #include "io/openfoam_case.h"
 #include "io/region_stage.h"
 #include "io/write_stage.h"
-#include "raster/dp_simplify.h"
+#include "repair/dp_simplify_stage.h"
 #include "raster/simplify_stage.h"
-#include "repair/check_footprints.h"
+#include "repair/check_stage.h"
 #include "repair/repair_stage.h"
-#include "repair/sanitize.h"
-#include "repair/validate_model.h"
+#include "repair/sanitize_stage.h"
+#include "repair/validate_stage.h"
 #include "tools/pipeline/cad_check_stage.h"
 
 namespace citymorph {
@@ -41,7 +41,7 @@ Pipeline convert_pipeline(const Params& params, const ConvertJob& job) {
   const unsigned threads = threads_of(params);
   if (params.simplify == "raster")
     p.add(std::make_unique<raster::SimplifyStage>(raster::raster_options(params), threads, params.max_memory));
-  if (params.simplify == "dp") p.add(std::make_unique<raster::DpStage>(params.dp_tolerance));
+  if (params.simplify == "dp") p.add(std::make_unique<repair::DpStage>(params.dp_tolerance));
   // The validation after the repair reuses the checks of the pairs the repair's last check saw unchanged.
   const auto checks = std::make_shared<repair::PairChecks>();
   if (params.repair == "snap") p.add(std::make_unique<repair::RepairStage>(params.snap_tolerance, threads, checks));

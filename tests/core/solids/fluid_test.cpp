@@ -7,7 +7,7 @@
 #include <cmath>
 #include <map>
 
-#include "core/domain.h"
+#include "core/domain_stage.h"
 #include "core/solids/solids_stage.h"
 #include "tests/test_support.h"
 

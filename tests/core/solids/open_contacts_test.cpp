@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/domain.h"
+#include "core/domain_stage.h"
 #include "core/geometry_stats.h"
 #include "core/solids/extrude.h"
 #include "core/solids/fluid.h"

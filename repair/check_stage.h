@@ -1,5 +1,5 @@
 // The check stage of `citymorph info`: removes repeated vertices and reports every footprint's problems
-// as findings, keeping all buildings (the conversion repairs them instead: repair/sanitize.h).
+// as findings, keeping all buildings (the conversion repairs them instead: repair/sanitize_stage.h).
 #pragma once
 
 #include "core/pipeline.h"

@@ -1,4 +1,4 @@
-#include "repair/check_footprints.h"
+#include "repair/check_stage.h"
 
 #include <gtest/gtest.h>
 

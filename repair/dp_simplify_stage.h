@@ -4,7 +4,7 @@
 
 #include "core/pipeline.h"
 
-namespace citymorph::raster {
+namespace citymorph::repair {
 
 // The ring simplified with `tolerance`, or nullopt when that would leave it invalid.
 std::optional<Ring> simplify_ring(const Ring& ring, double tolerance);
@@ -19,4 +19,4 @@ class DpStage : public Stage {
   double tolerance_;
 };
 
-}  // namespace citymorph::raster
+}  // namespace citymorph::repair

@@ -1,4 +1,4 @@
-#include "core/domain.h"
+#include "core/domain_stage.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "core/suppress.h"
+#include "core/suppress_stage.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "repair/sanitize.h"
+#include "repair/sanitize_stage.h"
 
 #include <gtest/gtest.h>
 

@@ -1,13 +1,13 @@
 // The Douglas-Peucker baseline (--simplify dp): each ring on its own, kept as it was when simplifying would make it
 // invalid.
-#include "raster/dp_simplify.h"
+#include "repair/dp_simplify_stage.h"
 
 #include <gtest/gtest.h>
 
 #include "core/geometry_stats.h"
 #include "repair/validate_footprint.h"
 
-namespace citymorph::raster {
+namespace citymorph::repair {
 namespace {
 
 Ring ring(std::initializer_list<std::pair<double, double>> pts) {
@@ -46,4 +46,4 @@ TEST(DpSimplify, TheStageKeepsAFootprintThatSimplifyingWouldBreak) {
 }
 
 }  // namespace
-}  // namespace citymorph::raster
+}  // namespace citymorph::repair

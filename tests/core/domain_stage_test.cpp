@@ -1,6 +1,6 @@
 // The flow domain by the guidelines: distances in multiples of the tallest building, aligned with the wind, the
 // cross-section enlarged for the blockage ratio; the mesh sizes and the features below the wall cell.
-#include "core/domain.h"
+#include "core/domain_stage.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,9 @@
 // The command line of the `citymorph` tool, parsed from the parameter table.
 #pragma once
 
+#include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -18,6 +20,7 @@ struct CommandLine {
   std::string config_path;
   bool help = false;
   bool list_errors = false;
+  bool markdown = false;  // --help and --list-errors as Markdown (docs/reference.md is made of them)
   bool force = false;  // write CAD output even when validation errors remain
   bool quiet = false;  // errors only: no summary, no progress
   enum class ProgressMode { automatic, on, off } progress = ProgressMode::automatic;  // automatic: on a terminal
@@ -29,6 +32,19 @@ CommandLine parse_command_line(int argc, const char* const* argv);
 
 // Applies the parameter flags (after any config file, so flags win).
 void apply_settings(const CommandLine& cl, Params& params);
+
+// The commands, and the options that are not parameters, each with the command it belongs to (empty: every one).
+struct CommandInfo {
+  std::string_view name, arguments, summary;
+};
+struct GeneralOption {
+  std::string_view flag, value, command, help;
+};
+std::span<const CommandInfo> commands();
+std::span<const GeneralOption> general_options();
+
+// A parameter's value as the usage shows it: its choices, or its unit in capitals (TEXT for free text).
+std::string flag_placeholder(const ParamSpec& spec);
 
 std::string usage(const std::string& command);
 

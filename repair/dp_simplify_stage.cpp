@@ -1,13 +1,9 @@
-#include "raster/dp_simplify.h"
+#include "repair/dp_simplify_stage.h"
 
 #include "core/douglas_peucker.h"
 #include "repair/validate_footprint.h"
 
-namespace citymorph::raster {
-
-using repair::is_valid;
-using repair::validate_footprint;
-using repair::validate_ring;
+namespace citymorph::repair {
 
 std::optional<Ring> simplify_ring(const Ring& ring, double tolerance) {
   const auto& v = ring.container();
@@ -56,4 +52,4 @@ void DpStage::run(CityModel& model, Report&, StageRecord& record) {
   record.counts["left_as_they_were"] = static_cast<double>(kept);  // simplifying would have made them invalid
 }
 
-}  // namespace citymorph::raster
+}  // namespace citymorph::repair

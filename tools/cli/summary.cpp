@@ -1,4 +1,4 @@
-#include "core/summary.h"
+#include "tools/cli/summary.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "repair/validate_model.h"
+#include "repair/validate_stage.h"
 
 #include "repair/validate_footprint.h"
 #include "repair/validate_partition.h"
