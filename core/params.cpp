@@ -9,6 +9,14 @@
 #include <vector>
 
 namespace citymorph {
+
+std::string format_number(double v) {
+  std::ostringstream os;
+  os.precision(15);
+  os << v;
+  return os.str();
+}
+
 namespace {
 
 // "'<text>' <what>", built without temporaries (GCC 12 warns falsely on "literal" + std::string&&).
@@ -94,20 +102,20 @@ const std::array kSpecs = {
               0.0},
     ParamSpec{"fill-holes", "", "simplify", "m2", "enclosed courtyards up to this area are filled",
               &Params::fill_holes, 0.0},
-    ParamSpec{"arc-tolerance", "", "simplify", "m", "tolerance of the traced outlines' simplification (default: 2.5 with --cluster on, 1.5 off)",
-              &Params::arc_tolerance, 0.0},
+    ParamSpec{"arc-tolerance", "", "simplify", "m", "tolerance of the traced outlines' simplification",
+              &Params::arc_tolerance, 0.0, false, "", std::nullopt, false, nullptr, kArcToleranceDefault},
     ParamSpec{"arc-simplifier", "", "simplify", "",
               "dp: Douglas-Peucker per arc; fewest: as few walls as the arc tolerance allows; auto: fewest with "
               "--cluster on, dp off (fewest leaves fewer walls and less error with clustering, more error without)",
               &Params::arc_simplifier, std::nullopt, false, "auto|dp|fewest"},
     ParamSpec{"jog-tolerance", "", "simplify", "m",
               "wall offsets up to this are straightened, and corner chamfers whose corner is this close cut back "
-              "to it (0: off; default: 3 with --cluster on, half the feature size off)",
-              &Params::jog_tolerance, 0.0},
+              "to it (0: off)",
+              &Params::jog_tolerance, 0.0, false, "", std::nullopt, false, nullptr, kJogToleranceDefault},
     ParamSpec{"recover-distance", "", "simplify", "m",
               "a simplified vertex this close to a source vertex takes its coordinates, one near none the nearest "
-              "point of a source wall this close (0: off; default: 0.5 with --cluster on, 1.5 off)",
-              &Params::recover_distance, 0.0},
+              "point of a source wall this close (0: off)",
+              &Params::recover_distance, 0.0, false, "", std::nullopt, false, nullptr, kRecoverDistanceDefault},
     ParamSpec{"regularise-angle", "", "simplify", "deg",
               "walls this close to their building's main direction, or its normal, are made exactly parallel or "
               "orthogonal to it (0: off)",
@@ -170,13 +178,6 @@ const std::array kSpecs = {
               &Params::iterations, 1.0},
     ParamSpec{"max-cells", "", "cfd", "", "refuse a case whose estimated cell count is larger", &Params::max_cells, 1.0},
 };
-
-std::string format_number(double v) {
-  std::ostringstream os;
-  os.precision(15);
-  os << v;
-  return os.str();
-}
 
 void check_range(const ParamSpec& spec, double v) {
   if (spec.minimum && (v < *spec.minimum || (spec.minimum_exclusive && v == *spec.minimum)))
@@ -289,6 +290,27 @@ void check_params(const Params& params) {
       check_range(spec, *v);
     }
   }
+}
+
+double resolved(const Params& params, std::optional<double> Params::*field) {
+  if (const auto& v = params.*field) return *v;
+  for (const ParamSpec& spec : kSpecs) {
+    const auto* m = std::get_if<std::optional<double> Params::*>(&spec.field);
+    if (!m || *m != field || !spec.by_cluster) continue;
+    const ClusterDefault& d = *spec.by_cluster;
+    if (params.cluster == "on") return d.on;
+    return d.off_feature_share != 0 ? params.feature_size * d.off_feature_share : d.off;
+  }
+  throw std::logic_error("resolved(): a parameter without a default by --cluster");
+}
+
+std::string default_text(const ParamSpec& spec) {
+  if (!spec.by_cluster) return param_text(Params{}, spec);
+  const ClusterDefault& d = *spec.by_cluster;
+  std::string off = d.off_feature_share == 0.5 ? "half the feature size"
+                    : d.off_feature_share != 0 ? format_number(d.off_feature_share) + " x the feature size"
+                                               : format_number(d.off);
+  return format_number(d.on) + " with --cluster on, " + off + " off";
 }
 
 std::string param_text(const Params& params, const ParamSpec& spec) {

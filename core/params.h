@@ -69,6 +69,18 @@ struct Params {
   double max_cells = 20e6;
 };
 
+// The default of a parameter that is unset unless given, and then follows --cluster: `on` with clustering, and
+// without it `off`, or `off_feature_share` times --feature-size when that is not 0. Declared once here, read by the
+// help text, the reference, the report and the stage.
+struct ClusterDefault {
+  double on = 0;
+  double off = 0;
+  double off_feature_share = 0;
+};
+inline constexpr ClusterDefault kArcToleranceDefault{2.5, 1.5};
+inline constexpr ClusterDefault kJogToleranceDefault{3.0, 0, 0.5};
+inline constexpr ClusterDefault kRecoverDistanceDefault{0.5, 1.5};
+
 struct ParamSpec {
   std::string_view name;    // flag without the dashes, and the key in --config and the report
   std::string_view symbol;  // the paper's symbol, empty when the paper has none
@@ -83,6 +95,7 @@ struct ParamSpec {
   bool maximum_exclusive = false;
   // A text parameter's form: the reason a value is refused, or nullopt when it is fine.
   std::optional<std::string> (*check_text)(std::string_view) = nullptr;
+  std::optional<ClusterDefault> by_cluster;  // unset: this default, by --cluster
 };
 
 class ParamError : public std::runtime_error {
@@ -109,6 +122,15 @@ void size_to_mesh(Params& params, const std::vector<std::string>& given);
 // Checks every parameter's value against the table (choices, minimum), as set_param does for one; throws
 // ParamError naming the first parameter that is wrong. For parameters set in code rather than from text.
 void check_params(const Params& params);
+
+// The value a parameter that follows --cluster takes: its own when set, else its ClusterDefault for `params`.
+double resolved(const Params& params, std::optional<double> Params::*field);
+// How the help says a parameter's default: its value, or for one that follows --cluster "2.5 with --cluster on,
+// 1.5 off"; "" for none.
+std::string default_text(const ParamSpec& spec);
+
+// A parameter's number as the help, the reference and the report print it (15 significant digits).
+std::string format_number(double v);
 
 // The current value as text; empty optional and empty string give "".
 std::string param_text(const Params& params, const ParamSpec& spec);

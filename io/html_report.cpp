@@ -112,8 +112,13 @@ std::string html_report_data(const Report& report, const RunInfo& run, const Cit
                     {"rejected", report.count(FateKind::rejected)}};
 
   Json params = Json::array();
-  for (const ParamSpec& spec : param_specs())
-    params.push_back({spec.name, param_text(report.params, spec), spec.symbol, spec.unit, spec.help});
+  for (const ParamSpec& spec : param_specs()) {
+    std::string value = param_text(report.params, spec);
+    if (const auto* field = std::get_if<std::optional<double> Params::*>(&spec.field);
+        value.empty() && field && spec.by_cluster)
+      value = format_number(resolved(report.params, *field));  // the value the stage used, by --cluster
+    params.push_back({spec.name, value, spec.symbol, spec.unit, spec.help});
+  }
 
   Json stages = Json::array();
   for (const StageRecord& s : report.stages)

@@ -12,18 +12,19 @@
 #include <vector>
 
 #include "core/kernel.h"
+#include "core/params.h"
 #include "raster/grid.h"
 
 namespace citymorph::raster {
 
 struct PolygonizeOptions {
   // The defaults are those of `citymorph convert` with clustering on.
-  double arc_tolerance = 2.5;     // metres: tolerance per arc
+  double arc_tolerance = kArcToleranceDefault.on;  // metres: tolerance per arc
   bool fewest_points = false;     // per arc, as few points as the tolerance allows (else Douglas-Peucker)
   bool fit_walls = false;         // simplified corners move to where the walls, fitted to the cracks, meet
-  double jog_tolerance = 3.0;     // metres: jogs up to this long, and chamfers whose corner is this close, are
+  double jog_tolerance = kJogToleranceDefault.on;  // metres: jogs up to this long, and chamfers whose corner is this close, are
                                   // regularised (0: off)
-  double recover_distance = 0.5;  // metres: simplified vertices this close to a source vertex take it, or else the
+  double recover_distance = kRecoverDistanceDefault.on;  // metres: simplified vertices this close to a source vertex take it, or else the
                                   // nearest point of a source wall this close (0: off)
   double clearance = 1.5;         // metres: arcs apart by more than this stay so (T_gap)
   double regularise_angle = 0;    // degrees: walls this close to their region's main direction or its normal take it

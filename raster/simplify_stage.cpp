@@ -48,7 +48,7 @@ RasterOptions raster_options(const Params& p) {
   o.min_area = p.min_area;
   // Clustering simplifies for the mesher: coarser outlines, recovery only of source vertices that are very
   // close. Without it the run approximates the source (the paper's Table 1): finer outlines, more recovery.
-  o.polygonize.arc_tolerance = p.arc_tolerance.value_or(o.cluster ? 2.5 : 1.5);
+  o.polygonize.arc_tolerance = resolved(p, &Params::arc_tolerance);
   // As few walls as the tolerance allows leaves fewer walls and less error than Douglas-Peucker with clustering,
   // and more error without it (the README's figures).
   o.polygonize.fewest_points = p.arc_simplifier == "fewest" || (p.arc_simplifier == "auto" && o.cluster);
@@ -59,11 +59,11 @@ RasterOptions raster_options(const Params& p) {
   // Without clustering a wall offset is straightened up to half the feature size: the opening's radius, as deep as
   // the pieces it gives back (crumb_depth), so a step no deeper is a detail of the size the opening takes. At the
   // arc tolerance (1.5 m) Douglas-Peucker at the same error left fewer short walls on boston (the README's figures).
-  o.polygonize.jog_tolerance = p.jog_tolerance.value_or(o.cluster ? 3.0 : o.feature_size / 2);
+  o.polygonize.jog_tolerance = resolved(p, &Params::jog_tolerance);
   // With clustering on, no simplified wall may come closer than T_gap to another that was not; without
   // it the input's own narrow gaps stay, for the repair stage.
   o.polygonize.clearance = o.cluster ? p.snap_tolerance : 0;
-  o.polygonize.recover_distance = p.recover_distance.value_or(o.cluster ? 0.5 : 1.5);
+  o.polygonize.recover_distance = resolved(p, &Params::recover_distance);
   // Without clustering a closed outline is one building's, whose corners are source vertices: its nodes (which
   // never move) go to one of them. A cluster's outline mostly is not the source's, and a source vertex near it is
   // often a detail the clustering removed.

@@ -45,6 +45,26 @@ TEST(Params, TextRoundTrip) {
   EXPECT_EQ(param_number(p, *find_param("keep-low-area")), std::nullopt);
 }
 
+TEST(Params, ClusterDefaultsFollowTheClusteringModeAndAGivenValueWins) {
+  Params p;
+  EXPECT_EQ(resolved(p, &Params::arc_tolerance), 2.5);
+  EXPECT_EQ(resolved(p, &Params::jog_tolerance), 3.0);
+  EXPECT_EQ(resolved(p, &Params::recover_distance), 0.5);
+  p.cluster = "off";
+  p.feature_size = 7;
+  EXPECT_EQ(resolved(p, &Params::arc_tolerance), 1.5);
+  EXPECT_EQ(resolved(p, &Params::jog_tolerance), 3.5);  // half the feature size
+  EXPECT_EQ(resolved(p, &Params::recover_distance), 1.5);
+  p.arc_tolerance = 4;
+  EXPECT_EQ(resolved(p, &Params::arc_tolerance), 4);
+  EXPECT_THROW(resolved(p, &Params::keep_low_area), std::logic_error);
+  // The help says what the stage takes.
+  EXPECT_EQ(default_text(*find_param("arc-tolerance")), "2.5 with --cluster on, 1.5 off");
+  EXPECT_EQ(default_text(*find_param("jog-tolerance")), "3 with --cluster on, half the feature size off");
+  EXPECT_EQ(default_text(*find_param("min-area")), "10");
+  EXPECT_EQ(default_text(*find_param("keep-low-area")), "");
+}
+
 TEST(ParseNumber, IsStrict) {
   EXPECT_EQ(parse_number("12.5"), 12.5);
   EXPECT_EQ(parse_number(" 7 "), 7.0);

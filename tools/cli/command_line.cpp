@@ -149,7 +149,6 @@ std::string usage(const std::string& command) {
       else os << '\n' << std::string(25, ' ');
       os << o.help << '\n';
     }
-    Params defaults;
     std::string group;
     for (const ParamSpec& spec : param_specs()) {
       if (spec.group != group) {
@@ -158,7 +157,7 @@ std::string usage(const std::string& command) {
       }
       std::string flag = "  --" + std::string(spec.name) + " " + flag_placeholder(spec);
       os << flag << std::string(flag.size() < 25 ? 25 - flag.size() : 1, ' ') << spec.help;
-      std::string def = param_text(defaults, spec);
+      std::string def = default_text(spec);
       if (!spec.symbol.empty() || !def.empty()) {
         os << " [";
         if (!spec.symbol.empty()) os << spec.symbol << (def.empty() ? "" : ", ");

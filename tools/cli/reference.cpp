@@ -68,14 +68,13 @@ std::string reference_markdown() {
   }
   os << "\n## Parameters\n\nEach parameter is a flag (`--NAME VALUE` or `--NAME=VALUE`), a key of the `--config` "
         "file, and an entry of the report's `parameters`. The paper's symbols are those of Chong & Su.\n";
-  Params defaults;
   std::string_view group;
   for (const ParamSpec& spec : param_specs()) {
     if (spec.group != group) {
       group = spec.group;
       os << "\n### " << group << "\n\n| flag | paper | default | unit | meaning |\n|---|---|---|---|---|\n";
     }
-    const std::string def = param_text(defaults, spec);
+    const std::string def = default_text(spec);
     os << "| `--" << spec.name << " " << cell(flag_placeholder(spec)) << "` | " << spec.symbol << " | ";
     if (!def.empty()) os << '`' << cell(def) << '`';
     os << " | " << spec.unit << " | " << cell(spec.help) << " |\n";
