@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The sanitizer run CI makes after the tests: builds the tests and the fuzz targets with AddressSanitizer and
 # UndefinedBehaviorSanitizer (scripts/setup.sh --sanitize), runs the synthetic and small-data tests under them, then
-# every fuzz target for FUZZ_SECONDS (default 60). The tests left out run external programs (OpenFOAM, gmsh,
-# Chromium: not ours to sanitize) or whole large datasets (minutes each under the sanitizers); the normal build runs
-# them all.
+# every fuzz target for FUZZ_SECONDS (default 60). The tests left out are labelled external (they run OpenFOAM, gmsh
+# or Chromium: not ours to sanitize) or slow (whole large datasets, minutes each under the sanitizers); the normal
+# build runs them all.
 #   scripts/check-sanitized.sh [FUZZ_SECONDS] [build-dir]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -20,6 +20,6 @@ if grep -q "LeakSanitizer has encountered a fatal error" <<<"$probe"; then
 fi
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$here/tests/lsan-suppressions.txt}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-large='OpenFoamCase|Gmsh|FluidVolume|HtmlReport|Hancock|Boston|boston|hancock|Campus|EveryRawDataset|EveryDataset|NycOsmIsTheSameBytes|NycOsmFullPipeline|NycOsmWallGroups|NycOsmClusterOffInOnePass'
-ctest --test-dir "$build" -j "$(nproc)" --output-on-failure -E "$large"
+# By label (tests/CMakeLists.txt): not the tests that run other programs, nor the whole large datasets.
+ctest --test-dir "$build" -j "$(nproc)" --output-on-failure -LE 'external|slow'
 "$here/scripts/fuzz.sh" "$seconds" "$build"

@@ -1,19 +1,66 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+add_subdirectory(support)
+
+# Every test gets ctest LABELS, so that a run can pick them (`ctest -L unit`, `ctest -LE "external|slow"`):
+#   data      it reads the shared datasets (it starts with CITYMORPH_NEEDS_DATA or CITYMORPH_NEEDS_DATASET);
+#   external  it runs a program that is not ours (gmsh, OpenFOAM, Chromium): a line "// labels: external" above it;
+#   slow      it runs whole large datasets, minutes under the sanitizers: a line "// labels: slow" above it;
+#   unit      none of these.
+# The labels are read from the test sources at configure time and set on the tests GoogleTest discovers.
+function(citymorph_label_tests name)
+  set(script "# The ctest labels of ${name}'s tests (tests/CMakeLists.txt: citymorph_label_tests).\n")
+  string(APPEND script "foreach(_test IN LISTS ${name}_TESTS)\n  set(_labels \"\")\n")
+  foreach(source IN LISTS ARGN)
+    file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/${source}" lines
+         REGEX "^(TEST|TEST_F|TEST_P)\\(|CITYMORPH_NEEDS_DATA|^// labels:")
+    set(pending "")
+    set(current "")
+    foreach(line IN LISTS lines)
+      if(line MATCHES "^// labels: *(.*)$")
+        string(REPLACE " " ";" pending "${CMAKE_MATCH_1}")
+      elseif(line MATCHES "^TEST[_A-Z]*\\(([A-Za-z0-9_]+), *([A-Za-z0-9_]+)\\)")
+        if(current AND current_labels)
+          string(APPEND script "  if(_test MATCHES \"^([^/]*/)?${current}(/| |$)\")\n    set(_labels \"${current_labels}\")\n  endif()\n")
+        endif()
+        set(current "${CMAKE_MATCH_1}\\\\.${CMAKE_MATCH_2}")
+        set(current_labels "${pending}")
+        set(pending "")
+      elseif(current AND line MATCHES "CITYMORPH_NEEDS_DATA")
+        list(APPEND current_labels data)
+        list(REMOVE_DUPLICATES current_labels)
+      endif()
+    endforeach()
+    if(current AND current_labels)
+      string(APPEND script "  if(_test MATCHES \"^([^/]*/)?${current}(/| |$)\")\n    set(_labels \"${current_labels}\")\n  endif()\n")
+    endif()
+  endforeach()
+  string(APPEND script [=[
+  if(NOT _labels)
+    set(_labels unit)
+  endif()
+  set_tests_properties("${_test}" PROPERTIES LABELS "${_labels}")
+endforeach()
+]=])
+  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake" "${script}")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+endfunction()
 
 # One test program per source folder; tests/<folder>/ mirrors <folder>/, one test file per source file it tests.
 function(citymorph_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE citymorph_pipeline citymorph_cli citymorph_check citymorph_io citymorph_raster
+  target_link_libraries(${name} PRIVATE citymorph_test_support citymorph_pipeline citymorph_cli citymorph_check citymorph_io citymorph_raster
                         citymorph_repair citymorph_solids citymorph_core GDAL::GDAL nlohmann_json::nlohmann_json
                         GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     CITYMORPH_BINARY="$<TARGET_FILE:citymorph>"
-    CITYMORPH_SAMPLE="${CMAKE_BINARY_DIR}/sample/district.shp")
+    CITYMORPH_SAMPLE="${CMAKE_BINARY_DIR}/sample/district.shp"
+    CITYMORPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(${name} citymorph sample)
   # A test that skips (GTEST_SKIP: a shared dataset is missing) is reported as skipped, not passed.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+  citymorph_label_tests(${name} ${ARGN})
 endfunction()
 
 citymorph_test(test_core core/params_test.cpp core/suppress_stage_test.cpp core/report_test.cpp
@@ -36,7 +83,8 @@ citymorph_test(test_repair repair/check_stage_test.cpp repair/polygon_ops_test.c
 citymorph_test(test_raster raster/simplify_stage_test.cpp raster/polygonize_test.cpp
                raster/simplify_stage_data_test.cpp raster/labels_test.cpp
                raster/merge_test.cpp)
-citymorph_test(test_tools tools/citymorph_test.cpp tools/cli/command_line_test.cpp tools/pipeline/convert_pipeline_test.cpp
+citymorph_test(test_tools tools/citymorph_test.cpp tools/cli/command_line_test.cpp
+               tools/golden_test.cpp tools/pipeline/convert_pipeline_test.cpp
                tools/pipeline/convert_pipeline_fallback_test.cpp tools/pipeline/convert_pipeline_extremes_test.cpp)
 
 # The fuzz targets (tests/fuzz) replayed on their seed corpora and on every input a fuzzer found that broke an
@@ -49,6 +97,7 @@ foreach(target geojson_pipeline_fuzz footprints_repair_fuzz polygonize_fuzz)
   set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${target})
   add_test(NAME Fuzz.${target}_corpus_and_regressions
            COMMAND ${target}_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target} ${regressions})
+  set_tests_properties(Fuzz.${target}_corpus_and_regressions PROPERTIES LABELS unit)
 endforeach()
 
 # The rooms' layering (tools/check_includes.cmake, also run at configure time for every library): raster/ includes
@@ -59,5 +108,6 @@ add_test(NAME Layering.RasterIncludesOnlyCoreAndItself
 add_test(NAME Layering.AnIncludeOfAnotherRoomIsRefused
          COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/tools/layering_fixture -DROOT=${CMAKE_SOURCE_DIR}
                  -DMAY=raster,core -P ${CMAKE_SOURCE_DIR}/tools/check_includes.cmake)
-set_tests_properties(Layering.AnIncludeOfAnotherRoomIsRefused PROPERTIES
+set_tests_properties(Layering.RasterIncludesOnlyCoreAndItself PROPERTIES LABELS unit)
+set_tests_properties(Layering.AnIncludeOfAnotherRoomIsRefused PROPERTIES LABELS unit
                      PASS_REGULAR_EXPRESSION "raster_source.cpp: #include \"repair/validate_footprint.h\"")

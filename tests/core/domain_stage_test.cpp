@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
 
 namespace citymorph {
 namespace {

@@ -4,9 +4,10 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <functional>
+#include <mutex>
 #include <thread>
 
 namespace citymorph {
@@ -133,20 +134,37 @@ TEST(Pipeline, TheReportGetsThePipelinesParameters) {
   EXPECT_EQ(report.params.min_area, 42);
 }
 
-// A writer-like stage: it waits (up to a second) until every one of its kind has started, then adds a finding and an
-// output named after it; one of them may fail.
+// Where the writer-like stages below meet: each says it has started, then waits (up to a second, so that stages run
+// one after another do not wait for ever) until all of them have.
+class StartLine {
+ public:
+  explicit StartLine(int together) : together_(together) {}
+  // True when every one of them started within the second.
+  bool arrive_and_wait() {
+    std::unique_lock lock(mutex_);
+    ++started_;
+    all_started_.notify_all();
+    return all_started_.wait_for(lock, std::chrono::seconds(1), [&] { return started_ >= together_; });
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable all_started_;
+  int started_ = 0;
+  const int together_;
+};
+
+// A writer-like stage: it waits until every one of its kind has started, then adds a finding and an output named
+// after it; one of them may fail.
 class ConcurrentStage : public Stage {
  public:
-  ConcurrentStage(std::string name, std::atomic<int>& started, int together, bool fail = false)
-      : name_(std::move(name)), started_(started), together_(together), fail_(fail) {}
+  ConcurrentStage(std::string name, StartLine& start, bool fail = false)
+      : name_(std::move(name)), start_(start), fail_(fail) {}
   std::string name() const override { return name_; }
   StageRole role() const override { return StageRole::output; }
   bool concurrent() const override { return true; }
   void run(CityModel&, Report& report, StageRecord& record) override {
-    ++started_;
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-    while (started_ < together_ && std::chrono::steady_clock::now() < until) std::this_thread::yield();
-    record.counts["met_the_others"] = started_ >= together_;
+    record.counts["met_the_others"] = start_.arrive_and_wait();
     if (fail_) throw std::runtime_error("disk full");
     report.add(Code::mesh_shared_faces, name_);
     report.outputs.push_back({name_, true, 1, 0, ""});
@@ -154,15 +172,14 @@ class ConcurrentStage : public Stage {
 
  private:
   std::string name_;
-  std::atomic<int>& started_;
-  int together_;
+  StartLine& start_;
   bool fail_;
 };
 
 TEST(Pipeline, ConsecutiveWritersRunAtOnceAndTheirResultsComeInOrder) {
-  std::atomic<int> started{0};
+  StartLine start(3);
   Pipeline p{Params{}};
-  for (const char* name : {"write a", "write b", "write c"}) p.add(std::make_unique<ConcurrentStage>(name, started, 3));
+  for (const char* name : {"write a", "write b", "write c"}) p.add(std::make_unique<ConcurrentStage>(name, start));
   CityModel model;
   Report report;
   p.run(model, report);
@@ -177,11 +194,11 @@ TEST(Pipeline, ConsecutiveWritersRunAtOnceAndTheirResultsComeInOrder) {
 }
 
 TEST(Pipeline, AFailingConcurrentWriterStopsTheRunAfterTheOnesBeforeIt) {
-  std::atomic<int> started{0};
+  StartLine start(3);
   Pipeline p{Params{}};
-  p.add(std::make_unique<ConcurrentStage>("write a", started, 3));
-  p.add(std::make_unique<ConcurrentStage>("write b", started, 3, true));
-  p.add(std::make_unique<ConcurrentStage>("write c", started, 3));
+  p.add(std::make_unique<ConcurrentStage>("write a", start));
+  p.add(std::make_unique<ConcurrentStage>("write b", start, true));
+  p.add(std::make_unique<ConcurrentStage>("write c", start));
   CityModel model;
   Report report;
   try {

@@ -8,7 +8,7 @@
 
 #include "core/city_model.h"
 #include "core/report.h"
-#include "tests/accounting.h"
+#include "tests/support/accounting.h"
 
 namespace citymorph::fuzz {
 
@@ -24,7 +24,7 @@ inline void note(const std::string& what) {
   if (verbose) std::fprintf(stderr, "%s\n", what.c_str());
 }
 
-// Every source accounted for (tests/accounting.h).
+// Every source accounted for (tests/support/accounting.h).
 inline void expect_accounted(const CityModel& model, const Report& report) {
   const std::vector<std::string> problems = test::accounting_problems(model, report);
   if (!problems.empty()) fail(problems.front());

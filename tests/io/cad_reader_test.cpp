@@ -15,7 +15,7 @@
 #include "core/geometry_stats.h"
 #include "io/cad_shape.h"
 #include "io/cad_writers.h"
-#include "tests/pipeline_check.h"
+#include "tests/support/pipeline_check.h"
 
 namespace citymorph::io {
 namespace {

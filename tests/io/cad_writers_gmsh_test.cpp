@@ -7,7 +7,7 @@
 #include "core/solids/extrude.h"
 #include "core/solids/solids_stage.h"
 #include "io/cad_writers.h"
-#include "tests/pipeline_check.h"
+#include "tests/support/pipeline_check.h"
 
 namespace citymorph::io {
 namespace {
@@ -40,6 +40,7 @@ Fragments fragment(const std::filesystem::path& dir, const std::string& name, bo
   return f;
 }
 
+// labels: external
 TEST(Gmsh, FragmentsAndMeshesTheSampleWithoutOverlapsOrErrors) {
   const CityModel m = repaired_sample();
   // Expected: every face of every solid, less one for each wall two solids share.
@@ -75,6 +76,7 @@ TEST(Gmsh, FragmentsAndMeshesTheSampleWithoutOverlapsOrErrors) {
 
 // A 10 m and a 25 m building sharing a wall: with conforming walls gmsh's fragments share exactly one face (the
 // low building's wall, 6 + 7 - 1 surfaces); with plain walls the tall wall has to be cut by the fragments.
+// labels: external
 TEST(Gmsh, ConformingWallsShareExactlyOneFace) {
   CityModel m;
   m.buildings = {test::rect_building(1, 0, 0, 10, 10, 10), test::rect_building(2, 10, 0, 20, 10, 25)};
@@ -98,6 +100,7 @@ TEST(Gmsh, ConformingWallsShareExactlyOneFace) {
 }
 
 // --solids group on the sample: each terrace one solid, no face shared between solids, and gmsh meshes them.
+// labels: external
 TEST(Gmsh, MeshesTheSampleAsOneSolidPerTerrace) {
   const auto dir = test::scratch_dir();
   Params p;
@@ -128,6 +131,7 @@ namespace {
 
 // The simplified nyc-osm district, as the raster stage leaves it (no repair): gmsh fragments its STEP without adding
 // a volume (no two solids overlap), one solid per building and one per wall group.
+// labels: external
 TEST(Gmsh, FragmentsTheSimplifiedNycOsmWithoutOverlaps) {
   CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
   const auto dir = test::scratch_dir();

@@ -20,7 +20,8 @@
 #include "core/geometry_stats.h"
 #include "io/cad_shape.h"
 #include "io/frame.h"
-#include "tests/pipeline_check.h"
+#include "tests/support/pipeline_check.h"
+#include "tests/support/files.h"
 
 namespace citymorph::io {
 namespace {
@@ -48,11 +49,6 @@ ReadBack read_back(const std::string& path) {
 
 using test::repaired_sample;
 
-std::string bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 TEST(CadWriters, StepAndIgesReadBackAsValidClosedSolidsWithTheRightVolumes) {
   const CityModel m = repaired_sample();
   const auto dir = test::scratch_dir();
@@ -69,9 +65,9 @@ TEST(CadWriters, StepAndIgesReadBackAsValidClosedSolidsWithTheRightVolumes) {
     }
   }
   // Deterministic: the same model gives the same bytes (the file's name is in its header: same path).
-  const std::string first = bytes((dir / "city.step").string());
+  const std::string first = test::read_file((dir / "city.step").string());
   write_cad(m, (dir / "city.step").string());
-  EXPECT_TRUE(bytes((dir / "city.step").string()) == first);
+  EXPECT_TRUE(test::read_file((dir / "city.step").string()) == first);
 }
 
 // STEP's file description, IGES's start section and OBJ's comments say where the coordinates are (frame_notes), and
@@ -87,7 +83,7 @@ TEST(CadWriters, StepIgesAndObjSayWhereTheirCoordinatesAre) {
   for (const char* name : {"city.step", "city.igs", "city.obj"}) {
     const std::string path = (dir / name).string();
     write_cad(m, path);
-    const std::string text = bytes(path);
+    const std::string text = test::read_file(path);
     if (std::string(name) == "city.step") {
       EXPECT_NE(text.find(offset + "'"), std::string::npos);
       EXPECT_NE(text.find("'projected CRS: Bob''s \\\\ grid ?\?'"), std::string::npos);
@@ -122,7 +118,7 @@ TEST(CadWriters, IgesLinesStayEightyColumnsWhateverTheFileName) {
   for (const std::string& stem : {std::string(100, 'a'), std::string("d\xc3\xa9j\xc3\xa0 vu")}) {
     const std::string path = (dir / (stem + ".igs")).string();
     write_cad(m, path);
-    std::istringstream lines(bytes(path));
+    std::istringstream lines(test::read_file(path));
     for (std::string line; std::getline(lines, line);) ASSERT_EQ(line.size(), 80u) << line;
     EXPECT_EQ(read_back(path).solids, static_cast<int>(m.buildings.size())) << path;
   }
@@ -195,6 +191,7 @@ test::Converted nyc_pipeline(const std::string& simplify, const std::vector<std:
       outputs);
 }
 
+// labels: slow
 TEST(CadWriters, NycOsmFullPipelineReadsBackAndShrinksTheIges) {
   CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
   const auto dir = test::scratch_dir();
@@ -221,6 +218,7 @@ TEST(CadWriters, NycOsmFullPipelineReadsBackAndShrinksTheIges) {
 }
 
 // --solids group: one solid per group of buildings sharing walls, each holding exactly its buildings' prisms.
+// labels: slow
 TEST(CadWriters, NycOsmWallGroupsReadBackAsOneValidSolidEach) {
   CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
   const auto dir = test::scratch_dir();

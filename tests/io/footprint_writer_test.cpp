@@ -9,15 +9,11 @@
 
 #include "io/frame.h"
 #include "io/ogr_reader.h"
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
+#include "tests/support/files.h"
 
 namespace citymorph::io {
 namespace {
-
-std::string bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 std::unique_ptr<GDALDataset> open(const std::string& path) {
   return std::unique_ptr<GDALDataset>(GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR));
@@ -101,9 +97,9 @@ TEST(FootprintWriter, ProjectedInputInEveryFormatIsDeterministic) {
     // The layer is named after the file, so determinism is checked by writing the same path twice.
     const std::string a = (dir / (std::string("a") + ext)).string();
     write_footprints(m, a);
-    const std::string first = bytes(a);
+    const std::string first = test::read_file(a);
     write_footprints(m, a);  // overwriting an existing file works
-    EXPECT_TRUE(bytes(a) == first) << ext << ": bytes differ between two writes";
+    EXPECT_TRUE(test::read_file(a) == first) << ext << ": bytes differ between two writes";
     auto ds = open(a);
     ASSERT_TRUE(ds) << a;
     OGRLayer* l = ds->GetLayer(0);
@@ -113,7 +109,7 @@ TEST(FootprintWriter, ProjectedInputInEveryFormatIsDeterministic) {
     ASSERT_TRUE(l->GetSpatialRef()) << ext;
     EXPECT_TRUE(l->GetSpatialRef()->IsSame(&utm33)) << ext;
   }
-  EXPECT_NE(bytes((dir / "a.shp").string()).size(), 0u);
+  EXPECT_NE(test::read_file((dir / "a.shp").string()).size(), 0u);
   EXPECT_LT(max_vertex_shift(m, (dir / "a.gpkg").string()), 1e-6);
   EXPECT_LT(max_shift_from_input(m, CITYMORPH_SAMPLE), 1e-6);
 }

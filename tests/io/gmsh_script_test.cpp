@@ -11,7 +11,7 @@
 #include <regex>
 
 #include "io/cad_reader.h"
-#include "tests/pipeline_check.h"
+#include "tests/support/pipeline_check.h"
 
 namespace citymorph::io {
 namespace {
@@ -47,6 +47,7 @@ test::Converted expect_fluid_reads_back(const std::vector<std::string>& inputs, 
 const std::regex groups_line(
     R"(citymorph physical groups: inlet (\d+) outlet (\d+) sides (\d+) top (\d+) ground (\d+) buildings (\d+))");
 
+// labels: external
 TEST(FluidVolume, TheSampleReadsBackAndMeshesWithNamedGroups) {
   const fs::path dir = test::scratch_dir();
   const test::Converted c = expect_fluid_reads_back({CITYMORPH_SAMPLE}, Params{}, dir);
@@ -157,6 +158,7 @@ TEST(FluidVolume, ADiagonalBlockIsOpenedAndTheFluidValidates) {
   EXPECT_EQ(opened, 2u);  // once in the STEP, once in the IGES
 }
 
+// labels: slow
 TEST(FluidVolume, NycOsmAndTheCampusReadBack) {
   CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla", "city4cfd"});
   for (const char* name : {"nyc-osm-valhalla", "city4cfd"}) {

@@ -9,8 +9,8 @@
 
 #include "io/html_report.h"
 #include "io/read_stage.h"
-#include "tests/pipeline_check.h"
-#include "tests/test_support.h"
+#include "tests/support/pipeline_check.h"
+#include "tests/support/test_support.h"
 
 namespace citymorph::io {
 namespace {
@@ -28,6 +28,7 @@ nlohmann::json page_data(const fs::path& html) {
   return nlohmann::json::parse(data);
 }
 
+// labels: slow
 TEST(HtmlReport, TheDataHoldsEverySourceBuildingAndFinding) {
   Params p;
   Report report;
@@ -130,6 +131,7 @@ std::string expect_page_works(const fs::path& html) {
   return dom.output;
 }
 
+// labels: external
 TEST(HtmlReport, TheSamplePageWorksInChromium) {
   const fs::path dir = test::scratch_dir();
   const auto r = test::run_citymorph(std::string("convert ") + CITYMORPH_SAMPLE + " -o " + (dir / "d.step").string() +
@@ -146,6 +148,7 @@ TEST(HtmlReport, TheSamplePageWorksInChromium) {
   EXPECT_NE(page.find(expected), std::string::npos) << expected;
 }
 
+// labels: external
 TEST(HtmlReport, TheNycOsmPageWorksInChromium) {
   CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
   const fs::path dir = test::scratch_dir();

@@ -9,7 +9,7 @@
 
 #include "core/geometry_stats.h"
 #include "io/ogr_reader.h"
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
 
 namespace citymorph::io {
 namespace {

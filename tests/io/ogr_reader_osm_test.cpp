@@ -4,7 +4,7 @@
 #include <map>
 
 #include "io/ogr_reader.h"
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
 
 namespace citymorph::io {
 namespace {

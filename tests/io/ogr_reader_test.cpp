@@ -10,7 +10,7 @@
 #include "core/geometry_stats.h"
 #include "tools/cli/summary.h"
 #include "io/ogr_reader.h"
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
 #include "tools/pipeline/convert_pipeline.h"
 
 namespace citymorph::io {
@@ -86,6 +86,7 @@ TEST(ReadDatasets, NycLowerManhattanWithWhere) {
   EXPECT_EQ(features_with_holes(b.model), 8u);
 }
 
+// labels: slow
 TEST(ReadDatasets, BostonReportsItsNineInvalidPolygons) {
   CITYMORPH_NEEDS_DATA({"boston-osgearth/boston_buildings_utm19.shp"});
   Params p;
@@ -109,6 +110,7 @@ TEST(ReadDatasets, BostonReportsItsNineInvalidPolygons) {
   EXPECT_EQ(r.total.with_height, 22192u - 3995u);
 }
 
+// labels: slow
 TEST(ReadDatasets, HancockTilesAreGeographicWithoutPrj) {
   CITYMORPH_NEEDS_DATA({"hancock-ms"});
   const char* tiles[][2] = {{"ne", "8432"}, {"nw", "3302"}, {"se", "26447"}, {"sw", "2842"}};
@@ -146,6 +148,7 @@ std::vector<double> utm16_areas(const std::string& path) {
   return areas;
 }
 
+// labels: slow
 TEST(ReadDatasets, HancockAreasAgreeWithUtm16N) {
   CITYMORPH_NEEDS_DATA({"hancock-ms"});
   for (const char* tile : {"nw", "sw"}) {
@@ -196,6 +199,7 @@ TEST(ReadDatasets, SwellendamDirtyLevelsAreRejectedWithTheirText) {
   EXPECT_EQ(m.buildings.size(), r.count(FateKind::kept));
 }
 
+// labels: slow
 TEST(ReadDatasets, TudCampusGeoJson) {
   CITYMORPH_NEEDS_DATA({"city4cfd/tudcampus.geojson"});
   Read r = info({shared_data("city4cfd/tudcampus.geojson")});

@@ -11,7 +11,8 @@
 #include <set>
 #include <sstream>
 
-#include "tests/pipeline_check.h"
+#include "tests/support/pipeline_check.h"
+#include "tests/support/files.h"
 
 namespace citymorph::io {
 namespace {
@@ -21,13 +22,6 @@ namespace fs = std::filesystem;
 // Runs a command in `dir` with OpenFOAM's environment (its binaries need only WM_PROJECT_DIR); stdout and stderr.
 std::string foam(const fs::path& dir, const std::string& command) {
   return test::run_shell("cd " + dir.string() + " && WM_PROJECT_DIR=/usr/share/openfoam " + command).output;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // The names of the solids in an ASCII STL.
@@ -42,7 +36,7 @@ std::set<std::string> stl_solids(const fs::path& p) {
 // The patch names of a mesh's boundary file.
 std::set<std::string> patches(const fs::path& boundary) {
   std::set<std::string> names;
-  const std::string text = read(boundary);
+  const std::string text = test::read_file(boundary);
   const std::regex entry(R"(\n\s*([A-Za-z_][A-Za-z0-9_]*)\s*\n\s*\{)");
   for (auto it = std::sregex_iterator(text.begin(), text.end(), entry); it != std::sregex_iterator(); ++it)
     names.insert((*it)[1]);
@@ -57,8 +51,8 @@ long cells_of(const std::string& check_mesh_log) {
 // Meshes the case in `dir` with its Allrun: checkMesh says Mesh OK, the mesh has cells and a patch for every solid.
 void expect_meshes(const fs::path& dir) {
   const std::string allrun = foam(dir, "./Allrun");
-  EXPECT_NE(allrun.find("checkMesh: Mesh OK"), std::string::npos) << allrun << read(dir / "log.snappyHexMesh").substr(0, 3000);
-  const std::string check = read(dir / "log.checkMesh");
+  EXPECT_NE(allrun.find("checkMesh: Mesh OK"), std::string::npos) << allrun << test::read_file(dir / "log.snappyHexMesh").substr(0, 3000);
+  const std::string check = test::read_file(dir / "log.checkMesh");
   EXPECT_NE(check.find("\nMesh OK."), std::string::npos) << check;
   EXPECT_EQ(check.find("Failed"), std::string::npos) << check;
   const long cells = cells_of(check);
@@ -71,6 +65,7 @@ void expect_meshes(const fs::path& dir) {
   std::printf("%s: %ld cells, %zu building solids, each a patch\n", dir.filename().c_str(), cells, solids.size());
 }
 
+// labels: external
 TEST(OpenFoamCase, TheSampleMeshesAndRunsTwentyIterations) {
   const fs::path dir = test::scratch_dir();
   Params p;
@@ -99,6 +94,7 @@ TEST(OpenFoamCase, TheSampleMeshesAndRunsTwentyIterations) {
 
 // nyc-osm, the 250 m around its densest part (73 buildings after simplification) at 16 m background and 4 m wall
 // cells: the building surface is closed with no illegal triangle, and the case meshes.
+// labels: external
 TEST(OpenFoamCase, NycOsmSurfaceIsClosedAndMeshes) {
   CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
   const fs::path dir = test::scratch_dir();

@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "tests/repair/repair_fixtures.h"
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
 
 namespace citymorph::io {
 namespace {

@@ -3,7 +3,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "tests/pipeline_check.h"
+#include "tests/support/pipeline_check.h"
 
 namespace citymorph::io {
 namespace {

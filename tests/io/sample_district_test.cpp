@@ -5,24 +5,20 @@
 #include <map>
 
 #include "io/ogr_reader.h"
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
+#include "tests/support/files.h"
 
 namespace citymorph::io {
 namespace {
-
-std::string bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 TEST(SampleDistrict, IsDeterministic) {
   const auto dir = test::scratch_dir();
   write_sample_district((dir / "a.shp").string());
   write_sample_district((dir / "b.shp").string());
   for (const char* ext : {".shp", ".shx", ".dbf", ".prj"})
-    EXPECT_TRUE(bytes((dir / (std::string("a") + ext)).string()) == bytes((dir / (std::string("b") + ext)).string()))
+    EXPECT_TRUE(test::read_file((dir / (std::string("a") + ext)).string()) == test::read_file((dir / (std::string("b") + ext)).string()))
         << ext << " differs";
-  EXPECT_TRUE(bytes((dir / "a.shp").string()) == bytes(CITYMORPH_SAMPLE)) << "differs from the build's sample";
+  EXPECT_TRUE(test::read_file((dir / "a.shp").string()) == test::read_file(CITYMORPH_SAMPLE)) << "differs from the build's sample";
 }
 
 TEST(SampleDistrict, HoldsTheDefectsItPromises) {

@@ -10,15 +10,11 @@
 #include "core/geometry_stats.h"
 #include "io/cad_reader.h"
 #include "io/cad_writers.h"
-#include "tests/pipeline_check.h"
+#include "tests/support/pipeline_check.h"
+#include "tests/support/files.h"
 
 namespace citymorph::io {
 namespace {
-
-std::string text_of(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 // Four boxes in a row, the first two sharing a wall, one overlapping its neighbour: findings of every kind.
 CityModel row_of_boxes() {
@@ -67,7 +63,7 @@ TEST(StepParts, OnePartPerSolidChecksTheSameAsTheWholeFile) {
     EXPECT_EQ(apart.parts, 4u);
     expect_same(whole, apart);
   }
-  const CadCheck two = check_cad_file(path, 2, text_of(path).size() / 3);
+  const CadCheck two = check_cad_file(path, 2, test::read_file(path).size() / 3);
   EXPECT_GT(two.parts, 1u);
   EXPECT_LT(two.parts, 4u);
   expect_same(whole, two);
@@ -93,7 +89,7 @@ TEST(StepParts, FilesThatCannotBeCutAreReadWhole) {
   const auto dir = test::scratch_dir();
   const std::string path = (dir / "row.step").string();
   write_cad(row_of_boxes(), path);
-  const std::string text = text_of(path);
+  const std::string text = test::read_file(path);
   ASSERT_TRUE(split_step(path, 1));
   const auto solid = text.find("=MANIFOLD_SOLID_BREP(");
   ASSERT_NE(solid, std::string::npos);
@@ -123,7 +119,7 @@ TEST(StepParts, StringsAndCommentsAreSkipped) {
   const auto dir = test::scratch_dir();
   const std::string path = (dir / "row.step").string();
   write_cad(row_of_boxes(), path);
-  std::string text = text_of(path);
+  std::string text = test::read_file(path);
   const auto solid = text.find("MANIFOLD_SOLID_BREP('");
   ASSERT_NE(solid, std::string::npos);
   text.insert(solid + std::string("MANIFOLD_SOLID_BREP('").size(), "it''s #7; /* not a comment */ ");

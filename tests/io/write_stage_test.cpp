@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "core/solids/solids_stage.h"
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
 
 namespace citymorph::io {
 namespace {

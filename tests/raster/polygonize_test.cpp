@@ -9,7 +9,7 @@
 #include <random>
 
 #include "core/geometry_stats.h"
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
 #include "raster/labels.h"
 #include "repair/validate_footprint.h"
 #include "repair/validate_partition.h"

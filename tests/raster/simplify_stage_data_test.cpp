@@ -10,7 +10,7 @@
 #include "core/geometry_stats.h"
 #include "raster/simplify_stage.h"
 #include "repair/validate_footprint.h"
-#include "tests/pipeline_check.h"
+#include "tests/support/pipeline_check.h"
 
 namespace citymorph::raster {
 namespace {
@@ -34,6 +34,7 @@ TEST(SimplifyData, NycOsmClusteredReducesEdgesAndStaysConforming) {
   expect_simplified_and_clean(test::convert_dataset("nyc-osm-valhalla", [](Params&) {}), "nyc-osm");
 }
 
+// labels: slow
 TEST(SimplifyData, BostonClusteredReducesEdgesAndStaysConforming) {
   CITYMORPH_NEEDS_DATASET({"boston-osgearth"});
   expect_simplified_and_clean(test::convert_dataset("boston-osgearth", [](Params&) {}), "boston");
@@ -43,6 +44,7 @@ TEST(SimplifyData, BostonClusteredReducesEdgesAndStaysConforming) {
 // each result validates clean.
 class SimplifyEveryDataset : public ::testing::TestWithParam<std::string> {};
 
+// labels: slow
 TEST_P(SimplifyEveryDataset, ComesOutClean) {
   CITYMORPH_NEEDS_DATASET({GetParam()});
   const Converted r = test::convert_dataset(GetParam(), [](Params&) {});

@@ -1,15 +1,12 @@
 #include "repair/check_stage.h"
+#include "tests/support/geometry.h"
 
 #include <gtest/gtest.h>
 
 namespace citymorph::repair {
 namespace {
 
-Ring ring(std::initializer_list<std::pair<double, double>> pts) {
-  Ring r;
-  for (auto [x, y] : pts) r.push_back(Point(x, y));
-  return r;
-}
+using test::ring;
 
 std::vector<Code> codes(const Footprint& f) {
   std::vector<Code> out;

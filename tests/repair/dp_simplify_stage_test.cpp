@@ -6,15 +6,12 @@
 
 #include "core/geometry_stats.h"
 #include "repair/validate_footprint.h"
+#include "tests/support/geometry.h"
 
 namespace citymorph::repair {
 namespace {
 
-Ring ring(std::initializer_list<std::pair<double, double>> pts) {
-  Ring r;
-  for (auto [x, y] : pts) r.push_back(Point(x, y));
-  return r;
-}
+using test::ring;
 
 TEST(DpSimplify, StaircaseWithinTheToleranceBecomesOneWall) {
   // A 20 m wall with 0.4 m steps, then the rest of a rectangle.

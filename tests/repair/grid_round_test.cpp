@@ -11,7 +11,7 @@
 #include "repair/validate_partition.h"
 #include "tools/check/geos_oracle.h"
 #include "tests/repair/repair_fixtures.h"
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
 
 namespace citymorph::repair {
 namespace {
@@ -87,6 +87,7 @@ TEST(GridRound, AFootprintNarrowerThanTheGridCollapses) {
 // alone would leave the corners up to a millimetre off the walls. Replayable from the printed seed.
 TEST(GridRound, RandomTurnedTerracesBecomeAConformingPartition) {
   const unsigned seed = citymorph::test::random_seed();
+  SCOPED_TRACE("seed " + std::to_string(seed) + " (replay: CITYMORPH_SEED=" + std::to_string(seed) + ")");
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> width(3, 12), angle(0, 2 * M_PI), shift(-500, 500), misfit(-2e-5, 2e-5);
   std::bernoulli_distribution held(0.5);

@@ -9,19 +9,13 @@
 
 #include "io/wkt.h"
 #include "repair/validate_footprint.h"
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
+#include "tests/support/files.h"
 
 namespace citymorph::repair {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::unique_ptr<OGRGeometry> geos(const std::string& wkt) {
   OGRGeometry* g = nullptr;
@@ -43,7 +37,7 @@ TEST(EvenOddRepair, CgalPolygonRepairSuite) {
   for (const auto& entry : fs::directory_iterator(dir / "in")) {
     const std::string name = entry.path().stem().string();
     SCOPED_TRACE(name);
-    const std::string text = read_text(entry.path());
+    const std::string text = test::read_file(entry.path());
     std::vector<Footprint> inputs;
     try {
       inputs = io::polygons_from_wkt(text);
@@ -70,7 +64,7 @@ TEST(EvenOddRepair, CgalPolygonRepairSuite) {
       continue;
     }
     ++with_ref;
-    std::string ref_text = read_text(ref);
+    std::string ref_text = test::read_file(ref);
     if (ref_text.find("()") != std::string::npos) ref_text = "POLYGON EMPTY";  // CGAL writes MULTIPOLYGON()
     const auto expected = geos(ref_text);
     ASSERT_TRUE(expected) << ref_text;

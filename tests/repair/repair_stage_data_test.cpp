@@ -10,7 +10,7 @@
 #include <string>
 
 #include "repair/grid_round.h"
-#include "tests/pipeline_check.h"
+#include "tests/support/pipeline_check.h"
 
 namespace citymorph::repair {
 namespace {
@@ -19,6 +19,7 @@ bool on_grid(double v) { return std::nearbyint(v / kGrid) / 1000 == v; }
 
 class RepairEveryRawDataset : public ::testing::TestWithParam<std::string> {};
 
+// labels: slow
 TEST_P(RepairEveryRawDataset, ComesOutClean) {
   CITYMORPH_NEEDS_DATASET({GetParam()});
   const test::Converted r = test::convert_dataset(GetParam(), [](Params& p) { p.simplify = "none"; });
@@ -50,6 +51,7 @@ TEST_P(RepairEveryRawDataset, ComesOutClean) {
 // nyc-osm simplified with clustering off: a pair whose overlap the snapping left lost it to another pair's cut in
 // the same opening step, which left the two a gap apart; the step opens overlaps last and opens such a pair as the
 // gap it now is, so one step is enough here too.
+// labels: slow
 TEST(RepairData, NycOsmClusterOffInOnePass) {
   CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
   const test::Converted r = test::convert_dataset("nyc-osm-valhalla", [](Params& p) { p.cluster = "off"; });

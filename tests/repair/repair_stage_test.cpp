@@ -11,7 +11,7 @@
 #include "repair/validate_stage.h"
 #include "repair/validate_partition.h"
 #include "tests/repair/repair_fixtures.h"
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
 
 namespace citymorph::repair {
 namespace {
@@ -103,6 +103,7 @@ TEST(Snap, PinchBesideASharedWallIsOpened) {
 // Perturbed rows of touching rectangles, replayable from the printed seed.
 TEST(Snap, RandomPerturbedTerracesRepairClean) {
   const unsigned seed = citymorph::test::random_seed();
+  SCOPED_TRACE("seed " + std::to_string(seed) + " (replay: CITYMORPH_SEED=" + std::to_string(seed) + ")");
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> misfit(-0.4, 0.4), height(6, 30);
   int clean = 0;

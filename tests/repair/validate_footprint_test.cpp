@@ -5,7 +5,7 @@
 #include "io/wkt.h"
 #include "repair/validate_footprint.h"
 #include "repair/validate_partition.h"
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
 
 namespace citymorph::repair {
 namespace {

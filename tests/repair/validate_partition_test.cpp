@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "tests/repair/repair_fixtures.h"
+#include "tests/support/geometry.h"
 
 namespace citymorph::repair {
 namespace {
@@ -102,12 +103,7 @@ TEST(ValidatePartition, OverlapAreaIsMeasured) {
   EXPECT_EQ(findings[0].buildings, (std::vector<int>{1, 2}));
 }
 
-CityModel model_of(std::vector<Footprint> footprints) {
-  CityModel m;
-  int id = 1;
-  for (Footprint& f : footprints) m.buildings.push_back(Building{id++, {}, std::move(f), 10});
-  return m;
-}
+using ::citymorph::test::model_of;
 
 std::vector<std::string> messages(const std::vector<Finding>& findings) {
   std::vector<std::string> out;

@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/finding_codes.h"
-#include "tests/pipeline_check.h"
-#include "tests/test_support.h"
+#include "tests/support/pipeline_check.h"
+#include "tests/support/test_support.h"
 
 namespace citymorph {
 namespace {
@@ -186,6 +186,7 @@ TEST(Cli, ConfigFileAndFlagsOverrideIt) {
   EXPECT_NE(bad.output.find("unknown parameter 'min_area'"), std::string::npos) << bad.output;
 }
 
+// labels: slow
 TEST(Cli, ValidateRawBostonNamesTheInvalidPolygonsAndOverlaps) {
   CITYMORPH_NEEDS_DATA({"boston-osgearth/boston_buildings_utm19.shp"});
   const auto dir = test::scratch_dir();
@@ -247,6 +248,7 @@ TEST(Cli, SolidsAreWrittenOnlyFromACleanModelUnlessForced) {
 // The TU Delft campus (city4cfd) through the whole pipeline: the STEP and IGES, one solid per building and one
 // per wall group, validate clean when read back (merged heights once differed by 1e-15 m and split walls into
 // sliver faces that OpenCASCADE rejects).
+// labels: slow
 TEST(Cli, CampusSolidsValidateCleanPerBuildingAndPerGroup) {
   CITYMORPH_NEEDS_DATA({"city4cfd/tudcampus.geojson"});
   const auto dir = test::scratch_dir();
@@ -305,6 +307,7 @@ namespace citymorph {
 namespace {
 
 // Hancock County: 41,023 buildings over about 1,500 km2 (clusters keep the images small), no heights.
+// labels: slow
 TEST(Cli, HancockCompletesWithinTwoGigabytes) {
   CITYMORPH_NEEDS_DATASET({"hancock-ms"});
   const auto dir = test::scratch_dir();
@@ -444,6 +447,7 @@ TEST(Cli, TheSampleIsTheSameBytesInEveryFormatAcrossRunsAndThreads) {
   expect_same_bytes_in_every_format(CITYMORPH_SAMPLE);
 }
 
+// labels: slow
 TEST(Cli, NycOsmIsTheSameBytesInEveryFormatAcrossRunsAndThreads) {
   CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"});
   expect_same_bytes_in_every_format(test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp") +
@@ -451,6 +455,7 @@ TEST(Cli, NycOsmIsTheSameBytesInEveryFormatAcrossRunsAndThreads) {
 }
 
 // Unsimplified: the repair's rounds, its partition checks and its grid rounding run on both cores.
+// labels: slow
 TEST(Cli, RawNycOsmIsTheSameBytesInEveryFormatAcrossRunsAndThreads) {
   CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/derived/nyc_osm_buildings.shp"});
   expect_same_bytes_in_every_format(test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp") +

@@ -8,7 +8,7 @@
 #include <set>
 
 #include "core/geometry_stats.h"
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
 
 namespace citymorph::solids {
 namespace {

@@ -9,7 +9,7 @@
 
 #include "core/domain_stage.h"
 #include "core/solids/solids_stage.h"
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
 
 namespace citymorph::solids {
 namespace {

@@ -8,7 +8,7 @@
 #include "core/geometry_stats.h"
 #include "core/solids/extrude.h"
 #include "core/solids/fluid.h"
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
 
 namespace citymorph::solids {
 namespace {

@@ -13,7 +13,7 @@
 
 #include "core/geometry_stats.h"
 #include "repair/validate_footprint.h"
-#include "tests/pipeline_check.h"
+#include "tests/support/pipeline_check.h"
 
 namespace citymorph {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "core/fault_injection.h"
 #include "io/cad_reader.h"
-#include "tests/pipeline_check.h"
+#include "tests/support/pipeline_check.h"
 
 namespace citymorph {
 namespace {

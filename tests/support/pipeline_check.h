@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "repair/validate_stage.h"
-#include "tests/accounting.h"
-#include "tests/test_support.h"
+#include "tests/support/accounting.h"
+#include "tests/support/test_support.h"
 #include "tools/check/datasets.h"
 #include "tools/check/geos_oracle.h"
 #include "tools/pipeline/convert_pipeline.h"

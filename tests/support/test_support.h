@@ -65,11 +65,16 @@ inline Building rect_building(int id, double x0, double y0, double x1, double y1
   return Building{id, {}, Footprint(r), height};
 }
 
-// The seed of a randomized test: CITYMORPH_SEED when set (to replay a failure), else a fresh one; printed.
+// The seed of a randomized test: the same every run, so that a run is repeatable; CITYMORPH_SEED=N gives another
+// (to explore), CITYMORPH_SEED=random a fresh one. The seed is printed, and named in the test's XML record.
 inline unsigned random_seed() {
-  const char* replay = std::getenv("CITYMORPH_SEED");
-  const unsigned seed = replay ? static_cast<unsigned>(std::stoul(replay)) : std::random_device{}();
+  constexpr unsigned kFixedSeed = 20261214;
+  const char* given = std::getenv("CITYMORPH_SEED");
+  const unsigned seed = !given || !*given                 ? kFixedSeed
+                        : std::string(given) == "random" ? std::random_device{}()
+                                                          : static_cast<unsigned>(std::stoul(given));
   std::printf("seed %u (replay: CITYMORPH_SEED=%u)\n", seed, seed);
+  ::testing::Test::RecordProperty("seed", std::to_string(seed));
   return seed;
 }
 
