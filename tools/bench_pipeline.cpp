@@ -6,7 +6,9 @@
 // Then the OpenFOAM case of nyc-osm for the input, DP and the raster stage, meshed by OpenFOAM (--only case: that alone),
 // and the fluid volume of nyc-osm and boston against gmsh's own Boolean (--only fluid).
 //   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid] [--no-scaling]
-//          [--no-match] [--try LABEL=ARGS]...
+//          [--no-match] [--try LABEL=ARGS]... [--markdown FILE]
+//   --markdown FILE writes the run's tables as Markdown (docs/benchmarks.md); citymorph-bench --markdown-from
+//   BENCH.json FILE writes them from an earlier run's JSON without running anything.
 #include <ogrsf_frmts.h>
 #include <spawn.h>
 #include <sys/resource.h>
@@ -28,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/bench_markdown.h"
 #include "tools/check/datasets.h"
 #include "tools/check/geos_oracle.h"  // the same GEOS symmetric difference the tests use
 
@@ -318,6 +321,8 @@ Json run_case_table(const fs::path& data, const fs::path& out) {
 // Boolean (the domain box less the buildings' solids of --body both) meshed at the same sizes: every point at the
 // largest size, so that the geometry alone refines. The mesh is coarse, a CAD check, not a CFD mesh; each gmsh run is
 // stopped after `gmsh_limit` seconds.
+// One function: the two conversions, the gmsh script written for the Boolean and both gmsh runs share one
+// dataset's folder, sizes and report; each step is a few lines.
 Json run_fluid_table(const fs::path& data, const fs::path& out) {
   struct Setting {
     std::string dataset;
@@ -499,9 +504,19 @@ int main(int argc, char** argv) {
   fs::path out = fs::temp_directory_path() / "citymorph-bench";
   std::string only;
   bool scaling = true;
+  fs::path markdown;
+  if (argc == 4 && std::string(argv[1]) == "--markdown-from") {
+    std::ifstream in(argv[2]);
+    const Json run = Json::parse(in, nullptr, false);
+    if (!in || run.is_discarded()) return std::fprintf(stderr, "bench: cannot read %s as JSON\n", argv[2]), 2;
+    std::ofstream(argv[3]) << citymorph::bench_markdown(run);
+    return 0;
+  }
+  const Json provenance = citymorph::bench_provenance(argc, argv, CITYMORPH_SOURCE_DIR);
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--data" && i + 1 < argc) data = argv[++i];
+    else if (a == "--markdown" && i + 1 < argc) markdown = argv[++i];
     else if (a == "--out" && i + 1 < argc) out = argv[++i];
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
     else if (a == "--no-scaling") scaling = false;
@@ -515,7 +530,9 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid] [--no-scaling]\n"
                            "       [--no-match] (no DP tolerance bisection)\n"
-                           "       [--try LABEL=ARGS]...  (rows run with these convert arguments after each dataset's own)\n");
+                           "       [--try LABEL=ARGS]...  (rows run with these convert arguments after each dataset's own)\n"
+                           "       [--markdown FILE]  (the tables as Markdown, e.g. docs/benchmarks.md)\n"
+                           "   or: citymorph-bench --markdown-from BENCH.json FILE\n");
       return 2;
     }
   }
@@ -531,12 +548,17 @@ int main(int argc, char** argv) {
   if (only.empty() || only == "case") cases = run_case_table(data, out);
   Json fluid = Json::array();
   if (only.empty() || only == "fluid") fluid = run_fluid_table(data, out);
-  const Json all{{"rows", rows}, {"dp_matched_to_raster", matched}, {"scaling_boston", scale}, {"speed", speed},
+  Json all{{"rows", rows}, {"dp_matched_to_raster", matched}, {"scaling_boston", scale}, {"speed", speed},
                  {"openfoam_case", cases},
                  {"fluid", fluid},
                  {"cores", std::thread::hardware_concurrency()}};
+  all.update(provenance);
   fs::create_directories(out);
   std::ofstream(out / "bench.json") << all.dump(2) << "\n";
   std::printf("\nJSON: %s\n", (out / "bench.json").c_str());
+  if (!markdown.empty()) {
+    std::ofstream(markdown) << citymorph::bench_markdown(all);
+    std::printf("Markdown: %s\n", markdown.c_str());
+  }
   return 0;
 }

@@ -1,0 +1,192 @@
+#include "tools/bench_markdown.h"
+
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+namespace citymorph {
+namespace {
+
+using Json = nlohmann::json;
+
+// The first line a shell command prints, without its newline ("" when it prints nothing).
+std::string first_line_of(const std::string& command) {
+  std::string line;
+  if (FILE* pipe = popen(command.c_str(), "r")) {
+    char buf[512];
+    if (std::fgets(buf, sizeof buf, pipe)) line = buf;
+    pclose(pipe);
+  }
+  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+  return line;
+}
+
+// The value of a "key : value" line of a /proc file.
+std::string proc_value(const char* path, const std::string& key) {
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(key, 0) == 0) {
+      const auto colon = line.find(':');
+      return colon == std::string::npos ? "" : line.substr(line.find_first_not_of(" \t", colon + 1));
+    }
+  return "";
+}
+
+double number(const Json& row, const char* key) {
+  return row.contains(key) && row[key].is_number() ? row[key].get<double>() : NAN;
+}
+
+// A number with thousands separators and `decimals` places; "-" for none.
+std::string fmt(double v, int decimals = 0) {
+  if (std::isnan(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, std::fabs(v));
+  std::string digits = buf, out;
+  const auto dot = digits.find('.');
+  const std::string whole = digits.substr(0, dot), rest = dot == std::string::npos ? "" : digits.substr(dot);
+  for (std::size_t i = 0; i < whole.size(); ++i) {
+    if (i && (whole.size() - i) % 3 == 0) out += ',';
+    out += whole[i];
+  }
+  return (v < 0 ? "-" : "") + out + rest;
+}
+
+std::string percent(double ratio) { return std::isnan(ratio) ? "-" : fmt(100 * ratio, 2) + "%"; }
+
+std::string text(const Json& row, const char* key) {
+  return row.contains(key) && row[key].is_string() ? row[key].get<std::string>() : "-";
+}
+
+std::string yes_no(const Json& row, const char* key) {
+  return row.contains(key) && row[key].is_boolean() ? (row[key].get<bool>() ? "yes" : "no") : "-";
+}
+
+void paper_table(std::ostringstream& os, const Json& rows) {
+  os << "## The paper's table\n\nEvery row is one run of the whole `convert` pipeline (read, sanitise, suppress, "
+        "simplify, repair, validate, write IGES + STEP + GeoJSON, `--force`) in its own process, at the paper's "
+        "parameters. \"input\" is `--simplify none`, \"dp\" is `--simplify dp --dp-tolerance 1`, \"raster\" the "
+        "default, \"raster-cluster-off\" `--cluster off`. The symmetric difference is measured by GEOS against the "
+        "input run's footprints; defects are the validation errors left. Peak MB is the run's own high-water "
+        "mark.\n\n"
+        "| dataset | method | buildings | edges | edges < 5 m | IGES kB | STEP kB | sym. diff. | defects | seconds | "
+        "peak MB |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const Json& r : rows)
+    os << "| " << text(r, "dataset") << " | " << text(r, "method") << " | " << fmt(number(r, "buildings")) << " | "
+       << fmt(number(r, "edges")) << " | " << fmt(number(r, "edges_lt_5m")) << " | "
+       << fmt(number(r, "iges_bytes") / 1024) << " | " << fmt(number(r, "step_bytes") / 1024) << " | "
+       << (r["symmetric_difference_ratio"].is_null() ? std::string("reference")
+                                                     : percent(number(r, "symmetric_difference_ratio")))
+       << " | " << fmt(number(r, "defects")) << " | " << fmt(number(r, "seconds"), 2) << " | "
+       << fmt(number(r, "peak_mb")) << " |\n";
+}
+
+void matched_table(std::ostringstream& os, const Json& rows) {
+  os << "\n## Douglas-Peucker at the raster's error\n\nThe DP tolerance bisected (six steps) to each raster run's "
+        "symmetric difference.\n\n| dataset | matched to | DP tolerance | DP edges < 5 m | DP sym. diff. | raster "
+        "edges < 5 m | raster sym. diff. |\n|---|---|---:|---:|---:|---:|---:|\n";
+  for (const Json& r : rows) {
+    const std::string method = text(r, "method");  // "dp-<tolerance>"
+    os << "| " << text(r, "dataset") << " | " << text(r, "matched_to") << " | "
+       << (method.rfind("dp-", 0) == 0 ? method.substr(3) + " m" : method) << " | " << fmt(number(r, "edges_lt_5m"))
+       << " | " << percent(number(r, "symmetric_difference_ratio")) << " | " << fmt(number(r, "raster_edges_lt_5m"))
+       << " | " << percent(number(r, "raster_symmetric_difference_ratio")) << " |\n";
+  }
+}
+
+void scaling_table(std::ostringstream& os, const Json& rows) {
+  os << "\n## Scaling\n\nBoston's first N features (raster, IGES + STEP), the faster of two runs per size.\n\n"
+        "| boston part | buildings read | seconds | peak MB |\n|---|---:|---:|---:|\n";
+  double exponent = NAN;
+  for (const Json& r : rows) {
+    if (r.contains("exponent")) {
+      exponent = number(r, "exponent");
+      continue;
+    }
+    const double fraction = number(r, "fraction");
+    os << "| " << (fraction == 1 ? std::string("all") : "1/" + fmt(1 / fraction)) << " | "
+       << fmt(number(r, "buildings_in")) << " | "
+       << fmt(number(r, "seconds"), 2) << " | " << fmt(number(r, "peak_mb")) << " |\n";
+  }
+  os << "\nFitted exponent (time ~ buildings^k): k = " << fmt(exponent, 2) << ".\n";
+}
+
+void speed_table(std::ostringstream& os, const Json& rows) {
+  os << "\n## Speed targets\n\nEach run the faster of two processes; peak memory from the run's own report (for "
+        "`validate`, its part processes counted at their own peaks).\n\n| run | seconds | other run | target s | "
+        "peak MB | target MB | met |\n|---|---:|---:|---:|---:|---:|---|\n";
+  for (const Json& r : rows)
+    os << "| " << text(r, "run") << " | " << fmt(number(r, "seconds"), 2) << " | "
+       << fmt(number(r, "other_run_seconds"), 2) << " | " << fmt(number(r, "target_seconds"), 1) << " | "
+       << fmt(number(r, "peak_mb")) << " | " << fmt(number(r, "target_mb")) << " | " << yes_no(r, "met") << " |\n";
+}
+
+void case_table(std::ostringstream& os, const Json& rows) {
+  os << "\n## The OpenFOAM case\n\nnyc-osm at 16 m background cells, the same mesh settings for the input "
+        "(`--simplify none`), Douglas-Peucker at 1 m and the raster stage; then blockMesh, surfaceFeatureExtract, "
+        "snappyHexMesh, checkMesh and surfaceCheck. \"r250\" is the 250 m around (-74.0041, 40.7359).\n\n"
+        "| extent | method | wall cell | buildings | edges | edges < 5 m | shortest wall | narrowest gap | cells | "
+        "snappyHexMesh s | checkMesh failed | max skewness | surface closed |\n"
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+  for (const Json& r : rows)
+    os << "| " << text(r, "extent") << " | " << text(r, "method") << " | " << fmt(number(r, "wall_cell")) << " m | "
+       << fmt(number(r, "buildings")) << " | " << fmt(number(r, "edges")) << " | " << fmt(number(r, "edges_lt_5m"))
+       << " | " << fmt(number(r, "shortest_wall"), 2) << " m | " << fmt(number(r, "narrowest_gap"), 2) << " m | "
+       << fmt(number(r, "cells")) << " | " << fmt(number(r, "snappy_seconds"), 1) << " | "
+       << fmt(number(r, "failed_checks")) << " | " << fmt(number(r, "max_skewness"), 2) << " | "
+       << yes_no(r, "surface_closed") << " |\n";
+}
+
+void fluid_table(std::ostringstream& os, const Json& rows) {
+  os << "\n## The fluid volume\n\n`--body fluid` as STEP against the buildings' STEP of the same run; then gmsh "
+        "meshing our `fluid.geo` in 3D beside gmsh's own Boolean (the domain box less the buildings of `--body "
+        "both`), at the same sizes.\n\n| dataset | solids | buildings STEP s | fluid STEP s | fluid faces | gmsh 3D "
+        "of fluid.geo s | elements | gmsh Boolean + 3D s | elements |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const Json& r : rows)
+    os << "| " << text(r, "dataset") << " | " << fmt(number(r, "solids")) << " | "
+       << fmt(number(r, "buildings_step_seconds"), 2) << " | " << fmt(number(r, "fluid_step_seconds"), 2) << " | "
+       << fmt(number(r, "fluid_faces")) << " | " << fmt(number(r, "ours_gmsh_seconds"), 1)
+       << (r.value("ours_gmsh_ok", true) ? "" : " (failed)") << " | " << fmt(number(r, "ours_elements")) << " | "
+       << fmt(number(r, "boolean_gmsh_seconds"), 1) << (r.value("boolean_gmsh_ok", true) ? "" : " (failed)")
+       << " | " << fmt(number(r, "boolean_elements")) << " |\n";
+}
+
+bool has_rows(const Json& run, const char* key) { return run.contains(key) && !run[key].empty(); }
+
+}  // namespace
+
+Json bench_provenance(int argc, char** argv, const std::string& source_dir) {
+  char date[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  std::string command = "build/citymorph-bench";
+  for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+  const std::string cpu = proc_value("/proc/cpuinfo", "model name");
+  const std::string memory = proc_value("/proc/meminfo", "MemTotal");
+  std::ostringstream machine;
+  machine << std::thread::hardware_concurrency() << " cores" << (cpu.empty() ? "" : ", " + cpu)
+          << (memory.empty() ? "" : ", " + memory + " memory");
+  const std::string commit = first_line_of("git -C '" + source_dir + "' describe --always --dirty 2>/dev/null");
+  return {{"date", date}, {"machine", machine.str()}, {"commit", commit.empty() ? "unknown" : commit},
+          {"command", command}};
+}
+
+std::string bench_markdown(const Json& run) {
+  std::ostringstream os;
+  os << "# Benchmarks\n\nMeasured by one run of the benchmark, which wrote this page:\n\n"
+     << "- date: " << run.value("date", "unknown") << "\n- machine: " << run.value("machine", "unknown")
+     << "\n- commit: " << run.value("commit", "unknown") << "\n- command: `" << run.value("command", "") << "`\n\n"
+     << "Inputs, with each dataset's options: tools/check/datasets.cpp. Earlier figures are in git and in "
+        "CHANGELOG.md.\n\n";
+  if (has_rows(run, "rows")) paper_table(os, run["rows"]);
+  if (has_rows(run, "dp_matched_to_raster")) matched_table(os, run["dp_matched_to_raster"]);
+  if (has_rows(run, "scaling_boston")) scaling_table(os, run["scaling_boston"]);
+  if (has_rows(run, "speed")) speed_table(os, run["speed"]);
+  if (has_rows(run, "openfoam_case")) case_table(os, run["openfoam_case"]);
+  if (has_rows(run, "fluid")) fluid_table(os, run["fluid"]);
+  return os.str();
+}
+
+}  // namespace citymorph
