@@ -1,4 +1,5 @@
 add_library(citymorph_io
+  cad_format.cpp
   cad_reader.cpp
   cad_writers.cpp
   footprint_writer.cpp
@@ -6,6 +7,8 @@ add_library(citymorph_io
   gdal_util.cpp
   gmsh_script.cpp
   html_report.cpp
+  iges_writer.cpp
+  mesh_writer.cpp
   ogr_reader.cpp
   openfoam_case.cpp
   osm_tags.cpp
@@ -13,6 +16,7 @@ add_library(citymorph_io
   region_stage.cpp
   report_json.cpp
   sample_district.cpp
+  step_writer.cpp
   step_parts.cpp
   wkt.cpp
   write_stage.cpp

@@ -3,7 +3,9 @@
 # and compares every output byte for byte (STEP, IGES, STL, OBJ, GeoJSON), and the reports' accounting (sources,
 # findings, counts; timings differ by nature). Exit 0 when everything is identical.
 #   usage: scripts/same-outputs.sh BASE_REV [quick]    (quick: the sample and nyc-osm only, no boston)
-# The base revision is built in a temporary git worktree (only the `citymorph` and `sample` targets).
+# The base revision is built in a temporary git worktree (only the `citymorph` and `sample` targets). To prove
+# several steps against one base, BASE_BUILD=DIR reuses that revision's build (the folder holding its `citymorph`;
+# each run prints where its build is).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 base_rev="${1:?usage: scripts/same-outputs.sh BASE_REV [quick]}"
@@ -12,12 +14,18 @@ data="${CITYMORPH_SHARED_DATA:-$here/../shared/data}"
 work="$(mktemp -d /tmp/citymorph-same.XXXXXX)"
 trap 'git -C "$here" worktree remove --force "$work/src" >/dev/null 2>&1 || true' EXIT
 
-git -C "$here" worktree add --detach "$work/src" "$base_rev" >/dev/null
-echo "building $base_rev in $work/build"
-cmake -S "$work/src" -B "$work/build" -DCMAKE_BUILD_TYPE=Release >"$work/build.log" 2>&1
-cmake --build "$work/build" -j "$(nproc)" --target citymorph sample >>"$work/build.log" 2>&1 ||
-  { tail -20 "$work/build.log"; exit 2; }
-old="$work/build/citymorph"
+if [ -n "${BASE_BUILD:-}" ]; then
+  [ -x "$BASE_BUILD/citymorph" ] || { echo "same-outputs: no citymorph in BASE_BUILD=$BASE_BUILD" >&2; exit 2; }
+  echo "using the build of $base_rev in $BASE_BUILD"
+  old="$BASE_BUILD/citymorph"
+else
+  git -C "$here" worktree add --detach "$work/src" "$base_rev" >/dev/null
+  echo "building $base_rev in $work/build"
+  cmake -S "$work/src" -B "$work/build" -DCMAKE_BUILD_TYPE=Release >"$work/build.log" 2>&1
+  cmake --build "$work/build" -j "$(nproc)" --target citymorph sample >>"$work/build.log" 2>&1 ||
+    { tail -20 "$work/build.log"; exit 2; }
+  old="$work/build/citymorph"
+fi
 new="$here/build/citymorph"
 sample="$here/build/sample/district.shp"
 nyc="$data/nyc-osm-valhalla/derived/nyc_osm_buildings.shp"
