@@ -9,6 +9,10 @@ add_library(citymorph_io
   html_report.cpp
   iges_writer.cpp
   mesh_writer.cpp
+  ogr_heights.cpp
+  ogr_info.cpp
+  ogr_layers.cpp
+  ogr_osm.cpp
   ogr_reader.cpp
   openfoam_case.cpp
   osm_tags.cpp

@@ -14,6 +14,7 @@
 #include "core/peak_memory.h"
 #include "tools/cli/summary.h"
 #include "io/html_report.h"
+#include "io/ogr_info.h"
 #include "io/ogr_reader.h"
 #include "io/report_json.h"
 #include "tools/pipeline/convert_pipeline.h"

@@ -1,0 +1,120 @@
+#include "io/ogr_heights.h"
+
+#include <cmath>
+
+#include "io/ogr_layers.h"
+#include "io/ogr_osm.h"
+#include "io/osm_tags.h"
+
+namespace citymorph::io::ogr {
+namespace {
+
+// A field named like a height, used when no height or floors field is given.
+int guess_height_field(OGRLayer& layer) {
+  OGRFeatureDefn* defn = layer.GetLayerDefn();
+  for (const char* name : {"height", "height_m"})
+    for (int k = 0; k < defn->GetFieldCount(); ++k)
+      if (lower(defn->GetFieldDefn(k)->GetNameRef()) == name) return k;
+  return -1;
+}
+
+// Reads one attribute as a finite positive number; strings are parsed strictly.
+std::optional<double> positive_attribute(OGRFeature& f, int field, std::string& reason, Code& code) {
+  const char* name = f.GetFieldDefnRef(field)->GetNameRef();
+  if (!f.IsFieldSetAndNotNull(field)) {
+    reason += std::string(reason.empty() ? "" : "; ") + "'" + name + "' is empty";
+    return std::nullopt;
+  }
+  const std::string raw = f.GetFieldAsString(field);
+  const OGRFieldType type = f.GetFieldDefnRef(field)->GetType();
+  std::optional<double> v;
+  if (type == OFTReal || type == OFTInteger || type == OFTInteger64)
+    v = f.GetFieldAsDouble(field);
+  else
+    v = parse_number(raw);
+  if (v && std::isfinite(*v) && *v > 0) return v;
+  code = Code::input_bad_height;
+  reason += std::string(reason.empty() ? "" : "; ") + "'" + name + "' = '" + raw +
+            "' is not a finite positive number";
+  return std::nullopt;
+}
+
+// A height from the OSM tags: the first height tag that parses, else the first level tag x the floor height.
+// A tag that is present but not a height is quoted in the reason.
+void read_tag_height(const std::map<std::string, std::string>& tags, const HeightFields& fields,
+                     const Params& params, HeightResult& r) {
+  auto note = [&](const std::string& key, const std::string& value, const char* what) {
+    r.code = Code::input_bad_height;
+    r.reason += std::string(r.reason.empty() ? "" : "; ") + "tag '" + key + "' = '" + value + "' is not " + what;
+  };
+  for (const std::string& key : fields.height_tags)
+    if (auto it = tags.find(key); it != tags.end()) {
+      if (auto m = parse_osm_length(it->second)) return void(r.metres = *m);
+      note(key, it->second, "a height (a number with an optional unit: m, ft)");
+    }
+  for (const std::string& key : fields.level_tags)
+    if (auto it = tags.find(key); it != tags.end()) {
+      if (auto levels = parse_osm_levels(it->second); levels && *levels > 0)
+        return void(r.metres = *levels * params.floor_height);
+      note(key, it->second, "a positive number of levels");
+    }
+  if (r.reason.empty()) {
+    std::string names;
+    for (const auto* list : {&fields.height_tags, &fields.level_tags})
+      for (const std::string& key : *list) names += (names.empty() ? "'" : ", '") + key + "'";
+    r.reason = "no tag " + names;
+  }
+}
+
+}  // namespace
+
+// `tags`: the feature's OSM tags (empty for other inputs).
+HeightResult read_height(OGRFeature& f, const std::map<std::string, std::string>& tags, const HeightFields& fields,
+                         const Params& params) {
+  HeightResult r;
+  const bool from_tags = fields.tags >= 0 && (!fields.height_tags.empty() || !fields.level_tags.empty());
+  if (fields.height < 0 && fields.floors < 0 && from_tags) {
+    read_tag_height(tags, fields, params, r);
+    return r;
+  }
+  if (fields.height < 0 && fields.floors < 0) {
+    r.reason = "no height field (give --height-field, --floors-field or --default-height)";
+    return r;
+  }
+  if (fields.height >= 0) {
+    r.metres = positive_attribute(f, fields.height, r.reason, r.code);
+    if (r.metres) return r;
+  }
+  if (fields.floors >= 0) {
+    if (auto floors = positive_attribute(f, fields.floors, r.reason, r.code)) r.metres = *floors * params.floor_height;
+  }
+  return r;
+}
+
+// The height columns; on an OSM layer a name given that is not a column is a tag, and without any the tags
+// `height`, `building:height`, then `building:levels` are read (roof:levels are not counted: a roof storey is
+// not a full one).
+HeightFields height_fields(OGRLayer& layer, const std::string& path, const Params& params) {
+  HeightFields fields;
+  fields.tags = osm_tags_field(layer);
+  OGRFeatureDefn* defn = layer.GetLayerDefn();
+  const bool osm = fields.tags >= 0;
+  if (!params.height_field.empty()) {
+    if (osm && defn->GetFieldIndex(params.height_field.c_str()) < 0) fields.height_tags = {params.height_field};
+    else fields.height = find_field(layer, path, params.height_field, "--height-field");
+  }
+  if (!params.floors_field.empty()) {
+    if (osm && defn->GetFieldIndex(params.floors_field.c_str()) < 0) fields.level_tags = {params.floors_field};
+    else fields.floors = find_field(layer, path, params.floors_field, "--floors-field");
+  }
+  if (fields.height < 0 && fields.floors < 0 && fields.height_tags.empty() && fields.level_tags.empty()) {
+    fields.height = guess_height_field(layer);
+    if (fields.height < 0 && osm) {
+      fields.height_tags = {"height", "building:height"};
+      fields.level_tags = {"building:levels"};
+    }
+  }
+  return fields;
+}
+
+}  // namespace citymorph::io::ogr
