@@ -4,6 +4,7 @@ find_library(OPENCV_CORE_LIBRARY opencv_core REQUIRED)
 find_library(OPENCV_IMGPROC_LIBRARY opencv_imgproc REQUIRED)
 
 add_library(citymorph_raster
+  arc_shape.cpp
   labels.cpp
   merge.cpp
   polygonize.cpp
