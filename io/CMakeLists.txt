@@ -1,6 +1,7 @@
 add_library(citymorph_io
   cad_format.cpp
   cad_reader.cpp
+  cad_shape.cpp
   cad_writers.cpp
   footprint_writer.cpp
   frame.cpp
@@ -16,10 +17,12 @@ add_library(citymorph_io
   ogr_reader.cpp
   openfoam_case.cpp
   osm_tags.cpp
+  part_workers.cpp
   read_stage.cpp
   region_stage.cpp
   report_json.cpp
   sample_district.cpp
+  solid_checks.cpp
   step_writer.cpp
   step_parts.cpp
   wkt.cpp

@@ -2,27 +2,26 @@
 // metres). Exposes OpenCASCADE types, so only code built against it includes this header.
 #pragma once
 
+// CGAL before OpenCASCADE: OpenCASCADE defines a macro `Handle` that CGAL's headers use as a name.
+#include "core/report.h"
+
+#include <IFSelect_ReturnStatus.hxx>
 #include <TopoDS_Shape.hxx>
+#include <XSControl_Reader.hxx>
 #include <TopoDS_Solid.hxx>
 
+#include <memory>
 #include <string>
 #include <vector>
-
-#include "core/report.h"
 
 namespace citymorph::io {
 
 // Throws std::runtime_error naming the file when it is missing or OpenCASCADE cannot read it. STEP without healing.
 TopoDS_Shape read_cad_shape(const std::string& path);
 
-// One solid's own checks (4xx): BRepCheck_Analyzer, closed shells, two faces per edge, outward (positive volume),
-// no vertex or edge with a tolerance over 1 mm. STEP is read without OpenCASCADE's shape healing; its IGES reader
-// heals what it can as it reads (face orientation), so an IGES solid rarely fails the first and the outward check.
-// The findings name the file and the solid's number.
-struct SolidCheck {
-  double volume = 0;  // m3, negative when the faces point inwards
-  std::vector<Finding> findings;
-};
-SolidCheck check_solid(const TopoDS_Solid& solid, const std::string& path, std::size_t number);
+// A reader set up the one way the project reads CAD files (IGES, or STEP without healing), and the shape it gives
+// for what ReadFile returned; throws std::runtime_error naming the file when OpenCASCADE cannot read it.
+std::unique_ptr<XSControl_Reader> make_reader(bool iges);
+TopoDS_Shape transferred(XSControl_Reader& reader, IFSelect_ReturnStatus read, const std::string& path);
 
 }  // namespace citymorph::io

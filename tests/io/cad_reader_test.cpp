@@ -14,6 +14,7 @@
 
 #include "core/geometry_stats.h"
 #include "io/cad_shape.h"
+#include "io/solid_checks.h"
 #include "io/cad_writers.h"
 #include "tests/support/pipeline_check.h"
 
