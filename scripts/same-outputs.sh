@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Proves a refactor: converts the same inputs with the citymorph of an earlier revision and with the current build,
-# and compares every output byte for byte (STEP, IGES, STL, OBJ, GeoJSON), and the reports' accounting (sources,
-# findings, counts; timings differ by nature). Exit 0 when everything is identical.
+# and compares every output byte for byte (STEP, IGES, STL, OBJ, GeoJSON; on nyc-osm also the fluid volume, its gmsh
+# script and every file of the OpenFOAM case), and the reports' accounting (sources, findings, counts; timings differ
+# by nature). Exit 0 when everything is identical.
 #   usage: scripts/same-outputs.sh BASE_REV [quick]    (quick: the sample and nyc-osm only, no boston)
 # The base revision is built in a temporary git worktree (only the `citymorph` and `sample` targets). To prove
 # several steps against one base, BASE_BUILD=DIR reuses that revision's build (the folder holding its `citymorph`;
@@ -77,5 +78,32 @@ for c in "${cases[@]}"; do
     status=1
   fi
 done
+# The CFD side on nyc-osm: the fluid volume (STEP, IGES and its gmsh script) and the OpenFOAM case, every file.
+for side in old new; do
+  dir="$work/$side/nyc-cfd"
+  mkdir -p "$dir"
+  bin="$old"; [ "$side" = new ] && bin="$new"
+  "$bin" convert "$nyc" --height-field height_m --body fluid -o "$dir/fluid.step" -o "$dir/fluid.igs" \
+    -o "$dir/case.foam" --force --report "$dir/report.json" >"$dir/stdout" 2>&1 || echo "nyc-cfd ($side): exit $?" >>"$dir/stdout"
+done
+files() { (cd "$1" && find . -type f ! -name report.json ! -name stdout | sort); }
+if ! diff <(files "$work/old/nyc-cfd") <(files "$work/new/nyc-cfd") >/dev/null; then
+  echo "DIFFERENT nyc-cfd: not the same files"
+  status=1
+fi
+for f in $(files "$work/new/nyc-cfd"); do
+  if cmp -s "$work/old/nyc-cfd/$f" "$work/new/nyc-cfd/$f"; then
+    echo "same      nyc-cfd/${f#./} ($(stat -c %s "$work/new/nyc-cfd/$f") bytes)"
+  else
+    echo "DIFFERENT nyc-cfd/${f#./}"
+    status=1
+  fi
+done
+if diff <(accounting "$work/old/nyc-cfd/report.json") <(accounting "$work/new/nyc-cfd/report.json") >"$work/nyc-cfd.report.diff"; then
+  echo "same      nyc-cfd/report accounting"
+else
+  echo "DIFFERENT nyc-cfd/report accounting: $work/nyc-cfd.report.diff"
+  status=1
+fi
 echo "outputs in $work"
 exit $status

@@ -2,7 +2,7 @@
 # use. Each library declares them beside its link list:
 #   citymorph_may_include(core raster)      # in raster/CMakeLists.txt
 # A source of the folder (not its sub-folders, which are libraries of their own) that includes a header of another
-# folder stops the configuration, naming the file, the line and the folders it may use.
+# folder stops the configuration, naming the file, the include and the folders it may use.
 # The same check runs as a script, for a test: cmake -DDIR=<folder> -DROOT=<source root> -DMAY=core,raster -P ...
 
 if(CMAKE_SCRIPT_MODE_FILE)
