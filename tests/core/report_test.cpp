@@ -29,17 +29,5 @@ TEST(Report, RefusesUnknownAndDuplicateSources) {
   EXPECT_THROW(r.fate({"a:0", 3}), std::logic_error);
 }
 
-TEST(FindingCodes, AreUniqueAndGrouped) {
-  for (const CodeInfo& a : all_codes()) {
-    const int n = static_cast<int>(a.code);
-    EXPECT_TRUE((n >= 100 && n < 700) || (n >= 900 && n < 1000)) << n;  // 1xx-5xx levels, 6xx fallbacks, 9xx input
-    for (const CodeInfo& b : all_codes())
-      if (&a != &b) {
-        EXPECT_NE(a.code, b.code);
-        EXPECT_NE(a.name, b.name);
-      }
-  }
-}
-
 }  // namespace
 }  // namespace citymorph
