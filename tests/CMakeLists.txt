@@ -82,7 +82,7 @@ citymorph_test(test_repair repair/check_stage_test.cpp repair/polygon_ops_test.c
                repair/partition_test.cpp)
 citymorph_test(test_raster raster/simplify_stage_test.cpp raster/polygonize_test.cpp
                raster/simplify_stage_data_test.cpp raster/labels_test.cpp raster/merge_test.cpp
-               raster/arc_shape_test.cpp)
+               raster/arc_shape_test.cpp raster/simplify_cluster_test.cpp)
 citymorph_test(test_tools tools/citymorph_test.cpp tools/cli/command_line_test.cpp tools/cli/reference_test.cpp
                tools/docs_test.cpp tools/golden_test.cpp tools/pipeline/convert_pipeline_test.cpp
                tools/pipeline/convert_pipeline_fallback_test.cpp tools/pipeline/convert_pipeline_extremes_test.cpp)
