@@ -9,14 +9,14 @@
 
 #include <unistd.h>
 
-#include "tools/cli/command_line.h"
-#include "tools/cli/reference.h"
 #include "core/peak_memory.h"
-#include "tools/cli/summary.h"
 #include "io/html_report.h"
 #include "io/ogr_info.h"
 #include "io/ogr_reader.h"
 #include "io/report_json.h"
+#include "tools/cli/command_line.h"
+#include "tools/cli/reference.h"
+#include "tools/cli/summary.h"
 #include "tools/pipeline/convert_pipeline.h"
 
 using namespace citymorph;
