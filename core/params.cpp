@@ -292,14 +292,19 @@ void check_params(const Params& params) {
   }
 }
 
+std::optional<double> resolved(const Params& params, const ParamSpec& spec) {
+  const auto* field = std::get_if<std::optional<double> Params::*>(&spec.field);
+  if (!field || !spec.by_cluster) return std::nullopt;
+  if (const auto& v = params.*(*field)) return *v;
+  const ClusterDefault& d = *spec.by_cluster;
+  if (params.cluster == "on") return d.on;
+  return d.off_feature_share != 0 ? params.feature_size * d.off_feature_share : d.off;
+}
+
 double resolved(const Params& params, std::optional<double> Params::*field) {
-  if (const auto& v = params.*field) return *v;
   for (const ParamSpec& spec : kSpecs) {
     const auto* m = std::get_if<std::optional<double> Params::*>(&spec.field);
-    if (!m || *m != field || !spec.by_cluster) continue;
-    const ClusterDefault& d = *spec.by_cluster;
-    if (params.cluster == "on") return d.on;
-    return d.off_feature_share != 0 ? params.feature_size * d.off_feature_share : d.off;
+    if (m && *m == field && spec.by_cluster) return *resolved(params, spec);
   }
   throw std::logic_error("resolved(): a parameter without a default by --cluster");
 }

@@ -125,6 +125,8 @@ void check_params(const Params& params);
 
 // The value a parameter that follows --cluster takes: its own when set, else its ClusterDefault for `params`.
 double resolved(const Params& params, std::optional<double> Params::*field);
+// The same by its table row: nullopt for a parameter that does not follow --cluster.
+std::optional<double> resolved(const Params& params, const ParamSpec& spec);
 // How the help says a parameter's default: its value, or for one that follows --cluster "2.5 with --cluster on,
 // 1.5 off"; "" for none.
 std::string default_text(const ParamSpec& spec);

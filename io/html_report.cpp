@@ -114,9 +114,8 @@ std::string html_report_data(const Report& report, const RunInfo& run, const Cit
   Json params = Json::array();
   for (const ParamSpec& spec : param_specs()) {
     std::string value = param_text(report.params, spec);
-    if (const auto* field = std::get_if<std::optional<double> Params::*>(&spec.field);
-        value.empty() && field && spec.by_cluster)
-      value = format_number(resolved(report.params, *field));  // the value the stage used, by --cluster
+    if (const auto v = resolved(report.params, spec); value.empty() && v)
+      value = format_number(*v);  // the value the stage used, by --cluster
     params.push_back({spec.name, value, spec.symbol, spec.unit, spec.help});
   }
 

@@ -22,9 +22,7 @@ Json parameters(const Params& params) {
       p["value"] = optional_number(param_number(params, spec));
     else
       p["value"] = param_text(params, spec);
-    // A parameter that follows --cluster: the value the stage used.
-    if (const auto* field = std::get_if<std::optional<double> Params::*>(&spec.field); field && spec.by_cluster)
-      p["effective"] = resolved(params, *field);
+    if (const auto v = resolved(params, spec)) p["effective"] = *v;  // follows --cluster: the value the stage used
     if (!spec.symbol.empty()) p["symbol"] = spec.symbol;
     if (!spec.unit.empty()) p["unit"] = spec.unit;
     p["stage"] = spec.group;
