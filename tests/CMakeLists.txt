@@ -14,6 +14,7 @@ function(citymorph_label_tests name)
   foreach(source IN LISTS ARGN)
     file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/${source}" lines
          REGEX "^(TEST|TEST_F|TEST_P)\\(|CITYMORPH_NEEDS_DATA|^// labels:")
+    list(APPEND lines "TEST(end, of_file)")  # a last TEST line, so that the file's last test is written too
     set(pending "")
     set(current "")
     foreach(line IN LISTS lines)
@@ -31,9 +32,6 @@ function(citymorph_label_tests name)
         list(REMOVE_DUPLICATES current_labels)
       endif()
     endforeach()
-    if(current AND current_labels)
-      string(APPEND script "  if(_test MATCHES \"^([^/]*/)?${current}(/| |$)\")\n    set(_labels \"${current_labels}\")\n  endif()\n")
-    endif()
   endforeach()
   string(APPEND script [=[
   if(NOT _labels)
