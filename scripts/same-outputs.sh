@@ -51,23 +51,34 @@ fi
 # The report without what differs by nature: timings, memory, the stage list.
 accounting() { jq -S '{counts, frame, findings, sources, solids}' "$1"; }
 
-status=0
-for c in "${cases[@]}"; do
-  name="${c%%|*}"
-  args="${c#*|}"
+# Converts a case with both builds, each into its own folder: NAME, the outputs (names of -o files), the arguments.
+convert_both() {
+  local name="$1" outputs="$2" side bin dir out
+  shift 2
   for side in old new; do
     dir="$work/$side/$name"
     mkdir -p "$dir"
     bin="$old"; [ "$side" = new ] && bin="$new"
-    # shellcheck disable=SC2086
-    "$bin" convert $args -o "$dir/city.step" -o "$dir/city.igs" -o "$dir/city.stl" -o "$dir/city.obj" \
-      -o "$dir/city.geojson" --force --report "$dir/report.json" >"$dir/stdout" 2>&1 || echo "$name ($side): exit $?" >>"$dir/stdout"
+    local flags=()
+    for out in $outputs; do flags+=(-o "$dir/$out"); done
+    "$bin" convert "$@" "${flags[@]}" --force --report "$dir/report.json" >"$dir/stdout" 2>&1 ||
+      echo "$name ($side): exit $?" >>"$dir/stdout"
   done
-  for f in city.step city.igs city.stl city.obj city.geojson; do
+}
+
+# Every file the two sides wrote for a case (a case folder's too), byte for byte, and the reports' accounting.
+files() { (cd "$1" && find . -type f ! -name report.json ! -name stdout | sort); }
+compare_both() {
+  local name="$1" f
+  if ! diff <(files "$work/old/$name") <(files "$work/new/$name") >/dev/null; then
+    echo "DIFFERENT $name: not the same files"
+    status=1
+  fi
+  for f in $(files "$work/new/$name"); do
     if cmp -s "$work/old/$name/$f" "$work/new/$name/$f"; then
-      echo "same      $name/$f ($(stat -c %s "$work/new/$name/$f") bytes)"
+      echo "same      $name/${f#./} ($(stat -c %s "$work/new/$name/$f") bytes)"
     else
-      echo "DIFFERENT $name/$f"
+      echo "DIFFERENT $name/${f#./}"
       status=1
     fi
   done
@@ -77,33 +88,17 @@ for c in "${cases[@]}"; do
     echo "DIFFERENT $name/report accounting: $work/$name.report.diff"
     status=1
   fi
+}
+
+status=0
+for c in "${cases[@]}"; do
+  name="${c%%|*}"
+  # shellcheck disable=SC2086
+  convert_both "$name" "city.step city.igs city.stl city.obj city.geojson" ${c#*|}
+  compare_both "$name"
 done
 # The CFD side on nyc-osm: the fluid volume (STEP, IGES and its gmsh script) and the OpenFOAM case, every file.
-for side in old new; do
-  dir="$work/$side/nyc-cfd"
-  mkdir -p "$dir"
-  bin="$old"; [ "$side" = new ] && bin="$new"
-  "$bin" convert "$nyc" --height-field height_m --body fluid -o "$dir/fluid.step" -o "$dir/fluid.igs" \
-    -o "$dir/case.foam" --force --report "$dir/report.json" >"$dir/stdout" 2>&1 || echo "nyc-cfd ($side): exit $?" >>"$dir/stdout"
-done
-files() { (cd "$1" && find . -type f ! -name report.json ! -name stdout | sort); }
-if ! diff <(files "$work/old/nyc-cfd") <(files "$work/new/nyc-cfd") >/dev/null; then
-  echo "DIFFERENT nyc-cfd: not the same files"
-  status=1
-fi
-for f in $(files "$work/new/nyc-cfd"); do
-  if cmp -s "$work/old/nyc-cfd/$f" "$work/new/nyc-cfd/$f"; then
-    echo "same      nyc-cfd/${f#./} ($(stat -c %s "$work/new/nyc-cfd/$f") bytes)"
-  else
-    echo "DIFFERENT nyc-cfd/${f#./}"
-    status=1
-  fi
-done
-if diff <(accounting "$work/old/nyc-cfd/report.json") <(accounting "$work/new/nyc-cfd/report.json") >"$work/nyc-cfd.report.diff"; then
-  echo "same      nyc-cfd/report accounting"
-else
-  echo "DIFFERENT nyc-cfd/report accounting: $work/nyc-cfd.report.diff"
-  status=1
-fi
+convert_both nyc-cfd "fluid.step fluid.igs case.foam" "$nyc" --height-field height_m --body fluid
+compare_both nyc-cfd
 echo "outputs in $work"
 exit $status
