@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <initializer_list>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -11,18 +12,6 @@ namespace citymorph {
 namespace {
 
 using Json = nlohmann::json;
-
-// The first line a shell command prints, without its newline ("" when it prints nothing).
-std::string first_line_of(const std::string& command) {
-  std::string line;
-  if (FILE* pipe = popen(command.c_str(), "r")) {
-    char buf[512];
-    if (std::fgets(buf, sizeof buf, pipe)) line = buf;
-    pclose(pipe);
-  }
-  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
-  return line;
-}
 
 // The value of a "key : value" line of a /proc file.
 std::string proc_value(const char* path, const std::string& key) {
@@ -64,6 +53,13 @@ std::string yes_no(const Json& row, const char* key) {
   return row.contains(key) && row[key].is_boolean() ? (row[key].get<bool>() ? "yes" : "no") : "-";
 }
 
+// One table row: the cells between bars.
+std::string row(std::initializer_list<std::string> cells) {
+  std::string out = "|";
+  for (const std::string& c : cells) out.append(" ").append(c).append(" |");
+  return out + '\n';
+}
+
 void paper_table(std::ostringstream& os, const Json& rows) {
   os << "## The paper's table\n\nEvery row is one run of the whole `convert` pipeline (read, sanitise, suppress, "
         "simplify, repair, validate, write IGES + STEP + GeoJSON, `--force`) in its own process, at the paper's "
@@ -73,14 +69,13 @@ void paper_table(std::ostringstream& os, const Json& rows) {
         "mark.\n\n"
         "| dataset | method | buildings | edges | edges < 5 m | IGES kB | STEP kB | sym. diff. | defects | seconds | "
         "peak MB |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  for (const Json& r : rows)
-    os << "| " << text(r, "dataset") << " | " << text(r, "method") << " | " << fmt(number(r, "buildings")) << " | "
-       << fmt(number(r, "edges")) << " | " << fmt(number(r, "edges_lt_5m")) << " | "
-       << fmt(number(r, "iges_bytes") / 1024) << " | " << fmt(number(r, "step_bytes") / 1024) << " | "
-       << (r["symmetric_difference_ratio"].is_null() ? std::string("reference")
-                                                     : percent(number(r, "symmetric_difference_ratio")))
-       << " | " << fmt(number(r, "defects")) << " | " << fmt(number(r, "seconds"), 2) << " | "
-       << fmt(number(r, "peak_mb")) << " |\n";
+  for (const Json& r : rows) {
+    const bool reference = r["symmetric_difference_ratio"].is_null();  // the input run the others are measured on
+    os << row({text(r, "dataset"), text(r, "method"), fmt(number(r, "buildings")), fmt(number(r, "edges")),
+               fmt(number(r, "edges_lt_5m")), fmt(number(r, "iges_bytes") / 1024), fmt(number(r, "step_bytes") / 1024),
+               reference ? "reference" : percent(number(r, "symmetric_difference_ratio")), fmt(number(r, "defects")),
+               fmt(number(r, "seconds"), 2), fmt(number(r, "peak_mb"))});
+  }
 }
 
 void matched_table(std::ostringstream& os, const Json& rows) {
@@ -89,10 +84,10 @@ void matched_table(std::ostringstream& os, const Json& rows) {
         "edges < 5 m | raster sym. diff. |\n|---|---|---:|---:|---:|---:|---:|\n";
   for (const Json& r : rows) {
     const std::string method = text(r, "method");  // "dp-<tolerance>"
-    os << "| " << text(r, "dataset") << " | " << text(r, "matched_to") << " | "
-       << (method.rfind("dp-", 0) == 0 ? method.substr(3) + " m" : method) << " | " << fmt(number(r, "edges_lt_5m"))
-       << " | " << percent(number(r, "symmetric_difference_ratio")) << " | " << fmt(number(r, "raster_edges_lt_5m"))
-       << " | " << percent(number(r, "raster_symmetric_difference_ratio")) << " |\n";
+    const std::string tolerance = method.rfind("dp-", 0) == 0 ? method.substr(3) + " m" : method;
+    os << row({text(r, "dataset"), text(r, "matched_to"), tolerance,
+               fmt(number(r, "edges_lt_5m")), percent(number(r, "symmetric_difference_ratio")),
+               fmt(number(r, "raster_edges_lt_5m")), percent(number(r, "raster_symmetric_difference_ratio"))});
   }
 }
 
@@ -106,9 +101,8 @@ void scaling_table(std::ostringstream& os, const Json& rows) {
       continue;
     }
     const double fraction = number(r, "fraction");
-    os << "| " << (fraction == 1 ? std::string("all") : "1/" + fmt(1 / fraction)) << " | "
-       << fmt(number(r, "buildings_in")) << " | "
-       << fmt(number(r, "seconds"), 2) << " | " << fmt(number(r, "peak_mb")) << " |\n";
+    os << row({fraction == 1 ? "all" : "1/" + fmt(1 / fraction), fmt(number(r, "buildings_in")),
+               fmt(number(r, "seconds"), 2), fmt(number(r, "peak_mb"))});
   }
   os << "\nFitted exponent (time ~ buildings^k): k = " << fmt(exponent, 2) << ".\n";
 }
@@ -118,9 +112,9 @@ void speed_table(std::ostringstream& os, const Json& rows) {
         "`validate`, its part processes counted at their own peaks).\n\n| run | seconds | other run | target s | "
         "peak MB | target MB | met |\n|---|---:|---:|---:|---:|---:|---|\n";
   for (const Json& r : rows)
-    os << "| " << text(r, "run") << " | " << fmt(number(r, "seconds"), 2) << " | "
-       << fmt(number(r, "other_run_seconds"), 2) << " | " << fmt(number(r, "target_seconds"), 1) << " | "
-       << fmt(number(r, "peak_mb")) << " | " << fmt(number(r, "target_mb")) << " | " << yes_no(r, "met") << " |\n";
+    os << row({text(r, "run"), fmt(number(r, "seconds"), 2), fmt(number(r, "other_run_seconds"), 2),
+               fmt(number(r, "target_seconds"), 1), fmt(number(r, "peak_mb")), fmt(number(r, "target_mb")),
+               yes_no(r, "met")});
 }
 
 void case_table(std::ostringstream& os, const Json& rows) {
@@ -131,12 +125,10 @@ void case_table(std::ostringstream& os, const Json& rows) {
         "snappyHexMesh s | checkMesh failed | max skewness | surface closed |\n"
         "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (const Json& r : rows)
-    os << "| " << text(r, "extent") << " | " << text(r, "method") << " | " << fmt(number(r, "wall_cell")) << " m | "
-       << fmt(number(r, "buildings")) << " | " << fmt(number(r, "edges")) << " | " << fmt(number(r, "edges_lt_5m"))
-       << " | " << fmt(number(r, "shortest_wall"), 2) << " m | " << fmt(number(r, "narrowest_gap"), 2) << " m | "
-       << fmt(number(r, "cells")) << " | " << fmt(number(r, "snappy_seconds"), 1) << " | "
-       << fmt(number(r, "failed_checks")) << " | " << fmt(number(r, "max_skewness"), 2) << " | "
-       << yes_no(r, "surface_closed") << " |\n";
+    os << row({text(r, "extent"), text(r, "method"), fmt(number(r, "wall_cell")) + " m", fmt(number(r, "buildings")),
+               fmt(number(r, "edges")), fmt(number(r, "edges_lt_5m")), fmt(number(r, "shortest_wall"), 2) + " m",
+               fmt(number(r, "narrowest_gap"), 2) + " m", fmt(number(r, "cells")), fmt(number(r, "snappy_seconds"), 1),
+               fmt(number(r, "failed_checks")), fmt(number(r, "max_skewness"), 2), yes_no(r, "surface_closed")});
 }
 
 void fluid_table(std::ostringstream& os, const Json& rows) {
@@ -144,20 +136,21 @@ void fluid_table(std::ostringstream& os, const Json& rows) {
         "meshing our `fluid.geo` in 3D beside gmsh's own Boolean (the domain box less the buildings of `--body "
         "both`), at the same sizes.\n\n| dataset | solids | buildings STEP s | fluid STEP s | fluid faces | gmsh 3D "
         "of fluid.geo s | elements | gmsh Boolean + 3D s | elements |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  auto seconds = [](const Json& r, const char* key, const char* ok) {
+    return fmt(number(r, key), 1) + (r.value(ok, true) ? "" : " (failed)");
+  };
   for (const Json& r : rows)
-    os << "| " << text(r, "dataset") << " | " << fmt(number(r, "solids")) << " | "
-       << fmt(number(r, "buildings_step_seconds"), 2) << " | " << fmt(number(r, "fluid_step_seconds"), 2) << " | "
-       << fmt(number(r, "fluid_faces")) << " | " << fmt(number(r, "ours_gmsh_seconds"), 1)
-       << (r.value("ours_gmsh_ok", true) ? "" : " (failed)") << " | " << fmt(number(r, "ours_elements")) << " | "
-       << fmt(number(r, "boolean_gmsh_seconds"), 1) << (r.value("boolean_gmsh_ok", true) ? "" : " (failed)")
-       << " | " << fmt(number(r, "boolean_elements")) << " |\n";
+    os << row({text(r, "dataset"), fmt(number(r, "solids")), fmt(number(r, "buildings_step_seconds"), 2),
+               fmt(number(r, "fluid_step_seconds"), 2), fmt(number(r, "fluid_faces")),
+               seconds(r, "ours_gmsh_seconds", "ours_gmsh_ok"), fmt(number(r, "ours_elements")),
+               seconds(r, "boolean_gmsh_seconds", "boolean_gmsh_ok"), fmt(number(r, "boolean_elements"))});
 }
 
 bool has_rows(const Json& run, const char* key) { return run.contains(key) && !run[key].empty(); }
 
 }  // namespace
 
-Json bench_provenance(int argc, char** argv, const std::string& source_dir) {
+Json bench_provenance(int argc, char** argv, const std::string& commit) {
   char date[32];
   const std::time_t now = std::time(nullptr);
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
@@ -168,7 +161,6 @@ Json bench_provenance(int argc, char** argv, const std::string& source_dir) {
   std::ostringstream machine;
   machine << std::thread::hardware_concurrency() << " cores" << (cpu.empty() ? "" : ", " + cpu)
           << (memory.empty() ? "" : ", " + memory + " memory");
-  const std::string commit = first_line_of("git -C '" + source_dir + "' describe --always --dirty 2>/dev/null");
   return {{"date", date}, {"machine", machine.str()}, {"commit", commit.empty() ? "unknown" : commit},
           {"command", command}};
 }

@@ -7,8 +7,9 @@
 
 namespace citymorph {
 
-// Where and when the bench runs: "date" (UTC), "machine" (cores, memory, processor), "commit", "command".
-nlohmann::json bench_provenance(int argc, char** argv, const std::string& source_dir);
+// Where and when the bench runs: "date" (UTC), "machine" (cores, memory, processor), "commit" (as given: git
+// describe of the source; "unknown" when empty), "command".
+nlohmann::json bench_provenance(int argc, char** argv, const std::string& commit);
 
 // Every table the run holds, in the order the bench runs them; tables it did not run are left out.
 std::string bench_markdown(const nlohmann::json& run);

@@ -512,7 +512,6 @@ int main(int argc, char** argv) {
     std::ofstream(argv[3]) << citymorph::bench_markdown(run);
     return 0;
   }
-  const Json provenance = citymorph::bench_provenance(argc, argv, CITYMORPH_SOURCE_DIR);
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--data" && i + 1 < argc) data = argv[++i];
@@ -536,6 +535,12 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  // The commit measured: git describe of the source tree the bench was built from.
+  fs::create_directories(out);
+  timed_shell("git -C '" CITYMORPH_SOURCE_DIR "' describe --always --dirty", out / "commit.log");
+  std::string commit = slurp(out / "commit.log");
+  commit = commit.substr(0, commit.find('\n'));
+  const Json provenance = citymorph::bench_provenance(argc, argv, commit);
   GDALAllRegister();
   Json rows = Json::array(), matched = Json::array(), scale = Json::array(), cases = Json::array();
   if (only != "case" && only != "fluid" && only != "speed") {
@@ -553,7 +558,6 @@ int main(int argc, char** argv) {
                  {"fluid", fluid},
                  {"cores", std::thread::hardware_concurrency()}};
   all.update(provenance);
-  fs::create_directories(out);
   std::ofstream(out / "bench.json") << all.dump(2) << "\n";
   std::printf("\nJSON: %s\n", (out / "bench.json").c_str());
   if (!markdown.empty()) {
