@@ -9,6 +9,7 @@ add_library(citymorph_core
   suppress_stage.cpp
   domain_stage.cpp
   douglas_peucker.cpp
+  roof_estimate.cpp
   box_pairs.cpp
 )
 target_include_directories(citymorph_core PUBLIC ${CMAKE_SOURCE_DIR})

@@ -29,6 +29,7 @@ struct Building {
   Footprint footprint;             // local metric coordinates, outer ring CCW, holes CW
   double height = 0;               // metres above base
   double base = 0;                 // base elevation (0 for now)
+  std::optional<double> ground;    // the surveyed ground's elevation at the footprint, when a survey gave it
 
   std::vector<std::string> source_ids() const {
     std::vector<std::string> ids;

@@ -81,6 +81,17 @@ constexpr std::array kCodes = {
     CodeInfo{Code::input_implausible_geometry, "input_implausible_geometry", error,
              "a footprint wider than 5 km or larger than 1 km2, or with coordinates outside lon/lat range: not a "
              "building (a damaged coordinate?)"},
+    CodeInfo{Code::input_survey_unusable, "input_survey_unusable", warning,
+             "the elevation survey gives no height for the footprint (too few valid samples, no roof plane, no "
+             "ground): the next height source was used"},
+    CodeInfo{Code::input_height_disagrees, "input_height_disagrees", warning,
+             "the attribute height and the elevation survey's differ by more than --height-check (a data-quality "
+             "warning; the height of the first source is kept)"},
+    CodeInfo{Code::input_survey_not_covered, "input_survey_not_covered", warning,
+             "the elevation survey does not cover the footprint: the next height source was used"},
+    CodeInfo{Code::input_implausible_height, "input_implausible_height", error,
+             "a height above --max-height (a unit mix-up or a typo): the next height source was used (warning), or "
+             "the building is rejected"},
 };
 
 }  // namespace

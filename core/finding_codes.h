@@ -60,6 +60,10 @@ enum class Code : int {
   input_min_height_ignored = 910,  // an OSM part's min_height / building:min_level: extruded from the ground
   input_duplicate_id = 911,        // two features of one source share an id (FID): the later one renamed
   input_implausible_geometry = 912,  // a footprint larger than any building, or outside the CRS's range
+  input_survey_unusable = 913,     // the elevation survey gives no height for a footprint: the next source used
+  input_height_disagrees = 914,    // an attribute height and the survey's differ by more than --height-check
+  input_survey_not_covered = 915,  // the elevation survey does not cover the footprint: the next source used
+  input_implausible_height = 916,  // a height above --max-height: the next source used, or the building rejected
 };
 
 struct CodeInfo {

@@ -47,6 +47,22 @@ std::optional<std::string> check_point(std::string_view text) {
   return quoted_is(text, "is not a point X,Y");
 }
 
+std::optional<std::string> check_height_source(std::string_view text) {
+  std::vector<std::string_view> seen;
+  for (std::string_view rest = text;;) {
+    const std::size_t comma = rest.find(',');
+    const std::string_view item = rest.substr(0, comma);
+    static constexpr std::array<std::string_view, 5> kSources = {"attribute", "tags", "floors", "elevation", "default"};
+    if (std::find(kSources.begin(), kSources.end(), item) == kSources.end())
+      return quoted_is(text, "is not a list of attribute, tags, floors, elevation and default");
+    if (std::find(seen.begin(), seen.end(), item) != seen.end()) return quoted_is(text, "names a source twice");
+    seen.push_back(item);
+    if (comma == std::string_view::npos) break;
+    rest = rest.substr(comma + 1);
+  }
+  return std::nullopt;
+}
+
 const std::array kSpecs = {
     ParamSpec{"layer", "", "read", "", "layer to read (default: the only polygon layer, or the one named like 'building')",
               &Params::layer},
@@ -63,6 +79,34 @@ const std::array kSpecs = {
     ParamSpec{"assume-crs", "", "read", "",
               "CRS for inputs that carry none, e.g. EPSG:32616 (default: lon/lat if every coordinate fits)",
               &Params::assume_crs},
+    ParamSpec{"dsm", "", "read", "",
+              "digital surface model (roofs, trees, ground): any raster GDAL reads, or several tiles comma-separated; "
+              "heights come from it where --height-source says",
+              &Params::dsm},
+    ParamSpec{"dtm", "", "read", "", "digital terrain model (bare earth) with --dsm: the ground under each building",
+              &Params::dtm},
+    ParamSpec{"ndsm", "", "read", "", "normalised DSM (heights above the ground), instead of --dsm and --dtm",
+              &Params::ndsm},
+    ParamSpec{"elevation-crs", "", "read", "", "CRS of elevation rasters that carry none, e.g. EPSG:32618",
+              &Params::elevation_crs},
+    ParamSpec{"elevation-unit", "", "read", "",
+              "vertical unit of the elevation rasters; auto: the band's unit type (metres when none is given)",
+              &Params::elevation_unit, std::nullopt, false, "auto|m|ft|us-ft"},
+    ParamSpec{"height-source", "", "read", "",
+              "where heights come from, first usable wins: attribute (--height-field), tags (OSM), floors "
+              "(--floors-field), elevation (--dsm/--ndsm), default (--default-height)",
+              &Params::height_source, std::nullopt, false, "", std::nullopt, false, check_height_source},
+    ParamSpec{"height-percentile", "", "read", "",
+              "a survey height is this percentile of the samples under the footprint (City4CFD, 3DBAG) instead of "
+              "the roof planes' top (off)",
+              &Params::height_percentile, 0.0, false, "", 100.0},
+    ParamSpec{"height-check", "", "read", "m",
+              "an attribute height and the survey's that differ by more than this give a warning (914)",
+              &Params::height_check, 0.0, true},
+    ParamSpec{"max-height", "", "read", "m",
+              "a height above this is an input error (a unit mix-up or a typo): the next source is used (916); at "
+              "most 100 km, so that no sum of heights, areas and volumes can overflow",
+              &Params::max_height, 0.0, true, "", 1e5},
     ParamSpec{"skip-failures", "", "read", "",
               "on: features that cannot be read are findings (901) and the rest is converted; off: they stop the run "
               "(exit 3), as a file that ends early does (bare --skip-failures means on)",

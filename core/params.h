@@ -21,6 +21,14 @@ struct Params {
   double floor_height = 3.0;
   std::optional<double> default_height;
   std::string assume_crs;
+  // heights and ground from an elevation survey
+  std::string dsm, dtm, ndsm;
+  std::string elevation_crs;
+  std::string elevation_unit = "auto";
+  std::string height_source = "attribute,tags,floors,elevation,default";
+  std::optional<double> height_percentile;
+  std::optional<double> height_check = 3.0;
+  double max_height = 1000.0;
   std::string skip_failures = "off";  // on: unreadable features are findings, the rest is converted
   // suppression (paper: B_a, B_h)
   double min_area = 10.0;

@@ -41,11 +41,23 @@ struct PartFate {
   std::string reason;           // one sentence for a person
 };
 
+// Where a part's height came from, and what the elevation survey said about it.
+struct HeightRecord {
+  std::string source;            // attribute, tags, floors, elevation, default; empty: none
+  std::optional<double> metres;  // the height taken
+  std::optional<double> survey;  // the survey's height, when it measured one
+  std::optional<double> ground;  // the ground's elevation at the footprint (survey)
+  std::string roof;              // flat or pitched (survey)
+  int samples = 0;               // survey samples the roof was found from
+  double spread = 0;             // their 10th to 90th percentile, metres
+};
+
 struct SourceRecord {
   std::string id;  // "<layer>:<fid>"
   std::string file;
   long long fid = 0;
   std::vector<PartFate> parts;  // one per polygon part; a rejected feature has one
+  std::vector<HeightRecord> heights;  // one per polygon part, once its height is chosen
   // kept if any part is kept or merged, else suppressed if any part is, else rejected.
   FateKind overall() const;
 };

@@ -5,6 +5,7 @@
 #include <ogrsf_frmts.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -84,6 +85,11 @@ void write_footprints(const CityModel& model, const std::string& path) {
   if (!has_lists) sources.SetWidth(254);
   for (OGRFieldDefn* f : {&id, &height, &sources})
     if (layer->CreateField(f) != OGRERR_NONE) fail(path, std::string("cannot create field ") + f->GetNameRef(), messages);
+  // The surveyed ground under each building, when an elevation survey gave one (the heights are above it).
+  const bool grounds = std::any_of(model.buildings.begin(), model.buildings.end(),
+                                   [](const Building& b) { return b.ground.has_value(); });
+  OGRFieldDefn ground_z("ground_z", OFTReal);
+  if (grounds && layer->CreateField(&ground_z) != OGRERR_NONE) fail(path, "cannot create field ground_z", messages);
 
   const FrameTransform tf(model.frame);
   if (layer->StartTransaction() != OGRERR_NONE) messages.take();  // not every driver has transactions
@@ -91,6 +97,7 @@ void write_footprints(const CityModel& model, const std::string& path) {
     OGRFeature f(layer->GetLayerDefn());
     f.SetField("id", b.id);
     f.SetField("height", b.height);
+    if (b.ground) f.SetField("ground_z", std::round(*b.ground * 1000) / 1000);
     std::vector<std::string> ids;
     for (const SourceRef& s : b.sources)
       if (ids.empty() || ids.back() != s.feature) ids.push_back(s.feature);

@@ -123,14 +123,23 @@ std::string html_report_data(const Report& report, const RunInfo& run, const Cit
   for (const StageRecord& s : report.stages)
     stages.push_back({s.name, s.seconds, s.after.buildings, s.after.edges, s.after.short_edges, s.after.area});
 
-  // Sources: [id, fate of the whole feature, [per part: fate letter, building or -1, rule, reason]].
+  // Sources: [id, fate of the whole feature, [per part: fate letter, building or -1, rule, reason, height]]; the
+  // height is null or [source, metres, the survey's, ground, roof kind, samples] (null where unknown).
   std::map<std::string, std::size_t> index;
   Json sources = Json::array();
+  auto optional = [](const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); };
   for (const SourceRecord& s : report.sources()) {
     index[s.id] = sources.size();
     Json parts = Json::array();
-    for (const PartFate& f : s.parts)
-      parts.push_back({std::string(1, fate_letter(f)), f.building ? *f.building : -1, f.rule, f.reason});
+    for (const PartFate& f : s.parts) {
+      const std::size_t k = parts.size();
+      Json height(nullptr);
+      if (k < s.heights.size() && !s.heights[k].source.empty()) {
+        const HeightRecord& h = s.heights[k];
+        height = {h.source, optional(h.metres), optional(h.survey), optional(h.ground), h.roof, h.samples};
+      }
+      parts.push_back({std::string(1, fate_letter(f)), f.building ? *f.building : -1, f.rule, f.reason, height});
+    }
     sources.push_back({s.id, std::string(fate_name(s.overall())), parts});
   }
 

@@ -1,6 +1,8 @@
 #include "io/ogr_heights.h"
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "io/ogr_layers.h"
 #include "io/ogr_osm.h"
@@ -49,13 +51,18 @@ void read_tag_height(const std::map<std::string, std::string>& tags, const Heigh
   };
   for (const std::string& key : fields.height_tags)
     if (auto it = tags.find(key); it != tags.end()) {
-      if (auto m = parse_osm_length(it->second)) return void(r.metres = *m);
+      if (auto m = parse_osm_length(it->second)) {
+        r.source = "tags";
+        return void(r.metres = *m);
+      }
       note(key, it->second, "a height (a number with an optional unit: m, ft)");
     }
   for (const std::string& key : fields.level_tags)
     if (auto it = tags.find(key); it != tags.end()) {
-      if (auto levels = parse_osm_levels(it->second); levels && *levels > 0)
+      if (auto levels = parse_osm_levels(it->second); levels && *levels > 0) {
+        r.source = "tags";
         return void(r.metres = *levels * params.floor_height);
+      }
       note(key, it->second, "a positive number of levels");
     }
   if (r.reason.empty()) {
@@ -66,7 +73,106 @@ void read_tag_height(const std::map<std::string, std::string>& tags, const Heigh
   }
 }
 
+std::vector<std::string> height_order(const std::string& text) {
+  std::vector<std::string> order;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    if (item == "tags" || item == "floors") item = "attribute";  // read as one, in read_height's order
+    if (std::find(order.begin(), order.end(), item) == order.end()) order.push_back(item);
+  }
+  return order;
+}
+
+Finding note(Code code, std::string message, std::optional<double> measured = std::nullopt,
+             std::optional<double> tolerance = std::nullopt) {
+  Finding f{code, Severity::warning, {}, {}, {}, {}, measured, tolerance, std::move(message)};
+  return f;
+}
+
+std::string metres_text(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v << " m";
+  return os.str();
+}
+
 }  // namespace
+
+HeightChoice choose_height(const HeightResult& attribute, const SurveyResult* survey, const Params& params) {
+  HeightChoice c;
+  std::vector<std::string> failed;  // why each source consulted gave nothing, for the rejection
+  bool implausible = false;
+  auto too_high = [&](double v, const std::string& what) {
+    if (v <= params.max_height) return false;
+    implausible = true;
+    failed.push_back(what + " " + metres_text(v) + " is above --max-height " + metres_text(params.max_height));
+    c.notes.push_back(note(Code::input_implausible_height, failed.back(), v, params.max_height));
+    return true;
+  };
+  if (survey) {
+    c.record.samples = survey->samples;
+    if (survey->status == SurveyResult::Status::ok || survey->status == SurveyResult::Status::no_roof) {
+      c.record.spread = survey->spread;
+      c.record.roof = survey->status == SurveyResult::Status::ok ? std::string(roof_kind_name(survey->kind)) : "";
+    }
+    c.record.survey = survey->height;
+    c.record.ground = survey->ground;
+  }
+  for (const std::string& source : height_order(params.height_source)) {
+    if (source == "attribute") {
+      if (!attribute.metres) {
+        if (!attribute.reason.empty()) failed.push_back(attribute.reason);
+        continue;
+      }
+      if (too_high(*attribute.metres, "'" + attribute.source + "' height")) continue;
+      c.metres = attribute.metres;
+      c.record.source = attribute.source;
+      if (attribute.code == Code::input_bad_height)  // a height that is there but not a number: floors were taken
+        c.notes.push_back(note(attribute.code, attribute.reason + "; the floors were used instead", c.metres));
+      break;
+    }
+    if (source == "elevation" && survey) {
+      if (!survey->height || *survey->height <= 0) {
+        const bool covered = survey->status != SurveyResult::Status::not_covered;
+        const std::string why = survey->height ? "the survey's roof is not above its ground (" +
+                                                     metres_text(*survey->height) + ")"
+                                               : survey->reason;
+        failed.push_back(why);
+        c.notes.push_back(note(covered ? Code::input_survey_unusable : Code::input_survey_not_covered, why));
+        continue;
+      }
+      if (too_high(*survey->height, "the survey's height")) continue;
+      c.metres = survey->height;
+      c.record.source = "elevation";
+      break;
+    }
+    if (source == "default" && params.default_height) {
+      if (too_high(*params.default_height, "--default-height")) continue;
+      c.metres = params.default_height;
+      c.record.source = "default";
+      c.defaulted = true;
+      break;
+    }
+  }
+  if (!c.metres) {
+    c.code = implausible ? Code::input_implausible_height : attribute.code;
+    for (const std::string& why : failed) c.reason += (c.reason.empty() ? "" : "; ") + why;
+    if (c.reason.empty()) c.reason = "no height source in --height-source '" + params.height_source + "' gives one";
+    c.notes.clear();
+    return c;
+  }
+  c.record.metres = c.metres;
+  for (Finding& n : c.notes)
+    if (n.code != Code::input_bad_height) n.message += "; the " + c.record.source + " height was used";
+  if (survey && survey->height && attribute.metres && params.height_check &&
+      std::abs(*attribute.metres - *survey->height) > *params.height_check)
+    c.notes.push_back(note(Code::input_height_disagrees,
+                           "the " + attribute.source + " height " + metres_text(*attribute.metres) +
+                               " and the survey's " + metres_text(*survey->height) + " differ by more than " +
+                               "--height-check " + metres_text(*params.height_check),
+                           std::abs(*attribute.metres - *survey->height), *params.height_check));
+  return c;
+}
 
 // `tags`: the feature's OSM tags (empty for other inputs).
 HeightResult read_height(OGRFeature& f, const std::map<std::string, std::string>& tags, const HeightFields& fields,
@@ -83,10 +189,16 @@ HeightResult read_height(OGRFeature& f, const std::map<std::string, std::string>
   }
   if (fields.height >= 0) {
     r.metres = positive_attribute(f, fields.height, r.reason, r.code);
-    if (r.metres) return r;
+    if (r.metres) {
+      r.source = "attribute";
+      return r;
+    }
   }
   if (fields.floors >= 0) {
-    if (auto floors = positive_attribute(f, fields.floors, r.reason, r.code)) r.metres = *floors * params.floor_height;
+    if (auto floors = positive_attribute(f, fields.floors, r.reason, r.code)) {
+      r.metres = *floors * params.floor_height;
+      r.source = "floors";
+    }
   }
   return r;
 }

@@ -11,6 +11,8 @@
 
 #include "core/finding_codes.h"
 #include "core/params.h"
+#include "core/report.h"
+#include "io/elevation_survey.h"
 
 namespace citymorph::io::ogr {
 
@@ -25,6 +27,7 @@ struct HeightFields {
 
 struct HeightResult {
   std::optional<double> metres;
+  std::string source;  // attribute, floors or tags: what gave `metres`
   Code code = Code::input_no_height;
   std::string reason;
 };
@@ -37,5 +40,21 @@ HeightFields height_fields(OGRLayer& layer, const std::string& path, const Param
 // and `reason` say why.
 HeightResult read_height(OGRFeature& f, const std::map<std::string, std::string>& tags, const HeightFields& fields,
                          const Params& params);
+
+// A part's height from the sources in --height-source order: the attributes (`attribute`: the feature's height
+// field, floors or tags, as read_height reads them), the survey (`survey`; null without one) and --default-height.
+// A height above --max-height is refused like an unusable one.
+struct HeightChoice {
+  std::optional<double> metres;  // nullopt: no source gives one (`code`, `reason` say why)
+  HeightRecord record;
+  // Warnings to record when a height was chosen: an earlier source that failed (904, 913, 915, 916), and an
+  // attribute that disagrees with the survey (914). Their file and sources are the caller's to set.
+  std::vector<Finding> notes;
+  Code code = Code::input_no_height;
+  std::string reason;
+  bool defaulted = false;  // --default-height was used
+};
+
+HeightChoice choose_height(const HeightResult& attribute, const SurveyResult* survey, const Params& params);
 
 }  // namespace citymorph::io::ogr

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "io/frame.h"
+#include "io/ogr_heights.h"
 
 namespace citymorph::io::ogr {
 
@@ -28,6 +29,11 @@ struct RawFeature {
   std::string id;
   std::vector<RawPolygon> parts;
   double height = std::numeric_limits<double>::quiet_NaN();
+  HeightResult attribute;  // what the height fields said, when the survey is still to be asked
+  // With an elevation survey, one per part: its height (NaN: none), ground and whether it was rejected.
+  std::vector<double> part_heights;
+  std::vector<std::optional<double>> part_grounds;
+  std::vector<char> part_rejected;
   OsmRole osm = OsmRole::none;
   std::unique_ptr<OGRGeometry> outline;   // an OSM outline's geometry, to find its parts
   std::optional<OGRPoint> part_point;     // a point inside an OSM part

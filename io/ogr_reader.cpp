@@ -184,6 +184,7 @@ struct FeatureReader {
   const std::string& path;
   const Params& params;
   HeightPolicy heights;
+  bool survey;  // an elevation survey decides the heights after reading (apply_survey)
   HeightFields fields;
   std::string prefix;
   long long defaulted = 0;  // features given --default-height when the input has no height field at all
@@ -233,30 +234,34 @@ struct FeatureReader {
     }
     const std::map<std::string, std::string> tags = osm_tags(f, fields.tags);  // empty unless OSM
     HeightResult h = read_height(f, tags, fields, params);
-    if (h.metres) {
-      raw.height = *h.metres;
-      if (h.code == Code::input_bad_height) {  // a height that is there but not a number: the floors were taken
-        Finding& w = report.add(h.code, h.reason + "; the floors were used instead");
-        w.severity = Severity::warning;
-        w.file = path;
-        w.sources = {raw.id};
-        w.measured = raw.height;
+    HeightChoice choice;
+    if (survey) {
+      raw.attribute = h;  // the survey is asked once every feature is read (apply_survey)
+    } else {
+      choice = choose_height(h, nullptr, params);
+      if (choice.metres) {
+        raw.height = *choice.metres;
+        for (Finding& n : choice.notes) {
+          n.file = path;
+          n.sources = {raw.id};
+          report.findings.push_back(std::move(n));
+        }
+      } else if (heights == HeightPolicy::required) {
+        report.reject_feature(raw.id, input_finding(choice.code, path, choice.reason));
+        return std::nullopt;
       }
-    } else if (params.default_height) {
-      raw.height = *params.default_height;
-      const bool has_source = fields.height >= 0 || fields.floors >= 0 || !fields.height_tags.empty() ||
-                              !fields.level_tags.empty();
-      if (has_source) {  // without any height field or tag, one finding for the file says it all
-        Finding& w = report.add(Code::input_height_defaulted, h.reason + "; --default-height used");
-        w.file = path;
-        w.sources = {raw.id};
-        w.measured = raw.height;
-      } else {
-        ++defaulted;
+      if (choice.defaulted) {
+        const bool has_source = fields.height >= 0 || fields.floors >= 0 || !fields.height_tags.empty() ||
+                                !fields.level_tags.empty();
+        if (has_source) {  // without any height field or tag, one finding for the file says it all
+          Finding& w = report.add(Code::input_height_defaulted, h.reason + "; --default-height used");
+          w.file = path;
+          w.sources = {raw.id};
+          w.measured = raw.height;
+        } else {
+          ++defaulted;
+        }
       }
-    } else if (heights == HeightPolicy::required) {
-      report.reject_feature(raw.id, input_finding(h.code, path, h.reason));
-      return std::nullopt;
     }
     if (const Implausible bad = implausible(g.parts, units, known_crs); !bad.why.empty()) {
       out_of_range += bad.outside_lonlat;
@@ -264,6 +269,7 @@ struct FeatureReader {
       return std::nullopt;
     }
     report.source(raw.id).parts.resize(g.parts.size());
+    if (!survey) report.source(raw.id).heights.assign(g.parts.size(), choice.record);
     raw.parts = std::move(g.parts);
     if (fields.tags >= 0) {
       classify_osm(f, tags, raw);
@@ -280,7 +286,12 @@ RawInput read_input(const std::string& path, const Params& params, Report& repor
   GdalMessages messages;
   const std::unique_ptr<GDALDataset> ds = open_input(path, messages);
   OGRLayer& layer = building_layer(*ds, path, params, messages);
-  FeatureReader reader{path, params, heights, height_fields(layer, path, params), source_prefix(layer, layer_names)};
+  FeatureReader reader{path,
+                       params,
+                       heights,
+                       ElevationSurvey::wanted(params),
+                       height_fields(layer, path, params),
+                       source_prefix(layer, layer_names)};
 
   RawInput in;
   in.path = path;
@@ -380,6 +391,54 @@ Ring to_ring(const RawRing& raw, const FrameTransform& tf, bool outer) {
   return r;
 }
 
+// Heights from the elevation survey, for every part of every feature read, in --height-source order with the
+// attributes each feature carries; parts that get none are rejected (HeightPolicy::required).
+void apply_survey(std::vector<RawInput>& inputs, const OGRSpatialReference& srs, const Params& params,
+                  Report& report, HeightPolicy heights) {
+  const ElevationSurvey survey(params);
+  std::vector<SurveyPolygon> polygons;
+  for (const RawInput& in : inputs)
+    for (const RawFeature& f : in.features)
+      for (const RawPolygon& part : f.parts) polygons.push_back(part);
+  const std::vector<SurveyResult> results = survey.measure(polygons, srs);
+  std::size_t k = 0;
+  for (RawInput& in : inputs)
+    for (RawFeature& f : in.features) {
+      const std::size_t n = f.parts.size();
+      f.part_heights.assign(n, std::numeric_limits<double>::quiet_NaN());
+      f.part_grounds.assign(n, std::nullopt);
+      f.part_rejected.assign(n, 0);
+      report.source(f.id).heights.resize(n);
+      for (std::size_t p = 0; p < n; ++p, ++k) {
+        HeightChoice c = choose_height(f.attribute, &results[k], params);
+        f.part_grounds[p] = results[k].ground;
+        report.source(f.id).heights[p] = c.record;
+        const SourceRef ref{f.id, static_cast<int>(p)};
+        if (!c.metres) {
+          if (heights == HeightPolicy::required) {
+            report.reject_parts({ref}, input_finding(c.code, in.path, c.reason));
+            f.part_rejected[p] = 1;
+          }
+          continue;
+        }
+        f.part_heights[p] = *c.metres;
+        for (Finding& note : c.notes) {
+          note.file = in.path;
+          note.sources = {f.id};
+          report.findings.push_back(std::move(note));
+        }
+        if (c.defaulted) {
+          Finding& w = report.add(Code::input_height_defaulted,
+                                  (f.attribute.reason.empty() ? "" : f.attribute.reason + "; ") +
+                                      "no survey height; --default-height used");
+          w.file = in.path;
+          w.sources = {f.id};
+          w.measured = *c.metres;
+        }
+      }
+    }
+}
+
 }  // namespace
 
 CityModel read_footprints(const std::vector<std::string>& paths, const Params& params, Report& report,
@@ -409,6 +468,7 @@ CityModel read_footprints(const std::vector<std::string>& paths, const Params& p
   }
 
   const OGRSpatialReference& srs = *inputs.front().srs;
+  if (ElevationSurvey::wanted(params)) apply_survey(inputs, srs, params, report, heights);
   Bounds all;
   for (const RawInput& in : inputs) {
     Bounds b = bounds_of(in);
@@ -439,6 +499,7 @@ CityModel read_footprints(const std::vector<std::string>& paths, const Params& p
   for (const RawInput& in : inputs) {
     for (const RawFeature& f : in.features) {
       for (std::size_t part = 0; part < f.parts.size(); ++part) {
+        if (!f.part_rejected.empty() && f.part_rejected[part]) continue;
         const RawPolygon& rings = f.parts[part];
         Building b;
         b.id = next_id++;
@@ -447,7 +508,8 @@ CityModel read_footprints(const std::vector<std::string>& paths, const Params& p
         std::vector<Ring> holes;
         for (std::size_t h = 1; h < rings.size(); ++h) holes.push_back(to_ring(rings[h], tf, false));
         b.footprint = Footprint(std::move(outer), holes.begin(), holes.end());
-        b.height = round_height(f.height);
+        b.height = round_height(f.part_heights.empty() ? f.height : f.part_heights[part]);
+        if (!f.part_grounds.empty()) b.ground = f.part_grounds[part];
         PartFate& fate = report.fate(b.sources.front());
         fate.kind = FateKind::kept;
         fate.building = b.id;

@@ -119,6 +119,16 @@ Json source_json(const SourceRecord& s) {
     if (p.value) pj["value"] = *p.value;
     if (p.threshold) pj["threshold"] = *p.threshold;
     if (!p.reason.empty()) pj["reason"] = p.reason;
+    if (const std::size_t k = parts.size(); k < s.heights.size() && !s.heights[k].source.empty()) {
+      const HeightRecord& h = s.heights[k];
+      Json hj{{"source", h.source}};
+      if (h.metres) hj["metres"] = *h.metres;
+      if (h.survey) hj["survey"] = *h.survey;
+      if (h.ground) hj["ground"] = *h.ground;
+      if (!h.roof.empty()) hj["roof"] = h.roof;
+      if (h.samples) hj["samples"] = h.samples, hj["spread"] = h.spread;
+      pj["height"] = hj;
+    }
     parts.push_back(pj);
   }
   j["parts"] = parts;

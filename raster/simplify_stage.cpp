@@ -177,6 +177,20 @@ class Assembly {
  private:
   const Building& member(const std::vector<std::size_t>& cluster, int m) const { return model_.buildings[cluster[m]]; }
 
+  // The members' surveyed ground weighted by their areas; unset unless every member has one.
+  std::optional<double> area_weighted_ground(const std::vector<std::size_t>& cluster,
+                                             const std::vector<int>& members) const {
+    double a = 0, ag = 0;
+    for (int m : members) {
+      const Building& b = member(cluster, m);
+      if (!b.ground) return std::nullopt;
+      const double area = std::abs(CGAL::to_double(b.footprint.outer_boundary().area()));
+      a += area, ag += area * *b.ground;
+    }
+    if (a <= 0) return member(cluster, members.front()).ground;
+    return ag / a;
+  }
+
   // One output group: its building (the representative's id, the members' sources) and pieces split off it;
   // every member's fate. Returns the group's building id.
   int add_group(const std::vector<std::size_t>& cluster, const ClusterResult::Group& group, Tally& after) {
@@ -185,6 +199,7 @@ class Assembly {
     b.id = rep.id;
     b.height = round_height(group.height);
     b.base = rep.base;
+    b.ground = area_weighted_ground(cluster, group.members);
     for (int m : group.members)
       b.sources.insert(b.sources.end(), member(cluster, m).sources.begin(), member(cluster, m).sources.end());
     if (group.pieces.empty()) {  // never seen; accounted for all the same

@@ -37,7 +37,7 @@ target_link_libraries(citymorph-bench-writers PRIVATE citymorph_io)
 set_target_properties(citymorph-bench-writers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(CITYMORPH_TESTS)  # the benchmark judges with GEOS (tools/check)
-  add_executable(citymorph-bench bench_pipeline.cpp bench_markdown.cpp)
+  add_executable(citymorph-bench bench_pipeline.cpp bench_markdown.cpp bench_heights.cpp)
   target_link_libraries(citymorph-bench PRIVATE citymorph_check nlohmann_json::nlohmann_json)
   target_compile_definitions(citymorph-bench PRIVATE CITYMORPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(citymorph-bench citymorph)

@@ -131,6 +131,20 @@ void case_table(std::ostringstream& os, const Json& rows) {
                fmt(number(r, "failed_checks")), fmt(number(r, "max_skewness"), 2), yes_no(r, "surface_closed")});
 }
 
+void heights_table(std::ostringstream& os, const Json& rows) {
+  os << "\n## Heights from an elevation survey\n\nnyc-osm-elevation's DSM and DTM against its truth (the "
+        "footprints' own heights, 1,509 buildings): citymorph with `--height-source elevation`, and zonal statistics "
+        "(a percentile of DSM - DTM at the pixel centres inside each footprint; its ground the DTM's median there). "
+        "\"> 1 m\": the share of the buildings off by more than 1 m or without a height. Extra seconds: over the "
+        "same run with the height attribute.\n\n| method | flat roofs MAE m | pitched roofs MAE m | > 1 m | "
+        "ground MAE m | seconds | extra s | peak MB |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const Json& r : rows)
+    os << row({text(r, "method"), fmt(number(r, "flat_mae"), 3), fmt(number(r, "pitched_mae"), 3),
+               fmt(100 * number(r, "share_off_1m"), 1) + "%", fmt(number(r, "ground_mae"), 3),
+               fmt(number(r, "seconds"), 2), r.contains("extra_seconds") ? fmt(number(r, "extra_seconds"), 2) : "-",
+               r.contains("peak_mb") ? fmt(number(r, "peak_mb")) : "-"});
+}
+
 void fluid_table(std::ostringstream& os, const Json& rows) {
   os << "\n## The fluid volume\n\n`--body fluid` as STEP against the buildings' STEP of the same run; then gmsh "
         "meshing our `fluid.geo` in 3D beside gmsh's own Boolean (the domain box less the buildings of `--body "
@@ -178,6 +192,7 @@ std::string bench_markdown(const Json& run) {
   if (has_rows(run, "speed")) speed_table(os, run["speed"]);
   if (has_rows(run, "openfoam_case")) case_table(os, run["openfoam_case"]);
   if (has_rows(run, "fluid")) fluid_table(os, run["fluid"]);
+  if (has_rows(run, "heights")) heights_table(os, run["heights"]);
   return os.str();
 }
 

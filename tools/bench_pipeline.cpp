@@ -5,7 +5,7 @@
 // symmetric difference, a scaling run on boston, and the speed targets (--only speed).
 // Then the OpenFOAM case of nyc-osm for the input, DP and the raster stage, meshed by OpenFOAM (--only case: that alone),
 // and the fluid volume of nyc-osm and boston against gmsh's own Boolean (--only fluid).
-//   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid] [--no-scaling]
+//   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid|heights] [--no-scaling]
 //          [--no-match] [--try LABEL=ARGS]... [--markdown FILE]
 //   --markdown FILE writes the run's tables as Markdown (docs/benchmarks.md); citymorph-bench --markdown-from
 //   BENCH.json FILE writes them from an earlier run's JSON without running anything.
@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/bench_heights.h"
 #include "tools/bench_markdown.h"
 #include "tools/check/datasets.h"
 #include "tools/check/geos_oracle.h"  // the same GEOS symmetric difference the tests use
@@ -527,7 +528,7 @@ int main(int argc, char** argv) {
       for (std::string w; words >> w;) args.push_back(w);
       tries.emplace_back(t.substr(0, t.find('=')), args);
     } else {
-      std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid] [--no-scaling]\n"
+      std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid|heights] [--no-scaling]\n"
                            "       [--no-match] (no DP tolerance bisection)\n"
                            "       [--try LABEL=ARGS]...  (rows run with these convert arguments after each dataset's own)\n"
                            "       [--markdown FILE]  (the tables as Markdown, e.g. docs/benchmarks.md)\n"
@@ -543,7 +544,7 @@ int main(int argc, char** argv) {
   const Json provenance = citymorph::bench_provenance(argc, argv, commit);
   GDALAllRegister();
   Json rows = Json::array(), matched = Json::array(), scale = Json::array(), cases = Json::array();
-  if (only != "case" && only != "fluid" && only != "speed") {
+  if (only != "case" && only != "fluid" && only != "speed" && only != "heights") {
     print_header();
     run_table(data, out, only, rows, matched);
   }
@@ -553,9 +554,12 @@ int main(int argc, char** argv) {
   if (only.empty() || only == "case") cases = run_case_table(data, out);
   Json fluid = Json::array();
   if (only.empty() || only == "fluid") fluid = run_fluid_table(data, out);
+  Json heights = Json::array();
+  if (only.empty() || only == "heights") heights = citymorph::run_heights_table(data, out, spawn);
   Json all{{"rows", rows}, {"dp_matched_to_raster", matched}, {"scaling_boston", scale}, {"speed", speed},
                  {"openfoam_case", cases},
                  {"fluid", fluid},
+                 {"heights", heights},
                  {"cores", std::thread::hardware_concurrency()}};
   all.update(provenance);
   std::ofstream(out / "bench.json") << all.dump(2) << "\n";

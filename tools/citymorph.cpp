@@ -11,6 +11,7 @@
 
 #include "core/peak_memory.h"
 #include "io/html_report.h"
+#include "io/elevation_survey.h"
 #include "io/ogr_info.h"
 #include "io/ogr_reader.h"
 #include "io/report_json.h"
@@ -154,6 +155,23 @@ void print_layers(const std::vector<std::string>& inputs, const Params& params) 
   }
 }
 
+// The elevation survey's rasters, and how many footprints it gives a height.
+void print_survey(const Params& params, const Report& report) {
+  const io::ElevationSurvey survey(params);
+  std::printf("elevation survey: %s\n", survey.method().c_str());
+  for (const io::SurveyRasterInfo& r : survey.describe())
+    std::printf("  %s %s: %s, %d x %d pixels of %.3g m, vertical unit %s, x %.3f..%.3f, y %.3f..%.3f\n",
+                r.role.c_str(), r.path.c_str(), r.crs.c_str(), r.width, r.height, r.pixel_size,
+                r.vertical_unit.c_str(), r.extent[0], r.extent[2], r.extent[1], r.extent[3]);
+  std::size_t parts = 0, measured = 0, grounds = 0;
+  for (const SourceRecord& s : report.sources())
+    for (const HeightRecord& h : s.heights) ++parts, measured += h.survey.has_value(), grounds += h.ground.has_value();
+  std::size_t not_covered = 0;
+  for (const Finding& f : report.findings) not_covered += f.code == Code::input_survey_not_covered;
+  std::printf("  coverage: a survey height for %zu of %zu polygons, a ground for %zu; %zu not covered\n", measured,
+              parts, grounds, not_covered);
+}
+
 int info(const CommandLine& cl, const Params& params) {
   print_layers(cl.inputs, params);
   Run run(cl, info_pipeline(params, cl.inputs));
@@ -168,6 +186,7 @@ int info(const CommandLine& cl, const Params& params) {
     else
       std::printf("  no usable heights\n");
   }
+  if (io::ElevationSurvey::wanted(params)) print_survey(params, run.report);
   const Frame& f = run.report.frame;
   std::printf("CRS: %s%s%s\n", f.source_crs_name.c_str(), f.geographic ? " (geographic)" : "",
               f.crs_assumed ? " (assumed)" : "");
