@@ -1,7 +1,12 @@
 #include "io/write_stage.h"
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "core/solids/extrude.h"
@@ -30,6 +35,76 @@ std::uintmax_t size_of(const std::filesystem::path& path) {
 bool is_brep(const std::string& path) {
   const std::string ext = lower_extension(path);
   return ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges";
+}
+
+// The first building with a height, base, ground or vertex that is not a finite number, as
+// "building 12 (a:5): height inf"; nullopt when every number is finite.
+std::optional<std::string> non_finite(const CityModel& model) {
+  for (const Building& b : model.buildings) {
+    std::ostringstream os;
+    os << "building " << b.id << " (";
+    for (std::size_t i = 0; i < b.sources.size() && i < 3; ++i) os << (i ? ", " : "") << b.sources[i].feature;
+    os << (b.sources.size() > 3 ? ", ...): " : "): ");
+    if (!std::isfinite(b.height)) return os.str() + "height " + std::to_string(b.height);
+    if (!std::isfinite(b.base)) return os.str() + "base " + std::to_string(b.base);
+    if (b.ground && !std::isfinite(*b.ground)) return os.str() + "ground " + std::to_string(*b.ground);
+    std::optional<std::string> vertex;
+    for_each_ring(b.footprint, [&](const Ring& r) {
+      for (const Point& p : r)
+        if (!vertex && (!std::isfinite(CGAL::to_double(p.x())) || !std::isfinite(CGAL::to_double(p.y()))))
+          vertex = "a vertex at (" + std::to_string(CGAL::to_double(p.x())) + ", " +
+                   std::to_string(CGAL::to_double(p.y())) + ")";
+    });
+    if (vertex) return os.str() + *vertex;
+  }
+  return std::nullopt;
+}
+
+// Where a text file spells a number `inf`, `infinity` or `nan` (a whole word, any case, signed or not), as
+// "line N: TEXT"; nullopt when nowhere.
+std::optional<std::string> non_finite_word(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  for (std::size_t n = 1; std::getline(in, line); ++n) {
+    std::string low = line;
+    std::transform(low.begin(), low.end(), low.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    for (const char* word : {"infinity", "inf", "nan"})
+      for (std::size_t at = low.find(word); at != std::string::npos; at = low.find(word, at + 1)) {
+        const std::size_t end = at + std::strlen(word);
+        auto is_word = [&](std::size_t i) { return std::isalnum(static_cast<unsigned char>(low[i])) || low[i] == '_'; };
+        if ((at == 0 || !is_word(at - 1)) && (end == low.size() || !is_word(end)))
+          return "line " + std::to_string(n) + ": " + line.substr(0, 120);
+      }
+  }
+  return std::nullopt;
+}
+
+// The text files an output consists of (binary formats, shapefile and GeoPackage, have none).
+std::vector<std::filesystem::path> text_files(const std::string& path, bool with_geo) {
+  std::vector<std::filesystem::path> files;
+  if (is_openfoam_case(path)) {
+    const std::filesystem::path folder = case_folder(path);
+    if (std::filesystem::exists(folder))
+      for (const auto& e : std::filesystem::recursive_directory_iterator(folder))
+        if (e.is_regular_file()) files.push_back(e.path());
+    return files;
+  }
+  const std::string ext = lower_extension(path);
+  if (ext == ".shp" || ext == ".gpkg") return files;
+  files.push_back(path);
+  if (with_geo && std::filesystem::exists(geo_path(path))) files.push_back(geo_path(path));
+  return files;
+}
+
+// Removes an output, a case folder with all it holds, and the gmsh script beside a fluid.
+void remove_output(const std::string& path, bool with_geo) {
+  std::error_code ignored;
+  if (is_openfoam_case(path)) std::filesystem::remove_all(case_folder(path), ignored);
+  std::filesystem::remove(path, ignored);
+  if (with_geo) std::filesystem::remove(geo_path(path), ignored);
+  if (lower_extension(path) == ".shp")
+    for (const char* ext : {".shx", ".dbf", ".prj", ".cpg"})
+      std::filesystem::remove(std::filesystem::path(path).replace_extension(ext), ignored);
 }
 
 }  // namespace
@@ -103,6 +178,23 @@ void WriteStage::check() const {
 
 void WriteStage::run(CityModel& model, Report& report, StageRecord& record) {
   if (model.buildings.empty()) throw InputError("no building left to write (all rejected or suppressed)");
+  // The last guard: no number that is not finite reaches a file, and no file is left half written.
+  if (const auto why = non_finite(model)) throw std::runtime_error(path_ + ": not written: " + *why + " is not a finite number");
+  const bool with_geo = geo_script_ && wants_fluid(path_, params_);
+  try {
+    write(model, report, record);
+  } catch (...) {
+    remove_output(path_, with_geo);
+    throw;
+  }
+  for (const std::filesystem::path& file : text_files(path_, with_geo))
+    if (const auto where = non_finite_word(file)) {
+      remove_output(path_, with_geo);
+      throw std::runtime_error(path_ + ": removed: " + file.string() + " held a number that is not finite, " + *where);
+    }
+}
+
+void WriteStage::write(CityModel& model, Report& report, StageRecord& record) {
   OutputRecord out{path_, false, 0, 0, ""};
   if (is_footprint_output(path_)) {
     write_footprints(model, path_);

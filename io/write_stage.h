@@ -27,9 +27,12 @@ class WriteStage : public Stage {
   StageRole role() const override { return StageRole::output; }
   bool concurrent() const override { return true; }  // writers of several outputs write at once
   void check() const override;  // a known format
+  // Writes the output. A model with a number that is not finite is refused, an output that would hold one (a
+  // text file spelling `inf` or `nan`) is removed, and so is one a writer failed part way: each an error (exit 4).
   void run(CityModel& model, Report& report, StageRecord& record) override;
 
  private:
+  void write(CityModel& model, Report& report, StageRecord& record);
   // The fluid (and with --body both the buildings' solids) in the wind frame, and the gmsh script beside it; returns
   // how many solids were written. A group the plan splits (warning 405) has its edge contacts opened first (warning
   // 504), in a copy of the model: the fluid's buildings then differ from the model's by the corners lowered.

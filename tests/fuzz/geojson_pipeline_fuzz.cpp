@@ -1,7 +1,8 @@
 // Fuzz target (a): any bytes as a GeoJSON file, read by GDAL from memory (/vsimem) and converted as
 // `citymorph convert --default-height 10 --skip-failures` does, to STEP, IGES and STL in a tmpfs folder.
 // Invariants: no internal error (an input or usage error is a fine answer to bad bytes), the result validates clean,
-// every source feature accounted for.
+// every source feature accounted for, every height finite and at most --max-height, and no output error (the
+// writers refuse a number that is not finite with one).
 #include <gdal.h>
 #include <cpl_conv.h>
 #include <cpl_error.h>
@@ -59,6 +60,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     finished = true;
   } catch (const StageError& e) {
     if (e.code() == exit_internal) fuzz::fail(std::string("internal error: ") + e.what());
+    if (e.code() == exit_output) fuzz::fail(std::string("output error: ") + e.what());
     fuzz::note(std::string("refused: ") + e.what());
   } catch (const InputError& e) {
     fuzz::note(std::string("refused: ") + e.what());
@@ -73,6 +75,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                " buildings;" + outputs);
     fuzz::expect_valid(report);
     fuzz::expect_accounted(model, report);
+    for (const Building& b : model.buildings)  // heights no building has (1e+308, 5000) never pass the reader
+      if (!(b.height > 0 && b.height <= p.max_height)) fuzz::fail("building " + std::to_string(b.height) + " m tall");
   }
   return 0;
 }

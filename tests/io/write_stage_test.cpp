@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "core/solids/solids_stage.h"
 #include "tests/support/test_support.h"
@@ -62,6 +64,40 @@ TEST(WriteStage, NothingLeftToWriteIsAnInputError) {
   StageRecord record;
   EXPECT_THROW(WriteStage((test::scratch_dir() / "c.geojson").string(), Params{}, false).run(empty, report, record),
                InputError);
+}
+
+}  // namespace
+}  // namespace citymorph::io
+
+namespace citymorph::io {
+namespace {
+
+// The last guard: a model holding a number that is not finite writes no file in any format, and says which
+// building and which file (exit 4 from the stage's role).
+TEST(WriteStage, ANumberThatIsNotFiniteNeverReachesAFile) {
+  const auto dir = test::scratch_dir();
+  for (const char* name : {"c.step", "c.igs", "c.stl", "c.obj", "c.geojson", "c.shp", "c.foam"}) {
+    for (int bad = 0; bad < 2; ++bad) {
+      SCOPED_TRACE(std::string(name) + (bad ? ": infinite ground" : ": NaN height"));
+      CityModel m = one_building();
+      m.buildings.push_back(test::rect_building(2, 20, 0, 30, 8, 9));
+      m.buildings.back().sources = {SourceRef{"city:7", 0}};
+      if (bad) m.buildings.back().ground = std::numeric_limits<double>::infinity();
+      else m.buildings.back().height = std::nan("");
+      Report report;
+      StageRecord record;
+      const std::string path = (dir / name).string();
+      try {
+        WriteStage(path, Params{}, false).run(m, report, record);
+        ADD_FAILURE() << "written";
+      } catch (const std::runtime_error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find(path + ": not written: building 2 (city:7)"), std::string::npos) << what;
+      }
+      EXPECT_FALSE(std::filesystem::exists(path));
+      EXPECT_FALSE(std::filesystem::exists(dir / "c"));  // the case folder
+    }
+  }
 }
 
 }  // namespace
