@@ -80,8 +80,9 @@ const std::array kSpecs = {
               "CRS for inputs that carry none, e.g. EPSG:32616 (default: lon/lat if every coordinate fits)",
               &Params::assume_crs},
     ParamSpec{"dsm", "", "read", "",
-              "digital surface model (roofs, trees, ground): any raster GDAL reads, or several tiles comma-separated; "
-              "heights come from it where --height-source says",
+              "digital surface model (roofs, trees, ground): any raster GDAL reads, several tiles comma-separated, or "
+              "points (CSV or XYZ of x,y,z[,classification], an OGR point layer with Z; LAS class 2 gives the "
+              "ground); heights come from it where --height-source says",
               &Params::dsm},
     ParamSpec{"dtm", "", "read", "", "digital terrain model (bare earth) with --dsm: the ground under each building",
               &Params::dtm},
@@ -92,6 +93,9 @@ const std::array kSpecs = {
     ParamSpec{"elevation-unit", "", "read", "",
               "vertical unit of the elevation rasters; auto: the band's unit type (metres when none is given)",
               &Params::elevation_unit, std::nullopt, false, "auto|m|ft|us-ft"},
+    ParamSpec{"elevation-cell", "", "read", "m",
+              "cell of the grid elevation points are averaged on (default: their mean spacing)",
+              &Params::elevation_cell, 0.0, true},
     ParamSpec{"height-source", "", "read", "",
               "where heights come from, first usable wins: attribute (--height-field), tags (OSM), floors "
               "(--floors-field), elevation (--dsm/--ndsm), default (--default-height)",

@@ -25,6 +25,7 @@ struct Params {
   std::string dsm, dtm, ndsm;
   std::string elevation_crs;
   std::string elevation_unit = "auto";
+  std::optional<double> elevation_cell;  // metres a cell of gridded elevation points; unset: their mean spacing
   std::string height_source = "attribute,tags,floors,elevation,default";
   std::optional<double> height_percentile;
   std::optional<double> height_check = 3.0;

@@ -147,6 +147,60 @@ std::optional<double> ridge_between(std::span<const ElevationSample> samples, co
   return top;
 }
 
+// The convex hull of the points (Andrew's monotone chain), counter-clockwise.
+std::vector<std::pair<double, double>> hull(std::vector<std::pair<double, double>> pts) {
+  std::sort(pts.begin(), pts.end());
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  if (pts.size() < 3) return pts;
+  auto cross = [](const auto& o, const auto& a, const auto& b) {
+    return (a.first - o.first) * (b.second - o.second) - (a.second - o.second) * (b.first - o.first);
+  };
+  std::vector<std::pair<double, double>> h(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
+    h[k++] = pts[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+// Whether a plane's samples fill the region they span: of the samples inside their convex hull, most (60%) are
+// the plane's. A roof face is planar all over; a crown's cap meets a plane only along a curved band, whose hull
+// holds the rest of the crown.
+bool fills_its_outline(std::span<const ElevationSample> samples, const std::vector<std::size_t>& points) {
+  std::vector<std::pair<double, double>> xy;
+  for (std::size_t i : points) xy.emplace_back(samples[i].x, samples[i].y);
+  const std::vector<std::pair<double, double>> h = hull(std::move(xy));
+  if (h.size() < 3) return false;
+  std::size_t in_hull = 0;
+  for (const ElevationSample& s : samples) {
+    bool inside = true;
+    for (std::size_t i = 0; i < h.size() && inside; ++i) {
+      const auto& a = h[i];
+      const auto& b = h[(i + 1) % h.size()];
+      inside = (b.first - a.first) * (s.y - a.second) - (b.second - a.second) * (s.x - a.first) >= -1e-9;
+    }
+    in_hull += inside;
+  }
+  return static_cast<double>(points.size()) >= 0.6 * static_cast<double>(in_hull);
+}
+
+// Whether the samples are higher the farther they lie inside the footprint (elevation and inset covary), as a
+// roof face rising from its eaves is; a crown leaning over a wall falls inward.
+bool rises_inward(std::span<const ElevationSample> samples, const std::vector<std::size_t>& points) {
+  double mi = 0, mz = 0;
+  for (std::size_t i : points) mi += samples[i].inset, mz += samples[i].z;
+  mi /= static_cast<double>(points.size()), mz /= static_cast<double>(points.size());
+  double cov = 0;
+  for (std::size_t i : points) cov += (samples[i].inset - mi) * (samples[i].z - mz);
+  return cov > 0;
+}
+
 double median_z(std::span<const ElevationSample> samples, const std::vector<std::size_t>& points) {
   std::vector<double> z;
   for (std::size_t i : points) z.push_back(samples[i].z);
@@ -259,7 +313,8 @@ std::optional<RoofEstimate> estimate_roof(std::span<const ElevationSample> all, 
     }
   std::vector<const FoundPlane*> faces;
   for (const FoundPlane& p : planes)
-    if (p.plane.slope() >= kFlatSlope && p.samples.size() >= min_face)
+    if (p.plane.slope() >= kFlatSlope && p.samples.size() >= min_face && fills_its_outline(samples, p.samples) &&
+        (&p == &planes.front() || rises_inward(samples, p.samples)))
       faces.push_back(&p);
   if (!level && faces.empty()) level = &planes.front(), level_z = median_z(samples, planes.front().samples);
 

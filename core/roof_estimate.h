@@ -53,7 +53,10 @@ struct RoofEstimate {
 //     samples and `min_face_share` of them.
 //  2. A plane is level when it slopes by less than 1 in 10. The roof's level is the lowest level plane that holds
 //     `min_level_share` of the samples.
-//  3. The other planes are roof faces. With faces above the level, the roof is pitched and the top is its ridge:
+//  3. A sloped plane is a roof face when it rises inward (its samples are higher the farther inside the footprint,
+//     as a roof rises from its eaves; a crown over a wall falls inward) or is the largest plane (a shed roof), and
+//     when its samples fill their convex hull (60%: a crown's cap meets a plane only in a curved band). With faces
+//     above the level, the roof is pitched and the top is its ridge:
 //     where two faces meet, their height on the line where they intersect, at the samples next to that line; for
 //     one face, its highest fitted value plus a quarter of a pixel's rise (the expected distance from the last
 //     pixel centre to the ridge). Otherwise the roof is flat at its level (the median of that plane's samples).

@@ -12,6 +12,7 @@
 
 #include "core/errors.h"
 #include "core/parallel.h"
+#include "io/elevation_points.h"
 #include "io/gdal_util.h"
 
 namespace citymorph::io {
@@ -158,6 +159,16 @@ struct ElevationSurvey::Raster {
     if (!dataset || dataset->GetRasterCount() < 1)
       throw InputError(path, "--" + role + ": cannot be read as an elevation raster" +
                                  (messages.empty() ? std::string() : ": " + messages.take()));
+    set_up(params);
+  }
+
+  // A raster made in memory (gridded points), `label` naming where it came from.
+  Raster(const std::string& role_, const std::string& label, GDALDatasetUniquePtr made, const Params& params)
+      : role(role_), path(label), dataset(std::move(made)) {
+    set_up(params);
+  }
+
+  void set_up(const Params& params) {
     band = dataset->GetRasterBand(1);
     if (dataset->GetGeoTransform(geo) != CE_None || !GDALInvGeoTransform(geo, inverse))
       throw InputError(path, "--" + role + ": the raster has no georeferencing (geotransform)");
@@ -312,9 +323,19 @@ ElevationSurvey::ElevationSurvey(const Params& params) {
     throw InputError("--dsm and --ndsm", "give a DSM (with or without a DTM) or an nDSM, not both");
   if (params.dsm.empty() && params.ndsm.empty() && !params.dtm.empty())
     throw InputError(params.dtm, "--dtm gives the ground; the roofs need --dsm");
-  if (!params.dsm.empty()) dsm_ = std::make_unique<Raster>("dsm", params.dsm, params);
+  if (!params.dsm.empty() && is_point_file(params.dsm)) {
+    PointGrids points = grid_points(params.dsm, params);
+    dsm_ = std::make_unique<Raster>("dsm", params.dsm, std::move(points.surface), params);
+    if (points.ground && params.dtm.empty())
+      dtm_ = std::make_unique<Raster>("dtm", params.dsm + " (its ground points)", std::move(points.ground), params);
+  } else if (!params.dsm.empty()) {
+    dsm_ = std::make_unique<Raster>("dsm", params.dsm, params);
+  }
   if (!params.ndsm.empty()) ndsm_ = std::make_unique<Raster>("ndsm", params.ndsm, params);
-  if (!params.dtm.empty()) dtm_ = std::make_unique<Raster>("dtm", params.dtm, params);
+  if (!params.dtm.empty())
+    dtm_ = is_point_file(params.dtm) ? std::make_unique<Raster>("dtm", params.dtm, grid_points(params.dtm, params).surface,
+                                                                params)
+                                     : std::make_unique<Raster>("dtm", params.dtm, params);
   const Raster& top = dsm_ ? *dsm_ : *ndsm_;
   roof_.pixel_size = std::sqrt(top.sx * top.sy);
   if (params.height_percentile) roof_.percentile = *params.height_percentile;
@@ -445,7 +466,7 @@ class FootprintMeasure {
     r.kind = roof->kind;
     r.spread = roof->spread;
     if (dtm_) r.ground = dtm_ground(g, self);
-    if (ground_from_dsm_) r.ground = open_ground(g, self);
+    if (ground_from_dsm_) r.ground = open_ground(top_, g, self);
     if (!dtm_ && !ground_from_dsm_) {  // an nDSM: the samples are heights
       r.height = roof->top;
     } else if (r.ground) {
@@ -500,7 +521,10 @@ class FootprintMeasure {
     if (dtm_on_grid_) {
       int pixels = 0;
       const std::vector<ElevationSample> under = pixels_inside(*dtm_, g, pixels);
-      if (const auto z = ground_at(under, 0, 0, roof_.plane_tolerance)) return z;
+      if (under.size() >= kMinValidShare * pixels)
+        if (const auto z = ground_at(under, 0, 0, roof_.plane_tolerance)) return z;
+      // Ground points stop at the walls: their grid has none under the roof, but around the building.
+      if (const auto z = open_ground(*dtm_, g, self)) return z;
     }
     if (!on_dtm_[self]) return std::nullopt;
     return dtm_->at((*on_dtm_[self])[0], (*on_dtm_[self])[1]);
@@ -508,14 +532,15 @@ class FootprintMeasure {
 
   // The ground at the centroid from open ground around the building: within the first radius that gives enough
   // samples, outside every footprint by the margin.
-  std::optional<double> open_ground(const GridFootprint& g, std::size_t self) const {
+  std::optional<double> open_ground(const ElevationSurvey::Raster& raster, const GridFootprint& g,
+                                    std::size_t self) const {
     // Pixels outside the footprint with their distance to it (-1 once checked against the other footprints).
     std::vector<std::pair<double, ElevationSample>> outside;
     std::vector<ElevationSample> ground;
     std::optional<Window> seen;
     for (double radius : kGroundRadii) {
       const Window win = window(g, radius);
-      const std::vector<double> z = top_.read(win.x0, win.y0, win.w, win.h);
+      const std::vector<double> z = raster.read(win.x0, win.y0, win.w, win.h);
       // Farther out, every few pixels: open ground is plentiful there or absent, and one in a few tells which.
       const int stride = std::max(1, static_cast<int>(radius / kGroundRadii.front()));
       RowScan scan(g.rings, radius);

@@ -72,7 +72,7 @@ citymorph_test(test_io io/frame_test.cpp io/ogr_reader_test.cpp io/ogr_reader_ba
                io/cad_writers_test.cpp io/cad_reader_test.cpp io/cad_writers_gmsh_test.cpp io/write_stage_test.cpp
                io/region_stage_test.cpp io/openfoam_case_test.cpp io/gmsh_script_test.cpp io/osm_tags_test.cpp
                io/ogr_reader_osm_test.cpp io/html_report_test.cpp io/step_parts_test.cpp io/elevation_survey_test.cpp
-               io/ogr_reader_elevation_test.cpp io/ogr_heights_test.cpp)
+               io/ogr_reader_elevation_test.cpp io/ogr_heights_test.cpp io/elevation_survey_unseen_test.cpp)
 target_include_directories(test_io SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(test_io PRIVATE TKSTEP TKIGES TKXSBase TKPrim TKTopAlgo TKBRep TKGeomBase TKG3d TKMath TKernel)
 citymorph_test(test_repair repair/check_stage_test.cpp repair/polygon_ops_test.cpp repair/validate_footprint_test.cpp

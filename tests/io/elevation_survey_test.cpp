@@ -222,6 +222,39 @@ TEST(ElevationSurvey, PointCloudsAndDamagedFilesAreClearErrors) {
   }
 }
 
+// Points in a CSV with LAS classes (1 unclassified, 2 ground, 6 building, 7 noise), two a square metre.
+TEST(ElevationSurvey, ClassifiedPointsInACsvAreASurfaceAndAGround) {
+  const auto dir = test::scratch_dir();
+  const std::string csv = (dir / "points.csv").string();
+  {
+    std::ofstream out(csv);
+    out << "x,y,z,classification\n";
+    for (int r = 0; r < 2 * kSize; ++r)
+      for (int c = 0; c < 2 * kSize; ++c) {
+        const double x = kX0 + (c + 0.5) / 2, y = kY0 - (r + 0.5) / 2;
+        out.precision(10);
+        out << x << "," << y << "," << surface(x, y) << "," << (on_building(x, y) ? 6 : 2) << "\n";
+        if (r == 40 && c == 82) out << x << "," << y << "," << 300 << ",7\n";  // a bird, classed noise
+      }
+  }
+  Params p;
+  p.dsm = csv;
+  try {
+    ElevationSurvey survey(p);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the points have no CRS; give --elevation-crs"), std::string::npos) << e.what();
+  }
+  p.elevation_crs = "EPSG:32618";
+  const ElevationSurvey survey(p);
+  ASSERT_EQ(survey.describe().size(), 2u);  // the surface and the ground
+  EXPECT_NEAR(survey.describe()[0].pixel_size, 0.5, 1e-9);
+  const SurveyResult r = measure_one(p, building(), crs(32618));
+  ASSERT_EQ(r.status, SurveyResult::Status::ok) << r.reason;
+  EXPECT_NEAR(*r.height, 20, 0.05);
+  EXPECT_NEAR(*r.ground, ground(kX0 + 41, 0), 0.05);
+}
+
 TEST(ElevationSurvey, TilesGivenTogetherAreOneRaster) {
   // The west and east halves of the DSM as two files.
   const auto dir = test::scratch_dir();

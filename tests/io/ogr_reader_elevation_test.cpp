@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <random>
 #include <map>
 
 #include "io/gdal_util.h"
@@ -87,26 +89,46 @@ TEST(ReadFootprintsElevation, HeightsFromTheDsmAloneTakeTheGroundAroundTheBuildi
   EXPECT_GT(s.grounds, 1450u);
 }
 
+// A shared raster's first band whole, as it is stored (no-data as its value).
+struct Band {
+  int w = 0, h = 0;
+  std::vector<float> values;
+  double geo[6] = {};
+  double nodata = 0;
+  const OGRSpatialReference* srs = nullptr;
+  GDALDatasetUniquePtr ds;
+};
+
+Band read_band(const char* relative) {
+  ensure_gdal();
+  Band b;
+  b.ds.reset(GDALDataset::Open(test::shared_data(relative).c_str(), GDAL_OF_RASTER));
+  b.w = b.ds->GetRasterXSize(), b.h = b.ds->GetRasterYSize();
+  b.values.resize(static_cast<std::size_t>(b.w) * b.h);
+  EXPECT_EQ(b.ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, b.w, b.h, b.values.data(), b.w, b.h, GDT_Float32, 0, 0),
+            CE_None);
+  b.ds->GetGeoTransform(b.geo);
+  int has = 0;
+  b.nodata = b.ds->GetRasterBand(1)->GetNoDataValue(&has);
+  b.srs = b.ds->GetSpatialRef();
+  return b;
+}
+
 // The nDSM made from the two (DSM - DTM, no-data where either has none) gives the same heights.
 TEST(ReadFootprintsElevation, AnNdsmMadeFromTheTwoGivesTheSameHeights) {
   CITYMORPH_NEEDS_DATA({kFootprints, kDsm, kDtm, kTruth});
-  ensure_gdal();
-  GDALDatasetUniquePtr dsm(GDALDataset::Open(test::shared_data(kDsm).c_str(), GDAL_OF_RASTER));
-  GDALDatasetUniquePtr dtm(GDALDataset::Open(test::shared_data(kDtm).c_str(), GDAL_OF_RASTER));
-  const int w = dsm->GetRasterXSize(), h = dsm->GetRasterYSize();
-  std::vector<float> a(static_cast<std::size_t>(w) * h), b(a.size());
-  ASSERT_EQ(dsm->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, a.data(), w, h, GDT_Float32, 0, 0), CE_None);
-  ASSERT_EQ(dtm->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, b.data(), w, h, GDT_Float32, 0, 0), CE_None);
-  int has = 0;
-  const double nd_a = dsm->GetRasterBand(1)->GetNoDataValue(&has), nd_b = dtm->GetRasterBand(1)->GetNoDataValue(&has);
-  for (std::size_t i = 0; i < a.size(); ++i) a[i] = (a[i] == nd_a || b[i] == nd_b) ? -9999.f : a[i] - b[i];
+  const Band dsm = read_band(kDsm), dtm = read_band(kDtm);
+  const int w = dsm.w, h = dsm.h;
+  std::vector<float> a = dsm.values;
+  const std::vector<float>& b = dtm.values;
+  for (std::size_t i = 0; i < a.size(); ++i) a[i] = (a[i] == dsm.nodata || b[i] == dtm.nodata) ? -9999.f : a[i] - b[i];
   const std::string path = (test::scratch_dir() / "ndsm.tif").string();
   GDALDatasetUniquePtr out(GetGDALDriverManager()->GetDriverByName("GTiff")->Create(path.c_str(), w, h, 1,
                                                                                     GDT_Float32, nullptr));
   double geo[6];
-  dsm->GetGeoTransform(geo);
+  std::copy(dsm.geo, dsm.geo + 6, geo);
   out->SetGeoTransform(geo);
-  out->SetSpatialRef(dsm->GetSpatialRef());
+  out->SetSpatialRef(dsm.srs);
   out->GetRasterBand(1)->SetNoDataValue(-9999);
   ASSERT_EQ(out->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, w, h, a.data(), w, h, GDT_Float32, 0, 0), CE_None);
   out.reset();
@@ -126,6 +148,39 @@ TEST(ReadFootprintsElevation, AnNdsmMadeFromTheTwoGivesTheSameHeights) {
     if (const auto it = reference.heights.find(fid); it != reference.heights.end())
       same += std::abs(it->second - height) <= 0.2;
   EXPECT_GE(same, s.heights.size() * 97 / 100);
+}
+
+// The survey as classified points (an XYZ of x y z class, one point per pixel at a random place in it; class 2
+// where the DSM is within 0.5 m of the DTM), gridded at their spacing; the ground from the ground points around.
+TEST(ReadFootprintsElevation, ClassifiedPointsMeetTheTruthToo) {
+  CITYMORPH_NEEDS_DATA({kFootprints, kDsm, kDtm, kTruth});
+  const Band dsm = read_band(kDsm), dtm = read_band(kDtm);
+  const int w = dsm.w, h = dsm.h;
+  const std::vector<float>&a = dsm.values, &b = dtm.values;
+  const double* geo = dsm.geo;
+  const std::string path = (test::scratch_dir() / "points.xyz").string();
+  FILE* out = std::fopen(path.c_str(), "w");
+  std::mt19937 rng(test::random_seed());
+  std::uniform_real_distribution<double> jitter(-0.5, 0.5);
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
+      const float z = a[static_cast<std::size_t>(r) * w + c], t = b[static_cast<std::size_t>(r) * w + c];
+      if (z == dsm.nodata || t == dtm.nodata) continue;
+      std::fprintf(out, "%.2f %.2f %.2f %d\n", geo[0] + (c + 0.5 + jitter(rng)) * geo[1],
+                   geo[3] + (r + 0.5 + jitter(rng)) * geo[5], z, z - t < 0.5 ? 2 : 1);
+    }
+  std::fclose(out);
+  Params p;
+  p.dsm = path;
+  p.elevation_crs = "EPSG:32618";
+  const Scores s = score(p);
+  EXPECT_LE(s.flat_mae, 0.15);
+  EXPECT_LE(s.pitched_mae, 0.5);
+  EXPECT_LE(s.ground_mae, 0.3);
+  // Gridded, the points lose a few of the smallest buildings the raster keeps (measured: 2.3% against the raster's
+  // 1.9%, seed 20261214).
+  EXPECT_LE(s.share_off, 0.03);
+  EXPECT_GT(s.grounds, 1450u);
 }
 
 // With the attribute first (the default order), the survey checks it: every building keeps its attribute height,
