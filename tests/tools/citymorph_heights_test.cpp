@@ -15,9 +15,9 @@ namespace {
 
 const char* kFootprints = "nyc-osm-valhalla/derived/nyc_osm_buildings.shp";
 
-// The first 60 footprints with a height, as GeoJSON with `height_m`; the first one's height is `typo`, written as it
-// is (a JSON number or a quoted string).
-std::string extract_with(const std::string& typo, const std::filesystem::path& dir) {
+// The first 60 footprints with a height, as GeoJSON with `height_m`; the first `typos.size()` heights are `typos`,
+// written as they are (JSON numbers or quoted strings).
+std::string extract_with(const std::vector<std::string>& typos, const std::filesystem::path& dir) {
   GDALAllRegister();
   GDALDatasetUniquePtr ds(GDALDataset::Open(test::shared_data(kFootprints).c_str(), GDAL_OF_VECTOR));
   OGRLayer* layer = ds->GetLayer(0);
@@ -26,7 +26,7 @@ std::string extract_with(const std::string& typo, const std::filesystem::path& d
   for (OGRFeatureUniquePtr f(layer->GetNextFeature()); f && n < 60; f.reset(layer->GetNextFeature())) {
     if (!f->IsFieldSetAndNotNull(f->GetFieldIndex("height_m"))) continue;
     char* geometry = f->GetGeometryRef()->exportToJson();
-    const std::string height = n == 0 ? typo : std::to_string(f->GetFieldAsDouble("height_m"));
+    const std::string height = n < static_cast<int>(typos.size()) ? typos[n] : std::to_string(f->GetFieldAsDouble("height_m"));
     if (n) json += ",\n";
     json += "{\"type\": \"Feature\", \"id\": ";
     json += std::to_string(n);
@@ -67,7 +67,7 @@ TEST(ImplausibleHeights, ATypoGivesAFindingAndTheOtherBuildingsAreConverted) {
     SCOPED_TRACE(row.given);
     const auto dir = test::scratch_dir() / "run";
     std::filesystem::create_directories(dir);
-    const std::string in = extract_with(row.given, dir);
+    const std::string in = extract_with({row.given}, dir);
     const std::string out = (dir / "x").string();
     const auto r = test::run_citymorph("convert '" + in + "' --height-field height_m -o '" + out + ".step' -o '" + out +
                                        ".stl' -o '" + out + ".geojson' --report '" + out + ".json'");
@@ -88,13 +88,41 @@ TEST(ImplausibleHeights, ATypoGivesAFindingAndTheOtherBuildingsAreConverted) {
 TEST(ImplausibleHeights, TheFluidIsWrittenAroundTheOthers) {
   CITYMORPH_NEEDS_DATA({kFootprints});
   const auto dir = test::scratch_dir();
-  const std::string in = extract_with("1e+308", dir);
+  const std::string in = extract_with({"1e+308"}, dir);
   const auto r = test::run_citymorph("convert '" + in + "' --height-field height_m --body both -o '" +
                                      (dir / "x.step").string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(std::filesystem::exists(dir / "x.step"));
   EXPECT_TRUE(std::filesystem::exists(dir / "x.geo"));
   EXPECT_EQ(non_finite_in(dir), "");
+}
+
+// Mutations of many heights in one file: huge, tiny, negative, zero, non-numeric, exponent overflow, a unit (read
+// strictly outside OSM tags), empty, and heights in two units. Every feature is accounted for, the unusable ones
+// are rejected with their finding, and no output holds a height above the limit or a number that is not finite.
+// labels: slow
+TEST(ImplausibleHeights, ManyTyposInOneFileAreEachAFinding) {
+  CITYMORPH_NEEDS_DATA({kFootprints});
+  const std::vector<std::string> typos = {"1e+308", "3e5", "5000", "1e-300", "-5", "0", "\"brick\"", "\"1e400\"",
+                                          "\"40 ft\"", "\"\"", "\"NaN\"", "1001", "\"12.5\"", "39.37"};
+  const auto dir = test::scratch_dir();
+  const std::string in = extract_with(typos, dir);
+  const std::string out = (dir / "x").string();
+  const auto r = test::run_citymorph("convert '" + in + "' --height-field height_m -o '" + out + ".geojson' -o '" + out +
+                                     ".stl' --report '" + out + ".json'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string report = test::read_file(out + ".json");
+  // Too high: 1e+308, 3e5, 5000, 1001 (916); not a positive number: -5, 0, brick, 1e400, 40 ft, "", NaN (904).
+  EXPECT_TRUE(std::regex_search(report, std::regex("\"916\": *\\{[^}]*\"count\": *4\\b"))) << report.substr(0, 2000);
+  EXPECT_TRUE(std::regex_search(report, std::regex("\"904\": *\\{[^}]*\"count\": *7\\b")));
+  EXPECT_TRUE(std::regex_search(report, std::regex("\"rejected\": *11\\b")));
+  EXPECT_TRUE(std::regex_search(report, std::regex("\"source_features\": *60\\b")));
+  EXPECT_EQ(non_finite_in(dir), "");
+  // The heights written: each at most 1,000 m (1e-300 was read as 1 mm, then suppressed as lower than B_h).
+  const std::string geojson = test::read_file(out + ".geojson");
+  const std::regex height("\"height\": *([0-9.eE+-]+)");
+  for (auto it = std::sregex_iterator(geojson.begin(), geojson.end(), height); it != std::sregex_iterator(); ++it)
+    EXPECT_LE(std::stod((*it)[1]), 1000.0);
 }
 
 }  // namespace

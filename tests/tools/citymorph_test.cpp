@@ -300,6 +300,22 @@ TEST(Cli, InfoOnLowerManhattan) {
   EXPECT_NE(r.output.find("(geographic)"), std::string::npos);
 }
 
+// `info` with an elevation survey: its rasters (CRS, pixel size, unit, extent) and how many footprints it covers.
+TEST(Cli, InfoDescribesTheSurveyAndItsCoverage) {
+  const char* shp = "nyc-osm-valhalla/derived/nyc_osm_buildings.shp";
+  CITYMORPH_NEEDS_DATA({shp, "nyc-osm-elevation/dsm.tif", "nyc-osm-elevation/dtm.tif"});
+  const auto r = run_citymorph("info " + test::shared_data(shp) + " --dsm " +
+                               test::shared_data("nyc-osm-elevation/dsm.tif") + " --dtm " +
+                               test::shared_data("nyc-osm-elevation/dtm.tif"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("elevation survey: DSM - DTM"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("WGS 84 / UTM zone 18N, 1193 x 2762 pixels of 1 m, vertical unit"), std::string::npos)
+      << r.output;
+  const std::size_t at = r.output.find("coverage: a survey height for ");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  EXPECT_GE(std::stoi(r.output.substr(at + 30)), 1500);
+}
+
 }  // namespace
 }  // namespace citymorph
 
