@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -162,6 +163,30 @@ TEST(HtmlReport, TheNycOsmPageWorksInChromium) {
   EXPECT_EQ(d["sources"].size(), 1520u);
   std::printf("nyc-osm report: %ju kB\n", static_cast<std::uintmax_t>(fs::file_size(dir / "r.html") / 1024));
   expect_page_works(dir / "r.html");
+}
+
+// With an elevation survey the page draws the heights by source, and each source part says where its height came
+// from.
+// labels: external
+TEST(HtmlReport, TheSurveyPageShowsHeightsBySource) {
+  CITYMORPH_NEEDS_DATA({"nyc-osm-valhalla/derived/nyc_osm_buildings.shp", "nyc-osm-elevation/dsm.tif",
+                        "nyc-osm-elevation/dtm.tif"});
+  const fs::path dir = test::scratch_dir();
+  const auto r = test::run_citymorph(
+      "convert " + test::shared_data("nyc-osm-valhalla/derived/nyc_osm_buildings.shp") + " --height-field height_m" +
+      " --dsm " + test::shared_data("nyc-osm-elevation/dsm.tif") + " --dtm " +
+      test::shared_data("nyc-osm-elevation/dtm.tif") + " -o " + (dir / "n.geojson").string() + " --report " +
+      (dir / "r.html").string() + " --no-progress");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json d = page_data(dir / "r.html");
+  std::map<std::string, int> by_source;
+  for (const auto& s : d["sources"])
+    for (const auto& part : s[2])
+      if (part.size() > 4 && part[4].is_array()) ++by_source[part[4][0].get<std::string>()];
+  EXPECT_EQ(by_source["attribute"], 1509);
+  EXPECT_GT(by_source["elevation"], 0);  // the footprints without a height attribute
+  const std::string page = expect_page_works(dir / "r.html");
+  EXPECT_NE(page.find("<section id=\"heights-section\">"), std::string::npos) << "the heights are hidden";
 }
 
 }  // namespace
