@@ -10,6 +10,8 @@
 #include <mutex>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "core/errors.h"
 #include "core/parallel.h"
 #include "io/elevation_points.h"
@@ -340,6 +342,7 @@ ElevationSurvey::ElevationSurvey(const Params& params) {
   roof_.pixel_size = std::sqrt(top.sx * top.sy);
   if (params.height_percentile) roof_.percentile = *params.height_percentile;
   if (params.threads) threads_ = static_cast<unsigned>(*params.threads);
+  max_memory_mb_ = params.max_memory;
 }
 
 ElevationSurvey::~ElevationSurvey() = default;
@@ -423,6 +426,26 @@ std::vector<GridFootprint> on_grid(const std::vector<SurveyPolygon>& footprints,
 }  // namespace
 
 namespace {
+
+// The windows read at once (one per thread, each the largest footprint's box and, for a DSM alone, the open
+// ground around it) against --max-memory (unset: half of this machine's memory); about 24 bytes a pixel, with the
+// samples made of it.
+void check_memory(const ElevationSurvey::Raster& top, const std::vector<GridFootprint>& grid, double reach,
+                  unsigned threads, std::optional<double> max_memory_mb) {
+  double largest = 0;
+  for (const GridFootprint& g : grid)
+    if (g.valid)
+      largest = std::max(largest, ((g.max_x - g.min_x + 2 * reach) / top.sx + 2) * ((g.max_y - g.min_y + 2 * reach) / top.sy + 2));
+  const double bytes = largest * 24 * thread_count(threads);
+  const double limit = max_memory_mb ? *max_memory_mb * 1048576
+                                      : static_cast<double>(sysconf(_SC_PHYS_PAGES)) * sysconf(_SC_PAGE_SIZE) / 2;
+  if (bytes > limit)
+    throw InputError(top.path, "--" + top.role + ": the windows read under the largest footprint (" +
+                                   format_number(std::round(largest)) + " pixels, on " +
+                                   std::to_string(thread_count(threads)) + " threads) need about " +
+                                   format_number(std::round(bytes / 1048576)) + " MB, above --max-memory " +
+                                   format_number(std::round(limit / 1048576)) + " MB; give fewer --threads");
+}
 
 // One footprint measured on the survey (ElevationSurvey::measure, one item of its parallel loop).
 class FootprintMeasure {
@@ -594,6 +617,7 @@ std::vector<SurveyResult> ElevationSurvey::measure(const std::vector<SurveyPolyg
     throw InputError(top.path, "--" + top.role + ": the raster (" + extent_text(top.extent()) + " in " +
                                    top.srs.GetName() + ") covers none of the footprints (" +
                                    extent_text(source_extent) + " in " + crs.GetName() + ")");
+  check_memory(top, grid, dsm_ && !dtm_ ? kGroundRadii.back() : 0, threads_, max_memory_mb_);
   const FootprintIndex index(grid, 16.0);  // metres: a few footprints per cell
   std::vector<std::optional<std::array<double, 2>>> on_dtm(grid.size());
   if (dtm_) {

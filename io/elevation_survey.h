@@ -69,6 +69,7 @@ class ElevationSurvey {
   std::unique_ptr<Raster> dsm_, dtm_, ndsm_;
   RoofOptions roof_;
   unsigned threads_ = 0;  // footprints measured at once (0: one per core)
+  std::optional<double> max_memory_mb_;
 };
 
 }  // namespace citymorph::io

@@ -255,6 +255,22 @@ TEST(ElevationSurvey, ClassifiedPointsInACsvAreASurfaceAndAGround) {
   EXPECT_NEAR(*r.ground, ground(kX0 + 41, 0), 0.05);
 }
 
+TEST(ElevationSurvey, WindowsLargerThanTheMemoryAllowedAreRefusedBeforeReading) {
+  Params p = survey_params(survey_files());
+  p.threads = 1;
+  p.max_memory = 8;
+  const ElevationSurvey survey(p);
+  // A footprint 1 km across: its window of about a million pixels needs more than 8 MB; the building's does not.
+  const SurveyPolygon huge = {{{kX0 - 500, kY0 - 500}, {kX0 + 500, kY0 - 500}, {kX0 + 500, kY0 + 500}, {kX0 - 500, kY0 + 500}}};
+  try {
+    survey.measure({building(), huge}, crs(32618));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("above --max-memory 8 MB"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(survey.measure({building()}, crs(32618)).front().status, SurveyResult::Status::ok);
+}
+
 TEST(ElevationSurvey, TilesGivenTogetherAreOneRaster) {
   // The west and east halves of the DSM as two files.
   const auto dir = test::scratch_dir();
