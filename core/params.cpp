@@ -340,12 +340,25 @@ void check_params(const Params& params) {
   }
 }
 
+std::size_t choice_index(const Params& params, std::string Params::*field) {
+  for (const ParamSpec& spec : kSpecs) {
+    const auto* m = std::get_if<std::string Params::*>(&spec.field);
+    if (!m || *m != field) continue;
+    const std::vector<std::string_view> choices = choices_of(spec);
+    const auto it = std::find(choices.begin(), choices.end(), params.*field);
+    if (it == choices.end())
+      throw std::logic_error("--" + std::string(spec.name) + ": '" + params.*field + "' is not one of its choices");
+    return static_cast<std::size_t>(it - choices.begin());
+  }
+  throw std::logic_error("choice_index(): a parameter without choices");
+}
+
 std::optional<double> resolved(const Params& params, const ParamSpec& spec) {
   const auto* field = std::get_if<std::optional<double> Params::*>(&spec.field);
   if (!field || !spec.by_cluster) return std::nullopt;
   if (const auto& v = params.*(*field)) return *v;
   const ClusterDefault& d = *spec.by_cluster;
-  if (params.cluster == "on") return d.on;
+  if (choice<Clustering>(params, &Params::cluster) == Clustering::on) return d.on;
   return d.off_feature_share != 0 ? params.feature_size * d.off_feature_share : d.off;
 }
 

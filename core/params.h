@@ -132,6 +132,25 @@ void size_to_mesh(Params& params, const std::vector<std::string>& given);
 // ParamError naming the first parameter that is wrong. For parameters set in code rather than from text.
 void check_params(const Params& params);
 
+// A parameter with choices as an enum whose values are declared in the order of the choices ("raster|dp|none":
+// raster, dp, none), so that code branches on the enum, not on the text. Throws std::logic_error for a field
+// without choices or a value not among them (check_params refuses such values first).
+std::size_t choice_index(const Params& params, std::string Params::*field);
+template <typename Enum>
+Enum choice(const Params& params, std::string Params::*field) {
+  return static_cast<Enum>(choice_index(params, field));
+}
+
+// The choices of the parameters code branches on, in the table's order.
+enum class SimplifyMethod { raster, dp, none };
+enum class Clustering { on, off };
+enum class SkipFailures { off, on };
+enum class RepairMethod { snap, none };
+enum class SolidsChoice { automatic, building, group };
+enum class BodyChoice { buildings, fluid, both };
+enum class ElevationUnit { automatic, m, ft, us_ft };
+enum class ArcSimplifier { automatic, dp, fewest };
+
 // The value a parameter that follows --cluster takes: its own when set, else its ClusterDefault for `params`.
 double resolved(const Params& params, std::optional<double> Params::*field);
 // The same by its table row: nullopt for a parameter that does not follow --cluster.

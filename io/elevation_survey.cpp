@@ -200,8 +200,9 @@ struct ElevationSurvey::Raster {
   }
 
   void set_vertical_unit(const Params& params) {
-    std::string unit = params.elevation_unit != "auto" ? params.elevation_unit : band->GetUnitType();
-    if (params.elevation_unit == "auto" && unit.empty() && srs.IsCompound()) {
+    const bool automatic = choice<ElevationUnit>(params, &Params::elevation_unit) == ElevationUnit::automatic;
+    std::string unit = automatic ? band->GetUnitType() : params.elevation_unit;
+    if (automatic && unit.empty() && srs.IsCompound()) {
       const char* name = nullptr;
       srs.GetTargetLinearUnits("VERT_CS", &name);
       if (name) unit = name;

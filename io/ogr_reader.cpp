@@ -314,7 +314,7 @@ RawInput read_input(const std::string& path, const Params& params, Report& repor
   const std::string driver_said = messages.take();
   if (!driver_said.empty())
     throw InputError(path, "reading stopped after " + std::to_string(count) + " features: " + driver_said);
-  if (reader.unreadable && params.skip_failures != "on")
+  if (reader.unreadable && choice<SkipFailures>(params, &Params::skip_failures) != SkipFailures::on)
     throw InputError(path, std::to_string(reader.unreadable) + " of " + std::to_string(count) +
                                " features cannot be read (901; the file is damaged or cut short): nothing is "
                                "converted; --skip-failures converts the others and reports these");

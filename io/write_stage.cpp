@@ -115,11 +115,12 @@ bool is_output_format(const std::string& path) {
 
 bool wants_solids(const std::string& path) { return is_cad_output(path) || is_openfoam_case(path); }
 
-bool wants_fluid(const std::string& path, const Params& params) { return params.body != "buildings" && is_brep(path); }
+bool wants_fluid(const std::string& path, const Params& params) { return choice<BodyChoice>(params, &Params::body) != BodyChoice::buildings && is_brep(path); }
 
 bool wants_groups(const std::string& path, const Params& params) {
   if (wants_fluid(path, params)) return true;  // the fluid meets the buildings' groups, without their shared walls
-  if (params.solids != "auto") return params.solids == "group";
+  if (const auto solids = choice<SolidsChoice>(params, &Params::solids); solids != SolidsChoice::automatic)
+    return solids == SolidsChoice::group;
   const std::string ext = lower_extension(path);
   return is_openfoam_case(path) || ext == ".stl" || ext == ".obj";
 }
@@ -156,13 +157,13 @@ std::size_t WriteStage::write_fluid(const CityModel& given, const std::vector<So
   const std::vector<SolidUnit>& plan = split ? opened.plan : given_plan;
   const solids::FluidSolid fluid = solids::fluid_solid(model, plan, *model.domain);
   std::vector<solids::Solid> list;
-  if (params_.body == "both")
+  if (choice<BodyChoice>(params_, &Params::body) == BodyChoice::both)
     solids::for_each_solid(model, plan, nullptr,
                            [&](const solids::Solid& s) { list.push_back(solids::in_wind_frame(s, model.domain->frame)); });
   list.push_back(fluid.solid);
   const std::vector<std::string> notes = frame_notes(model.frame, &model.domain->frame);
-  write_cad(list, path_, notes, params_.step_schema == "ap203" ? StepSchema::ap203 : StepSchema::ap214);
-  if (geo_script_) write_fluid_geo(path_, *model.domain, params_.body == "both", notes);
+  write_cad(list, path_, notes, choice<StepSchema>(params_, &Params::step_schema));
+  if (geo_script_) write_fluid_geo(path_, *model.domain, choice<BodyChoice>(params_, &Params::body) == BodyChoice::both, notes);
   record.counts["domain_volume"] = fluid.domain_volume;
   record.counts["buildings_volume"] = fluid.buildings_volume;
   record.counts["fluid_volume"] = fluid.fluid_volume();
@@ -217,8 +218,8 @@ void WriteStage::write(CityModel& model, Report& report, StageRecord& record) {
     } else if (wants_fluid(path_, params_)) {
       out.solids = write_fluid(model, plan, report, record);
     } else
-      write_cad(model, plan, path_, params_.step_schema == "ap203" ? StepSchema::ap203 : StepSchema::ap214,
-                params_.walls == "plain" ? Walls::plain : Walls::conforming, ticker("solids"));
+      write_cad(model, plan, path_, choice<StepSchema>(params_, &Params::step_schema),
+                choice<Walls>(params_, &Params::walls), ticker("solids"));
     if (!out.solids) out.solids = solids::solid_count(plan);
   }
   if (out.note.empty()) {

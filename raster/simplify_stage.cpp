@@ -38,11 +38,11 @@ struct Tally {
 RasterOptions raster_options(const Params& p) {
   RasterOptions o;
   o.pixel = p.pixel_size;
-  o.cluster = p.cluster == "on";
+  o.cluster = choice<Clustering>(p, &Params::cluster) == Clustering::on;
   o.cluster_gap = p.cluster_gap;
   o.feature_size = p.feature_size;
   o.merge_tolerance = p.merge_tolerance;
-  o.merge_limit = p.merge_limit == "change" ? MergeLimit::change : MergeLimit::span;
+  o.merge_limit = choice<MergeLimit>(p, &Params::merge_limit);
   o.keep_tall = p.keep_tall;
   o.fill_holes = p.fill_holes;
   o.min_area = p.min_area;
@@ -51,7 +51,8 @@ RasterOptions raster_options(const Params& p) {
   o.polygonize.arc_tolerance = resolved(p, &Params::arc_tolerance);
   // As few walls as the tolerance allows leaves fewer walls and less error than Douglas-Peucker with clustering,
   // and more error without it (the README's figures).
-  o.polygonize.fewest_points = p.arc_simplifier == "fewest" || (p.arc_simplifier == "auto" && o.cluster);
+  const ArcSimplifier arcs = choice<ArcSimplifier>(p, &Params::arc_simplifier);
+  o.polygonize.fewest_points = arcs == ArcSimplifier::fewest || (arcs == ArcSimplifier::automatic && o.cluster);
   // Walls fitted through the cracks: closer to the source in every setting, and with clustering off also fewer
   // edges; with clustering on after Douglas-Peucker they leave more short walls (nyc-osm 197 -> 290 below 5 m), so
   // there only after `fewest` (the README's figures).

@@ -73,18 +73,19 @@ citymorph_test(test_io io/frame_test.cpp io/ogr_reader_test.cpp io/ogr_reader_ba
                io/region_stage_test.cpp io/openfoam_case_test.cpp io/gmsh_script_test.cpp io/osm_tags_test.cpp
                io/ogr_reader_osm_test.cpp io/html_report_test.cpp io/step_parts_test.cpp io/elevation_survey_test.cpp
                io/ogr_reader_elevation_test.cpp io/ogr_heights_test.cpp io/elevation_survey_unseen_test.cpp
-               io/wkt_test.cpp io/gdal_util_test.cpp)
+               io/wkt_test.cpp io/gdal_util_test.cpp io/read_stage_test.cpp)
 target_include_directories(test_io SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(test_io PRIVATE TKSTEP TKIGES TKXSBase TKPrim TKTopAlgo TKBRep TKGeomBase TKG3d TKMath TKernel)
 citymorph_test(test_repair repair/check_stage_test.cpp repair/polygon_ops_test.cpp repair/validate_footprint_test.cpp
                repair/validate_partition_test.cpp repair/repair_stage_test.cpp repair/grid_round_test.cpp
                repair/repair_stage_data_test.cpp repair/sanitize_stage_test.cpp repair/dp_simplify_stage_test.cpp
                repair/openings_test.cpp repair/ring_set_test.cpp repair/snap_test.cpp repair/t_joints_test.cpp
-               repair/partition_test.cpp)
+               repair/partition_test.cpp repair/validate_stage_test.cpp)
 citymorph_test(test_raster raster/simplify_stage_test.cpp raster/polygonize_test.cpp
                raster/simplify_stage_data_test.cpp raster/labels_test.cpp raster/merge_test.cpp
                raster/arc_shape_test.cpp raster/simplify_cluster_test.cpp)
 citymorph_test(test_tools tools/citymorph_test.cpp tools/cli/command_line_test.cpp tools/cli/reference_test.cpp
+               tools/cli/summary_test.cpp
                tools/docs_test.cpp tools/golden_test.cpp tools/pipeline/convert_pipeline_test.cpp
                tools/pipeline/convert_pipeline_fallback_test.cpp tools/pipeline/convert_pipeline_extremes_test.cpp
                tools/citymorph_heights_test.cpp)

@@ -240,7 +240,7 @@ int convert(const CommandLine& cl, const Params& params) {
   for (const OutputRecord& out : report.outputs) {
     if (!out.written)
       std::printf("not written: %s (%s)\n", out.path.c_str(), out.note.c_str());
-    else if (out.solids && params.solids == "group")
+    else if (out.solids && choice<SolidsChoice>(params, &Params::solids) == SolidsChoice::group)
       std::printf("wrote %s (%zu buildings, %zu solids)\n", out.path.c_str(), run.model.buildings.size(), out.solids);
     else
       std::printf("wrote %s (%zu buildings)\n", out.path.c_str(), run.model.buildings.size());

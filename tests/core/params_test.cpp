@@ -77,3 +77,46 @@ TEST(ParseNumber, IsStrict) {
 
 }  // namespace
 }  // namespace citymorph
+
+#include "io/cad_writers.h"
+#include "raster/merge.h"
+
+namespace citymorph {
+namespace {
+
+// Each enum a choice is read as lists its values in the order of the table's choices.
+template <typename Enum>
+void expect_order(std::string Params::*field, std::initializer_list<std::pair<const char*, Enum>> values) {
+  for (const auto& [text, value] : values) {
+    Params p;
+    p.*field = text;
+    EXPECT_EQ(choice<Enum>(p, field), value) << text;
+  }
+}
+
+TEST(Params, ChoicesReadAsTheirEnums) {
+  expect_order<SimplifyMethod>(&Params::simplify, {{"raster", SimplifyMethod::raster}, {"dp", SimplifyMethod::dp},
+                                                   {"none", SimplifyMethod::none}});
+  expect_order<Clustering>(&Params::cluster, {{"on", Clustering::on}, {"off", Clustering::off}});
+  expect_order<SkipFailures>(&Params::skip_failures, {{"off", SkipFailures::off}, {"on", SkipFailures::on}});
+  expect_order<RepairMethod>(&Params::repair, {{"snap", RepairMethod::snap}, {"none", RepairMethod::none}});
+  expect_order<SolidsChoice>(&Params::solids, {{"auto", SolidsChoice::automatic}, {"building", SolidsChoice::building},
+                                               {"group", SolidsChoice::group}});
+  expect_order<BodyChoice>(&Params::body, {{"buildings", BodyChoice::buildings}, {"fluid", BodyChoice::fluid},
+                                           {"both", BodyChoice::both}});
+  expect_order<ElevationUnit>(&Params::elevation_unit, {{"auto", ElevationUnit::automatic}, {"m", ElevationUnit::m},
+                                                        {"ft", ElevationUnit::ft}, {"us-ft", ElevationUnit::us_ft}});
+  expect_order<ArcSimplifier>(&Params::arc_simplifier, {{"auto", ArcSimplifier::automatic},
+                                                        {"dp", ArcSimplifier::dp}, {"fewest", ArcSimplifier::fewest}});
+  expect_order<io::StepSchema>(&Params::step_schema, {{"ap214", io::StepSchema::ap214}, {"ap203", io::StepSchema::ap203}});
+  expect_order<io::Walls>(&Params::walls, {{"conforming", io::Walls::conforming}, {"plain", io::Walls::plain}});
+  expect_order<raster::MergeLimit>(&Params::merge_limit, {{"span", raster::MergeLimit::span},
+                                                          {"change", raster::MergeLimit::change}});
+  Params bad;
+  bad.body = "air";
+  EXPECT_THROW(choice<BodyChoice>(bad, &Params::body), std::logic_error);
+  EXPECT_THROW(choice_index(bad, &Params::dsm), std::logic_error);  // no choices
+}
+
+}  // namespace
+}  // namespace citymorph

@@ -39,12 +39,13 @@ Pipeline convert_pipeline(const Params& params, const ConvertJob& job) {
   if (io::wants_region(params)) p.add(std::make_unique<io::RegionStage>(params));
   p.add(std::make_unique<SuppressStage>(params));
   const unsigned threads = threads_of(params);
-  if (params.simplify == "raster")
+  const SimplifyMethod simplify = choice<SimplifyMethod>(params, &Params::simplify);
+  if (simplify == SimplifyMethod::raster)
     p.add(std::make_unique<raster::SimplifyStage>(raster::raster_options(params), threads, params.max_memory));
-  if (params.simplify == "dp") p.add(std::make_unique<repair::DpStage>(params.dp_tolerance));
+  if (simplify == SimplifyMethod::dp) p.add(std::make_unique<repair::DpStage>(params.dp_tolerance));
   // The validation after the repair reuses the checks of the pairs the repair's last check saw unchanged.
   const auto checks = std::make_shared<repair::PairChecks>();
-  if (params.repair == "snap") p.add(std::make_unique<repair::RepairStage>(params.snap_tolerance, threads, checks));
+  if (choice<RepairMethod>(params, &Params::repair) == RepairMethod::snap) p.add(std::make_unique<repair::RepairStage>(params.snap_tolerance, threads, checks));
   p.add(std::make_unique<repair::ValidateStage>(params.snap_tolerance, threads, checks));
   auto needs_domain = [&](const std::string& out) { return io::is_openfoam_case(out) || io::wants_fluid(out, params); };
   if (std::any_of(job.outputs.begin(), job.outputs.end(), needs_domain))
