@@ -9,7 +9,9 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "io/cad_writers.h"  // lower_extension
 #include "io/gdal_util.h"
+#include "io/ogr_layers.h"
 
 namespace citymorph::io {
 namespace {
@@ -23,16 +25,6 @@ struct Point3 {
   double x, y, z;
   int cls;  // -1: none
 };
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
-std::string extension(const std::string& path) {
-  const std::size_t dot = path.find_last_of('.');
-  return dot == std::string::npos ? "" : lower(path.substr(dot));
-}
 
 // Whitespace-separated x y z [class] lines; other lines (a header) are skipped.
 std::vector<Point3> read_xyz(const std::string& path) {
@@ -63,7 +55,7 @@ std::vector<Point3> read_layer(const std::string& path, OGRSpatialReference& srs
   if (const OGRSpatialReference* s = layer->GetSpatialRef()) srs = *s, has_srs = true;
   int cls_field = -1;
   for (int k = 0; k < layer->GetLayerDefn()->GetFieldCount(); ++k) {
-    const std::string name = lower(layer->GetLayerDefn()->GetFieldDefn(k)->GetNameRef());
+    const std::string name = ogr::lower(layer->GetLayerDefn()->GetFieldDefn(k)->GetNameRef());
     if (name == "classification" || name == "class") cls_field = k;
   }
   std::vector<Point3> out;
@@ -108,7 +100,7 @@ GDALDatasetUniquePtr grid(const std::vector<Point3>& points, bool ground, double
 }  // namespace
 
 bool is_point_file(const std::string& path) {
-  const std::string ext = extension(path);
+  const std::string ext = lower_extension(path);
   if (ext == ".csv" || ext == ".xyz" || ext == ".txt") return true;
   if (ext == ".tif" || ext == ".tiff" || ext == ".vrt" || ext == ".asc" || ext == ".img") return false;
   ensure_gdal();
@@ -124,7 +116,7 @@ PointGrids grid_points(const std::string& path, const Params& params) {
   ensure_gdal();
   OGRSpatialReference srs;
   bool has_srs = false;
-  const std::string ext = extension(path);
+  const std::string ext = lower_extension(path);
   const std::vector<Point3> points = ext == ".xyz" || ext == ".txt" ? read_xyz(path) : read_layer(path, srs, has_srs);
   if (points.size() < 4) throw InputError(path, "holds " + std::to_string(points.size()) + " points with x, y and z");
   if (!has_srs) {

@@ -14,8 +14,10 @@
 
 #include "core/errors.h"
 #include "core/parallel.h"
+#include "io/cad_writers.h"  // lower_extension
 #include "io/elevation_points.h"
 #include "io/gdal_util.h"
+#include "io/ogr_layers.h"
 
 namespace citymorph::io {
 namespace {
@@ -34,14 +36,9 @@ constexpr double kMinValidShare = 0.1;
 // outermost few metres only).
 constexpr double kInsetReach = 5.0;
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
 // Metres per unit of a vertical unit's name (GDAL band unit types and CRS unit names), or nullopt.
 std::optional<double> metres_per(const std::string& unit) {
-  const std::string u = lower(unit);
+  const std::string u = ogr::lower(unit);
   if (u.empty() || u == "m" || u == "metre" || u == "meter" || u == "metres" || u == "meters") return 1.0;
   if (u == "ft" || u == "foot" || u == "feet" || u == "international foot" || u == "foot (international)")
     return 0.3048;
@@ -57,10 +54,6 @@ std::vector<std::string> split_list(const std::string& text) {
   for (std::string item; std::getline(ss, item, ',');)
     if (!item.empty()) out.push_back(item);
   return out;
-}
-
-bool ends_with(const std::string& s, const std::string& tail) {
-  return s.size() >= tail.size() && lower(s.substr(s.size() - tail.size())) == tail;
 }
 
 // The nearest distance from (x, y) to the rings' edges, and whether (x, y) is inside (even-odd).
@@ -94,7 +87,12 @@ std::vector<Edge> edges_of(const std::vector<std::vector<std::array<double, 2>>>
 Where where(const std::vector<std::vector<std::array<double, 2>>>& rings, double x, double y) {
   Where w;
   double d2 = 1e300;
-  for (const Edge& e : edges_of(rings)) visit(e, x, y, w, d2);
+  for (const auto& ring : rings)
+    for (std::size_t i = 0, n = ring.size(); i < n; ++i) {
+      const auto& a = ring[i];
+      const auto& b = ring[i + 1 < n ? i + 1 : 0];
+      visit({a[0], a[1], b[0], b[1]}, x, y, w, d2);
+    }
   w.distance = std::sqrt(d2);
   return w;
 }
@@ -144,7 +142,7 @@ struct ElevationSurvey::Raster {
     GdalMessages messages;
     const std::vector<std::string> files = split_list(paths);
     for (const std::string& f : files)
-      if (ends_with(f, ".las") || ends_with(f, ".laz"))
+      if (const std::string ext = lower_extension(f); ext == ".las" || ext == ".laz")
         throw InputError(f, "--" + role + ": LAS/LAZ point clouds cannot be read here (no Debian 12 library reads "
                                           "them); convert the points to a GeoTIFF (for example with PDAL's "
                                           "writers.gdal) or to a CSV of x,y,z[,classification]");
