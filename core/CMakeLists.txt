@@ -10,6 +10,7 @@ add_library(citymorph_core
   domain_stage.cpp
   douglas_peucker.cpp
   roof_estimate.cpp
+  terrain.cpp
   box_pairs.cpp
 )
 target_include_directories(citymorph_core PUBLIC ${CMAKE_SOURCE_DIR})

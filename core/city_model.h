@@ -10,6 +10,7 @@
 
 #include "core/flow_domain.h"
 #include "core/kernel.h"
+#include "core/terrain.h"
 
 namespace citymorph {
 
@@ -67,6 +68,8 @@ struct CityModel {
   std::vector<Building> buildings;
   std::vector<SolidUnit> solids;  // empty until the solids stage runs; indices into `buildings`
   std::optional<Domain> domain;   // the flow domain, once the domain stage has sized it
+  std::optional<Terrain> terrain; // the ground under the domain (--terrain); none: the plane z = 0
+  bool flat_bases = false;        // with a terrain: each building's floor flat at its base (--flat-bases)
 };
 
 }  // namespace citymorph

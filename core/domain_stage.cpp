@@ -53,6 +53,12 @@ Point WindFrame::to_wind(const Point& p) const {
   return Point(p.x() * ux + p.y() * uy, -p.x() * uy + p.y() * ux);
 }
 
+std::array<Point, 4> domain_corners(const Domain& d) {
+  std::array<Point, 4> c;
+  for (int k = 0; k < 4; ++k) c[k] = d.frame.to_local(Point(k == 0 || k == 3 ? d.x0 : d.x1, k < 2 ? d.y0 : d.y1));
+  return c;
+}
+
 Point WindFrame::to_local(const Point& w) const {
   return Point(w.x() * ux - w.y() * uy, w.x() * uy + w.y() * ux);
 }

@@ -53,6 +53,17 @@ constexpr std::array kCodes = {
     CodeInfo{Code::fluid_contact_opened, "fluid_contact_opened", warning,
              "two taller buildings meet only along a vertical edge: for the fluid volume, a corner of the lower side "
              "was lowered to the roof between them, so that the air is manifold there"},
+    CodeInfo{Code::terrain_filled, "terrain_filled", warning,
+             "the terrain's elevation data has no value at some nodes inside the domain: filled from their neighbours "
+             "(the area is given)"},
+    CodeInfo{Code::terrain_padded, "terrain_padded", warning,
+             "the terrain's elevation data does not cover all of the domain (--terrain-pad): the ground beyond it is "
+             "flat at the boundary height (the area is given)"},
+    CodeInfo{Code::terrain_steep, "terrain_steep", warning,
+             "the terrain under a building is steeper than --max-slope: its walls end far apart in height"},
+    CodeInfo{Code::terrain_roof_raised, "terrain_roof_raised", warning,
+             "a roof (ground + height) is not above the terrain all along the building's outline: raised to 1 m "
+             "above its highest point"},
     CodeInfo{Code::simplify_fallback, "simplify_fallback", warning,
              "a cluster could not be simplified (the reason is given): its buildings keep their footprints from before "
              "the stage, and the repair stage repairs them"},

@@ -43,6 +43,10 @@ enum class Code : int {
   mesh_feature_below_cell = 502,  // a wall, gap or roof step smaller than the wall cell size (warning)
   mesh_shared_faces = 503,        // STL/OBJ with one solid per building: touching solids share faces (warning)
   fluid_contact_opened = 504,     // the fluid: a vertical edge contact opened by lowering a corner (warning)
+  terrain_filled = 520,           // no-data in the terrain's elevation data filled by interpolation (warning)
+  terrain_padded = 521,           // domain ground beyond the elevation data made flat (--terrain-pad, warning)
+  terrain_steep = 522,            // terrain under a building steeper than --max-slope (warning)
+  terrain_roof_raised = 523,      // a roof at or below the terrain along its outline, raised above it (warning)
   // 9xx input
   simplify_fallback = 601,      // a cluster could not be simplified: its buildings kept their shape before the stage
   repair_fallback = 602,        // a touching group could not be repaired: its buildings rejected

@@ -58,4 +58,8 @@ struct Domain {
   double volume() const { return (x1 - x0) * (y1 - y0) * (z1 - z0); }
 };
 
+// The domain's rectangle in the local frame, counter-clockwise from (x0, y0): computed once here, so that every
+// face and the terrain that share a corner share it exactly.
+std::array<Point, 4> domain_corners(const Domain& d);
+
 }  // namespace citymorph

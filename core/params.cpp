@@ -63,6 +63,11 @@ std::optional<std::string> check_height_source(std::string_view text) {
   return std::nullopt;
 }
 
+std::optional<std::string> check_terrain(std::string_view text) {
+  if (text.empty()) return "give flat, dtm or an elevation file";
+  return std::nullopt;
+}
+
 const std::array kSpecs = {
     ParamSpec{"layer", "", "read", "", "layer to read (default: the only polygon layer, or the one named like 'building')",
               &Params::layer},
@@ -225,6 +230,28 @@ const std::array kSpecs = {
     ParamSpec{"iterations", "", "cfd", "", "simpleFoam iterations written in the case's controlDict",
               &Params::iterations, 1.0},
     ParamSpec{"max-cells", "", "cfd", "", "refuse a case whose estimated cell count is larger", &Params::max_cells, 1.0},
+    ParamSpec{"terrain", "", "terrain", "",
+              "the ground: flat (the plane z = 0), dtm (the --dtm raster), or an elevation file (any raster GDAL "
+              "reads, or points as for --dsm) made into a TIN under the buildings and the domain",
+              &Params::terrain, std::nullopt, false, "", std::nullopt, false, check_terrain},
+    ParamSpec{"terrain-tolerance", "", "terrain", "m",
+              "largest height difference between the terrain's TIN and the elevation data it leaves out (default: "
+              "a sixteenth of the background cell, a quarter of the default wall cell)",
+              &Params::terrain_tolerance, 0.0, true},
+    ParamSpec{"terrain-buffer", "", "terrain", "m",
+              "width of the band along the domain's sides where the terrain is eased to one flat boundary height "
+              "(default: half the distance from the buildings to the nearest side)",
+              &Params::terrain_buffer, 0.0},
+    ParamSpec{"terrain-pad", "", "terrain", "",
+              "on: domain ground the elevation data does not cover is flat at the boundary height (521); off: an "
+              "error naming the shortfall (bare --terrain-pad means on)",
+              &Params::terrain_pad, std::nullopt, false, "off|on"},
+    ParamSpec{"flat-bases", "", "terrain", "",
+              "on: each building's floor is flat at the lowest terrain under it, sunk into the ground (for CAD tools "
+              "that want flat bases); off: its walls end on the terrain (bare --flat-bases means on)",
+              &Params::flat_bases, std::nullopt, false, "off|on"},
+    ParamSpec{"max-slope", "", "terrain", "%",
+              "terrain steeper than this under a building gives a warning (522)", &Params::max_slope, 0.0, true},
 };
 
 void check_range(const ParamSpec& spec, double v) {

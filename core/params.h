@@ -76,6 +76,13 @@ struct Params {
   double roughness = 0.1;       // aerodynamic roughness length z0 of the ground
   double iterations = 1000;     // simpleFoam iterations (controlDict endTime)
   double max_cells = 20e6;
+  // terrain (the ground under the domain)
+  std::string terrain = "flat";                 // flat, dtm (the --dtm raster) or an elevation file
+  std::optional<double> terrain_tolerance;      // unset: a sixteenth of the background cell
+  std::optional<double> terrain_buffer;         // unset: half the distance from the buildings to the nearest side
+  std::string terrain_pad = "off";              // on: ground the data does not cover is flat at the boundary height
+  std::string flat_bases = "off";               // on: each building's floor flat at the lowest terrain under it
+  double max_slope = 30;                        // percent; steeper terrain under a building gives a warning (522)
 };
 
 // The default of a parameter that is unset unless given, and then follows --cluster: `on` with clustering, and
@@ -145,6 +152,7 @@ Enum choice(const Params& params, std::string Params::*field) {
 enum class SimplifyMethod { raster, dp, none };
 enum class Clustering { on, off };
 enum class SkipFailures { off, on };
+enum class Switch { off, on };
 enum class RepairMethod { snap, none };
 enum class SolidsChoice { automatic, building, group };
 enum class BodyChoice { buildings, fluid, both };

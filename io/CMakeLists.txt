@@ -27,6 +27,7 @@ add_library(citymorph_io
   solid_checks.cpp
   step_writer.cpp
   step_parts.cpp
+  terrain_stage.cpp
   wkt.cpp
   write_stage.cpp
 )

@@ -9,6 +9,7 @@
 
 #include "core/solids/extrude.h"
 #include "core/solids/solids_stage.h"
+#include "core/solids/terrain_solid.h"
 #include "io/cad_format.h"
 #include "io/frame.h"
 
@@ -28,6 +29,23 @@ namespace {
 
 EachSolid plan_solids_of(const CityModel& model, const std::vector<SolidUnit>& plan, const WallSplits* splits) {
   return [&model, &plan, splits](const std::function<void(const Solid&)>& fn) { for_each_solid(model, plan, splits, fn); };
+}
+
+bool is_mesh_format(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  return ext == ".stl" || ext == ".obj";
+}
+
+// The plan's solids on the model's terrain, then the terrain. In a mesh whose walls end on the terrain, the
+// buildings lose their floors and the slab has holes under them: together one closed surface. Otherwise (STEP,
+// IGES, flat bases) each solid is closed: the buildings, and the slab whole under them.
+EachSolid with_terrain(const CityModel& model, EachSolid each, bool mesh) {
+  if (!model.terrain) return each;
+  const bool open = mesh && solids::ground_of(model);
+  return [&model, each = std::move(each), open](const std::function<void(const Solid&)>& fn) {
+    each([&](const Solid& s) { fn(open ? solids::without_floors(s) : s); });
+    fn(solids::terrain_slab(model, open, model.domain ? model.domain->z0 : model.terrain->min_z - 1));
+  };
 }
 
 // The solids in the format the extension names.
@@ -70,6 +88,15 @@ bool is_cad_output(const std::string& path) {
   return ext == ".step" || ext == ".stp" || ext == ".igs" || ext == ".iges" || ext == ".stl" || ext == ".obj";
 }
 
+void write_terrain_stl(const CityModel& model, const std::string& path, double skirt, const VertexMap& to_frame) {
+  write_or_remove(path, [&] {
+    Output out(path);
+    const Solid surface = solids::terrain_surface(model, skirt);
+    write_stl(out.stream(), [&surface](const std::function<void(const Solid&)>& fn) { fn(surface); }, &to_frame);
+    out.close();
+  });
+}
+
 void write_cad(const CityModel& model, const std::vector<SolidUnit>& plan, const std::string& path,
                StepSchema schema, Walls walls, const Ticker& tick) {
   std::optional<WallSplits> split_walls;
@@ -86,7 +113,10 @@ void write_cad(const CityModel& model, const std::vector<SolidUnit>& plan, const
       });
     };
   }
-  write_or_remove(path, [&] { write_each(path, schema, each, frame_notes(model.frame)); });
+  each = with_terrain(model, std::move(each), is_mesh_format(path));
+  std::vector<std::string> notes = frame_notes(model.frame);
+  if (model.terrain) notes.push_back(std::string(kTerrainNote));
+  write_or_remove(path, [&] { write_each(path, schema, each, notes); });
 }
 
 void write_cad(const std::vector<Solid>& list, const std::string& path, const std::vector<std::string>& notes,
@@ -106,7 +136,12 @@ void write_stl(const CityModel& model, const std::vector<SolidUnit>& plan, const
   const WallSplits splits(model);
   write_or_remove(path, [&] {
     Output out(path);
-    write_stl(out.stream(), plan_solids_of(model, plan, &splits), &to_frame);
+    EachSolid each = plan_solids_of(model, plan, &splits);
+    if (solids::ground_of(model))  // the terrain, written beside, closes them
+      each = [&model, &plan, &splits](const std::function<void(const Solid&)>& fn) {
+        for_each_solid(model, plan, &splits, [&](const Solid& s) { fn(solids::without_floors(s)); });
+      };
+    write_stl(out.stream(), each, &to_frame);
     out.close();
   });
 }

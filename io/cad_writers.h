@@ -7,6 +7,7 @@
 #include <array>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/city_model.h"
@@ -38,10 +39,16 @@ using VertexMap = std::function<std::array<double, 3>(const std::array<double, 3
 void write_stl(const CityModel& model, const std::vector<SolidUnit>& plan, const std::string& path,
                const VertexMap& to_frame);
 
+// The terrain's ground (core/solids/terrain_solid.h: terrain_surface) as an ASCII STL, its vertices mapped.
+void write_terrain_stl(const CityModel& model, const std::string& path, double skirt, const VertexMap& to_frame);
+
 // Solids made elsewhere (the fluid), in STEP or IGES, with each face's name; `notes` say what their coordinates
 // are (frame_notes).
 void write_cad(const std::vector<solids::Solid>& solids, const std::string& path, const std::vector<std::string>& notes,
                StepSchema schema = StepSchema::ap214);
+
+// The note a file with a terrain carries (after the frame's): its last solid is the terrain, not a building.
+constexpr std::string_view kTerrainNote = "terrain: the last solid is the ground (a slab under the buildings)";
 
 // The notes (frame_notes) in the header of a STEP or IGES file written here, as they were given; empty for any
 // other file, or one without.

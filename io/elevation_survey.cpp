@@ -643,3 +643,64 @@ std::vector<SurveyResult> ElevationSurvey::measure(const std::vector<SurveyPolyg
 }
 
 }  // namespace citymorph::io
+
+namespace citymorph::io {
+
+TerrainSource sample_terrain(const std::string& source, const Params& params,
+                             const std::vector<std::array<double, 2>>& points, const OGRSpatialReference& crs,
+                             std::vector<double>& z, std::vector<char>& outside) {
+  std::unique_ptr<ElevationSurvey::Raster> raster;
+  if (is_point_file(source)) {
+    PointGrids grids = grid_points(source, params);
+    const bool classified = static_cast<bool>(grids.ground);
+    raster = std::make_unique<ElevationSurvey::Raster>("terrain", source + (classified ? " (its ground points)" : ""),
+                                                       classified ? std::move(grids.ground) : std::move(grids.surface),
+                                                       params);
+  } else {
+    raster = std::make_unique<ElevationSurvey::Raster>("terrain", source, params);
+  }
+  const ElevationSurvey::Raster& r = *raster;
+  std::vector<double> px(points.size()), py(points.size());
+  {
+    std::vector<double> x(points.size()), y(points.size());
+    for (std::size_t k = 0; k < points.size(); ++k) x[k] = points[k][0], y[k] = points[k][1];
+    std::unique_ptr<OGRCoordinateTransformation> ct(OGRCreateCoordinateTransformation(&crs, &r.srs));
+    if (!ct || !ct->Transform(points.size(), x.data(), y.data()))
+      throw InputError(r.path, "--terrain: the domain cannot be transformed from the footprints' CRS to the data's");
+    for (std::size_t k = 0; k < points.size(); ++k) r.to_pixel(x[k], y[k], px[k], py[k]);
+  }
+  z.assign(points.size(), std::nan(""));
+  outside.assign(points.size(), 1);
+  // One window holding every point inside the data, read once.
+  int x0 = r.width(), y0 = r.height(), x1 = -1, y1 = -1;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (!(px[k] >= 0 && py[k] >= 0 && px[k] <= r.width() && py[k] <= r.height())) continue;
+    outside[k] = 0;
+    x0 = std::min(x0, std::max(0, static_cast<int>(std::floor(px[k] - 0.5))));
+    y0 = std::min(y0, std::max(0, static_cast<int>(std::floor(py[k] - 0.5))));
+    x1 = std::max(x1, std::min(r.width() - 1, static_cast<int>(std::floor(px[k] - 0.5)) + 1));
+    y1 = std::max(y1, std::min(r.height() - 1, static_cast<int>(std::floor(py[k] - 0.5)) + 1));
+  }
+  TerrainSource out{r.path, r.srs.GetName() ? r.srs.GetName() : "", std::sqrt(r.sx * r.sy), r.extent()};
+  if (x1 < x0 || y1 < y0) return out;
+  const int w = x1 - x0 + 1, h = y1 - y0 + 1;
+  const std::vector<double> window = r.read(x0, y0, w, h);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (outside[k]) continue;
+    const int cx = std::clamp(static_cast<int>(std::floor(px[k] - 0.5)), x0, x1);
+    const int cy = std::clamp(static_cast<int>(std::floor(py[k] - 0.5)), y0, y1);
+    const int ex = std::min(cx + 1, x1), ey = std::min(cy + 1, y1);
+    const double fx = std::clamp(px[k] - 0.5 - cx, 0.0, 1.0), fy = std::clamp(py[k] - 0.5 - cy, 0.0, 1.0);
+    double sum = 0, weight = 0;
+    for (int j = cy; j <= ey; ++j)
+      for (int i = cx; i <= ex; ++i) {
+        const double v = window[static_cast<std::size_t>(j - y0) * w + (i - x0)];
+        const double wt = (i == cx ? 1 - fx : fx) * (j == cy ? 1 - fy : fy) + 1e-9;
+        if (!std::isnan(v)) sum += wt * v, weight += wt;
+      }
+    if (weight > 0) z[k] = sum / weight;
+  }
+  return out;
+}
+
+}  // namespace citymorph::io

@@ -43,6 +43,22 @@ struct SurveyRasterInfo {
   int width = 0, height = 0;
 };
 
+// Where the terrain's elevation data came from, as the report names it.
+struct TerrainSource {
+  std::string path;
+  std::string crs;
+  double pixel_size = 0;           // metres
+  std::array<double, 4> extent{};  // min x, min y, max x, max y in its CRS
+};
+
+// Samples the terrain's elevation data `source` (a raster GDAL reads, tiles comma-separated, or points as for
+// --dsm, whose ground points are used when they are classified) at `points` (in `crs`), bilinearly between the
+// valid pixels around each: `z` in metres, NaN where the data holds no value; `outside` set where a point lies
+// beyond the data's extent. Throws InputError naming the file for data that cannot be used.
+TerrainSource sample_terrain(const std::string& source, const Params& params,
+                             const std::vector<std::array<double, 2>>& points, const OGRSpatialReference& crs,
+                             std::vector<double>& z, std::vector<char>& outside);
+
 class ElevationSurvey {
  public:
   // Opens the rasters `params` names (--dsm, --dtm, --ndsm); throws InputError naming the file for one that cannot

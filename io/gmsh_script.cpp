@@ -24,7 +24,7 @@ bool writes_geo(const std::string& cad_path, const std::vector<std::string>& out
 }
 
 void write_fluid_geo(const std::string& cad_path, const Domain& d, bool with_buildings,
-                     const std::vector<std::string>& notes) {
+                     const std::vector<std::string>& notes, const std::vector<std::array<double, 6>>& ground_boxes) {
   std::ostringstream g;
   g.precision(12);
   const double e = 1e-3;  // metres: a boundary's plane found within this
@@ -50,7 +50,15 @@ void write_fluid_geo(const std::string& cad_path, const Domain& d, bool with_bui
     << "sides() = " << box(d.x0, d.y0, d.z0, d.x1, d.y0, d.z1) << ";\n"
     << "sides() += " << box(d.x0, d.y1, d.z0, d.x1, d.y1, d.z1) << ";\n"
     << "top() = " << box(d.x0, d.y0, d.z1, d.x1, d.y1, d.z1) << ";\n"
-    << "ground() = " << box(d.x0, d.y0, d.z0, d.x1, d.y1, d.z0) << ";\n"
+    ;
+  if (ground_boxes.empty()) {
+    g << "ground() = " << box(d.x0, d.y0, d.z0, d.x1, d.y1, d.z0) << ";\n";
+  } else {  // the terrain's triangles, each in its own box: no wall or roof fits in one
+    g << "ground() = {};\n";
+    for (const auto& b : ground_boxes) g << "ground() += " << box(b[0], b[1], b[2], b[3], b[4], b[5]) << ";\n";
+    g << "ground() = Unique(ground());  // a small triangle lies in its neighbours' boxes too\n";
+  }
+  g
     << "buildings() = Abs(Boundary{ Volume{fluid}; });\n"
     << "buildings() -= {inlet(), outlet(), sides(), top(), ground()};\n"
     << "Physical Volume(\"fluid\") = {fluid};\n"

@@ -3,6 +3,7 @@
 // found by where they lie in the wind frame, so that `gmsh NAME.geo -3` gives named patches.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -19,8 +20,9 @@ bool writes_geo(const std::string& cad_path, const std::vector<std::string>& out
 
 // Writes the script for the fluid of `domain` in `cad_path` (which also holds the buildings' solids when
 // `with_buildings`: the fluid is then the last volume), `notes` (the frame: frame_notes) as comments at its head.
-// Throws std::runtime_error naming the file on failure.
+// `ground_boxes` (xmin, ymin, zmin, xmax, ymax, zmax, wind frame): on a terrain, one box around each ground face;
+// empty, the ground is the domain's bottom plane. Throws std::runtime_error naming the file on failure.
 void write_fluid_geo(const std::string& cad_path, const Domain& domain, bool with_buildings,
-                     const std::vector<std::string>& notes);
+                     const std::vector<std::string>& notes, const std::vector<std::array<double, 6>>& ground_boxes = {});
 
 }  // namespace citymorph::io

@@ -119,6 +119,10 @@ std::string html_report_data(const Report& report, const RunInfo& run, const Cit
     params.push_back({spec.name, value, spec.symbol, spec.unit, spec.help});
   }
 
+  for (const StageRecord& s : report.stages)
+    if (s.name == "terrain")
+      meta["terrain"] = {{"triangles", s.counts.at("triangles")}, {"relief", s.counts.at("relief")},
+                         {"tolerance", s.counts.at("tolerance")}, {"buffer", s.counts.at("buffer")}};
   Json stages = Json::array();
   for (const StageRecord& s : report.stages)
     stages.push_back({s.name, s.seconds, s.after.buildings, s.after.edges, s.after.short_edges, s.after.area});

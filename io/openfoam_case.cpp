@@ -68,13 +68,15 @@ std::string block_mesh(const Domain& d, const std::vector<std::string>& notes) {
   return dictionary("dictionary", "blockMeshDict", os.str(), "system");
 }
 
-std::string snappy(const Domain& d) {
+// With `terrain`, the ground is the surface terrain.stl (patch ground), refined one level coarser than the walls.
+std::string snappy(const Domain& d, bool terrain) {
   const MeshSizes& m = d.mesh;
   const auto& b = m.refinement_box;
   const int box_level = std::max(0, m.wall_level - 1);
   std::ostringstream os;
   os << "castellatedMesh true;\nsnap            true;\naddLayers       false;\n\n"
      << "geometry\n{\n    buildings.stl\n    {\n        type triSurfaceMesh;\n        name buildings;\n    }\n"
+     << (terrain ? "    terrain.stl\n    {\n        type triSurfaceMesh;\n        name ground;\n    }\n" : "")
      << "    refinementBox\n    {\n        type searchableBox;\n        min  " << vec(b[0], b[1], b[2])
      << ";\n        max  " << vec(b[3], b[4], b[5]) << ";\n    }\n}\n\n"
      << "castellatedMeshControls\n{\n"
@@ -82,7 +84,11 @@ std::string snappy(const Domain& d) {
      << "    maxLoadUnbalance    0.10;\n    nCellsBetweenLevels 3;\n"
      << "    features\n    (\n        { file \"buildings.eMesh\"; level " << m.wall_level << "; }\n    );\n"
      << "    refinementSurfaces\n    {\n        buildings\n        {\n            level (" << m.wall_level << " "
-     << m.wall_level << ");\n            patchInfo { type wall; }\n        }\n    }\n"
+     << m.wall_level << ");\n            patchInfo { type wall; }\n        }\n"
+     << (terrain ? "        ground\n        {\n            level (" + std::to_string(box_level) + " " +
+                       std::to_string(box_level) + ");\n            patchInfo { type wall; }\n        }\n"
+                 : std::string())
+     << "    }\n"
      << "    resolveFeatureAngle 30;\n"
      << "    refinementRegions\n    {\n        refinementBox\n        {\n            mode inside;\n"
      << "            levels ((1e15 " << box_level << "));\n        }\n    }\n"
@@ -161,10 +167,11 @@ std::string solution() {
 // The inlet conditions compute their profiles from these entries (a `value` entry would override them).
 struct Abl {
   double u_ref, z_ref, z0, u_star, k, epsilon_ref;
+  double ground = 0;  // the inlet's ground elevation: the profile's z = 0 (the terrain's boundary height)
 };
 
-Abl abl(const Params& p) {
-  Abl a{p.wind_speed, p.reference_height, p.roughness, 0, 0, 0};
+Abl abl(const Params& p, double ground) {
+  Abl a{p.wind_speed, p.reference_height, p.roughness, 0, 0, 0, ground};
   a.u_star = kKarman * a.u_ref / std::log((a.z_ref + a.z0) / a.z0);
   a.k = a.u_star * a.u_star / std::sqrt(kCmu);
   a.epsilon_ref = std::pow(a.u_star, 3) / (kKarman * (a.z_ref + a.z0));
@@ -174,7 +181,7 @@ Abl abl(const Params& p) {
 std::string abl_entries(const Abl& a) {
   return "        flowDir         (1 0 0);\n        zDir            (0 0 1);\n        Uref            " + num(a.u_ref) +
          ";\n        Zref            " + num(a.z_ref) + ";\n        z0              uniform " + num(a.z0) +
-         ";\n        zGround         uniform 0;\n        kappa           " + num(kKarman) + ";\n        Cmu             " +
+         ";\n        zGround         uniform " + num(a.ground) + ";\n        kappa           " + num(kKarman) + ";\n        Cmu             " +
          num(kCmu) + ";\n";
 }
 
@@ -192,8 +199,8 @@ std::string entries(std::initializer_list<std::pair<const char*, std::string>> k
   return s;
 }
 
-void write_fields(const fs::path& dir, const Params& p) {
-  const Abl a = abl(p);
+void write_fields(const fs::path& dir, const Params& p, double ground) {
+  const Abl a = abl(p, ground);
   const std::string k = num(a.k), eps = num(a.epsilon_ref), slip = entries({{"type", "slip"}});
   const std::string walls = "\"buildings.*\"";
   write_file(dir / "0/U", field("volVectorField", "U", "[0 1 -1 0 0 0 0]", "(0 0 0)",
@@ -270,7 +277,7 @@ void write_openfoam_case(const CityModel& model, const std::vector<SolidUnit>& p
   const std::string name = fs::path(path).stem().string();
   write_file(dir / (name + ".foam"), "");
   write_file(dir / "system/blockMeshDict", block_mesh(d, frame_notes(model.frame, &d.frame)));
-  write_file(dir / "system/snappyHexMeshDict", snappy(d));
+  write_file(dir / "system/snappyHexMeshDict", snappy(d, model.terrain.has_value()));
   write_file(dir / "system/meshQualityDict", mesh_quality());
   write_file(dir / "system/surfaceFeatureExtractDict", feature_extract());
   write_file(dir / "system/controlDict", control(params));
@@ -284,16 +291,19 @@ void write_openfoam_case(const CityModel& model, const std::vector<SolidUnit>& p
                         "simulationType RAS;\n\nRAS\n{\n    RASModel        kEpsilon;\n    turbulence      on;\n"
                         "    printCoeffs     on;\n}\n",
                         "constant"));
-  write_fields(dir, params);
+  write_fields(dir, params, model.terrain ? model.terrain->boundary_z : 0.0);
   write_file(dir / "Allrun", kAllrun);
   fs::permissions(dir / "Allrun", fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
                   fs::perm_options::add);
   fs::create_directories(dir / "constant/triSurface");
   const WindFrame frame = d.frame;
-  write_stl(model, plan, (dir / "constant/triSurface/buildings.stl").string(), [frame](const std::array<double, 3>& v) {
+  const VertexMap to_wind = [frame](const std::array<double, 3>& v) {
     const Point w = frame.to_wind(Point(v[0], v[1]));
     return std::array<double, 3>{w.x(), w.y(), v[2]};
-  });
+  };
+  write_stl(model, plan, (dir / "constant/triSurface/buildings.stl").string(), to_wind);
+  // The terrain reaches two background cells past the domain's sides, so that it cuts every cell along them.
+  if (model.terrain) write_terrain_stl(model, (dir / "constant/triSurface/terrain.stl").string(), 2 * d.mesh.cell, to_wind);
 }
 
 }  // namespace citymorph::io

@@ -18,6 +18,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/solids/loops.h"
+
 namespace citymorph::io {
 namespace {
 
@@ -74,16 +76,60 @@ SolidFaces faces_of(const TopoDS_Solid& solid) {
   return out;
 }
 
+namespace {
+
+Ring oriented(Ring ring, bool outer) {  // a ring that is not simple stays as it is, for the validator
+  if (ring.size() >= 3 && ring.is_simple() && (ring.orientation() == CGAL::CLOCKWISE) == outer)
+    ring.reverse_orientation();
+  return ring;
+}
+
+// A floor of several sloped faces (a building on a terrain): the outline of their union seen from above, from the
+// edges of their rings that no other of them has the other way; nullopt when it is not one polygon.
+std::optional<Building> sloped_floor(const SolidFaces& solid, int number) {
+  std::vector<solids::Edge> edges;
+  double base = 1e300;
+  for (const FlatFace& f : solid.faces) {
+    if (f.normal.Z() >= -1e-9 || f.u != 0 || f.v != 1) continue;
+    auto add = [&](const Ring& r, bool outer) {
+      const Ring o = oriented(r, outer);
+      for (std::size_t i = 0; i < o.size(); ++i) edges.push_back({o[i], o[(i + 1) % o.size()]});
+    };
+    add(f.outer, true);
+    for (const Ring& h : f.holes) add(h, false);
+    for (const gp_Pnt& p : f.corners) base = std::min(base, p.Z());
+  }
+  std::vector<solids::Edge> sorted = edges, boundary;
+  std::sort(sorted.begin(), sorted.end());
+  for (const solids::Edge& e : edges)
+    if (!std::binary_search(sorted.begin(), sorted.end(), solids::Edge{e.second, e.first})) boundary.push_back(e);
+  std::string problem;
+  const auto faces = solids::faces_of(solids::boundary_loops(boundary, &problem), &problem);
+  if (!problem.empty() || faces.size() != 1) return std::nullopt;
+  std::vector<Ring> rings;
+  for (const auto& loop : faces.front()) rings.emplace_back(loop.begin(), loop.end());
+  double top = base;
+  for (const gp_Pnt& p : solid.vertices) top = std::max(top, p.Z());
+  Building b;
+  b.id = number;
+  b.footprint = Footprint(rings.front(), rings.begin() + 1, rings.end());
+  b.base = base;
+  b.height = top - base;
+  return b;
+}
+
+}  // namespace
+
 std::optional<Building> floor_of(const SolidFaces& solid, int number) {
   const FlatFace* lowest = nullptr;
-  for (const FlatFace& f : solid.faces)
+  bool sloped = false;
+  for (const FlatFace& f : solid.faces) {
     if (f.normal.Z() < -0.999 && (!lowest || f.origin.Z() < lowest->origin.Z())) lowest = &f;
+    sloped = sloped || (f.normal.Z() < -1e-9 && f.normal.Z() > -1 + 1e-9);
+  }
+  if (sloped)
+    if (auto floor = sloped_floor(solid, number)) return floor;
   if (!lowest) return std::nullopt;
-  auto oriented = [](Ring ring, bool outer) {  // a ring that is not simple stays as it is, for the validator
-    if (ring.size() >= 3 && ring.is_simple() && (ring.orientation() == CGAL::CLOCKWISE) == outer)
-      ring.reverse_orientation();
-    return ring;
-  };
   std::vector<Ring> holes;
   for (const Ring& h : lowest->holes) holes.push_back(oriented(h, false));
   const double base = lowest->origin.Z();

@@ -163,7 +163,19 @@ std::size_t WriteStage::write_fluid(const CityModel& given, const std::vector<So
   list.push_back(fluid.solid);
   const std::vector<std::string> notes = frame_notes(model.frame, &model.domain->frame);
   write_cad(list, path_, notes, choice<StepSchema>(params_, &Params::step_schema));
-  if (geo_script_) write_fluid_geo(path_, *model.domain, choice<BodyChoice>(params_, &Params::body) == BodyChoice::both, notes);
+  std::vector<std::array<double, 6>> ground_boxes;
+  if (model.terrain)
+    for (const solids::PlanarFace& f : fluid.solid.faces) {
+      if (f.name != "ground") continue;
+      std::array<double, 6> b{1e300, 1e300, 1e300, -1e300, -1e300, -1e300};
+      for (std::size_t v : f.loops.front())
+        for (int k = 0; k < 3; ++k)
+          b[k] = std::min(b[k], fluid.solid.vertices[v][k]), b[k + 3] = std::max(b[k + 3], fluid.solid.vertices[v][k]);
+      ground_boxes.push_back(b);
+    }
+  if (geo_script_)
+    write_fluid_geo(path_, *model.domain, choice<BodyChoice>(params_, &Params::body) == BodyChoice::both, notes,
+                    ground_boxes);
   record.counts["domain_volume"] = fluid.domain_volume;
   record.counts["buildings_volume"] = fluid.buildings_volume;
   record.counts["fluid_volume"] = fluid.fluid_volume();

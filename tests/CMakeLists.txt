@@ -64,7 +64,7 @@ endfunction()
 citymorph_test(test_core core/params_test.cpp core/suppress_stage_test.cpp core/report_test.cpp
                core/douglas_peucker_test.cpp core/box_pairs_test.cpp core/pipeline_test.cpp core/domain_stage_test.cpp
                core/progress_test.cpp core/parallel_test.cpp core/geometry_stats_test.cpp core/finding_codes_test.cpp
-               core/roof_estimate_test.cpp core/fault_injection_test.cpp)
+               core/roof_estimate_test.cpp core/fault_injection_test.cpp core/terrain_test.cpp)
 citymorph_test(test_solids core/solids/extrude_test.cpp core/solids/solids_stage_test.cpp core/solids/fluid_test.cpp
                core/solids/loops_test.cpp core/solids/open_contacts_test.cpp core/solids/triangulate_test.cpp)
 citymorph_test(test_io io/frame_test.cpp io/ogr_reader_test.cpp io/ogr_reader_bad_input_test.cpp
@@ -73,7 +73,7 @@ citymorph_test(test_io io/frame_test.cpp io/ogr_reader_test.cpp io/ogr_reader_ba
                io/region_stage_test.cpp io/openfoam_case_test.cpp io/gmsh_script_test.cpp io/osm_tags_test.cpp
                io/ogr_reader_osm_test.cpp io/html_report_test.cpp io/step_parts_test.cpp io/elevation_survey_test.cpp
                io/ogr_reader_elevation_test.cpp io/ogr_heights_test.cpp io/elevation_survey_unseen_test.cpp
-               io/wkt_test.cpp io/gdal_util_test.cpp io/read_stage_test.cpp)
+               io/wkt_test.cpp io/gdal_util_test.cpp io/read_stage_test.cpp io/terrain_stage_test.cpp)
 target_include_directories(test_io SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(test_io PRIVATE TKSTEP TKIGES TKXSBase TKPrim TKTopAlgo TKBRep TKGeomBase TKG3d TKMath TKernel)
 citymorph_test(test_repair repair/check_stage_test.cpp repair/polygon_ops_test.cpp repair/validate_footprint_test.cpp

@@ -160,6 +160,23 @@ void fluid_table(std::ostringstream& os, const Json& rows) {
                seconds(r, "boolean_gmsh_seconds", "boolean_gmsh_ok"), fmt(number(r, "boolean_elements"))});
 }
 
+void terrain_table(std::ostringstream& os, const Json& rows) {
+  os << "\n## Terrain\n\nnyc-osm on nyc-osm-elevation's DTM (`--terrain dtm --terrain-pad`: the DTM covers the "
+        "footprints, not the whole domain), 16 m background and 4 m wall cells. The whole extract's TIN at the default "
+        "tolerance (a sixteenth of the background cell) and at 0.25 m; then the 250 m around (-74.0041, 40.7359) "
+        "meshed by blockMesh, surfaceFeatureExtract, snappyHexMesh and checkMesh, flat and on the terrain.\n\n"
+        "| extent | ground | tolerance m | triangles | largest difference m | terrain stage s | run s | cells | "
+        "snappyHexMesh s | Mesh OK |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---|\n";
+  for (const Json& r : rows)
+    os << row({text(r, "extent"), text(r, "terrain"), r.contains("tolerance") ? fmt(number(r, "tolerance"), 2) : "-",
+               r.contains("triangles") ? fmt(number(r, "triangles")) : "-",
+               r.contains("max_error") ? fmt(number(r, "max_error"), 3) : "-",
+               r.contains("terrain_seconds") ? fmt(number(r, "terrain_seconds"), 2) : "-", fmt(number(r, "seconds"), 2),
+               r.contains("cells") ? fmt(number(r, "cells")) : "-",
+               r.contains("snappy_seconds") ? fmt(number(r, "snappy_seconds"), 1) : "-",
+               r.contains("mesh_ok") ? yes_no(r, "mesh_ok") : "-"});
+}
+
 bool has_rows(const Json& run, const char* key) { return run.contains(key) && !run[key].empty(); }
 
 }  // namespace
@@ -193,6 +210,7 @@ std::string bench_markdown(const Json& run) {
   if (has_rows(run, "openfoam_case")) case_table(os, run["openfoam_case"]);
   if (has_rows(run, "fluid")) fluid_table(os, run["fluid"]);
   if (has_rows(run, "heights")) heights_table(os, run["heights"]);
+  if (has_rows(run, "terrain")) terrain_table(os, run["terrain"]);
   return os.str();
 }
 

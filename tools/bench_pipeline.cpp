@@ -5,7 +5,7 @@
 // symmetric difference, a scaling run on boston, and the speed targets (--only speed).
 // Then the OpenFOAM case of nyc-osm for the input, DP and the raster stage, meshed by OpenFOAM (--only case: that alone),
 // and the fluid volume of nyc-osm and boston against gmsh's own Boolean (--only fluid).
-//   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid|heights] [--no-scaling]
+//   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid|heights|terrain] [--no-scaling]
 //          [--no-match] [--try LABEL=ARGS]... [--markdown FILE]
 //   --markdown FILE writes the run's tables as Markdown (docs/benchmarks.md); citymorph-bench --markdown-from
 //   BENCH.json FILE writes them from an earlier run's JSON without running anything.
@@ -248,6 +248,19 @@ double number_after(const std::string& text, const std::string& key) {
   return at == std::string::npos ? NAN : std::strtod(text.c_str() + at + key.size(), nullptr);
 }
 
+// Meshes a written case (blockMesh, surfaceFeatureExtract, snappyHexMesh, checkMesh): `row` gets snappy_seconds,
+// cells and mesh_ok; returns checkMesh's log.
+std::string mesh_case(const fs::path& cas, Json& row) {
+  foam_step(cas, "blockMesh");
+  foam_step(cas, "surfaceFeatureExtract");
+  row["snappy_seconds"] = foam_step(cas, "snappyHexMesh -overwrite");
+  foam_step(cas, "checkMesh");
+  const std::string check = slurp(cas / "log.checkMesh");
+  row["cells"] = number_after(check, "cells:");
+  row["mesh_ok"] = check.find("\nMesh OK.") != std::string::npos;
+  return check;
+}
+
 // The OpenFOAM case of nyc-osm for the input (--simplify none), DP at 1 m and the raster stage, at the same mesh
 // settings: the case written, then meshed by OpenFOAM (blockMesh, surfaceFeatureExtract, snappyHexMesh, checkMesh)
 // and its building surface checked by surfaceCheck. Rows: the geometry (edges, shortest wall, narrowest gap), the
@@ -292,13 +305,7 @@ Json run_case_table(const fs::path& data, const fs::path& out) {
             row["narrowest_gap"] = st["counts"]["narrowest_gap"];
             row["estimated_cells"] = st["counts"]["estimated_cells"];
           }
-        foam_step(cas, "blockMesh");
-        foam_step(cas, "surfaceFeatureExtract");
-        row["snappy_seconds"] = foam_step(cas, "snappyHexMesh -overwrite");
-        foam_step(cas, "checkMesh");
-        const std::string check = slurp(cas / "log.checkMesh");
-        row["cells"] = number_after(check, "cells:");
-        row["mesh_ok"] = check.find("\nMesh OK.") != std::string::npos;
+        const std::string check = mesh_case(cas, row);
         row["failed_checks"] = check.find("Failed ") == std::string::npos ? 0.0 : number_after(check, "Failed ");
         row["max_skewness"] = number_after(check, "Max skewness = ");
         row["max_non_orthogonality"] = number_after(check, "non-orthogonality Max: ");
@@ -407,6 +414,64 @@ Json run_fluid_table(const fs::path& data, const fs::path& out) {
                 buildings_s, fluid_s, faces, sizes_text.c_str(), ours_s, row["ours_gmsh_ok"].get<bool>() ? " " : "!",
                 row["ours_elements"].get<double>(), bool_s, row["boolean_gmsh_ok"].get<bool>() ? " " : "!",
                 row["boolean_elements"].get<double>());
+    std::fflush(stdout);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The terrain (nyc-osm on nyc-osm-elevation's DTM, padded beyond it): the whole extract's TIN at two tolerances
+// (triangles, the terrain stage's seconds, the largest difference left), then the 250 m around its densest part
+// meshed by OpenFOAM at 16 m background and 4 m wall cells, flat and on the terrain.
+Json run_terrain_table(const fs::path& data, const fs::path& out) {
+  std::printf("\nterrain on nyc-osm (its DTM; 16 m background cells, 4 m wall cells)\n%-8s %-10s %10s %10s %9s %9s "
+              "%10s %9s %8s\n", "extent", "terrain", "tolerance", "triangles", "stage s", "max err", "cells",
+              "snappy s", "Mesh OK");
+  Json rows = Json::array();
+  const Dataset nyc = citymorph::check::shared_dataset("nyc-osm-valhalla");
+  const std::string dtm = (data / "nyc-osm-elevation/dtm.tif").string();
+  const std::vector<std::string> region{"--region-center", "-74.0041,40.7359", "--region-radius", "250"};
+  struct Setting {
+    std::string extent, terrain, tolerance;  // tolerance "": the default
+    bool mesh;
+  };
+  for (const Setting& st : {Setting{"whole", "dtm", "", false}, Setting{"whole", "dtm", "0.25", false},
+                            Setting{"r250", "flat", "", true}, Setting{"r250", "dtm", "", true}}) {
+    const fs::path dir = out / "terrain" / (st.extent + "-" + st.terrain + "-" + (st.tolerance.empty() ? "default" : st.tolerance));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::vector<std::string> args = convert_args(data, nyc, {});
+    if (st.extent == "r250") args.insert(args.end(), region.begin(), region.end());
+    for (const std::string& a : {std::string("--cell-size"), std::string("16"), std::string("--building-cell-size"),
+                                 std::string("4"), std::string("--force"), std::string("--report"),
+                                 (dir / "report.json").string()})
+      args.push_back(a);
+    if (st.terrain == "dtm")
+      for (const std::string& a : {std::string("--terrain"), std::string("dtm"), std::string("--dtm"), dtm,
+                                   std::string("--terrain-pad")})
+        args.push_back(a);
+    if (!st.tolerance.empty()) args.insert(args.end(), {std::string("--terrain-tolerance"), st.tolerance});
+    args.insert(args.end(), {std::string("-o"), (dir / (st.mesh ? "nyc.foam" : "nyc.stl")).string()});
+    double seconds = 0, peak = 0;
+    const int code = spawn(args, seconds, peak);
+    const Json report = Json::parse(slurp(dir / "report.json"), nullptr, false);
+    Json row{{"extent", st.extent}, {"terrain", st.terrain}, {"exit_code", code}, {"seconds", seconds}};
+    if (report.is_object())
+      for (const auto& stage : report["stages"])
+        if (stage["name"] == "terrain") {
+          row["triangles"] = stage["counts"]["triangles"];
+          row["tolerance"] = stage["counts"]["tolerance"];
+          row["max_error"] = stage["counts"]["max_error"];
+          row["relief"] = stage["counts"]["relief"];
+          row["terrain_seconds"] = stage["seconds"];
+        }
+    if (st.mesh && code == 0) {
+      mesh_case(dir / "nyc", row);
+    }
+    auto n = [&](const char* k) { return row.contains(k) && row[k].is_number() ? row[k].get<double>() : NAN; };
+    std::printf("%-8s %-10s %10.3f %10.0f %9.2f %9.3f %10.0f %9.1f %8s\n", st.extent.c_str(), st.terrain.c_str(),
+                n("tolerance"), n("triangles"), n("terrain_seconds"), n("max_error"), n("cells"), n("snappy_seconds"),
+                row.contains("mesh_ok") ? (row["mesh_ok"].get<bool>() ? "yes" : "NO") : "-");
     std::fflush(stdout);
     rows.push_back(row);
   }
@@ -528,7 +593,7 @@ int main(int argc, char** argv) {
       for (std::string w; words >> w;) args.push_back(w);
       tries.emplace_back(t.substr(0, t.find('=')), args);
     } else {
-      std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid|heights] [--no-scaling]\n"
+      std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid|heights|terrain] [--no-scaling]\n"
                            "       [--no-match] (no DP tolerance bisection)\n"
                            "       [--try LABEL=ARGS]...  (rows run with these convert arguments after each dataset's own)\n"
                            "       [--markdown FILE]  (the tables as Markdown, e.g. docs/benchmarks.md)\n"
@@ -544,7 +609,7 @@ int main(int argc, char** argv) {
   const Json provenance = citymorph::bench_provenance(argc, argv, commit);
   GDALAllRegister();
   Json rows = Json::array(), matched = Json::array(), scale = Json::array(), cases = Json::array();
-  if (only != "case" && only != "fluid" && only != "speed" && only != "heights") {
+  if (only != "case" && only != "fluid" && only != "speed" && only != "heights" && only != "terrain") {
     print_header();
     run_table(data, out, only, rows, matched);
   }
@@ -556,10 +621,13 @@ int main(int argc, char** argv) {
   if (only.empty() || only == "fluid") fluid = run_fluid_table(data, out);
   Json heights = Json::array();
   if (only.empty() || only == "heights") heights = citymorph::run_heights_table(data, out, spawn);
+  Json terrain = Json::array();
+  if (only.empty() || only == "terrain") terrain = run_terrain_table(data, out);
   Json all{{"rows", rows}, {"dp_matched_to_raster", matched}, {"scaling_boston", scale}, {"speed", speed},
                  {"openfoam_case", cases},
                  {"fluid", fluid},
                  {"heights", heights},
+                 {"terrain", terrain},
                  {"cores", std::thread::hardware_concurrency()}};
   all.update(provenance);
   std::ofstream(out / "bench.json") << all.dump(2) << "\n";

@@ -5,6 +5,7 @@
 #include <iterator>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 
 #include "core/box_pairs.h"
@@ -15,6 +16,22 @@ namespace citymorph::solids {
 namespace {
 
 std::pair<Point, Point> undirected(const Point& a, const Point& b) { return a < b ? std::pair{a, b} : std::pair{b, a}; }
+
+// Terrain triangle t as a floor face, seen from below; `vertex(point, z)` gives the solid's vertex index.
+template <typename VertexOf>
+PlanarFace terrain_face(const Terrain& terrain, std::size_t t, VertexOf&& vertex) {
+  std::vector<std::size_t> loop;
+  std::array<std::array<double, 3>, 3> p;
+  for (int k = 0; k < 3; ++k) {
+    p[k] = terrain.vertices[terrain.triangles[t][2 - k]];
+    loop.push_back(vertex(Point(p[k][0], p[k][1]), p[k][2]));
+  }
+  const double ux = p[1][0] - p[0][0], uy = p[1][1] - p[0][1], uz = p[1][2] - p[0][2];
+  const double vx = p[2][0] - p[0][0], vy = p[2][1] - p[0][1], vz = p[2][2] - p[0][2];
+  const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+  const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
+  return PlanarFace{{std::move(loop)}, {nx / len, ny / len, nz / len}};
+}
 
 }  // namespace
 
@@ -47,18 +64,20 @@ std::vector<double> WallSplits::at(const Point& a, const Point& b, const Buildin
   return out;
 }
 
-Solid extrude(const Building& building, const WallSplits* splits) {
+Solid extrude(const Building& building, const WallSplits* splits, const Terrain* ground) {
   fault_injection::check(fault_injection::Site::solid, std::span<const int>(&building.id, 1));
   Solid s;
   s.building = building.id;
   s.name = "building_" + std::to_string(building.id);
-  const double z0 = building.base, z1 = building.base + building.height;
+  const double z1 = building.base + building.height;
+  auto bottom_at = [&](const Point& p) { return ground ? ground->z_at(p) : building.base; };
   std::vector<const Ring*> rings{&building.footprint.outer_boundary()};
   for (const Ring& h : building.footprint.holes()) rings.push_back(&h);
 
-  // Each footprint vertex carries a column of heights: base, the splits of its two walls, top.
+  // Each footprint vertex carries a column of heights: its bottom, the splits of its two walls above it, top.
   std::vector<std::vector<std::vector<double>>> edge_splits(rings.size());   // [ring][edge i->i+1]
   std::vector<std::vector<std::map<double, std::size_t>>> column(rings.size());  // [ring][vertex] z -> index
+  std::map<Point, std::size_t> bottom;  // footprint vertex -> its bottom vertex
   for (std::size_t r = 0; r < rings.size(); ++r) {
     const Ring& ring = *rings[r];
     const std::size_t n = ring.size();
@@ -67,47 +86,64 @@ Solid extrude(const Building& building, const WallSplits* splits) {
       for (std::size_t i = 0; i < n; ++i) edge_splits[r][i] = splits->at(ring[i], ring[(i + 1) % n], building);
     column[r].resize(n);
     for (std::size_t i = 0; i < n; ++i) {
+      const double z0 = bottom_at(ring[i]);
       std::set<double> zs{z0, z1};
       zs.insert(edge_splits[r][i].begin(), edge_splits[r][i].end());
       zs.insert(edge_splits[r][(i + n - 1) % n].begin(), edge_splits[r][(i + n - 1) % n].end());
       if (splits)
         for (double z : splits->at(ring[i], building)) zs.insert(z);
       for (double z : zs) {
+        if (z < z0) continue;  // a split below the terrain here
         column[r][i][z] = s.vertices.size();
         s.vertices.push_back({ring[i].x(), ring[i].y(), z});
       }
+      if (ground) bottom[ring[i]] = column[r][i].at(z0);
     }
   }
-  PlanarFace bottom{{}, {0, 0, -1}}, top{{}, {0, 0, 1}};
+  PlanarFace top{{}, {0, 0, 1}};
   for (std::size_t r = 0; r < rings.size(); ++r) {
-    const std::size_t n = rings[r]->size();
-    std::vector<std::size_t> up, down;
-    for (std::size_t i = 0; i < n; ++i) up.push_back(column[r][i].at(z1));             // as the ring runs
-    for (std::size_t i = n; i-- > 0;) down.push_back(column[r][i].at(z0));             // reversed: seen from below
+    std::vector<std::size_t> up;
+    for (std::size_t i = 0; i < rings[r]->size(); ++i) up.push_back(column[r][i].at(z1));  // as the ring runs
     top.loops.push_back(std::move(up));
-    bottom.loops.push_back(std::move(down));
   }
-  s.faces.push_back(std::move(bottom));
+  if (ground) {
+    // The floor: the terrain's triangles under the building, each a face seen from below.
+    auto floors = ground->floors.find(building.id);
+    if (floors == ground->floors.end()) throw std::runtime_error("the terrain has no floor under it");
+    for (std::size_t t : floors->second)
+      s.faces.push_back(terrain_face(*ground, t, [&](const Point& p, double) { return bottom.at(p); }));
+  } else {
+    PlanarFace floor{{}, {0, 0, -1}};
+    for (std::size_t r = 0; r < rings.size(); ++r) {
+      std::vector<std::size_t> down;
+      for (std::size_t i = rings[r]->size(); i-- > 0;) down.push_back(column[r][i].begin()->second);  // seen from below
+      floor.loops.push_back(std::move(down));
+    }
+    s.faces.push_back(std::move(floor));
+  }
   s.faces.push_back(std::move(top));
   // Walls: the shell runs counter-clockwise and holes clockwise, so the outside is to the right of each edge.
   // A wall split at the neighbours' tops becomes one face per level; every face takes the column vertices
-  // inside its height range, so the vertical edges are split the same way on both faces sharing them.
+  // inside its height range, so the vertical edges are split the same way on both faces sharing them. The lowest
+  // face starts at each end's bottom (the terrain's there).
   for (std::size_t r = 0; r < rings.size(); ++r) {
     const Ring& ring = *rings[r];
     const std::size_t n = ring.size();
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t j = (i + 1) % n;
       const double dx = ring[j].x() - ring[i].x(), dy = ring[j].y() - ring[i].y(), len = std::hypot(dx, dy);
-      std::vector<double> levels{z0};
-      levels.insert(levels.end(), edge_splits[r][i].begin(), edge_splits[r][i].end());
+      const double lo_i = column[r][i].begin()->first, lo_j = column[r][j].begin()->first;
+      std::vector<double> levels{std::max(lo_i, lo_j)};
+      for (double z : edge_splits[r][i])
+        if (z > levels.front()) levels.push_back(z);
       levels.push_back(z1);
       for (std::size_t k = 0; k + 1 < levels.size(); ++k) {
-        const double lo = levels[k], hi = levels[k + 1];
-        std::vector<std::size_t> loop{column[r][i].at(lo), column[r][j].at(lo)};
-        for (auto it = column[r][j].upper_bound(lo); it != column[r][j].end() && it->first <= hi; ++it)
+        const double lo_a = k ? levels[k] : lo_i, lo_b = k ? levels[k] : lo_j, hi = levels[k + 1];
+        std::vector<std::size_t> loop{column[r][i].at(lo_a), column[r][j].at(lo_b)};
+        for (auto it = column[r][j].upper_bound(lo_b); it != column[r][j].end() && it->first <= hi; ++it)
           loop.push_back(it->second);  // up the b side, ending at b@hi
         for (auto it = column[r][i].lower_bound(hi); ; --it) {  // down the a side, from a@hi, above lo
-          if (it->first <= lo) break;
+          if (it->first <= lo_a) break;
           loop.push_back(it->second);
           if (it == column[r][i].begin()) break;
         }
@@ -127,6 +163,8 @@ Solid build_group(const CityModel& model, const std::vector<std::size_t>& member
   s.group = true;
   s.name = "group_" + std::to_string(first.id);
   const double base = first.base;
+  const Terrain* ground = ground_of(model);
+  auto bottom_at = [&](const Point& p) { return ground ? ground->z_at(p) : base; };
 
   std::map<Edge, std::size_t> owner;  // directed footprint edge -> member
   for (std::size_t m = 0; m < members.size(); ++m)
@@ -137,7 +175,7 @@ Solid build_group(const CityModel& model, const std::vector<std::size_t>& member
   std::map<double, std::vector<Edge>> roofs;  // roof level -> its boundary edges
   struct Wall {
     Point p, q;
-    double lo, hi;
+    double lo_p, lo_q, hi;
   };
   std::vector<Wall> walls;
   std::map<Point, std::set<double>> column;  // the heights at which each vertex's vertical edges break
@@ -145,11 +183,18 @@ Solid build_group(const CityModel& model, const std::vector<std::size_t>& member
     const double top = top_of(m);
     for_each_edge(model.buildings[members[m]].footprint, [&](const Point& p, const Point& q) {
       auto other = owner.find({q, p});
-      const double beyond = other == owner.end() ? base : top_of(other->second);
-      if (other == owner.end()) floor.push_back({p, q});
+      if (other == owner.end()) {  // an outer wall: from the ground up
+        floor.push_back({p, q});
+        roofs[top].push_back({p, q});
+        walls.push_back({p, q, bottom_at(p), bottom_at(q), top});
+        column[p].insert({bottom_at(p), top});
+        column[q].insert({bottom_at(q), top});
+        return;
+      }
+      const double beyond = top_of(other->second);
       if (beyond != top) roofs[top].push_back({p, q});
       if (beyond < top) {
-        walls.push_back({p, q, beyond, top});
+        walls.push_back({p, q, beyond, beyond, top});
         for (const Point* v : {&p, &q}) column[*v].insert({beyond, top});
       }
     });
@@ -173,17 +218,25 @@ Solid build_group(const CityModel& model, const std::vector<std::size_t>& member
       s.faces.push_back(std::move(f));
     }
   };
-  horizontal(floor, base, true);
+  if (ground) {
+    for (std::size_t m : members) {
+      auto floors = ground->floors.find(model.buildings[m].id);
+      if (floors == ground->floors.end()) throw std::runtime_error("the terrain has no floor under a building");
+      for (std::size_t t : floors->second) s.faces.push_back(terrain_face(*ground, t, vertex));
+    }
+  } else {
+    horizontal(floor, base, true);
+  }
   for (const auto& [z, edges] : roofs) horizontal(edges, z, false);
   // Each wall as in extrude: a@lo, b@lo, up the b side to b@hi, a@hi, down the a side, taking every break of the
   // two vertical edges inside its height range.
   for (const Wall& w : walls) {
     const double dx = w.q.x() - w.p.x(), dy = w.q.y() - w.p.y(), len = std::hypot(dx, dy);
-    std::vector<std::size_t> loop{vertex(w.p, w.lo), vertex(w.q, w.lo)};
+    std::vector<std::size_t> loop{vertex(w.p, w.lo_p), vertex(w.q, w.lo_q)};
     const std::set<double>& up = column.at(w.q);
-    for (auto it = up.upper_bound(w.lo); it != up.end() && *it <= w.hi; ++it) loop.push_back(vertex(w.q, *it));
+    for (auto it = up.upper_bound(w.lo_q); it != up.end() && *it <= w.hi; ++it) loop.push_back(vertex(w.q, *it));
     const std::set<double>& down = column.at(w.p);
-    for (auto it = std::make_reverse_iterator(down.upper_bound(w.hi)); it != down.rend() && *it > w.lo; ++it)
+    for (auto it = std::make_reverse_iterator(down.upper_bound(w.hi)); it != down.rend() && *it > w.lo_p; ++it)
       loop.push_back(vertex(w.p, *it));
     s.faces.push_back(PlanarFace{{std::move(loop)}, {dy / len, -dx / len, 0}});
   }
@@ -205,7 +258,8 @@ std::vector<std::vector<std::size_t>> wall_groups(const CityModel& model) {
   for (std::size_t i = 0; i < model.buildings.size(); ++i)
     for_each_edge(model.buildings[i].footprint, [&](const Point& p, const Point& q) {
       auto [it, fresh] = first_owner.try_emplace(undirected(p, q), i);
-      if (!fresh && model.buildings[it->second].base == model.buildings[i].base) shared.emplace_back(it->second, i);
+      if (!fresh && (ground_of(model) || model.buildings[it->second].base == model.buildings[i].base))
+        shared.emplace_back(it->second, i);
     });
   return linked_groups(model.buildings.size(), shared);
 }

@@ -50,12 +50,20 @@ class WallSplits {
   std::unordered_map<std::pair<Point, Point>, std::vector<std::pair<int, double>>, EdgeHash> tops_;
 };
 
-Solid extrude(const Building& building, const WallSplits* splits = nullptr);
+// The terrain the walls end on: the model's, unless there is none or the bases are flat (--flat-bases).
+inline const Terrain* ground_of(const CityModel& model) {
+  return model.terrain && !model.flat_bases ? &*model.terrain : nullptr;
+}
+
+// With `ground`, the walls end on the terrain along the outline and the floor is the terrain's triangles under the
+// building; without, the floor is flat at the building's base.
+Solid extrude(const Building& building, const WallSplits* splits = nullptr, const Terrain* ground = nullptr);
 
 // --solids group: buildings that share wall edges (and stand on the same base) become one solid. Its floor is
 // their union, each roof level one face per connected part, and the walls between them only where the
 // heights differ (the step from the lower roof up to the taller one). The units are core/city_model.h's SolidUnit.
-// Groups of buildings connected by shared edges with the same base, in the order of their first building.
+// Groups of buildings connected by shared edges with the same base (any base on a terrain), in the order of their
+// first building.
 std::vector<std::vector<std::size_t>> wall_groups(const CityModel& model);
 
 // The solid of a group (two or more buildings). Not checked: see solid_problem.
@@ -80,7 +88,7 @@ void for_each_solid(const CityModel& model, const std::vector<SolidUnit>& plan, 
     if (unit.grouped) {
       fn(extrude_group(model, unit.buildings));
     } else {
-      for (std::size_t i : unit.buildings) fn(extrude(model.buildings[i], splits));
+      for (std::size_t i : unit.buildings) fn(extrude(model.buildings[i], splits, ground_of(model)));
     }
   }
 }

@@ -1,12 +1,14 @@
 #include "core/solids/fluid.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <stdexcept>
 #include <tuple>
 
 #include "core/geometry_stats.h"
 #include "core/solids/loops.h"
+#include "core/solids/terrain_solid.h"
 
 namespace citymorph::solids {
 namespace {
@@ -70,39 +72,10 @@ std::vector<Edge> floor_boundary(const CityModel& model, const SolidUnit& unit) 
   return out;
 }
 
-}  // namespace
 
-Solid in_wind_frame(Solid solid, const WindFrame& frame) {
-  for (auto& v : solid.vertices) {
-    const Point w = frame.to_wind(Point(v[0], v[1]));
-    v = {w.x(), w.y(), v[2]};
-  }
-  for (PlanarFace& f : solid.faces) {
-    const Point n = frame.to_wind(Point(f.normal[0], f.normal[1]));  // linear: the origin is shared
-    f.normal = {n.x(), n.y(), f.normal[2]};
-  }
-  return solid;
-}
-
-FluidSolid fluid_solid(const CityModel& model, const std::vector<SolidUnit>& plan, const Domain& d) {
-  FluidSolid out;
-  FluidBuilder b;
-  const WindFrame& wf = d.frame;
-  // The domain's corners in the local frame, computed once so that the faces sharing them share them exactly.
-  std::array<std::array<double, 3>, 8> c;  // 0..3 on the ground (x0 y0, x1 y0, x1 y1, x0 y1), 4..7 on top
-  for (int k = 0; k < 4; ++k) {
-    const Point p = wf.to_local(Point(k == 0 || k == 3 ? d.x0 : d.x1, k < 2 ? d.y0 : d.y1));
-    c[k] = {p.x(), p.y(), d.z0};
-    c[k + 4] = {p.x(), p.y(), d.z1};
-  }
-  const std::array<double, 3> along{wf.ux, wf.uy, 0}, left{-wf.uy, wf.ux, 0};
-  b.face({{c[0], c[4], c[7], c[3]}}, {-along[0], -along[1], 0}, "inlet");
-  b.face({{c[1], c[2], c[6], c[5]}}, along, "outlet");
-  b.face({{c[0], c[1], c[5], c[4]}}, {-left[0], -left[1], 0}, "sides");
-  b.face({{c[3], c[7], c[6], c[2]}}, left, "sides");
-  b.face({{c[4], c[5], c[6], c[7]}}, {0, 0, 1}, "top");
-
-  // The ground: the domain's rectangle less every unit's floor, as faces (a courtyard's ground one of its own).
+// The flat ground: the domain's rectangle less every unit's floor, as faces (a courtyard's ground one of its own).
+void flat_ground(FluidBuilder& b, const CityModel& model, const std::vector<SolidUnit>& plan,
+                 const std::array<std::array<double, 3>, 8>& c, const Domain& d, FluidSolid& out) {
   std::vector<Edge> ground;
   for (int k = 0; k < 4; ++k)
     ground.push_back({Point(c[k][0], c[k][1]), Point(c[(k + 1) % 4][0], c[(k + 1) % 4][1])});
@@ -125,13 +98,80 @@ FluidSolid fluid_solid(const CityModel& model, const std::vector<SolidUnit>& pla
     b.face(loops, {0, 0, -1}, "ground");
   }
   if (!problem.empty()) throw std::runtime_error("fluid: the ground around the buildings: " + problem);
+}
+
+// The terrain's ground: each of its triangles off the buildings a face seen from below. The domain's volume is the
+// prism from every terrain triangle up to the top, a building's the prisms from its floor up to its roof.
+void terrain_ground(FluidBuilder& b, const CityModel& model, const Terrain& t, const Domain& d, FluidSolid& out) {
+  auto prism = [&](std::size_t k, double top) {
+    const auto &p = t.vertices[t.triangles[k][0]], &q = t.vertices[t.triangles[k][1]], &r = t.vertices[t.triangles[k][2]];
+    const double area = ((q[0] - p[0]) * (r[1] - p[1]) - (r[0] - p[0]) * (q[1] - p[1])) / 2;
+    return area * (top - (p[2] + q[2] + r[2]) / 3);
+  };
+  for (std::size_t k : ground_triangles(model)) {
+    const auto &p = t.vertices[t.triangles[k][0]], &q = t.vertices[t.triangles[k][1]], &r = t.vertices[t.triangles[k][2]];
+    const double ux = q[0] - p[0], uy = q[1] - p[1], uz = q[2] - p[2], vx = r[0] - p[0], vy = r[1] - p[1], vz = r[2] - p[2];
+    const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+    const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
+    b.face({{r, q, p}}, {-nx / len, -ny / len, -nz / len}, "ground");
+  }
+  for (std::size_t k = 0; k < t.triangles.size(); ++k) out.domain_volume += prism(k, d.z1);
+  for (const Building& bu : model.buildings) {
+    auto floors = t.floors.find(bu.id);
+    if (floors == t.floors.end()) continue;
+    for (std::size_t k : floors->second) out.buildings_volume += prism(k, bu.base + bu.height);
+  }
+}
+
+}  // namespace
+
+Solid in_wind_frame(Solid solid, const WindFrame& frame) {
+  for (auto& v : solid.vertices) {
+    const Point w = frame.to_wind(Point(v[0], v[1]));
+    v = {w.x(), w.y(), v[2]};
+  }
+  for (PlanarFace& f : solid.faces) {
+    const Point n = frame.to_wind(Point(f.normal[0], f.normal[1]));  // linear: the origin is shared
+    f.normal = {n.x(), n.y(), f.normal[2]};
+  }
+  return solid;
+}
+
+FluidSolid fluid_solid(const CityModel& model, const std::vector<SolidUnit>& plan, const Domain& d) {
+  FluidSolid out;
+  FluidBuilder b;
+  const WindFrame& wf = d.frame;
+  // The domain's corners in the local frame, computed once so that the faces sharing them share them exactly.
+  std::array<std::array<double, 3>, 8> c;  // 0..3 on the ground (x0 y0, x1 y0, x1 y1, x0 y1), 4..7 on top
+  const std::array<Point, 4> corners = domain_corners(d);
+  const Terrain* terrain = model.terrain ? &*model.terrain : nullptr;
+  if (terrain && model.flat_bases)
+    throw std::runtime_error("fluid: with --flat-bases the buildings are sunk into the terrain; the fluid needs walls "
+                             "that end on it (leave --flat-bases off)");
+  const double ground_z = terrain ? terrain->boundary_z : d.z0;  // the sides' bottom
+  for (int k = 0; k < 4; ++k) {
+    c[k] = {corners[k].x(), corners[k].y(), ground_z};
+    c[k + 4] = {corners[k].x(), corners[k].y(), d.z1};
+  }
+  const std::array<double, 3> along{wf.ux, wf.uy, 0}, left{-wf.uy, wf.ux, 0};
+  b.face({{c[0], c[4], c[7], c[3]}}, {-along[0], -along[1], 0}, "inlet");
+  b.face({{c[1], c[2], c[6], c[5]}}, along, "outlet");
+  b.face({{c[0], c[1], c[5], c[4]}}, {-left[0], -left[1], 0}, "sides");
+  b.face({{c[3], c[7], c[6], c[2]}}, left, "sides");
+  b.face({{c[4], c[5], c[6], c[7]}}, {0, 0, 1}, "top");
+
+  if (terrain) {
+    terrain_ground(b, model, *terrain, d, out);
+  } else {
+    flat_ground(b, model, plan, c, d, out);
+  }
 
   for_each_solid(model, plan, nullptr, [&](const Solid& s) { b.building_faces(s); });
   Solid solid = b.take();
   if (const auto why = solid_problem(solid))
     throw std::runtime_error("fluid: the domain less the buildings is not one closed manifold solid: " + *why);
   out.solid = in_wind_frame(std::move(solid), wf);
-  out.domain_volume = d.volume();
+  if (!terrain) out.domain_volume = d.volume();
   return out;
 }
 

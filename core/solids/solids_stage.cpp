@@ -26,7 +26,7 @@ std::size_t reject_failed_solids(CityModel& model, Report& report) {
   std::vector<std::string> failure(model.buildings.size());  // empty: the solid was made
   parallel_for(model.buildings.size(), 0, [&](std::size_t i) {
     try {
-      (void)extrude(model.buildings[i], &splits);
+      (void)extrude(model.buildings[i], &splits, ground_of(model));
     } catch (const std::exception& e) {
       failure[i] = e.what();
     } catch (...) {

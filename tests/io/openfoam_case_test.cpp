@@ -13,6 +13,7 @@
 
 #include "tests/support/pipeline_check.h"
 #include "tests/support/files.h"
+#include "tests/support/steep_slope.h"
 
 namespace citymorph::io {
 namespace {
@@ -61,9 +62,13 @@ void expect_meshes(const fs::path& dir) {
   for (const char* p : {"inlet", "outlet", "sides", "top", "ground"}) EXPECT_TRUE(have.count(p)) << p;
   const std::set<std::string> solids = stl_solids(dir / "constant/triSurface/buildings.stl");
   EXPECT_FALSE(solids.empty());
-  for (const std::string& s : solids) EXPECT_TRUE(have.count("buildings_" + s)) << "no patch for solid " << s;
+  // snappyHexMesh names a patch per solid of a surface with several, and the surface's own name for one.
+  for (const std::string& s : solids)
+    EXPECT_TRUE(have.count(solids.size() == 1 ? "buildings" : "buildings_" + s)) << "no patch for solid " << s;
   std::printf("%s: %ld cells, %zu building solids, each a patch\n", dir.filename().c_str(), cells, solids.size());
 }
+
+void expect_runs(const fs::path& cas, int iterations);
 
 // labels: external
 TEST(OpenFoamCase, TheSampleMeshesAndRunsTwentyIterations) {
@@ -75,6 +80,65 @@ TEST(OpenFoamCase, TheSampleMeshesAndRunsTwentyIterations) {
   const fs::path cas = dir / "sample";
   ASSERT_TRUE(fs::exists(cas / "sample.foam"));
   expect_meshes(cas);
+  expect_runs(cas, 20);
+}
+
+// nyc-osm on its DTM (nyc-osm-elevation), the 150 m around its densest part at 16 m background and 4 m wall cells:
+// the terrain is the ground patch, the inlet profile starts at the terrain's boundary height, the case meshes and
+// runs 20 iterations.
+// labels: external
+TEST(OpenFoamCase, NycOsmOnTerrainMeshesAndRunsTwentyIterations) {
+  CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
+  CITYMORPH_NEEDS_DATA({"nyc-osm-elevation/dtm.tif"});
+  const fs::path dir = test::scratch_dir();
+  const test::Converted c = test::convert_dataset(
+      "nyc-osm-valhalla",
+      [](Params& p) {
+        p.region_center = "-74.0041,40.7359";
+        p.region_radius = 150;
+        p.cell_size = 16;
+        p.building_cell_size = 4;
+        p.iterations = 20;
+        p.terrain = "dtm";
+        p.dtm = test::shared_data("nyc-osm-elevation/dtm.tif");
+        p.terrain_pad = "on";
+      },
+      {(dir / "nyc.foam").string()});
+  ASSERT_TRUE(c.model.terrain && c.report.domain);
+  const fs::path cas = dir / "nyc";
+  ASSERT_TRUE(fs::exists(cas / "constant/triSurface/terrain.stl"));
+  // blockMesh starts below the terrain; the point in the air is above every roof.
+  EXPECT_LT(c.report.domain->z0, c.model.terrain->min_z);
+  for (const Building& b : c.model.buildings) EXPECT_GT(c.report.domain->mesh.location_in_mesh[2], b.base + b.height);
+  const std::string inlet = test::read_file(cas / "0/U");
+  std::ostringstream ground;
+  ground.precision(10);
+  ground << "zGround         uniform " << c.model.terrain->boundary_z << ";";
+  EXPECT_NE(inlet.find(ground.str()), std::string::npos) << inlet;
+  expect_meshes(cas);
+  expect_runs(cas, 20);
+}
+
+// The steep synthetic block (a 20% slope, tests/support/steep_slope.h) on its terrain meshes and runs.
+// labels: external
+TEST(OpenFoamCase, ASteepSlopeMeshesAndRunsTwentyIterations) {
+  const fs::path dir = test::scratch_dir();
+  const test::SteepSlope s = test::steep_slope(dir);
+  Params p;
+  p.terrain = s.dtm;
+  p.simplify = "none";
+  p.cell_size = 16;
+  p.building_cell_size = 4;
+  p.iterations = 20;
+  const test::Converted c = test::convert({s.footprints}, p, {(dir / "steep.foam").string()});
+  ASSERT_TRUE(c.model.terrain);
+  EXPECT_GT(c.model.terrain->relief(), 40);
+  expect_meshes(dir / "steep");
+  expect_runs(dir / "steep", 20);
+}
+
+// simpleFoam runs `iterations` iterations on the meshed case with finite residuals and no floating-point trap.
+void expect_runs(const fs::path& cas, int iterations) {
   const std::string run = foam(cas, "simpleFoam");
   EXPECT_NE(run.find("\nEnd\n"), std::string::npos) << run.substr(run.size() > 3000 ? run.size() - 3000 : 0);
   // A floating-point error is trapped (FOAM_SIGFPE, announced in the header) and ends the run with a stack trace.
@@ -88,8 +152,8 @@ TEST(OpenFoamCase, TheSampleMeshesAndRunsTwentyIterations) {
     EXPECT_TRUE(std::isfinite(r)) << (*it)[0];
     ++residuals;
   }
-  EXPECT_GE(residuals, 20u * 5);  // Ux, Uy, Uz, p, epsilon, k every iteration
-  EXPECT_NE(run.find("Time = 20\n"), std::string::npos);
+  EXPECT_GE(residuals, static_cast<std::size_t>(iterations) * 5);  // Ux, Uy, Uz, p, epsilon, k every iteration
+  EXPECT_NE(run.find("Time = " + std::to_string(iterations) + "\n"), std::string::npos);
 }
 
 // nyc-osm, the 250 m around its densest part (73 buildings after simplification) at 16 m background and 4 m wall

@@ -22,6 +22,8 @@ bool take_switch(const std::string& arg, CommandLine& cl) {
   else if (arg == "--markdown") cl.markdown = true;
   else if (arg == "--force") cl.force = true;
   else if (arg == "--skip-failures") cl.settings.emplace_back(find_param("skip-failures"), "on");  // as ogr2ogr's
+  else if (arg == "--terrain-pad") cl.settings.emplace_back(find_param("terrain-pad"), "on");
+  else if (arg == "--flat-bases") cl.settings.emplace_back(find_param("flat-bases"), "on");
   else if (arg == "--quiet" || arg == "-q") cl.quiet = true;
   else if (arg == "--progress") cl.progress = CommandLine::ProgressMode::on;
   else if (arg == "--no-progress") cl.progress = CommandLine::ProgressMode::off;

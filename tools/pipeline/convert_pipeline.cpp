@@ -13,6 +13,7 @@
 #include "io/read_stage.h"
 #include "io/openfoam_case.h"
 #include "io/region_stage.h"
+#include "io/terrain_stage.h"
 #include "io/write_stage.h"
 #include "repair/dp_simplify_stage.h"
 #include "raster/simplify_stage.h"
@@ -33,6 +34,9 @@ unsigned threads_of(const Params& params) {
 }  // namespace
 
 Pipeline convert_pipeline(const Params& params, const ConvertJob& job) {
+  if (!io::wants_terrain(params) &&
+      (choice<Switch>(params, &Params::flat_bases) == Switch::on || choice<Switch>(params, &Params::terrain_pad) == Switch::on))
+    throw ParamError("--flat-bases and --terrain-pad need a terrain: give --terrain dtm or --terrain FILE");
   Pipeline p(params);
   p.add(std::make_unique<io::ReadStage>(job.inputs, params));
   p.add(std::make_unique<repair::SanitizeStage>());
@@ -47,12 +51,16 @@ Pipeline convert_pipeline(const Params& params, const ConvertJob& job) {
   const auto checks = std::make_shared<repair::PairChecks>();
   if (choice<RepairMethod>(params, &Params::repair) == RepairMethod::snap) p.add(std::make_unique<repair::RepairStage>(params.snap_tolerance, threads, checks));
   p.add(std::make_unique<repair::ValidateStage>(params.snap_tolerance, threads, checks));
-  auto needs_domain = [&](const std::string& out) { return io::is_openfoam_case(out) || io::wants_fluid(out, params); };
+  // A terrain lies under the flow domain: with --terrain every output has one.
+  auto needs_domain = [&](const std::string& out) {
+    return io::wants_terrain(params) || io::is_openfoam_case(out) || io::wants_fluid(out, params);
+  };
   if (std::any_of(job.outputs.begin(), job.outputs.end(), needs_domain))
     p.add(std::make_unique<DomainStage>(
         params, std::any_of(job.outputs.begin(), job.outputs.end(), io::is_openfoam_case), [](const Frame& frame, double x, double y) {
       return io::FrameTransform(frame).to_local(x, y);
     }));
+  if (io::wants_terrain(params) && !job.outputs.empty()) p.add(std::make_unique<io::TerrainStage>(params));
   if (std::any_of(job.outputs.begin(), job.outputs.end(), io::wants_solids)) {
     const bool grouped = std::any_of(job.outputs.begin(), job.outputs.end(),
                                      [&](const std::string& out) { return io::wants_groups(out, params); });

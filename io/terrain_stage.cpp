@@ -1,0 +1,219 @@
+#include "io/terrain_stage.h"
+
+#include <ogr_spatialref.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "core/errors.h"
+#include "io/elevation_survey.h"
+#include "io/frame.h"
+#include "io/gdal_util.h"
+
+namespace citymorph::io {
+namespace {
+
+constexpr double kMaxNodes = 4e6;       // the grid's step grows until it has at most this many nodes
+constexpr double kRoofClearance = 1.0;  // a raised roof stands this far above the terrain's highest point under it
+
+std::string metres(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v << " m";
+  return os.str();
+}
+
+std::string source_of(const Params& params) { return params.terrain == "dtm" ? params.dtm : params.terrain; }
+
+// The grid over the domain's rectangle, its nodes sampled from the data (no-data filled, reported).
+HeightGrid sample_grid(const CityModel& model, const std::array<Point, 4>& corners, double step, const Params& params,
+                       Report& report, StageRecord& record) {
+  double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
+  for (const Point& c : corners)
+    xmin = std::min(xmin, c.x()), ymin = std::min(ymin, c.y()), xmax = std::max(xmax, c.x()), ymax = std::max(ymax, c.y());
+  step = std::max(step, std::sqrt((xmax - xmin) * (ymax - ymin) / kMaxNodes));
+  HeightGrid g;
+  g.step = step;
+  g.x0 = std::floor(xmin / step) * step, g.y0 = std::floor(ymin / step) * step;
+  g.nx = static_cast<int>(std::ceil((xmax - g.x0) / step)) + 1;
+  g.ny = static_cast<int>(std::ceil((ymax - g.y0) / step)) + 1;
+  const FrameTransform tf(model.frame);
+  std::vector<std::array<double, 2>> points(static_cast<std::size_t>(g.nx) * g.ny);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      auto& p = points[static_cast<std::size_t>(j) * g.nx + i];
+      tf.to_source(Point(g.x0 + i * step, g.y0 + j * step), p[0], p[1]);
+    }
+  ensure_gdal();
+  OGRSpatialReference crs;
+  const std::string source = source_of(params);
+  if (model.frame.source_crs_wkt.empty() || crs.importFromWkt(model.frame.source_crs_wkt.c_str()) != OGRERR_NONE)
+    throw InputError(source, "--terrain: the footprints have no CRS to place the elevation data in; give --assume-crs");
+  crs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  std::vector<char> outside;
+  const TerrainSource data = sample_terrain(source, params, points, crs, g.z, outside);
+
+  // Only nodes inside the domain matter (the grid is the rectangle's bounding box).
+  auto in_domain = [&](std::size_t k) {
+    const double x = g.x0 + static_cast<double>(k % g.nx) * step, y = g.y0 + static_cast<double>(k / g.nx) * step;
+    for (int c = 0; c < 4; ++c) {
+      const Point &a = corners[c], &b = corners[(c + 1) % 4];
+      if ((b.x() - a.x()) * (y - a.y()) - (b.y() - a.y()) * (x - a.x()) < -step * std::hypot(b.x() - a.x(), b.y() - a.y()))
+        return false;
+    }
+    return true;
+  };
+  std::size_t beyond = 0, nodes = 0;
+  std::vector<char> missing(g.z.size(), 0);
+  g.covered.assign(g.z.size(), 1);
+  for (std::size_t k = 0; k < g.z.size(); ++k) {
+    if (outside[k]) {
+      g.covered[k] = 0;
+      if (in_domain(k)) ++beyond;
+    } else if (std::isnan(g.z[k])) {
+      missing[k] = 1;
+    }
+    if (in_domain(k)) ++nodes;
+  }
+  const double cell_area = step * step;
+  if (beyond > 0 && choice<Switch>(params, &Params::terrain_pad) == Switch::off) {
+    std::ostringstream why;
+    why << std::fixed;
+    why.precision(0);
+    why << "--terrain: the elevation data (" << data.crs << ", extent " << data.extent[0] << ", " << data.extent[1]
+        << " to " << data.extent[2] << ", " << data.extent[3] << ") does not cover the flow domain: "
+        << static_cast<double>(beyond) * cell_area << " m2 of its " << static_cast<double>(nodes) * cell_area
+        << " m2 (" << std::setprecision(1) << 100.0 * static_cast<double>(beyond) / static_cast<double>(nodes)
+        << "%) lie beyond it; give data that covers it, a smaller --domain-size, or --terrain-pad";
+    throw InputError(source, why.str());
+  }
+  // No-data inside the data: filled from the neighbours, counted where it lies in the domain.
+  std::size_t missing_in_domain = 0;
+  for (std::size_t k = 0; k < missing.size(); ++k) missing_in_domain += missing[k] && in_domain(k);
+  std::vector<char> unknown = missing;
+  for (std::size_t k = 0; k < unknown.size(); ++k)
+    if (!g.covered[k]) unknown[k] = 1, g.z[k] = std::nan("");
+  fill_missing(g.z, unknown, g.nx, g.ny);
+  for (std::size_t k = 0; k < g.z.size(); ++k)
+    if (std::isnan(g.z[k])) g.z[k] = 0, g.covered[k] = 0;  // no value anywhere near: eased to the boundary
+  if (missing_in_domain) {
+    Finding& f = report.add(Code::terrain_filled, source + ": " + std::to_string(missing_in_domain) +
+                                                      " grid nodes of the domain had no elevation (" +
+                                                      metres(static_cast<double>(missing_in_domain) * cell_area) +
+                                                      "2): filled from their neighbours");
+    f.file = source;
+    f.measured = static_cast<double>(missing_in_domain) * cell_area;
+  }
+  if (beyond) {
+    Finding& f = report.add(Code::terrain_padded, source + ": " + metres(static_cast<double>(beyond) * cell_area) +
+                                                      "2 of the domain lie beyond the elevation data: flat at the "
+                                                      "boundary height (--terrain-pad)");
+    f.file = source;
+    f.measured = static_cast<double>(beyond) * cell_area;
+  }
+  record.counts["filled_area"] = static_cast<double>(missing_in_domain) * cell_area;
+  record.counts["padded_area"] = static_cast<double>(beyond) * cell_area;
+  record.counts["grid_step"] = step;
+  record.counts["data_pixel"] = data.pixel_size;
+  return g;
+}
+
+// Each building on the terrain: its base the lowest terrain along its outline, its roof at its ground (the survey's,
+// else that base) + its height, raised when the terrain reaches it.
+void place_buildings(CityModel& model, const Params& params, Report& report) {
+  const Terrain& t = *model.terrain;
+  for (Building& b : model.buildings) {
+    double low = 1e300, high = -1e300;
+    for_each_ring(b.footprint, [&](const Ring& r) {
+      for (const Point& p : r) low = std::min(low, t.z_at(p)), high = std::max(high, t.z_at(p));
+    });
+    double roof = b.ground.value_or(low) + b.height;
+    if (roof < high + kRoofClearance) {
+      Finding& f = report.add(Code::terrain_roof_raised,
+                              "building " + std::to_string(b.id) + ": its roof (" + metres(roof) +
+                                  ") is not above the terrain along its outline (up to " + metres(high) +
+                                  "): raised to " + metres(high + kRoofClearance));
+      f.buildings = {b.id};
+      f.sources = b.source_ids();
+      f.location = b.footprint.outer_boundary()[0];
+      f.measured = roof - high;
+      roof = high + kRoofClearance;
+    }
+    b.base = low;
+    b.height = round_height(roof - low);
+    const double slope = steepest_slope_under(t, b.id);
+    if (slope * 100 > params.max_slope) {
+      Finding& f = report.add(Code::terrain_steep, "building " + std::to_string(b.id) + ": the terrain under it rises " +
+                                                       std::to_string(static_cast<int>(std::lround(slope * 100))) +
+                                                       "% (more than --max-slope)");
+      f.buildings = {b.id};
+      f.sources = b.source_ids();
+      f.location = b.footprint.outer_boundary()[0];
+      f.measured = slope * 100;
+      f.tolerance = params.max_slope;
+    }
+  }
+}
+
+// The domain's box and background mesh, from the terrain's lowest point to the same clearance above the highest
+// roof as on flat ground; the point in the air still in the top layer of cells.
+void lift_domain(Domain& d, const CityModel& model) {
+  const Terrain& t = *model.terrain;
+  double top = t.max_z;
+  for (const Building& b : model.buildings) top = std::max(top, b.base + b.height);
+  const double clearance = d.z1 - d.h_max;
+  MeshSizes& m = d.mesh;
+  d.z0 = std::floor(t.min_z) - m.cell;
+  d.z1 = top + clearance;
+  m.cells[2] = std::max(1, static_cast<int>(std::ceil((d.z1 - d.z0) / m.cell - 1e-9)));
+  const double dz = (d.z1 - d.z0) / m.cells[2];
+  m.location_in_mesh[2] = d.z0 + (m.cells[2] - 1 + 0.6) * dz;
+  m.refinement_box[2] = t.min_z;
+  m.refinement_box[5] = std::min(d.z1, top + d.h_max / 2);
+}
+
+}  // namespace
+
+bool wants_terrain(const Params& params) { return params.terrain != "flat"; }
+
+void TerrainStage::check() const {
+  if (params_.terrain == "dtm" && params_.dtm.empty())
+    throw ParamError("--terrain dtm: give the terrain model with --dtm (or a file: --terrain FILE)");
+}
+
+void TerrainStage::run(CityModel& model, Report& report, StageRecord& record) {
+  if (!model.domain) throw std::logic_error("terrain: no flow domain (the domain stage did not run)");
+  Domain& d = *model.domain;
+  const std::array<Point, 4> corners = domain_corners(d);
+  TerrainOptions options;
+  options.corners = corners;
+  options.tolerance = params_.terrain_tolerance.value_or(d.mesh.cell / 16);
+  const double room = std::min({d.buildings[0] - d.x0, d.buildings[1] - d.y0, d.x1 - d.buildings[2], d.y1 - d.buildings[3]});
+  options.buffer = params_.terrain_buffer.value_or(std::max(0.0, room / 2));
+  const HeightGrid grid = sample_grid(model, corners, d.mesh.wall_cell, params_, report, record);
+  std::vector<TerrainFootprint> footprints;
+  for (const Building& b : model.buildings) footprints.push_back({b.id, &b.footprint});
+  try {
+    model.terrain = build_terrain(grid, footprints, options);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(source_of(params_), std::string("--terrain: ") + e.what());
+  }
+  model.flat_bases = choice<Switch>(params_, &Params::flat_bases) == Switch::on;
+  place_buildings(model, params_, report);
+  lift_domain(d, model);
+  report.domain = d;
+  const Terrain& t = *model.terrain;
+  record.counts["triangles"] = static_cast<double>(t.triangles.size());
+  record.counts["vertices"] = static_cast<double>(t.vertices.size());
+  record.counts["relief"] = t.relief();
+  record.counts["min_z"] = t.min_z;
+  record.counts["max_z"] = t.max_z;
+  record.counts["boundary_z"] = t.boundary_z;
+  record.counts["tolerance"] = t.tolerance;
+  record.counts["buffer"] = t.buffer;
+  record.counts["max_error"] = t.max_error;
+}
+
+}  // namespace citymorph::io
