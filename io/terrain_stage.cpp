@@ -33,10 +33,12 @@ HeightGrid sample_grid(const CityModel& model, const std::array<Point, 4>& corne
   double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
   for (const Point& c : corners)
     xmin = std::min(xmin, c.x()), ymin = std::min(ymin, c.y()), xmax = std::max(xmax, c.x()), ymax = std::max(ymax, c.y());
-  step = std::max(step, std::sqrt((xmax - xmin) * (ymax - ymin) / kMaxNodes));
+  // On the millimetre grid, as every other vertex of the model.
+  step = std::ceil(std::max(step, std::sqrt((xmax - xmin) * (ymax - ymin) / kMaxNodes)) * 1000) / 1000;
   HeightGrid g;
   g.step = step;
-  g.x0 = std::floor(xmin / step) * step, g.y0 = std::floor(ymin / step) * step;
+  g.x0 = std::round(std::floor(xmin / step) * step * 1000) / 1000;
+  g.y0 = std::round(std::floor(ymin / step) * step * 1000) / 1000;
   g.nx = static_cast<int>(std::ceil((xmax - g.x0) / step)) + 1;
   g.ny = static_cast<int>(std::ceil((ymax - g.y0) / step)) + 1;
   const FrameTransform tf(model.frame);
