@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/solids/extrude.h"
+#include "io/cityjson_writer.h"
 #include "core/solids/fluid.h"
 #include "core/solids/open_contacts.h"
 #include "core/solids/solids_stage.h"
@@ -110,10 +111,12 @@ void remove_output(const std::string& path, bool with_geo) {
 }  // namespace
 
 bool is_output_format(const std::string& path) {
-  return is_footprint_output(path) || is_cad_output(path) || is_openfoam_case(path);
+  return is_cityjson_output(path) || is_footprint_output(path) || is_cad_output(path) || is_openfoam_case(path);
 }
 
-bool wants_solids(const std::string& path) { return is_cad_output(path) || is_openfoam_case(path); }
+bool wants_solids(const std::string& path) {
+  return is_cad_output(path) || is_openfoam_case(path) || is_cityjson_output(path);
+}
 
 bool wants_fluid(const std::string& path, const Params& params) { return choice<BodyChoice>(params, &Params::body) != BodyChoice::buildings && is_brep(path); }
 
@@ -209,7 +212,12 @@ void WriteStage::run(CityModel& model, Report& report, StageRecord& record) {
 
 void WriteStage::write(CityModel& model, Report& report, StageRecord& record) {
   OutputRecord out{path_, false, 0, 0, ""};
-  if (is_footprint_output(path_)) {
+  if (is_cityjson_output(path_) && (report.validation_errors.value_or(0) == 0 || force_)) {
+    write_cityjson(model, path_);
+    out.solids = model.buildings.size();
+  } else if (is_cityjson_output(path_)) {
+    out.note = "validation errors remain; --force writes it anyway";
+  } else if (is_footprint_output(path_)) {
     write_footprints(model, path_);
   } else if (report.validation_errors.value_or(0) > 0 && !force_) {
     out.note = "validation errors remain; --force writes it anyway";

@@ -27,6 +27,7 @@ TEST_PACKAGES=(
   openfoam                                     # tests mesh the OpenFOAM case (blockMesh, snappyHexMesh, checkMesh, simpleFoam)
   chromium                                     # tests open the HTML report in a headless browser
   libgtest-dev googletest                      # tests
+  python3 python3-jsonschema                   # tests check CityJSON outputs against the CityJSON schemas
 )
 SANITIZE_PACKAGES=(
   clang-14 libclang-rt-14-dev                  # the sanitizer build: clang, its sanitizer runtimes and libFuzzer

@@ -1,0 +1,170 @@
+#include "io/cityjson_writer.h"
+
+#include <ogr_spatialref.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <tuple>
+
+#include "core/solids/extrude.h"
+#include "io/cad_format.h"
+#include "io/gdal_util.h"
+
+namespace citymorph::io {
+namespace {
+
+using Json = nlohmann::json;
+using solids::PlanarFace;
+using solids::Solid;
+
+constexpr double kScale = 0.001;  // metres per vertex unit: the model's 1 mm grid
+
+bool ends_with(const std::string& text, const std::string& end) {
+  return text.size() >= end.size() && text.compare(text.size() - end.size(), end.size(), end) == 0;
+}
+
+// Integer vertices, each once (per document or per feature).
+class VertexPool {
+ public:
+  std::size_t id(const std::array<double, 3>& p) {
+    const std::array<long long, 3> q{std::llround(p[0] / kScale), std::llround(p[1] / kScale), std::llround(p[2] / kScale)};
+    auto [it, fresh] = index_.try_emplace(q, vertices_.size());
+    if (fresh) vertices_.push_back(q);
+    return it->second;
+  }
+  Json take() {
+    Json out = Json::array();
+    for (const auto& v : vertices_) out.push_back({v[0], v[1], v[2]});
+    vertices_.clear();
+    index_.clear();
+    return out;
+  }
+
+ private:
+  std::map<std::array<long long, 3>, std::size_t> index_;
+  std::vector<std::array<long long, 3>> vertices_;
+};
+
+// The referenceSystem URL of the model's projected CRS, or empty (geographic input, a CRS without an EPSG code, or
+// one not in metres: the file is then in the local frame).
+std::string reference_system(const Frame& frame) {
+  if (frame.source_crs_wkt.empty() || frame.geographic || frame.unit_to_metre != 1) return "";
+  ensure_gdal();
+  OGRSpatialReference srs;
+  if (srs.importFromWkt(frame.source_crs_wkt.c_str()) != OGRERR_NONE) return "";
+  const char* code = srs.GetAuthorityCode(nullptr);
+  const char* authority = srs.GetAuthorityName(nullptr);
+  if (!code && srs.AutoIdentifyEPSG() == OGRERR_NONE) code = srs.GetAuthorityCode(nullptr), authority = "EPSG";
+  if (!code || !authority || std::string(authority) != "EPSG") return "";
+  return std::string("https://www.opengis.net/def/crs/EPSG/0/") + code;
+}
+
+// The solid's faces as one shell, each surface [outer, holes...], with its semantic index: 0 ground (facing down),
+// 1 wall (vertical), 2 roof (facing up).
+Json solid_geometry(const Solid& s, VertexPool& pool) {
+  Json shell = Json::array(), values = Json::array();
+  for (const PlanarFace& f : s.faces) {
+    Json surface = Json::array();
+    for (const auto& loop : f.loops) {
+      Json ring = Json::array();
+      for (std::size_t v : loop) ring.push_back(pool.id(s.vertices[v]));
+      surface.push_back(std::move(ring));
+    }
+    shell.push_back(std::move(surface));
+    values.push_back(f.normal[2] < 0 ? 0 : f.normal[2] == 0 ? 1 : 2);
+  }
+  return {{"type", "Solid"},
+          {"lod", "1.2"},
+          {"boundaries", Json::array({shell})},
+          {"semantics",
+           {{"surfaces", {{{"type", "GroundSurface"}}, {{"type", "WallSurface"}}, {{"type", "RoofSurface"}}}},
+            {"values", Json::array({values})}}}};
+}
+
+Json building_object(const Building& b, const Solid& s, VertexPool& pool) {
+  Json attributes{{"measuredHeight", b.height}, {"citymorph_id", b.id}, {"sources", b.source_ids()}};
+  attributes["groundElevation"] = b.ground.value_or(b.base);
+  if (b.sources.size() > 1) attributes["merged"] = true;
+  return {{"type", "Building"}, {"attributes", attributes}, {"geometry", Json::array({solid_geometry(s, pool)})}};
+}
+
+Json terrain_object(const Terrain& t, VertexPool& pool) {
+  Json surfaces = Json::array();
+  for (const auto& tri : t.triangles)
+    surfaces.push_back(Json::array({Json::array({pool.id(t.vertices[tri[0]]), pool.id(t.vertices[tri[1]]),
+                                                 pool.id(t.vertices[tri[2]])})}));
+  return {{"type", "TINRelief"},
+          {"attributes", {{"tolerance", t.tolerance}, {"buffer", t.buffer}, {"boundaryElevation", t.boundary_z}}},
+          {"geometry", Json::array({{{"type", "CompositeSurface"}, {"lod", "1"}, {"boundaries", surfaces}}})}};
+}
+
+// The document's head: version, transform (translate: the frame's origin) and metadata.
+Json header(const CityModel& model) {
+  Json doc{{"type", "CityJSON"},
+           {"version", "2.0"},
+           {"transform", {{"scale", {kScale, kScale, kScale}}, {"translate", {model.frame.origin_x, model.frame.origin_y, 0.0}}}}};
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (const Building& b : model.buildings)
+    for (const Point& p : b.footprint.outer_boundary()) {
+      lo[0] = std::min(lo[0], p.x()), lo[1] = std::min(lo[1], p.y()), lo[2] = std::min(lo[2], b.base);
+      hi[0] = std::max(hi[0], p.x()), hi[1] = std::max(hi[1], p.y()), hi[2] = std::max(hi[2], b.base + b.height);
+    }
+  Json metadata{{"geographicalExtent", {lo[0] + model.frame.origin_x, lo[1] + model.frame.origin_y, lo[2],
+                                        hi[0] + model.frame.origin_x, hi[1] + model.frame.origin_y, hi[2]}}};
+  if (const std::string crs = reference_system(model.frame); !crs.empty()) metadata["referenceSystem"] = crs;
+  doc["metadata"] = metadata;
+  return doc;
+}
+
+}  // namespace
+
+bool is_cityjson_output(const std::string& path) {
+  std::string low = path;
+  std::transform(low.begin(), low.end(), low.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ends_with(low, ".city.json") || ends_with(low, ".city.jsonl");
+}
+
+void write_cityjson(const CityModel& model, const std::string& path) {
+  std::string low = path;
+  std::transform(low.begin(), low.end(), low.begin(), [](unsigned char c) { return std::tolower(c); });
+  const bool sequence = ends_with(low, ".jsonl");
+  const solids::WallSplits splits(model);
+  const std::vector<SolidUnit> plan = solids::plan_solids(model, false);
+  Output out(path);
+  Json doc = header(model);
+  VertexPool pool;
+  auto name_of = [](const Building& b) { return "building_" + std::to_string(b.id); };
+  if (sequence) {
+    doc["CityObjects"] = Json::object();
+    doc["vertices"] = Json::array();
+    out.stream() << doc.dump() << '\n';
+    auto feature = [&](const std::string& id, Json object) {
+      Json f{{"type", "CityJSONFeature"}, {"id", id}, {"CityObjects", {{id, std::move(object)}}}};
+      f["vertices"] = pool.take();
+      out.stream() << f.dump() << '\n';
+    };
+    std::size_t k = 0;
+    solids::for_each_solid(model, plan, &splits, [&](const Solid& s) {
+      const Building& b = model.buildings[k++];
+      feature(name_of(b), building_object(b, s, pool));
+    });
+    if (model.terrain) feature("terrain", terrain_object(*model.terrain, pool));
+  } else {
+    Json objects = Json::object();
+    std::size_t k = 0;
+    solids::for_each_solid(model, plan, &splits, [&](const Solid& s) {
+      const Building& b = model.buildings[k++];
+      objects[name_of(b)] = building_object(b, s, pool);
+    });
+    if (model.terrain) objects["terrain"] = terrain_object(*model.terrain, pool);
+    doc["CityObjects"] = std::move(objects);
+    doc["vertices"] = pool.take();
+    out.stream() << doc.dump() << '\n';
+  }
+  out.close();
+}
+
+}  // namespace citymorph::io

@@ -1,0 +1,21 @@
+// CityJSON 2.0 output: `.city.json` (one document) or `.city.jsonl` (CityJSONSeq: a header line, then one
+// CityJSONFeature per building, streamed). Each building is a Building with one LoD 1.2 Solid whose surfaces carry
+// the semantics GroundSurface, WallSurface and RoofSurface (conforming walls, as in STEP); the terrain, when there
+// is one, a TINRelief. Vertices are integers with a 1 mm transform whose translate is the local frame's origin, so
+// they are the projected CRS's coordinates, named in metadata.referenceSystem when the input's CRS has an EPSG code
+// in metres (otherwise the local frame, with no referenceSystem).
+#pragma once
+
+#include <string>
+
+#include "core/city_model.h"
+
+namespace citymorph::io {
+
+// Whether the path names a CityJSON output (.city.json or .city.jsonl, any case).
+bool is_cityjson_output(const std::string& path);
+
+// Writes the model; throws std::runtime_error naming the file on failure.
+void write_cityjson(const CityModel& model, const std::string& path);
+
+}  // namespace citymorph::io
