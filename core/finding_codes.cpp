@@ -103,6 +103,9 @@ constexpr std::array kCodes = {
     CodeInfo{Code::input_implausible_height, "input_implausible_height", error,
              "a height above --max-height (a unit mix-up or a typo): the next height source was used (warning), or "
              "the building is rejected"},
+    CodeInfo{Code::input_objects_ignored, "input_objects_ignored", info,
+             "a CityJSON input holds city objects that are not buildings (terrain, roads, water, ...): not read, "
+             "counted by type"},
 };
 
 }  // namespace

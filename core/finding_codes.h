@@ -68,6 +68,7 @@ enum class Code : int {
   input_height_disagrees = 914,    // an attribute height and the survey's differ by more than --height-check
   input_survey_not_covered = 915,  // the elevation survey does not cover the footprint: the next source used
   input_implausible_height = 916,  // a height above --max-height: the next source used, or the building rejected
+  input_objects_ignored = 917,     // CityJSON input: city objects that are not buildings, not read (info)
 };
 
 struct CodeInfo {

@@ -116,6 +116,10 @@ const std::array kSpecs = {
               "a height above this is an input error (a unit mix-up or a typo): the next source is used (916); at "
               "most 100 km, so that no sum of heights, areas and volumes can overflow",
               &Params::max_height, 0.0, true, "", 1e5},
+    ParamSpec{"lod", "", "read", "",
+              "CityJSON input: the LoD whose geometry is read, e.g. 1.2 or 2.2 (auto: the best LoD 1.x present, else "
+              "the best)",
+              &Params::lod},
     ParamSpec{"skip-failures", "", "read", "",
               "on: features that cannot be read are findings (901) and the rest is converted; off: they stop the run "
               "(exit 3), as a file that ends early does (bare --skip-failures means on)",

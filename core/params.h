@@ -30,6 +30,7 @@ struct Params {
   std::optional<double> height_percentile;
   std::optional<double> height_check = 3.0;
   double max_height = 1000.0;
+  std::string lod = "auto";  // CityJSON input: the LoD read
   std::string skip_failures = "off";  // on: unreadable features are findings, the rest is converted
   // suppression (paper: B_a, B_h)
   double min_area = 10.0;

@@ -18,6 +18,7 @@
 
 #include <unistd.h>
 
+#include "io/cityjson_reader.h"
 #include "io/frame.h"
 #include "io/gdal_util.h"
 #include "io/ogr_heights.h"
@@ -449,7 +450,11 @@ CityModel read_footprints(const std::vector<std::string>& paths, const Params& p
   std::set<std::string> layer_names;
   bool assumed = false;
   for (const std::string& p : paths) {
-    inputs.push_back(read_input(p, params, report, heights, layer_names, tick));
+    if (is_cityjson_input(p)) {
+      read_cityjson(p, params, report, inputs.emplace_back());
+    } else {
+      inputs.push_back(read_input(p, params, report, heights, layer_names, tick));
+    }
     if (!inputs.back().srs) {
       assume_crs(inputs.back(), params, report);
       assumed = true;

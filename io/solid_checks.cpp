@@ -99,12 +99,8 @@ std::optional<Building> sloped_floor(const SolidFaces& solid, int number) {
     for (const Ring& h : f.holes) add(h, false);
     for (const gp_Pnt& p : f.corners) base = std::min(base, p.Z());
   }
-  std::vector<solids::Edge> sorted = edges, boundary;
-  std::sort(sorted.begin(), sorted.end());
-  for (const solids::Edge& e : edges)
-    if (!std::binary_search(sorted.begin(), sorted.end(), solids::Edge{e.second, e.first})) boundary.push_back(e);
   std::string problem;
-  const auto faces = solids::faces_of(solids::boundary_loops(boundary, &problem), &problem);
+  const auto faces = solids::union_faces(edges, &problem);
   if (!problem.empty() || faces.size() != 1) return std::nullopt;
   std::vector<Ring> rings;
   for (const auto& loop : faces.front()) rings.emplace_back(loop.begin(), loop.end());

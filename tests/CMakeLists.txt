@@ -74,7 +74,7 @@ citymorph_test(test_io io/frame_test.cpp io/ogr_reader_test.cpp io/ogr_reader_ba
                io/ogr_reader_osm_test.cpp io/html_report_test.cpp io/step_parts_test.cpp io/elevation_survey_test.cpp
                io/ogr_reader_elevation_test.cpp io/ogr_heights_test.cpp io/elevation_survey_unseen_test.cpp
                io/wkt_test.cpp io/gdal_util_test.cpp io/read_stage_test.cpp io/terrain_stage_test.cpp
-               io/cityjson_writer_test.cpp)
+               io/cityjson_writer_test.cpp io/cityjson_reader_test.cpp)
 target_include_directories(test_io SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(test_io PRIVATE TKSTEP TKIGES TKXSBase TKPrim TKTopAlgo TKBRep TKGeomBase TKG3d TKMath TKernel)
 citymorph_test(test_repair repair/check_stage_test.cpp repair/polygon_ops_test.cpp repair/validate_footprint_test.cpp

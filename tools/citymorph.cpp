@@ -12,6 +12,7 @@
 #include "core/peak_memory.h"
 #include "io/html_report.h"
 #include "io/elevation_survey.h"
+#include "io/cityjson_reader.h"
 #include "io/ogr_info.h"
 #include "io/ogr_reader.h"
 #include "io/report_json.h"
@@ -128,6 +129,11 @@ class Run {
 // Each input's layers and fields, with example values, and where heights would come from.
 void print_layers(const std::vector<std::string>& inputs, const Params& params) {
   for (const std::string& path : inputs) {
+    if (io::is_cityjson_input(path)) {  // no layers: its buildings and their LoDs (the summary below counts them)
+      std::printf("%s\n  CityJSON: Buildings and BuildingParts read at --lod %s; heights from their geometry\n",
+                  path.c_str(), params.lod.c_str());
+      continue;
+    }
     std::vector<io::LayerInfo> layers;
     try {
       layers = io::describe_layers(path, params);

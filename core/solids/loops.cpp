@@ -96,4 +96,12 @@ std::vector<std::vector<std::vector<Point>>> faces_of(const std::vector<std::vec
   return faces;
 }
 
+std::vector<std::vector<std::vector<Point>>> union_faces(const std::vector<Edge>& edges, std::string* problem) {
+  std::vector<Edge> sorted = edges, boundary;
+  std::sort(sorted.begin(), sorted.end());
+  for (const Edge& e : edges)
+    if (!std::binary_search(sorted.begin(), sorted.end(), Edge{e.second, e.first})) boundary.push_back(e);
+  return faces_of(boundary_loops(boundary, problem), problem);
+}
+
 }  // namespace citymorph::solids

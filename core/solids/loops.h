@@ -31,4 +31,8 @@ std::vector<std::vector<Point>> boundary_loops(std::vector<Edge> edges, std::str
 std::vector<std::vector<std::vector<Point>>> faces_of(const std::vector<std::vector<Point>>& loops,
                                                       std::string* problem);
 
+// The faces of a region given as pieces (each by its directed edges, interior on the left): an edge whose reverse
+// another piece has is inside the region and cancels; the rest make the loops and faces, as faces_of does.
+std::vector<std::vector<std::vector<Point>>> union_faces(const std::vector<Edge>& edges, std::string* problem);
+
 }  // namespace citymorph::solids
