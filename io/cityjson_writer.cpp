@@ -127,38 +127,68 @@ bool is_cityjson_output(const std::string& path) {
   return ends_with(low, ".city.json") || ends_with(low, ".city.jsonl");
 }
 
-void write_cityjson(const CityModel& model, const std::string& path) {
+void write_cityjson(const CityModel& model, const std::string& path, bool grouped) {
   std::string low = path;
   std::transform(low.begin(), low.end(), low.begin(), [](unsigned char c) { return std::tolower(c); });
   const bool sequence = ends_with(low, ".jsonl");
   const solids::WallSplits splits(model);
-  const std::vector<SolidUnit> plan = solids::plan_solids(model, false);
+  // Each unit of the plan one feature: a building alone, or (grouped) a Building whose BuildingParts are its
+  // buildings, each with its own solid (conforming walls: the parts meet face to face).
+  const std::vector<SolidUnit> plan = grouped && !model.solids.empty() ? model.solids : solids::plan_solids(model, false);
   Output out(path);
   Json doc = header(model);
   VertexPool pool;
   auto name_of = [](const Building& b) { return "building_" + std::to_string(b.id); };
+  auto unit_objects = [&](const SolidUnit& unit, Json& objects) {
+    if (!unit.grouped) {
+      for (std::size_t i : unit.buildings) {
+        const Building& b = model.buildings[i];
+        objects[name_of(b)] = building_object(b, solids::extrude(b, &splits, solids::ground_of(model)), pool);
+      }
+      return name_of(model.buildings[unit.buildings.front()]);
+    }
+    const std::string group = "group_" + std::to_string(model.buildings[unit.buildings.front()].id);
+    Json parent{{"type", "Building"}, {"children", Json::array()}};
+    std::vector<std::string> sources;
+    for (std::size_t i : unit.buildings) {
+      const Building& b = model.buildings[i];
+      Json part = building_object(b, solids::extrude(b, &splits, solids::ground_of(model)), pool);
+      part["type"] = "BuildingPart";
+      part["parents"] = {group};
+      parent["children"].push_back(name_of(b));
+      for (const std::string& id : b.source_ids()) sources.push_back(id);
+      objects[name_of(b)] = std::move(part);
+    }
+    parent["attributes"] = {{"sources", sources}};
+    objects[group] = std::move(parent);
+    return group;
+  };
   if (sequence) {
     doc["CityObjects"] = Json::object();
     doc["vertices"] = Json::array();
     out.stream() << doc.dump() << '\n';
-    auto feature = [&](const std::string& id, Json object) {
-      Json f{{"type", "CityJSONFeature"}, {"id", id}, {"CityObjects", {{id, std::move(object)}}}};
+    auto feature = [&](const std::string& id, Json objects) {
+      Json f{{"type", "CityJSONFeature"}, {"id", id}, {"CityObjects", std::move(objects)}};
       f["vertices"] = pool.take();
       out.stream() << f.dump() << '\n';
     };
-    std::size_t k = 0;
-    solids::for_each_solid(model, plan, &splits, [&](const Solid& s) {
-      const Building& b = model.buildings[k++];
-      feature(name_of(b), building_object(b, s, pool));
-    });
-    if (model.terrain) feature("terrain", terrain_object(*model.terrain, pool));
+    for (const SolidUnit& unit : plan) {
+      if (!unit.grouped) {  // one feature per building
+        for (std::size_t i : unit.buildings) {
+          Json objects = Json::object();
+          const std::string id = unit_objects(SolidUnit{{i}, false}, objects);
+          feature(id, std::move(objects));
+        }
+        continue;
+      }
+      Json objects = Json::object();
+      const std::string id = unit_objects(unit, objects);
+      feature(id, std::move(objects));
+    }
+    if (model.terrain) feature("terrain", {{"terrain", terrain_object(*model.terrain, pool)}});
   } else {
     Json objects = Json::object();
-    std::size_t k = 0;
-    solids::for_each_solid(model, plan, &splits, [&](const Solid& s) {
-      const Building& b = model.buildings[k++];
-      objects[name_of(b)] = building_object(b, s, pool);
-    });
+    for (const SolidUnit& unit : plan) unit_objects(unit, objects);
     if (model.terrain) objects["terrain"] = terrain_object(*model.terrain, pool);
     doc["CityObjects"] = std::move(objects);
     doc["vertices"] = pool.take();

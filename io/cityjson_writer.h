@@ -15,7 +15,8 @@ namespace citymorph::io {
 // Whether the path names a CityJSON output (.city.json or .city.jsonl, any case).
 bool is_cityjson_output(const std::string& path);
 
-// Writes the model; throws std::runtime_error naming the file on failure.
-void write_cityjson(const CityModel& model, const std::string& path);
+// Writes the model; `grouped` (--solids group): each group of the solid plan a Building whose BuildingParts are its
+// buildings. Throws std::runtime_error naming the file on failure.
+void write_cityjson(const CityModel& model, const std::string& path, bool grouped = false);
 
 }  // namespace citymorph::io

@@ -30,7 +30,8 @@ test::CommandResult schema_check(const std::vector<fs::path>& files) {
 
 // Every Solid shell of the document closed: each edge used once in each direction.
 void expect_closed_solids(const Json& objects) {
-  for (const auto& [id, object] : objects.items())
+  for (const auto& [id, object] : objects.items()) {
+    if (!object.contains("geometry")) continue;  // a Building of parts
     for (const Json& g : object["geometry"]) {
       if (g["type"] != "Solid") continue;
       std::map<std::pair<long, long>, int> uses;
@@ -43,6 +44,7 @@ void expect_closed_solids(const Json& objects) {
       }
       EXPECT_EQ(g["semantics"]["values"][0].size(), g["boundaries"][0].size()) << id;
     }
+  }
 }
 
 // labels: external
@@ -119,6 +121,38 @@ TEST(CityJsonWriter, NycOsmOnItsTerrainHasATinReliefAndTheSchemaCatchesABrokenFi
   std::ofstream(dir / "broken.city.json") << text;
   const auto broken = schema_check({dir / "broken.city.json"});
   EXPECT_EQ(broken.exit_code, 1) << broken.output;
+}
+
+
+// --solids group on nyc-osm: each group of buildings sharing walls a Building whose BuildingParts are its buildings.
+// labels: external
+TEST(CityJsonWriter, NycOsmGroupsAreBuildingsWithParts) {
+  CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
+  CITYMORPH_NEEDS_DATA({"cityjson/schemas/cityjson.schema.json"});
+  const fs::path dir = test::scratch_dir();
+  const fs::path out = dir / "nyc.city.json", seq = dir / "nyc.city.jsonl";
+  const test::Converted c = test::convert_dataset("nyc-osm-valhalla", [](Params& p) {
+    p.solids = "group";
+    p.region_center = "-74.0041,40.7359";  // its densest 250 m: the schema check takes seconds, not a minute
+    p.region_radius = 250;
+  }, {out.string(), seq.string()});
+  const auto check = schema_check({out, seq});
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+  const Json doc = Json::parse(test::read_file(out));
+  std::size_t parts = 0, groups = 0, alone = 0;
+  for (const auto& [id, o] : doc["CityObjects"].items()) {
+    if (o["type"] == "BuildingPart") ++parts;
+    if (o["type"] == "Building") ++(o.contains("children") ? groups : alone);
+  }
+  std::size_t in_groups = 0, grouped_units = 0;
+  for (const SolidUnit& u : c.model.solids)
+    if (u.grouped) in_groups += u.buildings.size(), ++grouped_units;
+  std::printf("nyc-osm groups: %zu Buildings with %zu parts, %zu alone\n", groups, parts, alone);
+  EXPECT_GT(groups, 0u);
+  EXPECT_EQ(groups, grouped_units);
+  EXPECT_EQ(parts, in_groups);
+  EXPECT_EQ(parts + alone, c.model.buildings.size());
+  expect_closed_solids(doc["CityObjects"]);
 }
 
 }  // namespace
