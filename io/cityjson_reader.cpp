@@ -36,6 +36,72 @@ struct Surface {
   std::string type;
 };
 
+// The ground's outline (its surfaces' edges seen from above, interior on the left), its lowest point, the top and
+// the roofs (projected area, mean height) of a geometry's surfaces.
+struct Outline {
+  std::vector<solids::Edge> edges;
+  double ground = 1e300, top = -1e300;
+  std::vector<std::pair<double, double>> roofs;
+};
+
+P3 newell(const std::vector<P3>& r) {
+  P3 n{0, 0, 0};
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const P3 &a = r[i], &b = r[(i + 1) % r.size()];
+    n[0] += (a[1] - b[1]) * (a[2] + b[2]);
+    n[1] += (a[2] - b[2]) * (a[0] + b[0]);
+    n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+  }
+  return n;
+}
+
+Outline outline_of(const std::vector<Surface>& surfaces) {
+  Outline out;
+  auto& [edges, ground, top, roofs] = out;
+  bool any_semantic = false;
+  for (const Surface& s : surfaces) any_semantic = any_semantic || s.type == "GroundSurface";
+  // The ground: its surfaces projected, seen from above (interior on the left), shared edges cancelled.
+  for (const Surface& s : surfaces) {
+    if (s.rings.empty() || s.rings[0].size() < 3) continue;
+    const P3 n = newell(s.rings[0]);
+    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (const auto& r : s.rings)
+      for (const P3& p : r) top = std::max(top, p[2]);
+    const bool is_ground = any_semantic ? s.type == "GroundSurface" : len > 0 && n[2] < -0.5 * len;
+    const bool is_roof = s.type == "RoofSurface" || (s.type.empty() && len > 0 && n[2] > 0.1 * len);
+    if (is_roof) {
+      double z = 0;
+      for (const P3& p : s.rings[0]) z += p[2];
+      roofs.emplace_back(std::abs(n[2]) / 2, z / static_cast<double>(s.rings[0].size()));
+    }
+    if (!is_ground) continue;
+    for (const auto& r : s.rings) {
+      for (const P3& p : r) ground = std::min(ground, p[2]);
+      for (std::size_t i = 0; i < r.size(); ++i) {  // reversed: a ground faces down
+        const P3 &a = r[(i + 1) % r.size()], &b = r[i];
+        if (a[0] != b[0] || a[1] != b[1]) edges.push_back({Point(a[0], a[1]), Point(b[0], b[1])});
+      }
+    }
+  }
+  if (edges.empty()) {
+    // No ground at all (LoD 2 walls and roofs): the roofs seen from above, the ground the lowest point.
+    for (const Surface& s : surfaces) {
+      if (s.rings.empty() || s.rings[0].size() < 3) continue;
+      const P3 n = newell(s.rings[0]);
+      if (!(n[2] > 1e-9 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]))) continue;
+      for (const auto& r : s.rings)
+        for (std::size_t i = 0; i < r.size(); ++i) {
+          const P3 &a = r[i], &b = r[(i + 1) % r.size()];
+          if (a[0] != b[0] || a[1] != b[1]) edges.push_back({Point(a[0], a[1]), Point(b[0], b[1])});
+        }
+    }
+    for (const Surface& s : surfaces)
+      for (const auto& r : s.rings)
+        for (const P3& p : r) ground = std::min(ground, p[2]);
+  }
+  return out;
+}
+
 class Reader {
  public:
   Reader(std::string path, const Params& params, Report& report) : path_(std::move(path)), params_(params), report_(report) {
@@ -178,17 +244,6 @@ class Reader {
     return true;
   }
 
-  static P3 newell(const std::vector<P3>& r) {
-    P3 n{0, 0, 0};
-    for (std::size_t i = 0; i < r.size(); ++i) {
-      const P3 &a = r[i], &b = r[(i + 1) % r.size()];
-      n[0] += (a[1] - b[1]) * (a[2] + b[2]);
-      n[1] += (a[2] - b[2]) * (a[0] + b[0]);
-      n[2] += (a[0] - b[0]) * (a[1] + b[1]);
-    }
-    return n;
-  }
-
   void read_object(const std::string& object_id, const Json& o, const Json& vertices, ogr::RawInput& in) {
     const std::string id = stem_ + ":" + object_id;
     report_.add_source(id, path_, static_cast<long long>(fid_++));
@@ -203,50 +258,7 @@ class Reader {
       reject(id, Code::input_unreadable, "a vertex index is out of range of the vertices");
       return;
     }
-    bool any_semantic = false;
-    for (const Surface& s : surfaces) any_semantic = any_semantic || s.type == "GroundSurface";
-    // The ground: its surfaces projected, seen from above (interior on the left), shared edges cancelled.
-    std::vector<solids::Edge> edges;
-    double ground = 1e300, top = -1e300;
-    std::vector<std::pair<double, double>> roofs;  // (projected area, mean height)
-    for (const Surface& s : surfaces) {
-      if (s.rings.empty() || s.rings[0].size() < 3) continue;
-      const P3 n = newell(s.rings[0]);
-      const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      for (const auto& r : s.rings)
-        for (const P3& p : r) top = std::max(top, p[2]);
-      const bool is_ground = any_semantic ? s.type == "GroundSurface" : len > 0 && n[2] < -0.5 * len;
-      const bool is_roof = s.type == "RoofSurface" || (s.type.empty() && len > 0 && n[2] > 0.1 * len);
-      if (is_roof) {
-        double z = 0;
-        for (const P3& p : s.rings[0]) z += p[2];
-        roofs.emplace_back(std::abs(n[2]) / 2, z / static_cast<double>(s.rings[0].size()));
-      }
-      if (!is_ground) continue;
-      for (const auto& r : s.rings) {
-        for (const P3& p : r) ground = std::min(ground, p[2]);
-        for (std::size_t i = 0; i < r.size(); ++i) {  // reversed: a ground faces down
-          const P3 &a = r[(i + 1) % r.size()], &b = r[i];
-          if (a[0] != b[0] || a[1] != b[1]) edges.push_back({Point(a[0], a[1]), Point(b[0], b[1])});
-        }
-      }
-    }
-    if (edges.empty()) {
-      // No ground at all (LoD 2 walls and roofs): the roofs seen from above, the ground the lowest point.
-      for (const Surface& s : surfaces) {
-        if (s.rings.empty() || s.rings[0].size() < 3) continue;
-        const P3 n = newell(s.rings[0]);
-        if (!(n[2] > 1e-9 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]))) continue;
-        for (const auto& r : s.rings)
-          for (std::size_t i = 0; i < r.size(); ++i) {
-            const P3 &a = r[i], &b = r[(i + 1) % r.size()];
-            if (a[0] != b[0] || a[1] != b[1]) edges.push_back({Point(a[0], a[1]), Point(b[0], b[1])});
-          }
-      }
-      for (const Surface& s : surfaces)
-        for (const auto& r : s.rings)
-          for (const P3& p : r) ground = std::min(ground, p[2]);
-    }
+    auto [edges, ground, top, roofs] = outline_of(surfaces);
     std::string problem;
     const auto faces = solids::union_faces(edges, &problem);
     if (faces.empty() || !problem.empty()) {

@@ -27,6 +27,37 @@ std::string metres(double v) {
 
 std::string source_of(const Params& params) { return params.terrain == "dtm" ? params.dtm : params.terrain; }
 
+// The error of data that does not cover the domain (without --terrain-pad), naming the shortfall.
+InputError shortfall(const std::string& source, const TerrainSource& data, double beyond_m2, double domain_m2) {
+  std::ostringstream why;
+  why << std::fixed;
+  why.precision(0);
+  why << "--terrain: the elevation data (" << data.crs << ", extent " << data.extent[0] << ", " << data.extent[1]
+      << " to " << data.extent[2] << ", " << data.extent[3] << ") does not cover the flow domain: " << beyond_m2
+      << " m2 of its " << domain_m2 << " m2 (" << std::setprecision(1) << 100.0 * beyond_m2 / domain_m2
+      << "%) lie beyond it; give data that covers it, a smaller --domain-size, or --terrain-pad";
+  return InputError(source, why.str());
+}
+
+// The findings and counts of the domain's ground filled (no-data) and padded (beyond the data).
+void report_gaps(const std::string& source, double filled_m2, double padded_m2, Report& report, StageRecord& record) {
+  if (filled_m2 > 0) {
+    Finding& f = report.add(Code::terrain_filled, source + ": " + metres(filled_m2) +
+                                                      "2 of the domain had no elevation: filled from their neighbours");
+    f.file = source;
+    f.measured = filled_m2;
+  }
+  if (padded_m2 > 0) {
+    Finding& f = report.add(Code::terrain_padded, source + ": " + metres(padded_m2) +
+                                                      "2 of the domain lie beyond the elevation data: flat at the "
+                                                      "boundary height (--terrain-pad)");
+    f.file = source;
+    f.measured = padded_m2;
+  }
+  record.counts["filled_area"] = filled_m2;
+  record.counts["padded_area"] = padded_m2;
+}
+
 // The grid over the domain's rectangle, its nodes sampled from the data (no-data filled, reported).
 HeightGrid sample_grid(const CityModel& model, const std::array<Point, 4>& corners, double step, const Params& params,
                        Report& report, StageRecord& record) {
@@ -80,17 +111,8 @@ HeightGrid sample_grid(const CityModel& model, const std::array<Point, 4>& corne
     if (in_domain(k)) ++nodes;
   }
   const double cell_area = step * step;
-  if (beyond > 0 && choice<Switch>(params, &Params::terrain_pad) == Switch::off) {
-    std::ostringstream why;
-    why << std::fixed;
-    why.precision(0);
-    why << "--terrain: the elevation data (" << data.crs << ", extent " << data.extent[0] << ", " << data.extent[1]
-        << " to " << data.extent[2] << ", " << data.extent[3] << ") does not cover the flow domain: "
-        << static_cast<double>(beyond) * cell_area << " m2 of its " << static_cast<double>(nodes) * cell_area
-        << " m2 (" << std::setprecision(1) << 100.0 * static_cast<double>(beyond) / static_cast<double>(nodes)
-        << "%) lie beyond it; give data that covers it, a smaller --domain-size, or --terrain-pad";
-    throw InputError(source, why.str());
-  }
+  if (beyond > 0 && choice<Switch>(params, &Params::terrain_pad) == Switch::off)
+    throw shortfall(source, data, static_cast<double>(beyond) * cell_area, static_cast<double>(nodes) * cell_area);
   // No-data inside the data: filled from the neighbours, counted where it lies in the domain.
   std::size_t missing_in_domain = 0;
   for (std::size_t k = 0; k < missing.size(); ++k) missing_in_domain += missing[k] && in_domain(k);
@@ -100,23 +122,8 @@ HeightGrid sample_grid(const CityModel& model, const std::array<Point, 4>& corne
   fill_missing(g.z, unknown, g.nx, g.ny);
   for (std::size_t k = 0; k < g.z.size(); ++k)
     if (std::isnan(g.z[k])) g.z[k] = 0, g.covered[k] = 0;  // no value anywhere near: eased to the boundary
-  if (missing_in_domain) {
-    Finding& f = report.add(Code::terrain_filled, source + ": " + std::to_string(missing_in_domain) +
-                                                      " grid nodes of the domain had no elevation (" +
-                                                      metres(static_cast<double>(missing_in_domain) * cell_area) +
-                                                      "2): filled from their neighbours");
-    f.file = source;
-    f.measured = static_cast<double>(missing_in_domain) * cell_area;
-  }
-  if (beyond) {
-    Finding& f = report.add(Code::terrain_padded, source + ": " + metres(static_cast<double>(beyond) * cell_area) +
-                                                      "2 of the domain lie beyond the elevation data: flat at the "
-                                                      "boundary height (--terrain-pad)");
-    f.file = source;
-    f.measured = static_cast<double>(beyond) * cell_area;
-  }
-  record.counts["filled_area"] = static_cast<double>(missing_in_domain) * cell_area;
-  record.counts["padded_area"] = static_cast<double>(beyond) * cell_area;
+  report_gaps(source, static_cast<double>(missing_in_domain) * cell_area, static_cast<double>(beyond) * cell_area,
+              report, record);
   record.counts["grid_step"] = step;
   record.counts["data_pixel"] = data.pixel_size;
   return g;

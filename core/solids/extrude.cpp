@@ -33,6 +33,14 @@ PlanarFace terrain_face(const Terrain& terrain, std::size_t t, VertexOf&& vertex
   return PlanarFace{{std::move(loop)}, {nx / len, ny / len, nz / len}};
 }
 
+// The floor of building `id` on the terrain: the terrain's triangles under it, each a face of `s`.
+template <typename VertexOf>
+void terrain_floors(Solid& s, const Terrain& terrain, int id, VertexOf&& vertex) {
+  auto floors = terrain.floors.find(id);
+  if (floors == terrain.floors.end()) throw std::runtime_error("the terrain has no floor under building " + std::to_string(id));
+  for (std::size_t t : floors->second) s.faces.push_back(terrain_face(terrain, t, vertex));
+}
+
 }  // namespace
 
 std::size_t WallSplits::EdgeHash::operator()(const std::pair<Point, Point>& e) const {
@@ -64,6 +72,8 @@ std::vector<double> WallSplits::at(const Point& a, const Point& b, const Buildin
   return out;
 }
 
+// One function: the vertex columns it builds first are what the floor, the roof and every wall face take their
+// vertices from; each of those parts is a few lines.
 Solid extrude(const Building& building, const WallSplits* splits, const Terrain* ground) {
   fault_injection::check(fault_injection::Site::solid, std::span<const int>(&building.id, 1));
   Solid s;
@@ -107,11 +117,7 @@ Solid extrude(const Building& building, const WallSplits* splits, const Terrain*
     top.loops.push_back(std::move(up));
   }
   if (ground) {
-    // The floor: the terrain's triangles under the building, each a face seen from below.
-    auto floors = ground->floors.find(building.id);
-    if (floors == ground->floors.end()) throw std::runtime_error("the terrain has no floor under it");
-    for (std::size_t t : floors->second)
-      s.faces.push_back(terrain_face(*ground, t, [&](const Point& p, double) { return bottom.at(p); }));
+    terrain_floors(s, *ground, building.id, [&](const Point& p, double) { return bottom.at(p); });
   } else {
     PlanarFace floor{{}, {0, 0, -1}};
     for (std::size_t r = 0; r < rings.size(); ++r) {
@@ -156,6 +162,7 @@ Solid extrude(const Building& building, const WallSplits* splits, const Terrain*
 
 namespace {
 
+// One function, as extrude: the walls, roofs and floors it gathers share one vertex index and the columns of breaks.
 Solid build_group(const CityModel& model, const std::vector<std::size_t>& members, std::string* problem) {
   Solid s;
   const Building& first = model.buildings[members.front()];
@@ -219,11 +226,7 @@ Solid build_group(const CityModel& model, const std::vector<std::size_t>& member
     }
   };
   if (ground) {
-    for (std::size_t m : members) {
-      auto floors = ground->floors.find(model.buildings[m].id);
-      if (floors == ground->floors.end()) throw std::runtime_error("the terrain has no floor under a building");
-      for (std::size_t t : floors->second) s.faces.push_back(terrain_face(*ground, t, vertex));
-    }
+    for (std::size_t m : members) terrain_floors(s, *ground, model.buildings[m].id, vertex);
   } else {
     horizontal(floor, base, true);
   }
