@@ -3,6 +3,7 @@ add_library(citymorph_io
   cad_reader.cpp
   cad_shape.cpp
   cad_writers.cpp
+  cityjson_check_stage.cpp
   cityjson_reader.cpp
   cityjson_writer.cpp
   elevation_points.cpp

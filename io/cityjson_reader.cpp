@@ -102,6 +102,46 @@ Outline outline_of(const std::vector<Surface>& surfaces) {
   return out;
 }
 
+// What is wrong with a solid given by its faces (outer shell): (code, why) for each problem found.
+std::vector<std::pair<Code, std::string>> solid_problems(const std::vector<Surface>& faces, double& volume) {
+  std::vector<std::pair<Code, std::string>> out;
+  std::map<std::pair<P3, P3>, int> uses;  // directed edge -> faces using it
+  double worst_off_plane = 0;
+  volume = 0;
+  for (const Surface& f : faces) {
+    if (f.rings.empty() || f.rings[0].size() < 3) continue;
+    const P3 n = newell(f.rings[0]);
+    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    const P3& o = f.rings[0][0];
+    for (const auto& r : f.rings)
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const P3 &a = r[i], &b = r[(i + 1) % r.size()];
+        ++uses[{a, b}];
+        if (len > 0)
+          worst_off_plane = std::max(worst_off_plane,
+                                     std::abs((a[0] - o[0]) * n[0] + (a[1] - o[1]) * n[1] + (a[2] - o[2]) * n[2]) / len);
+        // The divergence theorem, each ring fanned from its first vertex (a hole, reversed, subtracts).
+        const P3& c = r[0];
+        volume += (c[0] * (a[1] * b[2] - a[2] * b[1]) - c[1] * (a[0] * b[2] - a[2] * b[0]) + c[2] * (a[0] * b[1] - a[1] * b[0])) / 6;
+      }
+  }
+  std::size_t open = 0, twice = 0;
+  for (const auto& [e, n] : uses) {
+    const auto back = uses.find({e.second, e.first});
+    if (n > 1) ++twice;
+    else if (back == uses.end()) ++open;
+  }
+  if (open) out.emplace_back(Code::solid_not_closed, std::to_string(open) + " edges used by one face only (a gap, or a T-junction: one face's "
+                                                      "edge split where its neighbour's is not): the shell is open");
+  if (twice) out.emplace_back(Code::solid_non_manifold_edge, std::to_string(twice) + " edges used twice in one direction "
+                                                             "(faces turned the wrong way, or more than two faces)");
+  if (!open && !twice && volume < 0) out.emplace_back(Code::solid_inside_out, "its volume is negative: the faces point inwards");
+  if (worst_off_plane > 1e-3)
+    out.emplace_back(Code::solid_invalid, "a face is not planar: a vertex " + std::to_string(worst_off_plane) +
+                                              " m off its plane");
+  return out;
+}
+
 class Reader {
  public:
   Reader(std::string path, const Params& params, Report& report) : path_(std::move(path)), params_(params), report_(report) {
@@ -155,6 +195,32 @@ class Reader {
     }
   }
 
+  // The 4xx checks of every building's solid (the chosen LoD, when it is a solid): each edge used once in each
+  // direction (402 open, 403 an edge not shared by two faces), positive volume (404), planar faces within 1 mm
+  // (401). Returns how many solids were checked.
+  std::size_t check_solids(const Json& objects, const Json& vertices) {
+    std::size_t checked = 0;
+    if (!objects.is_object()) return 0;
+    for (const auto& [object_id, o] : objects.items()) {
+      const std::string type = o.value("type", "");
+      if (type != "Building" && type != "BuildingPart") continue;
+      const Json* g = chosen(o);
+      if (!g || g->value("type", "").find("Solid") == std::string::npos) continue;
+      std::vector<Surface> surfaces;
+      const std::string id = stem_ + ":" + object_id;
+      if (!surfaces_of(*g, vertices, surfaces)) continue;  // the reader rejects it (901)
+      ++checked;
+      double volume = 0;
+      for (const auto& [code, why] : solid_problems(surfaces, volume)) {
+        Finding f{code, code_info(code).severity, path_, {id}, {}, std::nullopt, std::nullopt, std::nullopt, why};
+        report_.findings.push_back(std::move(f));
+      }
+      volume_ += volume;
+    }
+    return checked;
+  }
+  double volume_checked() const { return volume_; }
+
   void finish() {
     if (ignored_.empty()) return;
     std::string what;
@@ -171,8 +237,7 @@ class Reader {
 
  private:
   void reject(const std::string& id, Code code, const std::string& why) {
-    Finding f{code, code_info(code).severity, path_, {id}, {}, std::nullopt, std::nullopt, std::nullopt,
-              path_ + ": " + id + ": " + why};
+    Finding f{code, code_info(code).severity, path_, {id}, {}, std::nullopt, std::nullopt, std::nullopt, why};
     report_.reject_feature(id, std::move(f));
   }
 
@@ -311,6 +376,7 @@ class Reader {
   double scale_[3] = {1, 1, 1}, translate_[3] = {0, 0, 0};
   std::size_t fid_ = 0;
   std::map<std::string, std::size_t> ignored_;
+  double volume_ = 0;  // of the solids checked, m3
 };
 
 }  // namespace
@@ -363,6 +429,36 @@ void read_cityjson(const std::string& path, const Params& params, Report& report
     throw InputError(path, std::string("not valid CityJSON: ") + e.what());
   }
   reader.finish();
+}
+
+SolidsChecked check_cityjson_solids(const std::string& path, const Params& params, Report& report) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(path, "cannot be opened");
+  ogr::RawInput header;
+  Reader reader(path, params, report);
+  std::size_t checked = 0;
+  try {
+    if (ends_with(lower(path), ".jsonl")) {
+      bool first = true;
+      for (std::string line; std::getline(file, line);) {
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        const Json doc = Json::parse(line);
+        if (first) {
+          reader.header(doc, header);
+          first = false;
+        } else if (doc.value("type", "") == "CityJSONFeature") {
+          checked += reader.check_solids(doc.value("CityObjects", Json::object()), doc.value("vertices", Json::array()));
+        }
+      }
+    } else {
+      const Json doc = Json::parse(file);
+      reader.header(doc, header);
+      checked = reader.check_solids(doc.value("CityObjects", Json::object()), doc.value("vertices", Json::array()));
+    }
+  } catch (const Json::exception& e) {
+    throw InputError(path, std::string("not valid CityJSON: ") + e.what());
+  }
+  return {checked, reader.volume_checked()};
 }
 
 }  // namespace citymorph::io

@@ -26,4 +26,13 @@ bool is_cityjson_input(const std::string& path);
 // with a finding naming it; other city objects are counted in one finding (917). Fills `in`.
 void read_cityjson(const std::string& path, const Params& params, Report& report, ogr::RawInput& in);
 
+// `citymorph validate`'s checks of the file's solids, as for STEP (4xx): each Building's or BuildingPart's solid at
+// the chosen LoD closed, every edge shared by two faces, outward, its faces planar within 1 mm; findings name the
+// CityObject. Returns how many solids were checked and their volume.
+struct SolidsChecked {
+  std::size_t solids = 0;
+  double volume = 0;  // m3
+};
+SolidsChecked check_cityjson_solids(const std::string& path, const Params& params, Report& report);
+
 }  // namespace citymorph::io

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <random>
 #include <set>
@@ -189,7 +190,8 @@ TEST(CityJsonReader, BadFilesAreClearErrorsOrFindings) {
   ASSERT_EQ(c.report.count(FateKind::rejected), 1u);
   bool named = false;
   for (const Finding& f : c.report.findings)
-    named = named || (f.code == Code::input_unreadable && f.message.find("e:b2") != std::string::npos);
+    named = named || (f.code == Code::input_unreadable && f.sources == std::vector<std::string>{"e:b2"} &&
+                      f.file.find("e.city.json") != std::string::npos);
   EXPECT_TRUE(named);
   EXPECT_NEAR(c.model.buildings.front().height, 10, 1e-9);
   EXPECT_NEAR(footprint_area(c.model.buildings.front().footprint), 400, 1e-6);
@@ -286,6 +288,38 @@ TEST(CityJsonReader, MutatedFilesAreReadOrRefusedCleanly) {
   }
   std::printf("mutations: %zu read, %zu refused with an input error\n", read, refused);
   EXPECT_GT(refused, 30u);
+}
+
+
+// `citymorph validate FILE.city.json` checks its solids as STEP's (4xx): our own output is valid; a face turned
+// over, or one taken away, is an error naming the CityObject.
+TEST(CityJsonReader, ValidateChecksTheSolidsOfACityJsonFile) {
+  const fs::path dir = test::scratch_dir();
+  const fs::path good = dir / "sample.city.json";
+  test::convert({CITYMORPH_SAMPLE}, Params{}, {good.string()});
+  const auto ok = test::run_citymorph("validate " + good.string());
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("check " + good.string() + ": "), std::string::npos) << ok.output;
+  EXPECT_NE(ok.output.find("VALID"), std::string::npos) << ok.output;
+  Json doc = Json::parse(test::read_file(good));
+  const std::string id = doc["CityObjects"].begin().key();
+  Json& shell = doc["CityObjects"][id]["geometry"][0]["boundaries"][0];
+  Json turned = doc, opened = doc;
+  {
+    Json& ring = turned["CityObjects"][id]["geometry"][0]["boundaries"][0][1][0];
+    std::reverse(ring.begin(), ring.end());
+  }
+  opened["CityObjects"][id]["geometry"][0]["boundaries"][0].erase(shell.size() - 1);
+  opened["CityObjects"][id]["geometry"][0]["semantics"]["values"][0].erase(shell.size() - 1);
+  for (const auto& [name, changed, code] :
+       std::vector<std::tuple<std::string, Json, std::string>>{{"turned", turned, "error 403"}, {"opened", opened, "error 402"}}) {
+    const fs::path path = dir / (name + ".city.json");
+    std::ofstream(path) << changed.dump();
+    const auto r = test::run_citymorph("validate " + path.string());
+    EXPECT_EQ(r.exit_code, 5) << name << ": " << r.output;
+    EXPECT_NE(r.output.find(code), std::string::npos) << name << ": " << r.output;
+    EXPECT_NE(r.output.find(":" + id + ":"), std::string::npos) << name << ": " << r.output;
+  }
 }
 
 }  // namespace

@@ -47,6 +47,13 @@ void expect_closed_solids(const Json& objects) {
   }
 }
 
+// `citymorph validate` of a written file (the footprints and, as for STEP, the solids), in the model's frame.
+void expect_validates(const fs::path& file, const Frame& frame) {
+  const auto v = test::run_citymorph("validate " + file.string() + " --assume-crs '" + frame.projected_crs + "'");
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_NE(v.output.find("check " + file.string()), std::string::npos) << v.output;
+}
+
 // labels: external
 TEST(CityJsonWriter, TheSampleIsValidCityJsonAndReadsBackAsItsBuildings) {
   CITYMORPH_NEEDS_DATA({"cityjson/schemas/cityjson.schema.json"});
@@ -92,6 +99,8 @@ TEST(CityJsonWriter, TheSampleIsValidCityJsonAndReadsBackAsItsBuildings) {
     ++features;
   }
   EXPECT_EQ(features, c.model.buildings.size());
+  expect_validates(whole, c.model.frame);
+  expect_validates(seq, c.model.frame);
 }
 
 // labels: external
@@ -115,6 +124,7 @@ TEST(CityJsonWriter, NycOsmOnItsTerrainHasATinReliefAndTheSchemaCatchesABrokenFi
   EXPECT_EQ(doc["CityObjects"]["terrain"]["type"], "TINRelief");
   EXPECT_EQ(doc["CityObjects"]["terrain"]["geometry"][0]["boundaries"].size(), c.model.terrain->triangles.size());
   expect_closed_solids(doc["CityObjects"]);
+  expect_validates(out, c.model.frame);
   // A wrong semantic surface type is a schema error: the check can fail.
   std::string text = test::read_file(out);
   text.replace(text.find("RoofSurface"), 11, "RoofSurfaces");
@@ -153,6 +163,8 @@ TEST(CityJsonWriter, NycOsmGroupsAreBuildingsWithParts) {
   EXPECT_EQ(parts, in_groups);
   EXPECT_EQ(parts + alone, c.model.buildings.size());
   expect_closed_solids(doc["CityObjects"]);
+  expect_validates(out, c.model.frame);
+  expect_validates(seq, c.model.frame);
 }
 
 }  // namespace

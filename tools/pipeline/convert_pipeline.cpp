@@ -8,6 +8,8 @@
 #include "core/suppress_stage.h"
 #include "io/cad_reader.h"
 #include "io/cad_writers.h"
+#include "io/cityjson_check_stage.h"
+#include "io/cityjson_reader.h"
 #include "io/frame.h"
 #include "io/gmsh_script.h"
 #include "io/read_stage.h"
@@ -81,6 +83,8 @@ Pipeline validate_pipeline(const Params& params, const std::vector<std::string>&
   }
   if (cad > 0) throw ParamError("validate: give either footprint files or STEP/IGES files, not both");
   p.add(std::make_unique<io::ReadStage>(inputs, params, io::HeightPolicy::optional));
+  for (const std::string& path : inputs)  // a CityJSON file's solids, as a STEP file's
+    if (io::is_cityjson_input(path)) p.add(std::make_unique<io::CityJsonCheckStage>(path, params));
   p.add(std::make_unique<repair::ValidateStage>(params.snap_tolerance, threads_of(params)));
   return p;
 }
