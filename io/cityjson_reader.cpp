@@ -166,7 +166,7 @@ class Reader {
       const std::string crs = doc["metadata"]["referenceSystem"].get<std::string>();
       const std::size_t at = crs.find_last_not_of("0123456789");
       auto srs = std::make_unique<OGRSpatialReference>();
-      if (at == std::string::npos || at + 1 == crs.size() || lower(crs).find("epsg") == std::string::npos ||
+      if (at == std::string::npos || at + 1 == crs.size() || crs.size() - at > 10 || lower(crs).find("epsg") == std::string::npos ||
           srs->importFromEPSG(std::stoi(crs.substr(at + 1))) != OGRERR_NONE)
         throw InputError(path_, "metadata.referenceSystem '" + crs + "' is not an EPSG CRS GDAL knows");
       srs->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
@@ -275,11 +275,16 @@ class Reader {
       for (const Json& ring : surface) {
         std::vector<P3> pts;
         for (const Json& i : ring) {
+          if (!i.is_number_integer()) return false;
           const auto k = i.get<long long>();
           if (k < 0 || k >= static_cast<long long>(vertices.size())) return false;
           const Json& v = vertices[static_cast<std::size_t>(k)];
-          pts.push_back({v[0].get<double>() * scale_[0] + translate_[0], v[1].get<double>() * scale_[1] + translate_[1],
-                         v[2].get<double>() * scale_[2] + translate_[2]});
+          if (!v.is_array() || v.size() < 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number()) return false;
+          const P3 p{v[0].get<double>() * scale_[0] + translate_[0], v[1].get<double>() * scale_[1] + translate_[1],
+                     v[2].get<double>() * scale_[2] + translate_[2]};
+          // Finite and below 1e9 (a thousand km, any CRS in metres; beyond, rounding to the 1 mm grid overflows).
+          if (!(std::abs(p[0]) < 1e9 && std::abs(p[1]) < 1e9 && std::abs(p[2]) < 1e9)) return false;
+          pts.push_back(p);
         }
         s.rings.push_back(std::move(pts));
       }
@@ -320,7 +325,7 @@ class Reader {
     }
     std::vector<Surface> surfaces;
     if (!surfaces_of(*g, vertices, surfaces)) {
-      reject(id, Code::input_unreadable, "a vertex index is out of range of the vertices");
+      reject(id, Code::input_unreadable, "a vertex index is not one of the vertices, or a vertex is not three numbers below 1e9");
       return;
     }
     auto [edges, ground, top, roofs] = outline_of(surfaces);
