@@ -261,14 +261,24 @@ class Reader {
 
   // The surfaces of a geometry (the outer shell of each solid), with their semantics; false when a vertex index is
   // out of range.
+  // A geometry whose members are not of the form the specification gives (a missing or short array, an object
+  // for a list) is refused here too: every access is checked.
   bool surfaces_of(const Json& g, const Json& vertices, std::vector<Surface>& out) const {
+    try {
+      return surfaces_unchecked(g, vertices, out);
+    } catch (const Json::exception&) {
+      return false;
+    }
+  }
+
+  bool surfaces_unchecked(const Json& g, const Json& vertices, std::vector<Surface>& out) const {
     const std::string type = g.value("type", "");
-    const Json& b = g["boundaries"];
+    const Json& b = g.at("boundaries");
     const Json* sem = g.contains("semantics") ? &g["semantics"] : nullptr;
     auto semantic = [&](const Json* values) -> std::string {
       if (!sem || !values || !values->is_number_integer()) return "";
       const auto k = values->get<std::size_t>();
-      return k < (*sem)["surfaces"].size() ? (*sem)["surfaces"][k].value("type", "") : "";
+      return k < sem->at("surfaces").size() ? sem->at("surfaces").at(k).value("type", "") : "";
     };
     auto add = [&](const Json& surface, const Json* value) {
       Surface s{{}, semantic(value)};
@@ -302,14 +312,14 @@ class Reader {
     };
     if (type == "MultiSurface" || type == "CompositeSurface") {
       for (std::size_t s = 0; s < b.size(); ++s)
-        if (!add(b[s], values_at({s}))) return false;
+        if (!add(b.at(s), values_at({s}))) return false;
     } else if (type == "Solid") {
-      for (std::size_t s = 0; s < b[0].size(); ++s)
-        if (!add(b[0][s], values_at({0, s}))) return false;
+      for (std::size_t s = 0; s < b.at(0).size(); ++s)
+        if (!add(b.at(0).at(s), values_at({0, s}))) return false;
     } else if (type == "MultiSolid" || type == "CompositeSolid") {
       for (std::size_t k = 0; k < b.size(); ++k)
-        for (std::size_t s = 0; s < b[k][0].size(); ++s)
-          if (!add(b[k][0][s], values_at({k, 0, s}))) return false;
+        for (std::size_t s = 0; s < b.at(k).at(0).size(); ++s)
+          if (!add(b.at(k).at(0).at(s), values_at({k, 0, s}))) return false;
     }
     return true;
   }
