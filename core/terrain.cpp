@@ -344,8 +344,9 @@ Terrain build_terrain(const HeightGrid& raw, const std::vector<TerrainFootprint>
 
 double steepest_slope_under(const Terrain& terrain, int id) {
   double steepest = 0;
-  for (std::size_t t = 0; t < terrain.triangles.size(); ++t) {
-    if (terrain.owner[t] != id) continue;
+  const auto floors = terrain.floors.find(id);
+  if (floors == terrain.floors.end()) return 0;
+  for (std::size_t t : floors->second) {
     const auto& a = terrain.vertices[terrain.triangles[t][0]];
     const auto& b = terrain.vertices[terrain.triangles[t][1]];
     const auto& c = terrain.vertices[terrain.triangles[t][2]];

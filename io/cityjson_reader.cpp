@@ -10,6 +10,7 @@
 
 #include "core/errors.h"
 #include "core/solids/loops.h"
+#include "io/ogr_layers.h"
 #include "io/ogr_raw.h"
 
 namespace citymorph::io {
@@ -20,15 +21,6 @@ using P3 = std::array<double, 3>;
 using Polygon3 = std::vector<std::vector<P3>>;  // outer ring, then holes
 
 constexpr double kLod2Percentile = 70;  // 3DBAG's LoD 1.2 block height from its LoD 2.2 roofs
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
-
-bool ends_with(const std::string& s, const std::string& end) {
-  return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
-}
 
 // Where a geometry's surfaces are, each with its semantic type ("" when none).
 struct Surface {
@@ -166,7 +158,7 @@ class Reader {
       const std::string crs = doc["metadata"]["referenceSystem"].get<std::string>();
       const std::size_t at = crs.find_last_not_of("0123456789");
       auto srs = std::make_unique<OGRSpatialReference>();
-      if (at == std::string::npos || at + 1 == crs.size() || crs.size() - at > 10 || lower(crs).find("epsg") == std::string::npos ||
+      if (at == std::string::npos || at + 1 == crs.size() || crs.size() - at > 10 || ogr::lower(crs).find("epsg") == std::string::npos ||
           srs->importFromEPSG(std::stoi(crs.substr(at + 1))) != OGRERR_NONE)
         throw InputError(path_, "metadata.referenceSystem '" + crs + "' is not an EPSG CRS GDAL knows");
       srs->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
@@ -397,9 +389,9 @@ class Reader {
 }  // namespace
 
 bool is_cityjson_input(const std::string& path) {
-  const std::string low = lower(path);
-  if (ends_with(low, ".city.json") || ends_with(low, ".city.jsonl")) return true;
-  if (!ends_with(low, ".json") && !ends_with(low, ".jsonl")) return false;
+  const std::string low = ogr::lower(path);
+  if (low.ends_with(".city.json") || low.ends_with(".city.jsonl")) return true;
+  if (!low.ends_with(".json") && !low.ends_with(".jsonl")) return false;
   // The file's first and last 4 kB: "type" may come after "CityObjects" (keys sorted) or before it.
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   const std::streamoff size = in.tellg();
@@ -415,45 +407,16 @@ bool is_cityjson_input(const std::string& path) {
   return both.find("\"CityJSON\"") != std::string::npos || both.find("\"CityObjects\"") != std::string::npos;
 }
 
-void read_cityjson(const std::string& path, const Params& params, Report& report, ogr::RawInput& in) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path, "cannot be opened");
-  in.path = path;
-  Reader reader(path, params, report);
-  try {
-    if (ends_with(lower(path), ".jsonl")) {
-      std::string line;
-      bool first = true;
-      while (std::getline(file, line)) {
-        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-        const Json doc = Json::parse(line);
-        if (first) {
-          reader.header(doc, in);
-          first = false;
-        } else if (doc.value("type", "") == "CityJSONFeature") {
-          reader.objects(doc.value("CityObjects", Json::object()), doc.value("vertices", Json::array()), in);
-        }
-      }
-      if (first) throw InputError(path, "empty: no CityJSON header line");
-    } else {
-      const Json doc = Json::parse(file);
-      reader.header(doc, in);
-      reader.objects(doc.value("CityObjects", Json::object()), doc.value("vertices", Json::array()), in);
-    }
-  } catch (const Json::exception& e) {
-    throw InputError(path, std::string("not valid CityJSON: ") + e.what());
-  }
-  reader.finish();
-}
+namespace {
 
-SolidsChecked check_cityjson_solids(const std::string& path, const Params& params, Report& report) {
+// Reads the file's header into `reader` (and `header`), then calls objects(CityObjects, vertices) with the
+// document's, or (CityJSONSeq) with each feature's; a JSON error is an InputError naming the file.
+template <typename Objects>
+void read_documents(const std::string& path, Reader& reader, ogr::RawInput& header, Objects&& objects) {
   std::ifstream file(path, std::ios::binary);
   if (!file) throw InputError(path, "cannot be opened");
-  ogr::RawInput header;
-  Reader reader(path, params, report);
-  std::size_t checked = 0;
   try {
-    if (ends_with(lower(path), ".jsonl")) {
+    if (ogr::lower(path).ends_with(".jsonl")) {
       bool first = true;
       for (std::string line; std::getline(file, line);) {
         if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
@@ -462,17 +425,35 @@ SolidsChecked check_cityjson_solids(const std::string& path, const Params& param
           reader.header(doc, header);
           first = false;
         } else if (doc.value("type", "") == "CityJSONFeature") {
-          checked += reader.check_solids(doc.value("CityObjects", Json::object()), doc.value("vertices", Json::array()));
+          objects(doc.value("CityObjects", Json::object()), doc.value("vertices", Json::array()));
         }
       }
+      if (first) throw InputError(path, "empty: no CityJSON header line");
     } else {
       const Json doc = Json::parse(file);
       reader.header(doc, header);
-      checked = reader.check_solids(doc.value("CityObjects", Json::object()), doc.value("vertices", Json::array()));
+      objects(doc.value("CityObjects", Json::object()), doc.value("vertices", Json::array()));
     }
   } catch (const Json::exception& e) {
     throw InputError(path, std::string("not valid CityJSON: ") + e.what());
   }
+}
+
+}  // namespace
+
+void read_cityjson(const std::string& path, const Params& params, Report& report, ogr::RawInput& in) {
+  in.path = path;
+  Reader reader(path, params, report);
+  read_documents(path, reader, in, [&](const Json& objects, const Json& vertices) { reader.objects(objects, vertices, in); });
+  reader.finish();
+}
+
+SolidsChecked check_cityjson_solids(const std::string& path, const Params& params, Report& report) {
+  ogr::RawInput header;
+  Reader reader(path, params, report);
+  std::size_t checked = 0;
+  read_documents(path, reader, header,
+                 [&](const Json& objects, const Json& vertices) { checked += reader.check_solids(objects, vertices); });
   return {checked, reader.volume_checked()};
 }
 

@@ -12,6 +12,7 @@
 #include "core/solids/extrude.h"
 #include "io/cad_format.h"
 #include "io/gdal_util.h"
+#include "io/ogr_layers.h"
 
 namespace citymorph::io {
 namespace {
@@ -21,10 +22,6 @@ using solids::PlanarFace;
 using solids::Solid;
 
 constexpr double kScale = 0.001;  // metres per vertex unit: the model's 1 mm grid
-
-bool ends_with(const std::string& text, const std::string& end) {
-  return text.size() >= end.size() && text.compare(text.size() - end.size(), end.size(), end) == 0;
-}
 
 // Integer vertices, each once (per document or per feature).
 class VertexPool {
@@ -122,15 +119,12 @@ Json header(const CityModel& model) {
 }  // namespace
 
 bool is_cityjson_output(const std::string& path) {
-  std::string low = path;
-  std::transform(low.begin(), low.end(), low.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ends_with(low, ".city.json") || ends_with(low, ".city.jsonl");
+  const std::string low = ogr::lower(path);
+  return low.ends_with(".city.json") || low.ends_with(".city.jsonl");
 }
 
 void write_cityjson(const CityModel& model, const std::string& path, bool grouped) {
-  std::string low = path;
-  std::transform(low.begin(), low.end(), low.begin(), [](unsigned char c) { return std::tolower(c); });
-  const bool sequence = ends_with(low, ".jsonl");
+  const bool sequence = ogr::lower(path).ends_with(".jsonl");
   const solids::WallSplits splits(model);
   // Each unit of the plan one feature: a building alone, or (grouped) a Building whose BuildingParts are its
   // buildings, each with its own solid (conforming walls: the parts meet face to face).

@@ -26,11 +26,7 @@ PlanarFace terrain_face(const Terrain& terrain, std::size_t t, VertexOf&& vertex
     p[k] = terrain.vertices[terrain.triangles[t][2 - k]];
     loop.push_back(vertex(Point(p[k][0], p[k][1]), p[k][2]));
   }
-  const double ux = p[1][0] - p[0][0], uy = p[1][1] - p[0][1], uz = p[1][2] - p[0][2];
-  const double vx = p[2][0] - p[0][0], vy = p[2][1] - p[0][1], vz = p[2][2] - p[0][2];
-  const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
-  const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
-  return PlanarFace{{std::move(loop)}, {nx / len, ny / len, nz / len}};
+  return PlanarFace{{std::move(loop)}, unit_normal(p[0], p[1], p[2])};
 }
 
 // The floor of building `id` on the terrain: the terrain's triangles under it, each a face of `s`.

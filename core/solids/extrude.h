@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <string>
@@ -18,6 +19,16 @@ struct PlanarFace {
   std::array<double, 3> normal;                  // outward unit normal
   std::string name = {};                         // the boundary it belongs to (the fluid's faces); empty otherwise
 };
+
+// The unit normal of the triangle a, b, c (counter-clockwise seen from the side it points to).
+inline std::array<double, 3> unit_normal(const std::array<double, 3>& a, const std::array<double, 3>& b,
+                                         const std::array<double, 3>& c) {
+  const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
+  const double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
+  const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+  const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
+  return {nx / len, ny / len, nz / len};
+}
 
 // A closed shell of planar faces. Loops run counter-clockwise seen from outside, so every edge is used
 // once in each direction by the two faces that share it.

@@ -110,10 +110,8 @@ void terrain_ground(FluidBuilder& b, const CityModel& model, const Terrain& t, c
   };
   for (std::size_t k : ground_triangles(model)) {
     const auto &p = t.vertices[t.triangles[k][0]], &q = t.vertices[t.triangles[k][1]], &r = t.vertices[t.triangles[k][2]];
-    const double ux = q[0] - p[0], uy = q[1] - p[1], uz = q[2] - p[2], vx = r[0] - p[0], vy = r[1] - p[1], vz = r[2] - p[2];
-    const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
-    const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
-    b.face({{r, q, p}}, {-nx / len, -ny / len, -nz / len}, "ground");
+    const std::array<double, 3> up = unit_normal(p, q, r);
+    b.face({{r, q, p}}, {-up[0], -up[1], -up[2]}, "ground");  // seen from below
   }
   for (std::size_t k = 0; k < t.triangles.size(); ++k) out.domain_volume += prism(k, d.z1);
   for (const Building& bu : model.buildings) {

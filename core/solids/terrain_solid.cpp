@@ -9,15 +9,6 @@
 namespace citymorph::solids {
 namespace {
 
-std::array<double, 3> upward_normal(const std::array<double, 3>& a, const std::array<double, 3>& b,
-                                    const std::array<double, 3>& c) {
-  const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
-  const double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
-  const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
-  const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
-  return {nx / len, ny / len, nz / len};
-}
-
 // Faces gathered with every vertex once (by its coordinates).
 class SurfaceBuilder {
  public:
@@ -42,7 +33,7 @@ class SurfaceBuilder {
 void top_faces(SurfaceBuilder& b, const Terrain& t, const std::vector<std::size_t>& triangles) {
   for (std::size_t k : triangles) {
     const auto &p = t.vertices[t.triangles[k][0]], &q = t.vertices[t.triangles[k][1]], &r = t.vertices[t.triangles[k][2]];
-    b.face({p, q, r}, upward_normal(p, q, r), "ground");
+    b.face({p, q, r}, unit_normal(p, q, r), "ground");
   }
 }
 
