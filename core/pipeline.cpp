@@ -85,15 +85,12 @@ class SharedProgress : public Progress {
   std::string stage_;
 };
 
-// What the writers read of the report, without the sources and findings (they add findings and outputs only).
+// A writer's own report: all the report holds so far but its findings and outputs, which the writer adds and
+// which are gathered back (the sources, read for the height sources and fates CityJSON writes, are not).
 Report output_scratch(const Report& report) {
-  Report r;
-  r.params = report.params;
-  r.inputs = report.inputs;
-  r.frame = report.frame;
-  r.solids = report.solids;
-  r.validation_errors = report.validation_errors;
-  r.domain = report.domain;
+  Report r = report;
+  r.findings.clear();
+  r.outputs.clear();
   return r;
 }
 

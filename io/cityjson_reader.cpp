@@ -163,6 +163,13 @@ class Reader {
         throw InputError(path_, "metadata.referenceSystem '" + crs + "' is not an EPSG CRS GDAL knows");
       srs->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
       in.srs = std::move(srs);
+    } else if (doc.contains("metadata") && doc["metadata"].contains("+crsWkt")) {  // citymorph's own, no EPSG code
+      auto srs = std::make_unique<OGRSpatialReference>();
+      const Json& wkt = doc["metadata"]["+crsWkt"];
+      if (!wkt.is_string() || srs->importFromWkt(wkt.get<std::string>().c_str()) != OGRERR_NONE)
+        throw InputError(path_, "metadata.+crsWkt is not a CRS GDAL reads");
+      srs->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+      in.srs = std::move(srs);
     }
   }
 

@@ -46,7 +46,7 @@ class VertexPool {
 };
 
 // The referenceSystem URL of the model's projected CRS, or empty (geographic input, a CRS without an EPSG code, or
-// one not in metres: the file is then in the local frame).
+// one not in metres: the file is then in the metric frame, described by frame_wkt).
 std::string reference_system(const Frame& frame) {
   if (frame.source_crs_wkt.empty() || frame.geographic || frame.unit_to_metre != 1) return "";
   ensure_gdal();
@@ -58,6 +58,69 @@ std::string reference_system(const Frame& frame) {
   if (!code || !authority || std::string(authority) != "EPSG") return "";
   return std::string("https://www.opengis.net/def/crs/EPSG/0/") + code;
 }
+
+// The metric frame the vertices are in as WKT 2, when no referenceSystem URL names it: lon/lat input's transverse
+// Mercator, or a projected CRS in feet turned to metres (false easting and northing with it). Empty: no CRS known.
+std::string frame_wkt(const Frame& frame) {
+  if (frame.source_crs_wkt.empty()) return "";
+  ensure_gdal();
+  OGRSpatialReference srs;
+  const OGRErr read = frame.geographic ? srs.importFromProj4(frame.projected_crs.c_str())
+                                       : srs.importFromWkt(frame.source_crs_wkt.c_str());
+  if (read != OGRERR_NONE) return "";
+  if (!frame.geographic && frame.unit_to_metre != 1 &&
+      srs.SetLinearUnitsAndUpdateParameters(SRS_UL_METER, 1.0) != OGRERR_NONE)
+    return "";
+  const char* options[] = {"FORMAT=WKT2_2019", nullptr};
+  char* text = nullptr;
+  if (srs.exportToWkt(&text, options) != OGRERR_NONE) return "";
+  std::string wkt = text;
+  CPLFree(text);
+  return wkt;
+}
+
+// What the report says of each output building: its sources' height sources, and the parts merged into it that it
+// does not hold (their ground went to it: absorbed by the opening or by the repair).
+class SourceFacts {
+ public:
+  explicit SourceFacts(const Report* report) : report_(report) {
+    if (!report) return;
+    for (const SourceRecord& s : report->sources())
+      for (std::size_t k = 0; k < s.parts.size(); ++k)
+        if (s.parts[k].kind == FateKind::merged && s.parts[k].building) merged_into_[*s.parts[k].building].emplace_back(s.id, k);
+  }
+
+  // The attributes the report adds to building b.
+  void add_to(const Building& b, Json& attributes) const {
+    if (!report_) return;
+    std::vector<std::string> height_sources, merged, absorbed;
+    auto add_once = [](std::vector<std::string>& list, const std::string& v) {
+      if (!v.empty() && std::find(list.begin(), list.end(), v) == list.end()) list.push_back(v);
+    };
+    for (const SourceRef& ref : b.sources) {
+      if (!report_->has_source(ref.feature)) continue;
+      const SourceRecord& s = report_->source(ref.feature);
+      const auto part = static_cast<std::size_t>(ref.part);
+      if (part < s.heights.size()) add_once(height_sources, s.heights[part].source);
+      if (part < s.parts.size() && s.parts[part].kind == FateKind::merged) add_once(merged, ref.feature);
+    }
+    if (const auto it = merged_into_.find(b.id); it != merged_into_.end())
+      for (const auto& [id, part] : it->second)
+        if (std::none_of(b.sources.begin(), b.sources.end(), [&](const SourceRef& r) {
+              return r.feature == id && static_cast<std::size_t>(r.part) == part;
+            }))
+          add_once(absorbed, id);
+    std::string joined;
+    for (const std::string& h : height_sources) joined += (joined.empty() ? "" : ",") + h;
+    if (!joined.empty()) attributes["heightSource"] = joined;
+    if (!merged.empty()) attributes["mergedSources"] = merged;
+    if (!absorbed.empty()) attributes["absorbedSources"] = absorbed;
+  }
+
+ private:
+  const Report* report_;
+  std::map<int, std::vector<std::pair<std::string, std::size_t>>> merged_into_;
+};
 
 // The solid's faces as one shell, each surface [outer, holes...], with its semantic index: 0 ground (facing down),
 // 1 wall (vertical), 2 roof (facing up).
@@ -81,10 +144,11 @@ Json solid_geometry(const Solid& s, VertexPool& pool) {
             {"values", Json::array({values})}}}};
 }
 
-Json building_object(const Building& b, const Solid& s, VertexPool& pool) {
+Json building_object(const Building& b, const Solid& s, VertexPool& pool, const SourceFacts& facts) {
   Json attributes{{"measuredHeight", b.height}, {"citymorph_id", b.id}, {"sources", b.source_ids()}};
   attributes["groundElevation"] = b.ground.value_or(b.base);
   if (b.sources.size() > 1) attributes["merged"] = true;
+  facts.add_to(b, attributes);
   return {{"type", "Building"}, {"attributes", attributes}, {"geometry", Json::array({solid_geometry(s, pool)})}};
 }
 
@@ -112,6 +176,7 @@ Json header(const CityModel& model) {
   Json metadata{{"geographicalExtent", {lo[0] + model.frame.origin_x, lo[1] + model.frame.origin_y, lo[2],
                                         hi[0] + model.frame.origin_x, hi[1] + model.frame.origin_y, hi[2]}}};
   if (const std::string crs = reference_system(model.frame); !crs.empty()) metadata["referenceSystem"] = crs;
+  else if (const std::string wkt = frame_wkt(model.frame); !wkt.empty()) metadata["+crsWkt"] = wkt;
   doc["metadata"] = metadata;
   return doc;
 }
@@ -123,7 +188,8 @@ bool is_cityjson_output(const std::string& path) {
   return low.ends_with(".city.json") || low.ends_with(".city.jsonl");
 }
 
-void write_cityjson(const CityModel& model, const std::string& path, bool grouped) {
+void write_cityjson(const CityModel& model, const std::string& path, bool grouped, const Report* report) {
+  const SourceFacts facts(report);
   const bool sequence = ogr::lower(path).ends_with(".jsonl");
   const solids::WallSplits splits(model);
   // Each unit of the plan one feature: a building alone, or (grouped) a Building whose BuildingParts are its
@@ -137,7 +203,7 @@ void write_cityjson(const CityModel& model, const std::string& path, bool groupe
     if (!unit.grouped) {
       for (std::size_t i : unit.buildings) {
         const Building& b = model.buildings[i];
-        objects[name_of(b)] = building_object(b, solids::extrude(b, &splits, solids::ground_of(model)), pool);
+        objects[name_of(b)] = building_object(b, solids::extrude(b, &splits, solids::ground_of(model)), pool, facts);
       }
       return name_of(model.buildings[unit.buildings.front()]);
     }
@@ -146,7 +212,7 @@ void write_cityjson(const CityModel& model, const std::string& path, bool groupe
     std::vector<std::string> sources;
     for (std::size_t i : unit.buildings) {
       const Building& b = model.buildings[i];
-      Json part = building_object(b, solids::extrude(b, &splits, solids::ground_of(model)), pool);
+      Json part = building_object(b, solids::extrude(b, &splits, solids::ground_of(model)), pool, facts);
       part["type"] = "BuildingPart";
       part["parents"] = {group};
       parent["children"].push_back(name_of(b));

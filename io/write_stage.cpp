@@ -213,7 +213,7 @@ void WriteStage::run(CityModel& model, Report& report, StageRecord& record) {
 void WriteStage::write(CityModel& model, Report& report, StageRecord& record) {
   OutputRecord out{path_, false, 0, 0, ""};
   if (is_cityjson_output(path_) && (report.validation_errors.value_or(0) == 0 || force_)) {
-    write_cityjson(model, path_, choice<SolidsChoice>(params_, &Params::solids) == SolidsChoice::group);
+    write_cityjson(model, path_, choice<SolidsChoice>(params_, &Params::solids) == SolidsChoice::group, &report);
     out.solids = model.buildings.size();
   } else if (is_cityjson_output(path_)) {
     out.note = "validation errors remain; --force writes it anyway";

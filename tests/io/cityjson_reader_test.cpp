@@ -139,6 +139,20 @@ TEST(CityJsonReader, ZurichPartsWithoutGroundAreFootprintsOfTheirRoofs) {
 }
 
 // labels: external
+// Each building as its height and corners in projected metres (local + origin), to the millimetre: equal across
+// two runs whose frames differ only in their origin.
+std::set<std::pair<long long, std::multiset<std::pair<long long, long long>>>> projected_blocks(const test::Converted& c) {
+  std::set<std::pair<long long, std::multiset<std::pair<long long, long long>>>> out;
+  const Frame& f = c.model.frame;
+  for (const Building& b : c.model.buildings) {
+    std::multiset<std::pair<long long, long long>> corners;
+    for (const Point& q : b.footprint.outer_boundary())
+      corners.insert({std::llround((q.x() + f.origin_x) * 1000), std::llround((q.y() + f.origin_y) * 1000)});
+    out.insert({std::llround(b.height * 1000), corners});
+  }
+  return out;
+}
+
 TEST(CityJsonReader, OurOwnCityJsonReadsBackAsTheSameBuildings) {
   const fs::path dir = test::scratch_dir();
   const fs::path out = dir / "sample.city.json";
@@ -228,19 +242,10 @@ TEST(CityJsonReader, NycOsmRoundTripKeepsFootprintsAndHeights) {
   const test::Converted first = test::convert_dataset("nyc-osm-valhalla", [](Params&) {}, {out.string()});
   Params p;
   p.simplify = "none";
-  p.min_area = p.min_height = 0;
-  p.assume_crs = first.model.frame.projected_crs;
+  p.min_area = p.min_height = 0;  // the CRS is the file's own: the frame of the lon/lat input, as WKT
   const test::Converted again = test::convert({out.string()}, p);
   ASSERT_EQ(again.model.buildings.size(), first.model.buildings.size());
-  auto key = [](const Frame& f, const Building& b) {  // the building by its height and first vertex, projected
-    std::multiset<std::pair<long long, long long>> corners;
-    for (const Point& q : b.footprint.outer_boundary())
-      corners.insert({std::llround((q.x() + f.origin_x) * 1000), std::llround((q.y() + f.origin_y) * 1000)});
-    return std::pair{std::llround(b.height * 1000), corners};
-  };
-  std::set<std::pair<long long, std::multiset<std::pair<long long, long long>>>> a, b;
-  for (const Building& x : first.model.buildings) a.insert(key(first.model.frame, x));
-  for (const Building& x : again.model.buildings) b.insert(key(again.model.frame, x));
+  const auto a = projected_blocks(first), b = projected_blocks(again);
   std::size_t same = 0;
   for (const auto& k : a) same += b.count(k);
   std::printf("nyc-osm round trip: %zu of %zu buildings with the same height and corners (to the millimetre)\n", same,
@@ -320,6 +325,36 @@ TEST(CityJsonReader, ValidateChecksTheSolidsOfACityJsonFile) {
     EXPECT_NE(r.output.find(code), std::string::npos) << name << ": " << r.output;
     EXPECT_NE(r.output.find(":" + id + ":"), std::string::npos) << name << ": " << r.output;
   }
+}
+
+// A CRS in US survey feet (EPSG:2263) is written in metres, its WKT turned to metres in metadata.+crsWkt, and read
+// back without --assume-crs as the same blocks.
+TEST(CityJsonReader, ACrsInFeetIsWrittenInMetresAndReadBack) {
+  const fs::path dir = test::scratch_dir();
+  Json features = Json::array();
+  for (int i = 0; i < 3; ++i) {
+    const double x = 983000 + 200 * i, y = 210000;
+    const Json ring = Json::array({{x, y}, {x + 100, y}, {x + 100, y + 60}, {x, y + 60}, {x, y}});
+    Json feature{{"type", "Feature"}, {"properties", {{"height", 20 + i}}}};
+    feature["geometry"] = {{"type", "Polygon"}, {"coordinates", Json::array({ring})}};
+    features.push_back(std::move(feature));
+  }
+  const Json layer{{"type", "FeatureCollection"},
+                   {"crs", {{"type", "name"}, {"properties", {{"name", "urn:ogc:def:crs:EPSG::2263"}}}}},
+                   {"features", features}};
+  std::ofstream(dir / "feet.geojson") << layer.dump();
+  const fs::path out = dir / "feet.city.json";
+  const test::Converted first = test::convert({(dir / "feet.geojson").string()}, Params{}, {out.string()});
+  ASSERT_EQ(first.model.buildings.size(), 3u);
+  const Json doc = Json::parse(test::read_file(out));
+  ASSERT_TRUE(doc["metadata"].contains("+crsWkt"));
+  EXPECT_NE(doc["metadata"]["+crsWkt"].get<std::string>().find("300000,LENGTHUNIT[\"Meter\",1]"), std::string::npos)
+      << "the false easting, 984250 ftUS, in metres";
+  Params p;
+  p.simplify = "none";
+  const test::Converted again = test::convert({out.string()}, p);
+  EXPECT_EQ(projected_blocks(again), projected_blocks(first));
+  EXPECT_FALSE(again.model.frame.crs_assumed);
 }
 
 }  // namespace

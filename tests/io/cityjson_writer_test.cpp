@@ -5,8 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <ogr_spatialref.h>
+
+#include <algorithm>
 #include <fstream>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "tests/support/files.h"
@@ -47,9 +51,10 @@ void expect_closed_solids(const Json& objects) {
   }
 }
 
-// `citymorph validate` of a written file (the footprints and, as for STEP, the solids), in the model's frame.
-void expect_validates(const fs::path& file, const Frame& frame) {
-  const auto v = test::run_citymorph("validate " + file.string() + " --assume-crs '" + frame.projected_crs + "'");
+// `citymorph validate` of a written file (the footprints and, as for STEP, the solids), in the CRS the file names
+// (an EPSG URL, or for lon/lat input the frame's WKT).
+void expect_validates(const fs::path& file) {
+  const auto v = test::run_citymorph("validate " + file.string());
   EXPECT_EQ(v.exit_code, 0) << v.output;
   EXPECT_NE(v.output.find("check " + file.string()), std::string::npos) << v.output;
 }
@@ -99,8 +104,8 @@ TEST(CityJsonWriter, TheSampleIsValidCityJsonAndReadsBackAsItsBuildings) {
     ++features;
   }
   EXPECT_EQ(features, c.model.buildings.size());
-  expect_validates(whole, c.model.frame);
-  expect_validates(seq, c.model.frame);
+  expect_validates(whole);
+  expect_validates(seq);
 }
 
 // labels: external
@@ -124,7 +129,7 @@ TEST(CityJsonWriter, NycOsmOnItsTerrainHasATinReliefAndTheSchemaCatchesABrokenFi
   EXPECT_EQ(doc["CityObjects"]["terrain"]["type"], "TINRelief");
   EXPECT_EQ(doc["CityObjects"]["terrain"]["geometry"][0]["boundaries"].size(), c.model.terrain->triangles.size());
   expect_closed_solids(doc["CityObjects"]);
-  expect_validates(out, c.model.frame);
+  expect_validates(out);
   // A wrong semantic surface type is a schema error: the check can fail.
   std::string text = test::read_file(out);
   text.replace(text.find("RoofSurface"), 11, "RoofSurfaces");
@@ -163,8 +168,50 @@ TEST(CityJsonWriter, NycOsmGroupsAreBuildingsWithParts) {
   EXPECT_EQ(parts, in_groups);
   EXPECT_EQ(parts + alone, c.model.buildings.size());
   expect_closed_solids(doc["CityObjects"]);
-  expect_validates(out, c.model.frame);
-  expect_validates(seq, c.model.frame);
+  expect_validates(out);
+  expect_validates(seq);
+}
+
+// Each Building names where it came from: its sources' height source (as the report has it), the sources merged
+// into it and those absorbed by it. Together with the sources they account for every source the report keeps or
+// merges. The frame of lon/lat input is named as WKT and read back as the same CRS.
+// labels: external
+TEST(CityJsonWriter, NycOsmBuildingsNameTheirSourcesHeightSourcesAndFrame) {
+  CITYMORPH_NEEDS_DATASET({"nyc-osm-valhalla"});
+  const fs::path dir = test::scratch_dir();
+  const fs::path out = dir / "nyc.city.json";
+  const test::Converted c = test::convert_dataset("nyc-osm-valhalla", [](Params&) {}, {out.string()});
+  const Json doc = Json::parse(test::read_file(out));
+  std::set<std::string> named, kept;
+  std::size_t merged = 0, absorbed = 0;
+  for (const auto& [id, o] : doc["CityObjects"].items()) {
+    const Json& a = o["attributes"];
+    for (const Json& s : a["sources"]) named.insert(s.get<std::string>());
+    ASSERT_TRUE(a.contains("heightSource")) << id;
+    const SourceRecord& first = c.report.source(a["sources"][0].get<std::string>());
+    ASSERT_FALSE(first.heights.empty()) << id;
+    EXPECT_NE(a["heightSource"].get<std::string>().find(first.heights[0].source), std::string::npos) << id;
+    for (const Json& s : a.value("mergedSources", Json::array())) {
+      EXPECT_NE(std::find(a["sources"].begin(), a["sources"].end(), s), a["sources"].end()) << id << " " << s;
+      ++merged;
+    }
+    for (const Json& s : a.value("absorbedSources", Json::array())) named.insert(s.get<std::string>()), ++absorbed;
+  }
+  for (const SourceRecord& s : c.report.sources())
+    if (s.overall() == FateKind::kept || s.overall() == FateKind::merged) kept.insert(s.id);
+  std::printf("nyc-osm CityJSON: %zu buildings, %zu merged and %zu absorbed sources named, %zu sources kept or merged\n",
+              doc["CityObjects"].size(), merged, absorbed, kept.size());
+  EXPECT_GT(merged, 0u);
+  EXPECT_GT(absorbed, 0u);
+  EXPECT_EQ(named, kept);
+
+  // No EPSG code for the transverse Mercator of lon/lat input: the WKT, which reads back as the frame.
+  ASSERT_FALSE(doc["metadata"].contains("referenceSystem"));
+  ASSERT_TRUE(doc["metadata"].contains("+crsWkt"));
+  OGRSpatialReference written, frame;
+  ASSERT_EQ(written.importFromWkt(doc["metadata"]["+crsWkt"].get<std::string>().c_str()), OGRERR_NONE);
+  ASSERT_EQ(frame.importFromProj4(c.model.frame.projected_crs.c_str()), OGRERR_NONE);
+  EXPECT_TRUE(written.IsSame(&frame));
 }
 
 }  // namespace
