@@ -56,6 +56,23 @@ if(CITYMORPH_SANITIZE)
   add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
+# The Python module and the QGIS plugin (tools/python, tools/qgis), where pybind11 is installed (scripts/setup.sh
+# --python, or --tests), for Debian's python3; not in the sanitizer build. The module links the static libraries, so they are built
+# position-independent (the same code and outputs; only addressing differs).
+if(NOT DEFINED PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for")
+endif()
+find_package(pybind11 CONFIG QUIET)
+set(citymorph_python_default OFF)
+if(pybind11_FOUND AND NOT CITYMORPH_SANITIZE)  # a sanitized module would need the runtimes preloaded into Python
+  set(citymorph_python_default ON)
+endif()
+option(CITYMORPH_PYTHON "build the Python module and the QGIS plugin" ${citymorph_python_default})
+if(CITYMORPH_PYTHON)
+  find_package(pybind11 CONFIG REQUIRED)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 # Where the shared real-data sets live (tests and benchmarks read them; they are never copied in).
 set(CITYMORPH_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "shared footprint datasets")
 

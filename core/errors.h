@@ -25,6 +25,13 @@ class InputError : public std::runtime_error {
   explicit InputError(const std::string& reason) : std::runtime_error(reason) {}
 };
 
+// The run was stopped between stages because its watcher asked (core/progress.h: Progress::stop_requested); `stage`
+// is the one that did not start.
+class RunStopped : public std::runtime_error {
+ public:
+  explicit RunStopped(const std::string& stage) : std::runtime_error("stopped before " + stage) {}
+};
+
 // An error that stopped the run inside a stage: the message starts with the stage's name, the code is the exit
 // code the stage's role gives it (core/pipeline.h).
 class StageError : public std::runtime_error {

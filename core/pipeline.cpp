@@ -101,6 +101,7 @@ void Pipeline::run(CityModel& model, Report& report, Progress* progress) const {
   for (const auto& stage : stages_) stage->check();
   report.params = params_;
   for (std::size_t i = 0; i < stages_.size();) {
+    if (progress && progress->stop_requested()) throw RunStopped(stages_[i]->name());
     std::size_t end = i + 1;  // stages [i, end) run together: consecutive ones that read the model only
     auto fresh = [&](std::size_t k) {  // not a second writer of the same file
       for (std::size_t j = i; j < k; ++j)

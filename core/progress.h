@@ -23,6 +23,9 @@ class Progress {
   virtual void stage_started(const std::string& /*stage*/) {}
   virtual void advance(std::size_t /*done*/, std::size_t /*total*/, const std::string& /*unit*/) {}
   virtual void stage_finished(const StageRecord& /*record*/, const CityModel& /*model*/) {}
+  // Asked by the runner before each stage, on the thread that runs the pipeline: true stops the run there
+  // (RunStopped). The watcher of a caller that can cancel (the Python module: Ctrl-C) says so.
+  virtual bool stop_requested() { return false; }
 };
 
 // Progress on a stream (stderr). `live`: for a terminal, one line per stage redrawn in place (carriage return,

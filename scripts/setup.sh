@@ -2,13 +2,16 @@
 # Installs the Debian 12 packages citymorph needs, then configures and builds it. Idempotent: packages already
 # present are skipped, the build is incremental.
 #   scripts/setup.sh [build-dir]           the tool: `citymorph` and the sample district (what command 1 needs)
-#   scripts/setup.sh --tests [build-dir]   also what the tests and the benchmark need, and builds everything
+#   scripts/setup.sh --python [build-dir]  also the Python module and the QGIS plugin (pybind11, geopandas, QGIS)
+#   scripts/setup.sh --tests [build-dir]   also what the tests and the benchmark need (the Python ones too), and
+#                                          builds everything
 #   scripts/setup.sh --sanitize [build-dir]  the tests and the fuzz targets built by clang 14 with AddressSanitizer,
 #                                          UndefinedBehaviorSanitizer and libFuzzer (default build-dir: build-sanitize)
 set -euo pipefail
 
-tests=0 sanitize=0
-if [ "${1:-}" = "--tests" ]; then tests=1; shift; fi
+tests=0 sanitize=0 python=0
+if [ "${1:-}" = "--python" ]; then python=1; shift; fi
+if [ "${1:-}" = "--tests" ]; then tests=1 python=1; shift; fi
 if [ "${1:-}" = "--sanitize" ]; then tests=1 sanitize=1; shift; fi
 
 PACKAGES=(
@@ -29,10 +32,17 @@ TEST_PACKAGES=(
   libgtest-dev googletest                      # tests
   python3 python3-jsonschema                   # tests check CityJSON outputs against the CityJSON schemas
 )
+PYTHON_PACKAGES=(
+  python3-dev pybind11-dev                     # the Python module (tools/python), for Debian's python3
+  python3-numpy python3-geopandas              # meshes as arrays; footprints from and to GeoDataFrames
+  python3-pytest                               # the Python tests
+  qgis python3-qgis                            # the QGIS plugin (tools/qgis) and its headless test (qgis_process)
+)
 SANITIZE_PACKAGES=(
   clang-14 libclang-rt-14-dev                  # the sanitizer build: clang, its sanitizer runtimes and libFuzzer
 )
 ((tests)) && PACKAGES+=("${TEST_PACKAGES[@]}")
+((python)) && PACKAGES+=("${PYTHON_PACKAGES[@]}")
 ((sanitize)) && PACKAGES+=("${SANITIZE_PACKAGES[@]}")
 
 missing=()
@@ -59,10 +69,14 @@ if ((sanitize)); then
 fi
 build="${1:-$here/build}"
 if ((tests)); then
-  cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCITYMORPH_TESTS=ON >/dev/null
+  cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCITYMORPH_TESTS=ON -DCITYMORPH_PYTHON=ON >/dev/null
   cmake --build "$build" -j "$(nproc)"
 else
   # The tests stay as they were configured (on only where their packages are installed); only the tool is built.
-  cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$build" -j "$(nproc)" --target citymorph sample
+  python_option=()
+  ((python)) && python_option=(-DCITYMORPH_PYTHON=ON)
+  cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release "${python_option[@]}" >/dev/null
+  targets=(citymorph sample)
+  ((python)) && targets+=(citymorph_python)
+  cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
 fi

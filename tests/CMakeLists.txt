@@ -89,6 +89,7 @@ citymorph_test(test_tools tools/citymorph_test.cpp tools/cli/command_line_test.c
                tools/cli/summary_test.cpp
                tools/docs_test.cpp tools/golden_test.cpp tools/pipeline/convert_pipeline_test.cpp
                tools/pipeline/convert_pipeline_fallback_test.cpp tools/pipeline/convert_pipeline_extremes_test.cpp
+               tools/pipeline/command_run_test.cpp
                tools/citymorph_heights_test.cpp)
 
 # The fuzz targets (tests/fuzz) replayed on their seed corpora and on every input a fuzzer found that broke an
@@ -115,3 +116,20 @@ add_test(NAME Layering.AnIncludeOfAnotherRoomIsRefused
 set_tests_properties(Layering.RasterIncludesOnlyCoreAndItself PROPERTIES LABELS unit)
 set_tests_properties(Layering.AnIncludeOfAnotherRoomIsRefused PROPERTIES LABELS unit
                      PASS_REGULAR_EXPRESSION "raster_source.cpp: #include \"repair/validate_footprint.h\"")
+
+# The Python module (pytest) and the QGIS plugin (pytest driving qgis_process), on Debian's python3.
+if(CITYMORPH_PYTHON)
+  set(python_test_env
+      PYTHONPATH=${CMAKE_BINARY_DIR}/python
+      CITYMORPH_TOOL=$<TARGET_FILE:citymorph>
+      CITYMORPH_SAMPLE=${CMAKE_BINARY_DIR}/sample/district.shp
+      CITYMORPH_SHARED_DATA=${CITYMORPH_SHARED_DATA}
+      CITYMORPH_BUILD_DIR=${CMAKE_BINARY_DIR}
+      CITYMORPH_QGIS_PLUGINS=${CMAKE_SOURCE_DIR}/tools/qgis)
+  add_test(NAME Python.citymorph
+           COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tools/python)
+  add_test(NAME Qgis.provider
+           COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tools/qgis)
+  set_tests_properties(Python.citymorph PROPERTIES LABELS "data" ENVIRONMENT "${python_test_env}" TIMEOUT 600)
+  set_tests_properties(Qgis.provider PROPERTIES LABELS "external" ENVIRONMENT "${python_test_env}" TIMEOUT 900)
+endif()

@@ -2,6 +2,10 @@
 # the benchmark share.
 add_subdirectory(pipeline)
 add_subdirectory(cli)
+if(CITYMORPH_PYTHON)  # the Python module and the QGIS plugin over it
+  add_subdirectory(python)
+  add_subdirectory(qgis)
+endif()
 if(CITYMORPH_TESTS)
   add_subdirectory(check)
 endif()
@@ -18,6 +22,7 @@ if(NOT CITYMORPH_SANITIZE)
   target_link_libraries(citymorph PRIVATE -Wl,--push-state,--no-as-needed ${JEMALLOC_LIBRARY} -Wl,--pop-state)
 endif()
 set_target_properties(citymorph PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+install(TARGETS citymorph RUNTIME DESTINATION bin)
 
 add_executable(citymorph-sample make_sample.cpp)
 target_link_libraries(citymorph-sample PRIVATE citymorph_io)

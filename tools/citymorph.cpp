@@ -1,24 +1,20 @@
 // citymorph: the command-line tool. Parses the command line, runs the command's pipeline
 // (tools/pipeline/convert_pipeline.h) and prints what it did.
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <memory>
 
 #include <unistd.h>
 
-#include "core/peak_memory.h"
-#include "io/html_report.h"
 #include "io/elevation_survey.h"
 #include "io/cityjson_reader.h"
 #include "io/ogr_info.h"
 #include "io/ogr_reader.h"
-#include "io/report_json.h"
 #include "tools/cli/command_line.h"
 #include "tools/cli/reference.h"
 #include "tools/cli/summary.h"
+#include "tools/pipeline/command_run.h"
 #include "tools/pipeline/convert_pipeline.h"
 
 using namespace citymorph;
@@ -59,72 +55,6 @@ std::unique_ptr<Progress> make_progress(const CommandLine& cl) {
   const bool live = cl.progress == Mode::on || isatty(fileno(stderr));
   return std::make_unique<StreamProgress>(stderr, live);
 }
-
-// Watches the run: forwards to the progress display, and keeps the model as read for the HTML report's map.
-class Watch : public Progress {
- public:
-  Watch(std::unique_ptr<Progress> display, bool keep_input) : display_(std::move(display)), keep_input_(keep_input) {}
-  void stage_started(const std::string& stage) override {
-    if (display_) display_->stage_started(stage);
-  }
-  void advance(std::size_t done, std::size_t total, const std::string& unit) override {
-    if (display_) display_->advance(done, total, unit);
-  }
-  void stage_finished(const StageRecord& record, const CityModel& model) override {
-    if (keep_input_ && record.name == "read") input = model;
-    if (display_) display_->stage_finished(record, model);
-  }
-  CityModel input;  // the model after the read stage (kept only for an HTML report)
-
- private:
-  std::unique_ptr<Progress> display_;
-  bool keep_input_;
-};
-
-bool is_html(const std::string& path) { return path.size() >= 5 && path.compare(path.size() - 5, 5, ".html") == 0; }
-
-bool wants_html(const CommandLine& cl) { return std::any_of(cl.reports.begin(), cl.reports.end(), is_html); }
-
-class Run {
- public:
-  Run(const CommandLine& cl, Pipeline pipeline)
-      : cl_(cl), pipeline_(std::move(pipeline)), watch_(make_progress(cl), wants_html(cl)) {}
-
-  // Runs the pipeline; the reports are written (when asked) also when a stage fails, with what they hold by then.
-  void go() {
-    try {
-      pipeline_.run(model, report, &watch_);
-    } catch (const StageError&) {
-      write_reports();
-      throw;
-    }
-    write_reports();
-  }
-
-  CityModel model;
-  Report report;
-
- private:
-  void write_reports() {
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    // With the processes a stage ran (a CAD file read in parts) counted in, at their own peaks.
-    double children_mb = 0;
-    for (const StageRecord& s : report.stages)
-      if (auto it = s.counts.find("parts_peak_mb"); it != s.counts.end()) children_mb = std::max(children_mb, it->second);
-    const io::RunInfo info{cl_.command, seconds, peak_memory_mb() + children_mb};
-    for (const std::string& path : cl_.reports) {
-      if (is_html(path))
-        io::write_html_report(report, info, watch_.input, model, path);
-      else
-        io::write_report(report, info, path);
-    }
-  }
-
-  const CommandLine& cl_;
-  Pipeline pipeline_;
-  Watch watch_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
 
 // Each input's layers and fields, with example values, and where heights would come from.
 void print_layers(const std::vector<std::string>& inputs, const Params& params) {
@@ -180,7 +110,7 @@ void print_survey(const Params& params, const Report& report) {
 
 int info(const CommandLine& cl, const Params& params) {
   print_layers(cl.inputs, params);
-  Run run(cl, info_pipeline(params, cl.inputs));
+  CommandRun run(cl.command, cl.reports, info_pipeline(params, cl.inputs), make_progress(cl));
   run.go();
   for (const InputSummary& s : summarize_inputs(run.model, run.report)) {
     std::printf("%s\n  features %zu, polygons %zu, holes %zu, edges %zu, edges < 5 m %zu, area %.1f m2\n",
@@ -203,7 +133,7 @@ int info(const CommandLine& cl, const Params& params) {
 }
 
 int validate(const CommandLine& cl, const Params& params) {
-  Run run(cl, validate_pipeline(params, cl.inputs));
+  CommandRun run(cl.command, cl.reports, validate_pipeline(params, cl.inputs), make_progress(cl));
   run.go();
   std::size_t solids = 0;
   for (const StageRecord& s : run.report.stages)
@@ -227,7 +157,7 @@ int validate(const CommandLine& cl, const Params& params) {
 
 int convert(const CommandLine& cl, const Params& params) {
   if (cl.outputs.empty()) throw ParamError("convert needs at least one -o OUT");
-  Run run(cl, convert_pipeline(params, {cl.inputs, cl.outputs, cl.force}));
+  CommandRun run(cl.command, cl.reports, convert_pipeline(params, {cl.inputs, cl.outputs, cl.force}), make_progress(cl));
   const Report& report = run.report;
   try {
     run.go();
@@ -275,12 +205,7 @@ int main(int argc, char** argv) {
     if (cl.list_errors)
       return std::fputs((cl.markdown ? finding_codes_markdown() : finding_codes_text()).c_str(), stdout), exit_ok;
     if (cl.inputs.empty()) throw ParamError(cl.command + " needs at least one input file");
-    Params params;
-    std::vector<std::string> given;  // the parameters the user set: sizing to the mesh leaves them as they are
-    if (!cl.config_path.empty()) given = io::read_config(cl.config_path, params);
-    apply_settings(cl, params);
-    for (const auto& [spec, text] : cl.settings) given.emplace_back(spec->name);
-    size_to_mesh(params, given);
+    const Params params = command_params(cl.config_path, cl.settings);
     if (cl.command == "info") return info(cl, params);
     if (cl.command == "validate") return validate(cl, params);
     return convert(cl, params);

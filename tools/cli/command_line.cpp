@@ -91,10 +91,6 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
   return cl;
 }
 
-void apply_settings(const CommandLine& cl, Params& params) {
-  for (const auto& [spec, text] : cl.settings) set_param(params, *spec, text);
-}
-
 std::span<const GeneralOption> general_options() {
   static const GeneralOption options[] = {
       {"--list-errors", "", "validate", "print the table of finding codes"},

@@ -24,14 +24,11 @@ struct CommandLine {
   bool force = false;  // write CAD output even when validation errors remain
   bool quiet = false;  // errors only: no summary, no progress
   enum class ProgressMode { automatic, on, off } progress = ProgressMode::automatic;  // automatic: on a terminal
-  std::vector<std::pair<const ParamSpec*, std::string>> settings;  // parameter flags, in the order given
+  std::vector<std::pair<const ParamSpec*, std::string>> settings;  // parameter flags, in the order given (command_params)
 };
 
 // Throws ParamError for an unknown command or flag, or a flag without its value.
 CommandLine parse_command_line(int argc, const char* const* argv);
-
-// Applies the parameter flags (after any config file, so flags win).
-void apply_settings(const CommandLine& cl, Params& params);
 
 // The commands, and the options that are not parameters, each with the command it belongs to (empty: every one).
 struct CommandInfo {

@@ -1,6 +1,7 @@
 # The pipeline facade: the stage lists of every command, for the tool, the tests and the benchmark.
 add_library(citymorph_pipeline
   cad_check_stage.cpp
+  command_run.cpp
   convert_pipeline.cpp
 )
 target_link_libraries(citymorph_pipeline PUBLIC citymorph_io citymorph_raster citymorph_repair citymorph_solids

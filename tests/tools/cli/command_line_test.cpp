@@ -4,6 +4,8 @@
 
 #include <vector>
 
+#include "tools/pipeline/command_run.h"
+
 namespace citymorph {
 namespace {
 
@@ -19,8 +21,7 @@ TEST(CommandLine, ConvertWithSeveralInputsAndOutputs) {
   EXPECT_EQ(cl.inputs, (std::vector<std::string>{"a.shp", "b.shp"}));
   EXPECT_EQ(cl.outputs, (std::vector<std::string>{"x.geojson", "y.gpkg"}));
   EXPECT_EQ(cl.reports, std::vector<std::string>{"r.json"});
-  Params p;
-  apply_settings(cl, p);
+  const Params p = command_params("", cl.settings);
   EXPECT_EQ(p.min_area, 20.0);
   EXPECT_EQ(p.where, "type='building'");
 }
@@ -30,8 +31,7 @@ TEST(CommandLine, RefusesWhatItDoesNotKnow) {
   EXPECT_THROW(parse({"convert", "a.shp", "--min-aera", "3"}), ParamError);
   EXPECT_THROW(parse({"convert", "a.shp", "-o"}), ParamError);
   CommandLine cl = parse({"convert", "a.shp", "--min-area", "lots"});
-  Params p;
-  EXPECT_THROW(apply_settings(cl, p), ParamError);
+  EXPECT_THROW(command_params("", cl.settings), ParamError);
 }
 
 TEST(CommandLine, HelpShowsEveryParameterWithSymbolAndDefault) {
