@@ -11,6 +11,7 @@ add_library(citymorph_core
   douglas_peucker.cpp
   roof_estimate.cpp
   terrain.cpp
+  wind_rose.cpp
   box_pairs.cpp
 )
 target_include_directories(citymorph_core PUBLIC ${CMAKE_SOURCE_DIR})

@@ -10,6 +10,7 @@
 #include "core/box_pairs.h"
 #include "core/geometry_stats.h"
 #include "core/segment_geometry.h"
+#include "core/wind_rose.h"
 
 namespace citymorph {
 namespace {
@@ -110,8 +111,127 @@ void explicit_box(Domain& d, const CityModel& model, const Params& params, const
 
 }  // namespace
 
+std::vector<Point> Rose::corners() const {
+  const int n = sectors * facets;
+  const double circumradius = radius / std::cos(M_PI / n);
+  std::vector<Point> out;
+  // Sector k spans the bearings 360 (k - 1/2) / sectors .. 360 (k + 1/2) / sectors; bearings run clockwise, so the
+  // corners are taken from the last to run counter-clockwise.
+  for (int i = n; i > 0; --i) {
+    const double bearing = 2 * M_PI * (i - 0.5 * facets) / n;
+    out.emplace_back(CGAL::to_double(centre.x()) + circumradius * std::sin(bearing),
+                     CGAL::to_double(centre.y()) + circumradius * std::cos(bearing));
+  }
+  return out;
+}
+
+namespace {
+
+bool wants_rose(const Params& params) {
+  const DomainShape shape = choice<DomainShape>(params, &Params::domain_shape);
+  return shape == DomainShape::round || shape == DomainShape::polygon ||
+         (shape == DomainShape::automatic && !params.wind_directions.empty());
+}
+
+// The buildings' tallest top and extent (local frame) into `d`, the extent's centre into `rose`; returns the
+// distance from it to the farthest footprint corner.
+double rose_extent(const CityModel& model, Domain& d, Rose& rose) {
+  double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
+  for (const Building& b : model.buildings) {
+    d.h_max = std::max(d.h_max, top_of(b));
+    for (const Point& p : b.footprint.outer_boundary()) {
+      xmin = std::min(xmin, CGAL::to_double(p.x())), xmax = std::max(xmax, CGAL::to_double(p.x()));
+      ymin = std::min(ymin, CGAL::to_double(p.y())), ymax = std::max(ymax, CGAL::to_double(p.y()));
+    }
+  }
+  d.buildings = {xmin, ymin, xmax, ymax};
+  const double cx = (xmin + xmax) / 2, cy = (ymin + ymax) / 2;
+  rose.centre = Point(cx, cy);
+  double farthest = 0;
+  for (const Building& b : model.buildings)
+    for (const Point& p : b.footprint.outer_boundary())
+      farthest = std::max(farthest, std::hypot(CGAL::to_double(p.x()) - cx, CGAL::to_double(p.y()) - cy));
+  return farthest;
+}
+
+// A round or polygonal domain around the buildings (--wind-directions): centred on their extent, its inscribed
+// radius the farthest corner plus the larger of the inlet and outlet distances, its top --domain-size's; both grow
+// by one factor until the blockage of the worst direction is within --max-blockage.
+Domain rose_domain(const CityModel& model, const Params& params) {
+  if (!params.domain.empty()) throw ParamError("--domain (a box) and a round or polygonal domain exclude each other");
+  const double sectors = params.domain_sectors;
+  if (sectors != std::floor(sectors))
+    throw ParamError("--domain-sectors " + std::to_string(sectors) + " is not a whole number");
+  Domain d;
+  d.frame = WindFrame(270);  // the local frame
+  Rose rose;
+  rose.round = choice<DomainShape>(params, &Params::domain_shape) != DomainShape::polygon;
+  rose.sectors = static_cast<int>(sectors);
+  rose.facets = rose.round ? 6 : 1;
+  const double farthest = rose_extent(model, d, rose);
+  const double cx = CGAL::to_double(rose.centre.x()), cy = CGAL::to_double(rose.centre.y());
+  const std::vector<double> size = *parse_numbers(params.domain_size, 4);
+  const double h = d.h_max;
+  rose.radius = rose_radius(farthest, size[0] * h, size[2] * h);
+  d.z0 = 0;
+  d.z1 = size[3] * h;
+  const std::vector<double> directions =
+      params.wind_directions.empty() ? std::vector<double>{params.wind_direction} : parse_wind_directions(params.wind_directions);
+  auto worst_blockage = [&] {
+    double worst = 0;
+    for (RoseDirection& r : rose.directions)
+      worst = std::max(worst, r.blockage = r.frontal_area / (2 * rose.radius * (d.z1 - d.z0)));
+    return worst;
+  };
+  for (double direction : directions) {
+    RoseDirection r;
+    r.direction = direction;
+    r.frontal_area = frontal_area(model.buildings, WindFrame(direction));
+    for (int k = 0; k < rose.sectors; ++k)
+      if (sector_is_inlet(k, rose.sectors, direction)) r.inlets.push_back(k);
+    rose.directions.push_back(r);
+  }
+  d.rules = {{"inlet", "the farthest footprint corner, " + metres(farthest) + " from the centre, plus the larger of " +
+                           times_h(size[0], h) + " (inlet) and " + times_h(size[2], h) +
+                           " (outlet) (COST 732 / Franke et al. 2007): radius " + metres(rose.radius) +
+                           ", so that in every direction the inlet is at least that far upwind"},
+             {"sides", "the same radius: the domain is round"},
+             {"outlet", "the same radius (City4CFD's round domain is the reference)"},
+             {"top", times_h(size[3], h) + " above the ground (--domain-size)"}};
+  if (const double worst = worst_blockage(); worst > params.max_blockage) {
+    double s = std::sqrt(worst / params.max_blockage);
+    const double radius = rose.radius, top = d.z1;
+    for (;; s *= 1 + 1e-12) {
+      rose.radius = radius * s, d.z1 = top * s;
+      if (worst_blockage() <= params.max_blockage) break;
+    }
+    std::ostringstream why;
+    why.precision(4);
+    why << "; widened and raised " << s << " times so the blockage ratio of the worst direction is at most "
+        << 100 * params.max_blockage << "% (COST 732: below 3%)";
+    d.rules[0].second += why.str();
+    d.rules[3].second += why.str();
+  }
+  // The background mesh's box: the polygon's corners with a margin (a sixteenth of the radius, at least 2 m).
+  const double circumradius = rose.radius / std::cos(M_PI / (rose.sectors * rose.facets));
+  const double margin = std::max(circumradius / 16, 2.0);
+  d.x0 = cx - circumradius - margin, d.x1 = cx + circumradius + margin;
+  d.y0 = cy - circumradius - margin, d.y1 = cy + circumradius + margin;
+  d.frontal_area = 0, d.blockage = 0;
+  for (const RoseDirection& r : rose.directions)
+    if (r.blockage >= d.blockage) d.frontal_area = r.frontal_area, d.blockage = r.blockage;
+  d.rose = std::move(rose);
+  return d;
+}
+
+}  // namespace
+
 Domain size_domain(const CityModel& model, const Params& params, const ToLocal& to_local) {
   if (model.buildings.empty()) throw InputError("no building left to put in a flow domain");
+  if (wants_rose(params)) return rose_domain(model, params);
+  if (!params.wind_directions.empty())
+    throw ParamError("--domain-shape box takes one wind direction (--wind-direction); a study of several "
+                     "(--wind-directions) needs --domain-shape round or polygon");
   Domain d;
   d.frame = WindFrame(params.wind_direction);
   double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
@@ -330,8 +450,8 @@ void DomainStage::run(CityModel& model, Report& report, StageRecord& record) {
           "--max-cells changes that";
     throw ParamError(os.str());
   }
-  if (d.rules[1].second.find("widened") != std::string::npos) {
-    Finding& f = report.add(Code::domain_blockage, "the domain's cross-section was enlarged: " + d.rules[1].second);
+  if (const std::string& rule = d.rose ? d.rules[0].second : d.rules[1].second; rule.find("widened") != std::string::npos) {
+    Finding& f = report.add(Code::domain_blockage, "the domain's cross-section was enlarged: " + rule);
     f.measured = d.blockage;
     f.tolerance = params_.max_blockage;
   }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -45,8 +46,32 @@ struct MeshFeatures {
   Feature smallest_step;   // between the roofs of two touching buildings of different heights
 };
 
+// One wind direction of a study over a round or polygonal domain (--wind-directions).
+struct RoseDirection {
+  double direction = 0;       // degrees clockwise from north, where the wind comes from
+  double frontal_area = 0;    // the buildings' projection on the plane normal to this flow, m2
+  double blockage = 0;        // over the domain's cross-section in this direction: diameter x height
+  std::vector<int> inlets;    // the sectors that are inlets (core/wind_rose.h: sector_is_inlet)
+};
+
+// A round or polygonal domain: a prism around the buildings whose lateral boundary is `sectors` sectors of
+// `facets` flat faces each (polygon: 1), the first sector centred on north. The domain's box is then the
+// background mesh's, in the local frame (its wind frame is the local frame: wind from the west).
+struct Rose {
+  bool round = true;
+  int sectors = 12;
+  int facets = 1;
+  Point centre{0, 0};         // local frame
+  double radius = 0;          // of the inscribed circle: every direction's inlet and outlet at least this far out
+  std::vector<RoseDirection> directions;
+  // The lateral boundary's corners, counter-clockwise seen from above, sectors x facets of them: facet j of sector k
+  // runs from corner k * facets + j to the next.
+  std::vector<Point> corners() const;
+};
+
 struct Domain {
   WindFrame frame;
+  std::optional<Rose> rose;          // a study of several directions; none: a box aligned with `frame`
   double h_max = 0;                  // the tallest building's top above the ground
   std::array<double, 4> buildings{};  // their extent in the wind frame: xmin, ymin, xmax, ymax
   double x0 = 0, x1 = 0, y0 = 0, y1 = 0, z0 = 0, z1 = 0;  // the box, wind frame

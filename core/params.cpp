@@ -8,6 +8,8 @@
 #include <sstream>
 #include <vector>
 
+#include "core/wind_rose.h"
+
 namespace citymorph {
 
 std::string format_number(double v) {
@@ -202,6 +204,20 @@ const std::array kSpecs = {
               "where the wind comes from, degrees clockwise from north (270: westerly); the domain is aligned with "
               "the flow",
               &Params::wind_direction, 0.0, false, "", 360.0, true},
+    ParamSpec{"wind-directions", "", "cfd", "",
+              "a study of several wind directions over one mesh: A,B,C or START:STOP:STEP in degrees (STOP "
+              "excluded; a step that does not divide the range stops at the last direction below STOP); each is a "
+              "case of its own sharing the mesh of a round or polygonal domain",
+              &Params::wind_directions, std::nullopt, false, "", std::nullopt, false, check_wind_directions},
+    ParamSpec{"domain-shape", "", "cfd", "",
+              "the flow domain: box (aligned with one wind direction), round (a cylinder, its lateral boundary in "
+              "--domain-sectors sectors), polygon (one flat face per sector); auto: round with --wind-directions, "
+              "else box",
+              &Params::domain_shape, std::nullopt, false, "auto|box|round|polygon"},
+    ParamSpec{"domain-sectors", "", "cfd", "",
+              "sectors (patches sector_00 ...) of a round or polygonal domain, the first centred on north; at "
+              "least 8",
+              &Params::domain_sectors, static_cast<double>(kMinSectors)},
     ParamSpec{"domain-size", "", "cfd", "", "inlet,sides,outlet,top in multiples of the tallest building",
               &Params::domain_size, std::nullopt, false, "", std::nullopt, false, check_domain_size},
     ParamSpec{"domain", "", "cfd", "",

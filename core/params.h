@@ -64,6 +64,9 @@ struct Params {
   std::string body = "buildings";  // what STEP and IGES hold: the buildings, the fluid around them, or both
   // the flow domain and the CFD case (COST 732 / Franke et al. 2007; AIJ, Tominaga et al. 2008)
   double wind_direction = 270;           // degrees clockwise from north, where the wind comes from
+  std::string wind_directions;           // a study of several (core/wind_rose.h); empty: the one above
+  std::string domain_shape = "auto";     // box, round or polygon; auto: round for a study, else box
+  double domain_sectors = 12;            // sectors of a round or polygonal domain's lateral boundary
   std::string domain_size = "5,5,15,6";  // inlet, sides, outlet, top, in multiples of the tallest building
   std::string domain;                    // "X0,Y0,X1,Y1": an explicit box in the input's CRS instead
   double max_blockage = 0.03;
@@ -159,6 +162,7 @@ enum class SolidsChoice { automatic, building, group };
 enum class BodyChoice { buildings, fluid, both };
 enum class ElevationUnit { automatic, m, ft, us_ft };
 enum class ArcSimplifier { automatic, dp, fewest };
+enum class DomainShape { automatic, box, round, polygon };
 
 // The value a parameter that follows --cluster takes: its own when set, else its ClusterDefault for `params`.
 double resolved(const Params& params, std::optional<double> Params::*field);

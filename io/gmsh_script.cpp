@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/wind_rose.h"
 #include "io/cad_writers.h"
 
 namespace citymorph::io {
@@ -45,12 +46,29 @@ void write_fluid_geo(const std::string& cad_path, const Domain& d, bool with_bui
     << "v() = ShapeFromFile(\"" << std::filesystem::path(cad_path).filename().string() << "\");\n"
     << "fluid = v(#v() - 1);  // " << (with_buildings ? "the last volume: the buildings come first" : "the only volume")
     << "\n"
-    << "inlet() = " << box(d.x0, d.y0, d.z0, d.x0, d.y1, d.z1) << ";\n"
-    << "outlet() = " << box(d.x1, d.y0, d.z0, d.x1, d.y1, d.z1) << ";\n"
-    << "sides() = " << box(d.x0, d.y0, d.z0, d.x1, d.y0, d.z1) << ";\n"
-    << "sides() += " << box(d.x0, d.y1, d.z0, d.x1, d.y1, d.z1) << ";\n"
-    << "top() = " << box(d.x0, d.y0, d.z1, d.x1, d.y1, d.z1) << ";\n"
     ;
+  // The lateral boundary: the box's inlet, outlet and sides, or a round domain's sectors, each facet in its own box.
+  std::vector<std::string> sides{"inlet", "outlet", "sides"};
+  if (d.rose) {
+    sides.clear();
+    const std::vector<Point> outline = d.rose->corners();
+    const std::size_t n = outline.size();
+    for (int k = 0; k < d.rose->sectors; ++k) g << sector_name(k) << "() = {};\n";
+    for (std::size_t m = 0; m < n; ++m) {
+      const double px = CGAL::to_double(outline[m].x()), py = CGAL::to_double(outline[m].y());
+      const double qx = CGAL::to_double(outline[(m + 1) % n].x()), qy = CGAL::to_double(outline[(m + 1) % n].y());
+      const int sector = static_cast<int>((n - m - 1) % n) / d.rose->facets;  // as the fluid names it (Rose::corners)
+      g << sector_name(sector) << "() += " << box(std::min(px, qx), std::min(py, qy), d.z0, std::max(px, qx),
+                                                  std::max(py, qy), d.z1) << ";\n";
+    }
+    for (int k = 0; k < d.rose->sectors; ++k) sides.push_back(sector_name(k));
+  } else {
+    g << "inlet() = " << box(d.x0, d.y0, d.z0, d.x0, d.y1, d.z1) << ";\n"
+      << "outlet() = " << box(d.x1, d.y0, d.z0, d.x1, d.y1, d.z1) << ";\n"
+      << "sides() = " << box(d.x0, d.y0, d.z0, d.x1, d.y0, d.z1) << ";\n"
+      << "sides() += " << box(d.x0, d.y1, d.z0, d.x1, d.y1, d.z1) << ";\n";
+  }
+  g << "top() = " << box(d.x0, d.y0, d.z1, d.x1, d.y1, d.z1) << ";\n";
   if (ground_boxes.empty()) {
     g << "ground() = " << box(d.x0, d.y0, d.z0, d.x1, d.y1, d.z0) << ";\n";
   } else {  // the terrain's triangles, each in its own box: no wall or roof fits in one
@@ -58,18 +76,21 @@ void write_fluid_geo(const std::string& cad_path, const Domain& d, bool with_bui
     for (const auto& b : ground_boxes) g << "ground() += " << box(b[0], b[1], b[2], b[3], b[4], b[5]) << ";\n";
     g << "ground() = Unique(ground());  // a small triangle lies in its neighbours' boxes too\n";
   }
-  g
-    << "buildings() = Abs(Boundary{ Volume{fluid}; });\n"
-    << "buildings() -= {inlet(), outlet(), sides(), top(), ground()};\n"
-    << "Physical Volume(\"fluid\") = {fluid};\n"
-    << "Physical Surface(\"inlet\") = inlet();\n"
-    << "Physical Surface(\"outlet\") = outlet();\n"
-    << "Physical Surface(\"sides\") = sides();\n"
-    << "Physical Surface(\"top\") = top();\n"
+  std::string all, counts, formats;
+  for (const std::string& side : sides) all += side + "(), ";
+  g << "buildings() = Abs(Boundary{ Volume{fluid}; });\n"
+    << "buildings() -= {" << all << "top(), ground()};\n"
+    << "Physical Volume(\"fluid\") = {fluid};\n";
+  for (const std::string& group : sides) {
+    g << "Physical Surface(\"" << group << "\") = " << group << "();\n";
+    formats += group + " %g ";
+    counts += "#" + group + "(), ";
+  }
+  g << "Physical Surface(\"top\") = top();\n"
     << "Physical Surface(\"ground\") = ground();\n"
     << "Physical Surface(\"buildings\") = buildings();\n"
-    << "Printf(\"citymorph physical groups: inlet %g outlet %g sides %g top %g ground %g buildings %g\", #inlet(), "
-       "#outlet(), #sides(), #top(), #ground(), #buildings());\n"
+    << "Printf(\"citymorph physical groups: " << formats << "top %g ground %g buildings %g\", " << counts
+    << "#top(), #ground(), #buildings());\n"
     << "// Cells: the background size of the domain, the wall size at the buildings.\n"
     << "Mesh.MeshSizeMax = " << d.mesh.cell << ";\n"
     << "Mesh.MeshSizeMin = " << d.mesh.wall_cell << ";\n"

@@ -1,11 +1,13 @@
 #include "io/openfoam_case.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include "core/wind_rose.h"
 #include "io/cad_writers.h"
 #include "io/frame.h"
 
@@ -38,6 +40,11 @@ void write_file(const fs::path& path, const std::string& text) {
   if (!out) throw std::runtime_error(path.string() + ": cannot write");
 }
 
+void write_executable(const fs::path& path, const std::string& text) {
+  write_file(path, text);
+  fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::add);
+}
+
 // An OpenFOAM dictionary file: the FoamFile header, then the body.
 std::string dictionary(const std::string& cls, const std::string& object, const std::string& body,
                        const std::string& location = "") {
@@ -58,11 +65,14 @@ std::string block_mesh(const Domain& d, const std::vector<std::string>& notes) {
     for (auto [x, y] : {std::pair{d.x0, d.y0}, {d.x1, d.y0}, {d.x1, d.y1}, {d.x0, d.y1}})
       os << "    " << vec(x, y, z) << "\n";
   os << ");\n\nblocks\n(\n    hex (0 1 2 3 4 5 6 7) (" << n[0] << " " << n[1] << " " << n[2]
-     << ") simpleGrading (1 1 1)\n);\n\nedges\n(\n);\n\nboundary\n(\n"
-        "    inlet  { type patch; faces ((0 4 7 3)); }\n"
-        "    outlet { type patch; faces ((1 2 6 5)); }\n"
-        "    sides  { type patch; faces ((0 1 5 4) (3 7 6 2)); }\n"
-        "    top    { type patch; faces ((4 5 6 7)); }\n"
+     << ") simpleGrading (1 1 1)\n);\n\nedges\n(\n);\n\nboundary\n(\n";
+  if (d.rose)  // the box's sides lie outside the round domain: snappyHexMesh removes their cells
+    os << "    outside { type patch; faces ((0 4 7 3) (1 2 6 5) (0 1 5 4) (3 7 6 2)); }\n";
+  else
+    os << "    inlet  { type patch; faces ((0 4 7 3)); }\n"
+          "    outlet { type patch; faces ((1 2 6 5)); }\n"
+          "    sides  { type patch; faces ((0 1 5 4) (3 7 6 2)); }\n";
+  os << "    top    { type patch; faces ((4 5 6 7)); }\n"
         "    ground { type wall;  faces ((0 3 2 1)); }\n"
         ");\n\nmergePatchPairs\n(\n);\n";
   return dictionary("dictionary", "blockMeshDict", os.str(), "system");
@@ -77,17 +87,22 @@ std::string snappy(const Domain& d, bool terrain) {
   os << "castellatedMesh true;\nsnap            true;\naddLayers       false;\n\n"
      << "geometry\n{\n    buildings.stl\n    {\n        type triSurfaceMesh;\n        name buildings;\n    }\n"
      << (terrain ? "    terrain.stl\n    {\n        type triSurfaceMesh;\n        name ground;\n    }\n" : "")
+     << (d.rose ? "    sector.stl\n    {\n        type triSurfaceMesh;\n        name sector;\n    }\n" : "")
      << "    refinementBox\n    {\n        type searchableBox;\n        min  " << vec(b[0], b[1], b[2])
      << ";\n        max  " << vec(b[3], b[4], b[5]) << ";\n    }\n}\n\n"
      << "castellatedMeshControls\n{\n"
      << "    maxLocalCells       10000000;\n    maxGlobalCells      200000000;\n    minRefinementCells  0;\n"
      << "    maxLoadUnbalance    0.10;\n    nCellsBetweenLevels 3;\n"
-     << "    features\n    (\n        { file \"buildings.eMesh\"; level " << m.wall_level << "; }\n    );\n"
+     << "    features\n    (\n        { file \"buildings.eMesh\"; level " << m.wall_level << "; }\n"
+     << (d.rose ? "        { file \"sector.eMesh\"; level 0; }\n" : "") << "    );\n"
      << "    refinementSurfaces\n    {\n        buildings\n        {\n            level (" << m.wall_level << " "
      << m.wall_level << ");\n            patchInfo { type wall; }\n        }\n"
      << (terrain ? "        ground\n        {\n            level (" + std::to_string(box_level) + " " +
                        std::to_string(box_level) + ");\n            patchInfo { type wall; }\n        }\n"
                  : std::string())
+     // The round domain's lateral boundary, one patch per sector (its regions 00, 01, ...: sector_00, ...).
+     << (d.rose ? "        sector\n        {\n            level (0 0);\n            patchInfo { type patch; }\n        }\n"
+                : "")
      << "    }\n"
      << "    resolveFeatureAngle 30;\n"
      << "    refinementRegions\n    {\n        refinementBox\n        {\n            mode inside;\n"
@@ -119,22 +134,25 @@ std::string mesh_quality() {
                     "system");
 }
 
-std::string feature_extract() {
+// The features snapped to: the buildings' edges, and with a round domain its sectors' vertical edges and rims.
+std::string feature_extract(bool rose) {
+  auto surface = [](const std::string& stl) {
+    return stl + "\n{\n    extractionMethod extractFromSurface;\n    includedAngle    150;\n"
+                 "    subsetFeatures\n    {\n        nonManifoldEdges no;\n        openEdges        yes;\n    }\n"
+                 "    writeObj         no;\n}\n";
+  };
   return dictionary("dictionary", "surfaceFeatureExtractDict",
-                    "buildings.stl\n{\n    extractionMethod extractFromSurface;\n    includedAngle    150;\n"
-                    "    subsetFeatures\n    {\n        nonManifoldEdges no;\n        openEdges        yes;\n    }\n"
-                    "    writeObj         no;\n}\n",
-                    "system");
+                    surface("buildings.stl") + (rose ? "\n" + surface("sector.stl") : std::string()), "system");
 }
 
-std::string control(const Params& p) {
+std::string control(const Params& p, const std::string& functions = "") {
   const long end = std::lround(p.iterations);
   return dictionary("dictionary", "controlDict",
                     "application     simpleFoam;\nstartFrom       latestTime;\nstartTime       0;\nstopAt          endTime;\n"
                     "endTime         " + std::to_string(end) + ";\ndeltaT          1;\nwriteControl    timeStep;\n"
                     "writeInterval   " + std::to_string(std::max(1L, end / 5)) + ";\npurgeWrite      0;\n"
                     "writeFormat     ascii;\nwritePrecision  8;\nwriteCompression off;\ntimeFormat      general;\n"
-                    "timePrecision   6;\nrunTimeModifiable true;\nlibs (\"libatmosphericModels.so\");\n",
+                    "timePrecision   6;\nrunTimeModifiable true;\nlibs (\"libatmosphericModels.so\");\n" + functions,
                     "system");
 }
 
@@ -167,11 +185,12 @@ std::string solution() {
 // The inlet conditions compute their profiles from these entries (a `value` entry would override them).
 struct Abl {
   double u_ref, z_ref, z0, u_star, k, epsilon_ref;
-  double ground = 0;  // the inlet's ground elevation: the profile's z = 0 (the terrain's boundary height)
+  double ground = 0;             // the inlet's ground elevation: the profile's z = 0 (the terrain's boundary height)
+  double flow_x = 1, flow_y = 0;  // the flow direction in the case's frame
 };
 
-Abl abl(const Params& p, double ground) {
-  Abl a{p.wind_speed, p.reference_height, p.roughness, 0, 0, 0, ground};
+Abl abl(const Params& p, double ground, double flow_x, double flow_y) {
+  Abl a{p.wind_speed, p.reference_height, p.roughness, 0, 0, 0, ground, flow_x, flow_y};
   a.u_star = kKarman * a.u_ref / std::log((a.z_ref + a.z0) / a.z0);
   a.k = a.u_star * a.u_star / std::sqrt(kCmu);
   a.epsilon_ref = std::pow(a.u_star, 3) / (kKarman * (a.z_ref + a.z0));
@@ -179,7 +198,7 @@ Abl abl(const Params& p, double ground) {
 }
 
 std::string abl_entries(const Abl& a) {
-  return "        flowDir         (1 0 0);\n        zDir            (0 0 1);\n        Uref            " + num(a.u_ref) +
+  return "        flowDir         " + vec(a.flow_x, a.flow_y, 0) + ";\n        zDir            (0 0 1);\n        Uref            " + num(a.u_ref) +
          ";\n        Zref            " + num(a.z_ref) + ";\n        z0              uniform " + num(a.z0) +
          ";\n        zGround         uniform " + num(a.ground) + ";\n        kappa           " + num(kKarman) + ";\n        Cmu             " +
          num(kCmu) + ";\n";
@@ -199,56 +218,75 @@ std::string entries(std::initializer_list<std::pair<const char*, std::string>> k
   return s;
 }
 
-void write_fields(const fs::path& dir, const Params& p, double ground) {
-  const Abl a = abl(p, ground);
-  const std::string k = num(a.k), eps = num(a.epsilon_ref), slip = entries({{"type", "slip"}});
-  const std::string walls = "\"buildings.*\"";
-  write_file(dir / "0/U", field("volVectorField", "U", "[0 1 -1 0 0 0 0]", "(0 0 0)",
-                                {{"inlet", "        type            atmBoundaryLayerInletVelocity;\n" + abl_entries(a)},
-                                 {"outlet", entries({{"type", "inletOutlet"}, {"inletValue", "uniform (0 0 0)"},
-                                                     {"value", "uniform (0 0 0)"}})},
-                                 {"ground", entries({{"type", "noSlip"}})},
-                                 {walls, entries({{"type", "noSlip"}})},
-                                 {"sides", slip},
-                                 {"top", slip}}));
-  write_file(dir / "0/p", field("volScalarField", "p", "[0 2 -2 0 0 0 0]", "0",
-                                {{"inlet", entries({{"type", "zeroGradient"}})},
-                                 {"outlet", entries({{"type", "fixedValue"}, {"value", "uniform 0"}})},
-                                 {"ground", entries({{"type", "zeroGradient"}})},
-                                 {walls, entries({{"type", "zeroGradient"}})},
-                                 {"sides", slip},
-                                 {"top", slip}}));
-  write_file(dir / "0/k", field("volScalarField", "k", "[0 2 -2 0 0 0 0]", k,
-                                {{"inlet", "        type            atmBoundaryLayerInletK;\n" + abl_entries(a)},
-                                 {"outlet", entries({{"type", "inletOutlet"}, {"inletValue", "uniform " + k},
-                                                     {"value", "uniform " + k}})},
-                                 {"ground", entries({{"type", "kqRWallFunction"}, {"value", "uniform " + k}})},
-                                 {walls, entries({{"type", "kqRWallFunction"}, {"value", "uniform " + k}})},
-                                 {"sides", slip},
-                                 {"top", slip}}));
-  write_file(dir / "0/epsilon", field("volScalarField", "epsilon", "[0 2 -3 0 0 0 0]", eps,
-                                      {{"inlet", "        type            atmBoundaryLayerInletEpsilon;\n" +
-                                                     abl_entries(a)},
-                                       {"outlet", entries({{"type", "inletOutlet"}, {"inletValue", "uniform " + eps},
-                                                           {"value", "uniform " + eps}})},
-                                       {"ground", entries({{"type", "epsilonWallFunction"}, {"value", "uniform " + eps}})},
-                                       {walls, entries({{"type", "epsilonWallFunction"}, {"value", "uniform " + eps}})},
-                                       {"sides", slip},
-                                       {"top", slip}}));
-  write_file(dir / "0/nut", field("volScalarField", "nut", "[0 2 -1 0 0 0 0]", "0",
-                                  {{"inlet", entries({{"type", "calculated"}, {"value", "uniform 0"}})},
-                                   {"outlet", entries({{"type", "calculated"}, {"value", "uniform 0"}})},
-                                   {"ground", entries({{"type", "nutkAtmRoughWallFunction"}, {"z0", "uniform " + num(a.z0)},
-                                                       {"value", "uniform 0"}})},
-                                   {walls, entries({{"type", "nutkWallFunction"}, {"value", "uniform 0"}})},
-                                   {"sides", entries({{"type", "calculated"}, {"value", "uniform 0"}})},
-                                   {"top", entries({{"type", "calculated"}, {"value", "uniform 0"}})}}));
+// What a patch is to the flow: where it enters, leaves, a rough ground, the buildings' walls, or a slip boundary.
+enum class Role { inlet, outlet, ground, walls, slip };
+using Patches = std::vector<std::pair<std::string, Role>>;
+
+// A box case's patches, in the order its fields list them.
+Patches box_patches() {
+  return {{"inlet", Role::inlet}, {"outlet", Role::outlet}, {"ground", Role::ground},
+          {"\"buildings.*\"", Role::walls}, {"sides", Role::slip}, {"top", Role::slip}};
 }
 
-const char* kAllrun = R"(#!/bin/sh
-# Meshes the case written by citymorph (OpenFOAM v1912): blockMesh, surfaceFeatureExtract, snappyHexMesh, checkMesh.
-# Then run the flow with: simpleFoam > log.simpleFoam
-cd "${0%/*}" || exit 1
+// Each field's condition for each role.
+void write_fields(const fs::path& dir, const Abl& a, const Patches& patches) {
+  const std::string k = num(a.k), eps = num(a.epsilon_ref), slip = entries({{"type", "slip"}});
+  auto list = [&](auto condition) {
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const auto& [name, role] : patches) out.emplace_back(name, condition(role));
+    return out;
+  };
+  write_file(dir / "0/U", field("volVectorField", "U", "[0 1 -1 0 0 0 0]", "(0 0 0)", list([&](Role r) {
+    switch (r) {
+      case Role::inlet: return "        type            atmBoundaryLayerInletVelocity;\n" + abl_entries(a);
+      case Role::outlet: return entries({{"type", "inletOutlet"}, {"inletValue", "uniform (0 0 0)"}, {"value", "uniform (0 0 0)"}});
+      case Role::ground: case Role::walls: return entries({{"type", "noSlip"}});
+      default: return slip;
+    }
+  })));
+  write_file(dir / "0/p", field("volScalarField", "p", "[0 2 -2 0 0 0 0]", "0", list([&](Role r) {
+    if (r == Role::outlet) return entries({{"type", "fixedValue"}, {"value", "uniform 0"}});
+    return r == Role::slip ? slip : entries({{"type", "zeroGradient"}});
+  })));
+  write_file(dir / "0/k", field("volScalarField", "k", "[0 2 -2 0 0 0 0]", k, list([&](Role r) {
+    switch (r) {
+      case Role::inlet: return "        type            atmBoundaryLayerInletK;\n" + abl_entries(a);
+      case Role::outlet: return entries({{"type", "inletOutlet"}, {"inletValue", "uniform " + k}, {"value", "uniform " + k}});
+      case Role::ground: case Role::walls: return entries({{"type", "kqRWallFunction"}, {"value", "uniform " + k}});
+      default: return slip;
+    }
+  })));
+  write_file(dir / "0/epsilon", field("volScalarField", "epsilon", "[0 2 -3 0 0 0 0]", eps, list([&](Role r) {
+    switch (r) {
+      case Role::inlet: return "        type            atmBoundaryLayerInletEpsilon;\n" + abl_entries(a);
+      case Role::outlet:
+        return entries({{"type", "inletOutlet"}, {"inletValue", "uniform " + eps}, {"value", "uniform " + eps}});
+      case Role::ground: case Role::walls: return entries({{"type", "epsilonWallFunction"}, {"value", "uniform " + eps}});
+      default: return slip;
+    }
+  })));
+  write_file(dir / "0/nut", field("volScalarField", "nut", "[0 2 -1 0 0 0 0]", "0", list([&](Role r) {
+    if (r == Role::ground)
+      return entries({{"type", "nutkAtmRoughWallFunction"}, {"z0", "uniform " + num(a.z0)}, {"value", "uniform 0"}});
+    if (r == Role::walls) return entries({{"type", "nutkWallFunction"}, {"value", "uniform 0"}});
+    return entries({{"type", "calculated"}, {"value", "uniform 0"}});
+  })));
+}
+
+// The fluid's properties: air, k-epsilon.
+void write_constant(const fs::path& dir) {
+  write_file(dir / "constant/transportProperties",
+             dictionary("dictionary", "transportProperties", "transportModel  Newtonian;\n\nnu              1.5e-05;\n",
+                        "constant"));
+  write_file(dir / "constant/turbulenceProperties",
+             dictionary("dictionary", "turbulenceProperties",
+                        "simulationType RAS;\n\nRAS\n{\n    RASModel        kEpsilon;\n    turbulence      on;\n"
+                        "    printCoeffs     on;\n}\n",
+                        "constant"));
+}
+
+// The meshing steps every Allrun runs, each with its log, and checkMesh's verdict.
+constexpr const char* kMeshSteps = R"(cd "${0%/*}" || exit 1
 # OpenFOAM's binaries need only WM_PROJECT_DIR (Debian's openfoam package); keep a value already set.
 WM_PROJECT_DIR="${WM_PROJECT_DIR:-/usr/share/openfoam}"
 export WM_PROJECT_DIR
@@ -259,6 +297,95 @@ for step in blockMesh surfaceFeatureExtract "snappyHexMesh -overwrite" checkMesh
 done
 if grep -q "Mesh OK" log.checkMesh; then echo "checkMesh: Mesh OK"; else echo "checkMesh failed: see log.checkMesh"; exit 1; fi
 )";
+
+const std::string kAllrun = std::string(R"(#!/bin/sh
+# Meshes the case written by citymorph (OpenFOAM v1912): blockMesh, surfaceFeatureExtract, snappyHexMesh, checkMesh.
+# Then run the flow with: simpleFoam > log.simpleFoam
+)") + kMeshSteps;
+
+const std::string kAllrunRose = std::string(R"(#!/bin/sh
+# The wind-rose study written by citymorph (OpenFOAM v1912): meshes once (blockMesh, surfaceFeatureExtract,
+# snappyHexMesh, checkMesh), then runs simpleFoam for every wind direction, each a case wind_DEG sharing the mesh.
+# ./Allrun 0 90 runs only those; ./Allrun.direction DEG runs one on the mesh already made.
+)") + kMeshSteps + "for deg in ${*:-DIRECTIONS}; do ./Allrun.direction \"$deg\" || exit 1; done\n";
+
+const char* kAllrunDirection = R"sh(#!/bin/sh
+# One wind direction of the study on the shared mesh: ./Allrun.direction DEG (after ./Allrun has meshed).
+cd "${0%/*}" || exit 1
+WM_PROJECT_DIR="${WM_PROJECT_DIR:-/usr/share/openfoam}"
+export WM_PROJECT_DIR
+[ -d "wind_$1" ] || { echo "no case wind_$1: the study's directions are $(ls -d wind_* | sed 's/wind_//' | tr '\n' ' ')"; exit 1; }
+[ -f constant/polyMesh/owner ] || { echo "no mesh yet: run ./Allrun first"; exit 1; }
+echo "running simpleFoam for the wind from $1 degrees"
+(cd "wind_$1" && simpleFoam > log.simpleFoam 2>&1) || { echo "simpleFoam failed: see wind_$1/log.simpleFoam"; exit 1; }
+)sh";
+
+// The round domain's lateral boundary as an ASCII STL, one solid per sector (00, 01, ...), reaching a cell below the
+// ground and above the top so that only its sides cut the background mesh.
+std::string sector_stl(const Domain& d) {
+  const Rose& r = *d.rose;
+  const std::vector<Point> corners = r.corners();
+  const double lo = d.z0 - d.mesh.cell, hi = d.z1 + d.mesh.cell;
+  std::ostringstream os;
+  os.precision(17);
+  const int n = static_cast<int>(corners.size());
+  for (int k = 0; k < r.sectors; ++k) {
+    const std::string name = sector_name(k).substr(7);
+    os << "solid " << name << "\n";
+    // Corners run counter-clockwise; sector k's facets are those centred on its bearings (see Rose::corners).
+    for (int j = 0; j < r.facets; ++j) {
+      const int i = ((n - (k * r.facets + j)) % n + n) % n;
+      const Point& a = corners[(i + n - 1) % n];
+      const Point& b = corners[i];
+      const double ax = CGAL::to_double(a.x()), ay = CGAL::to_double(a.y());
+      const double bx = CGAL::to_double(b.x()), by = CGAL::to_double(b.y());
+      const double len = std::hypot(by - ay, ax - bx);
+      const double nx = (by - ay) / len, ny = (ax - bx) / len;  // outward
+      for (const auto& tri : {std::array<std::array<double, 3>, 3>{{{ax, ay, lo}, {bx, by, lo}, {bx, by, hi}}},
+                              std::array<std::array<double, 3>, 3>{{{ax, ay, lo}, {bx, by, hi}, {ax, ay, hi}}}}) {
+        os << "facet normal " << nx << ' ' << ny << " 0\n outer loop\n";
+        for (const auto& v : tri) os << "  vertex " << v[0] << ' ' << v[1] << ' ' << v[2] << "\n";
+        os << " endloop\nendfacet\n";
+      }
+    }
+    os << "endsolid " << name << "\n";
+  }
+  return os.str();
+}
+
+// The flux through each sector patch, summed, in the log and in postProcessing/: the sign shows inflow (negative).
+std::string sector_flux_functions(const Rose& r) {
+  std::string s = "\nfunctions\n{\n";
+  for (int k = 0; k < r.sectors; ++k)
+    s += "    flux_" + sector_name(k) + "\n    {\n        type            surfaceFieldValue;\n"
+         "        libs            (\"libfieldFunctionObjects.so\");\n        writeControl    timeStep;\n"
+         "        writeInterval   1;\n        log             true;\n        writeFields     false;\n"
+         "        regionType      patch;\n        name            " + sector_name(k) + ";\n"
+         "        operation       sum;\n        fields          (phi);\n    }\n";
+  return s + "}\n";
+}
+
+// One direction's case: its own 0/ (the upwind sectors inlets, the others outlets), its system/, and the mesh
+// shared by a link to the study's constant/polyMesh.
+void write_direction_case(const fs::path& root, const Domain& d, const RoseDirection& r, const Params& params) {
+  const fs::path dir = root / ("wind_" + num(r.direction));
+  const WindFrame flow(r.direction);
+  Patches patches;
+  for (int k = 0; k < d.rose->sectors; ++k)
+    patches.emplace_back(sector_name(k),
+                         std::find(r.inlets.begin(), r.inlets.end(), k) != r.inlets.end() ? Role::inlet : Role::outlet);
+  patches.insert(patches.end(), {{"outside", Role::slip}, {"ground", Role::ground}, {"\"buildings.*\"", Role::walls},
+                                 {"top", Role::slip}});
+  write_fields(dir, abl(params, 0.0, flow.ux, flow.uy), patches);
+  write_file(dir / "system/controlDict", control(params, sector_flux_functions(*d.rose)));
+  write_file(dir / "system/fvSchemes", schemes());
+  write_file(dir / "system/fvSolution", solution());
+  write_constant(dir);
+  std::error_code ignored;
+  fs::remove(dir / "constant/polyMesh", ignored);
+  fs::create_directory_symlink("../../constant/polyMesh", dir / "constant/polyMesh");
+  write_file(dir / ("wind_" + num(r.direction) + ".foam"), "");
+}
 
 }  // namespace
 
@@ -279,22 +406,25 @@ void write_openfoam_case(const CityModel& model, const std::vector<SolidUnit>& p
   write_file(dir / "system/blockMeshDict", block_mesh(d, frame_notes(model.frame, &d.frame)));
   write_file(dir / "system/snappyHexMeshDict", snappy(d, model.terrain.has_value()));
   write_file(dir / "system/meshQualityDict", mesh_quality());
-  write_file(dir / "system/surfaceFeatureExtractDict", feature_extract());
+  write_file(dir / "system/surfaceFeatureExtractDict", feature_extract(d.rose.has_value()));
   write_file(dir / "system/controlDict", control(params));
   write_file(dir / "system/fvSchemes", schemes());
   write_file(dir / "system/fvSolution", solution());
-  write_file(dir / "constant/transportProperties",
-             dictionary("dictionary", "transportProperties", "transportModel  Newtonian;\n\nnu              1.5e-05;\n",
-                        "constant"));
-  write_file(dir / "constant/turbulenceProperties",
-             dictionary("dictionary", "turbulenceProperties",
-                        "simulationType RAS;\n\nRAS\n{\n    RASModel        kEpsilon;\n    turbulence      on;\n"
-                        "    printCoeffs     on;\n}\n",
-                        "constant"));
-  write_fields(dir, params, model.terrain ? model.terrain->boundary_z : 0.0);
-  write_file(dir / "Allrun", kAllrun);
-  fs::permissions(dir / "Allrun", fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
-                  fs::perm_options::add);
+  write_constant(dir);
+  if (d.rose) {  // a study: the mesh here, a case per direction beside it
+    std::string directions;
+    for (const RoseDirection& r : d.rose->directions) {
+      write_direction_case(dir, d, r, params);
+      directions += (directions.empty() ? "" : " ") + num(r.direction);
+    }
+    std::string allrun = kAllrunRose;
+    allrun.replace(allrun.find("DIRECTIONS"), 10, directions);
+    write_executable(dir / "Allrun", allrun);
+    write_executable(dir / "Allrun.direction", kAllrunDirection);
+  } else {
+    write_fields(dir, abl(params, model.terrain ? model.terrain->boundary_z : 0.0, 1, 0), box_patches());
+    write_executable(dir / "Allrun", kAllrun);
+  }
   fs::create_directories(dir / "constant/triSurface");
   const WindFrame frame = d.frame;
   const VertexMap to_wind = [frame](const std::array<double, 3>& v) {
@@ -302,6 +432,7 @@ void write_openfoam_case(const CityModel& model, const std::vector<SolidUnit>& p
     return std::array<double, 3>{w.x(), w.y(), v[2]};
   };
   write_stl(model, plan, (dir / "constant/triSurface/buildings.stl").string(), to_wind);
+  if (d.rose) write_file(dir / "constant/triSurface/sector.stl", sector_stl(d));
   // The terrain reaches two background cells past the domain's sides, so that it cuts every cell along them.
   if (model.terrain) write_terrain_stl(model, (dir / "constant/triSurface/terrain.stl").string(), 2 * d.mesh.cell, to_wind);
 }

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/geometry_stats.h"
+#include "core/wind_rose.h"
 #include "io/frame.h"
 
 namespace citymorph::io {
@@ -48,6 +49,29 @@ Json frame_json(const Frame& f) {
   return j;
 }
 
+// A study's round or polygonal domain: its centre and radius (local and input CRS), and per direction the frontal
+// area, the blockage and the inlet sectors.
+Json rose_json(const Rose& r, const FrameTransform& tf) {
+  Json j;
+  j["shape"] = r.round ? "round" : "polygon";
+  j["sectors"] = r.sectors;
+  j["facets_per_sector"] = r.facets;
+  j["radius"] = r.radius;
+  j["centre_local"] = {CGAL::to_double(r.centre.x()), CGAL::to_double(r.centre.y())};
+  double sx = 0, sy = 0;
+  tf.to_source(r.centre, sx, sy);
+  j["centre_input_crs"] = {sx, sy};
+  Json directions = Json::array();
+  for (const RoseDirection& d : r.directions) {
+    Json inlets = Json::array();
+    for (int k : d.inlets) inlets.push_back(sector_name(k));
+    directions.push_back({{"direction_deg", d.direction}, {"frontal_area_m2", d.frontal_area},
+                          {"blockage_ratio", d.blockage}, {"inlets", inlets}});
+  }
+  j["directions"] = directions;
+  return j;
+}
+
 Json domain_json(const Domain& d, const Frame& frame) {
   Json j;
   j["wind_direction_deg"] = d.frame.wind_direction;
@@ -71,6 +95,7 @@ Json domain_json(const Domain& d, const Frame& frame) {
   j["corners_input_crs"] = source;
   j["frontal_area_m2"] = d.frontal_area;
   j["blockage_ratio"] = d.blockage;
+  if (d.rose) j["rose"] = rose_json(*d.rose, tf);
   Json rules = Json::object();
   for (const auto& [size, rule] : d.rules) rules[size] = rule;
   j["rules"] = rules;

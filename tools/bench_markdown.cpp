@@ -177,6 +177,18 @@ void terrain_table(std::ostringstream& os, const Json& rows) {
                r.contains("mesh_ok") ? yes_no(r, "mesh_ok") : "-"});
 }
 
+void rose_table(std::ostringstream& os, const Json& rows) {
+  os << "\n## Wind rose\n\nA study of 12 wind directions (`--wind-directions 0:360:30`) on nyc-osm's 250 m around "
+        "(-74.0041, 40.7359), 16 m background and 4 m wall cells: one round mesh (12 sectors) for every direction, "
+        "against a box case per direction (one box meshed for 270 degrees, counted 12 times).\n\n"
+        "| domain | meshes | cells | snappyHexMesh s | Mesh OK | the study's snappyHexMesh s |\n"
+        "|---|---:|---:|---:|---|---:|\n";
+  for (const Json& r : rows)
+    os << row({text(r, "domain"), fmt(number(r, "meshes")), r.contains("cells") ? fmt(number(r, "cells")) : "-",
+               r.contains("snappy_seconds") ? fmt(number(r, "snappy_seconds"), 1) : "-",
+               r.contains("mesh_ok") ? yes_no(r, "mesh_ok") : "-", fmt(number(r, "study_snappy_seconds"), 1)});
+}
+
 bool has_rows(const Json& run, const char* key) { return run.contains(key) && !run[key].empty(); }
 
 }  // namespace
@@ -211,6 +223,7 @@ std::string bench_markdown(const Json& run) {
   if (has_rows(run, "fluid")) fluid_table(os, run["fluid"]);
   if (has_rows(run, "heights")) heights_table(os, run["heights"]);
   if (has_rows(run, "terrain")) terrain_table(os, run["terrain"]);
+  if (has_rows(run, "wind_rose")) rose_table(os, run["wind_rose"]);
   return os.str();
 }
 

@@ -4,8 +4,9 @@
 // Prints the rows and writes them as JSON; then a Douglas-Peucker tolerance matched to the raster result's
 // symmetric difference, a scaling run on boston, and the speed targets (--only speed).
 // Then the OpenFOAM case of nyc-osm for the input, DP and the raster stage, meshed by OpenFOAM (--only case: that alone),
-// and the fluid volume of nyc-osm and boston against gmsh's own Boolean (--only fluid).
-//   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid|heights|terrain] [--no-scaling]
+// and the fluid volume of nyc-osm and boston against gmsh's own Boolean (--only fluid); the terrain (--only terrain);
+// a wind rose's one round mesh against a box mesh per direction (--only rose).
+//   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid|heights|terrain|rose] [--no-scaling]
 //          [--no-match] [--try LABEL=ARGS]... [--markdown FILE]
 //   --markdown FILE writes the run's tables as Markdown (docs/benchmarks.md); citymorph-bench --markdown-from
 //   BENCH.json FILE writes them from an earlier run's JSON without running anything.
@@ -420,6 +421,38 @@ Json run_fluid_table(const fs::path& data, const fs::path& out) {
   return rows;
 }
 
+// A wind-rose study of nyc-osm's 250 m around its densest part, 12 directions, 16 m background and 4 m wall cells:
+// one round mesh for all of them against one box mesh (for 270 degrees), which a study of box cases makes 12 times.
+Json run_rose_table(const fs::path& data, const fs::path& out) {
+  std::printf("\nwind rose on nyc-osm r250 (12 directions; 16 m background cells, 4 m wall cells)\n%-8s %10s %10s %9s "
+              "%8s %14s\n", "domain", "meshes", "cells", "snappy s", "Mesh OK", "study mesh s");
+  Json rows = Json::array();
+  const Dataset nyc = citymorph::check::shared_dataset("nyc-osm-valhalla");
+  for (const std::string shape : {"round", "box"}) {
+    const fs::path dir = out / "rose" / shape;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::vector<std::string> args = convert_args(data, nyc, {});
+    for (const std::string& a : {"--region-center", "-74.0041,40.7359", "--region-radius", "250", "--cell-size", "16",
+                                 "--building-cell-size", "4", "--force", "--domain-shape"})
+      args.push_back(a);
+    args.push_back(shape);
+    if (shape == "round") args.insert(args.end(), {"--wind-directions", "0:360:30"});
+    args.insert(args.end(), {"-o", (dir / "nyc.foam").string()});
+    double seconds = 0, peak = 0;
+    const int code = spawn(args, seconds, peak);
+    Json row{{"domain", shape}, {"exit_code", code}, {"meshes", shape == "round" ? 1 : 12}};
+    if (code == 0) mesh_case(dir / "nyc", row);
+    auto n = [&](const char* k) { return row.contains(k) && row[k].is_number() ? row[k].get<double>() : NAN; };
+    row["study_snappy_seconds"] = n("snappy_seconds") * row["meshes"].get<double>();
+    std::printf("%-8s %10.0f %10.0f %9.1f %8s %14.1f\n", shape.c_str(), n("meshes"), n("cells"), n("snappy_seconds"),
+                row.contains("mesh_ok") ? (row["mesh_ok"].get<bool>() ? "yes" : "NO") : "-", n("study_snappy_seconds"));
+    std::fflush(stdout);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 // The terrain (nyc-osm on nyc-osm-elevation's DTM, padded beyond it): the whole extract's TIN at two tolerances
 // (triangles, the terrain stage's seconds, the largest difference left), then the 250 m around its densest part
 // meshed by OpenFOAM at 16 m background and 4 m wall cells, flat and on the terrain.
@@ -593,7 +626,7 @@ int main(int argc, char** argv) {
       for (std::string w; words >> w;) args.push_back(w);
       tries.emplace_back(t.substr(0, t.find('=')), args);
     } else {
-      std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid|heights|terrain] [--no-scaling]\n"
+      std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid|heights|terrain|rose] [--no-scaling]\n"
                            "       [--no-match] (no DP tolerance bisection)\n"
                            "       [--try LABEL=ARGS]...  (rows run with these convert arguments after each dataset's own)\n"
                            "       [--markdown FILE]  (the tables as Markdown, e.g. docs/benchmarks.md)\n"
@@ -609,7 +642,7 @@ int main(int argc, char** argv) {
   const Json provenance = citymorph::bench_provenance(argc, argv, commit);
   GDALAllRegister();
   Json rows = Json::array(), matched = Json::array(), scale = Json::array(), cases = Json::array();
-  if (only != "case" && only != "fluid" && only != "speed" && only != "heights" && only != "terrain") {
+  if (only != "case" && only != "fluid" && only != "speed" && only != "heights" && only != "terrain" && only != "rose") {
     print_header();
     run_table(data, out, only, rows, matched);
   }
@@ -623,11 +656,14 @@ int main(int argc, char** argv) {
   if (only.empty() || only == "heights") heights = citymorph::run_heights_table(data, out, spawn);
   Json terrain = Json::array();
   if (only.empty() || only == "terrain") terrain = run_terrain_table(data, out);
+  Json rose = Json::array();
+  if (only.empty() || only == "rose") rose = run_rose_table(data, out);
   Json all{{"rows", rows}, {"dp_matched_to_raster", matched}, {"scaling_boston", scale}, {"speed", speed},
                  {"openfoam_case", cases},
                  {"fluid", fluid},
                  {"heights", heights},
                  {"terrain", terrain},
+                 {"wind_rose", rose},
                  {"cores", std::thread::hardware_concurrency()}};
   all.update(provenance);
   std::ofstream(out / "bench.json") << all.dump(2) << "\n";

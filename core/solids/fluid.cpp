@@ -9,6 +9,7 @@
 #include "core/geometry_stats.h"
 #include "core/solids/loops.h"
 #include "core/solids/terrain_solid.h"
+#include "core/wind_rose.h"
 
 namespace citymorph::solids {
 namespace {
@@ -73,12 +74,12 @@ std::vector<Edge> floor_boundary(const CityModel& model, const SolidUnit& unit) 
 }
 
 
-// The flat ground: the domain's rectangle less every unit's floor, as faces (a courtyard's ground one of its own).
+// The flat ground: the domain's outline (counter-clockwise) less every unit's floor, as faces (a courtyard's ground
+// one of its own).
 void flat_ground(FluidBuilder& b, const CityModel& model, const std::vector<SolidUnit>& plan,
-                 const std::array<std::array<double, 3>, 8>& c, const Domain& d, FluidSolid& out) {
+                 const std::vector<Point>& outline, const Domain& d, FluidSolid& out) {
   std::vector<Edge> ground;
-  for (int k = 0; k < 4; ++k)
-    ground.push_back({Point(c[k][0], c[k][1]), Point(c[(k + 1) % 4][0], c[(k + 1) % 4][1])});
+  for (std::size_t k = 0; k < outline.size(); ++k) ground.push_back({outline[k], outline[(k + 1) % outline.size()]});
   for (const SolidUnit& unit : plan) {
     for (const Edge& e : floor_boundary(model, unit)) ground.push_back({e.second, e.first});
     for (std::size_t i : unit.buildings) {
@@ -121,6 +122,32 @@ void terrain_ground(FluidBuilder& b, const CityModel& model, const Terrain& t, c
   }
 }
 
+// A round or polygonal domain's sides, each facet named by its sector, and its top; returns the outline on the
+// ground (counter-clockwise) and its area.
+std::vector<Point> rose_sides(FluidBuilder& b, const Domain& d, double& area) {
+  const Rose& r = *d.rose;
+  const std::vector<Point> outline = r.corners();
+  const std::size_t n = outline.size();
+  std::vector<std::array<double, 3>> top;
+  area = 0;
+  for (std::size_t m = 0; m < n; ++m) {
+    const Point& p = outline[m];
+    const Point& q = outline[(m + 1) % n];
+    const double px = CGAL::to_double(p.x()), py = CGAL::to_double(p.y());
+    const double qx = CGAL::to_double(q.x()), qy = CGAL::to_double(q.y());
+    area += (px * qy - qx * py) / 2;
+    const double len = std::hypot(qy - py, px - qx);
+    // Corner m is the clockwise corner n - m: the facet from it to the next counter-clockwise is the clockwise
+    // facet n - m - 1 (Rose::corners), of sector (n - m - 1) / facets.
+    const int sector = static_cast<int>((n - m - 1) % n) / r.facets;
+    b.face({{{px, py, d.z0}, {qx, qy, d.z0}, {qx, qy, d.z1}, {px, py, d.z1}}}, {(qy - py) / len, (px - qx) / len, 0},
+           sector_name(sector));
+    top.push_back({px, py, d.z1});
+  }
+  b.face({top}, {0, 0, 1}, "top");
+  return outline;
+}
+
 }  // namespace
 
 Solid in_wind_frame(Solid solid, const WindFrame& frame) {
@@ -151,17 +178,26 @@ FluidSolid fluid_solid(const CityModel& model, const std::vector<SolidUnit>& pla
     c[k] = {corners[k].x(), corners[k].y(), ground_z};
     c[k + 4] = {corners[k].x(), corners[k].y(), d.z1};
   }
-  const std::array<double, 3> along{wf.ux, wf.uy, 0}, left{-wf.uy, wf.ux, 0};
-  b.face({{c[0], c[4], c[7], c[3]}}, {-along[0], -along[1], 0}, "inlet");
-  b.face({{c[1], c[2], c[6], c[5]}}, along, "outlet");
-  b.face({{c[0], c[1], c[5], c[4]}}, {-left[0], -left[1], 0}, "sides");
-  b.face({{c[3], c[7], c[6], c[2]}}, left, "sides");
-  b.face({{c[4], c[5], c[6], c[7]}}, {0, 0, 1}, "top");
+  std::vector<Point> outline;  // on the ground, counter-clockwise
+  double area = 0;             // of the outline
+  if (d.rose) {
+    if (terrain) throw std::runtime_error("fluid: a round or polygonal domain on a terrain is not built yet");
+    outline = rose_sides(b, d, area);
+  } else {
+    const std::array<double, 3> along{wf.ux, wf.uy, 0}, left{-wf.uy, wf.ux, 0};
+    b.face({{c[0], c[4], c[7], c[3]}}, {-along[0], -along[1], 0}, "inlet");
+    b.face({{c[1], c[2], c[6], c[5]}}, along, "outlet");
+    b.face({{c[0], c[1], c[5], c[4]}}, {-left[0], -left[1], 0}, "sides");
+    b.face({{c[3], c[7], c[6], c[2]}}, left, "sides");
+    b.face({{c[4], c[5], c[6], c[7]}}, {0, 0, 1}, "top");
+    for (int k = 0; k < 4; ++k) outline.emplace_back(c[k][0], c[k][1]);
+    area = (d.x1 - d.x0) * (d.y1 - d.y0);
+  }
 
   if (terrain) {
     terrain_ground(b, model, *terrain, d, out);
   } else {
-    flat_ground(b, model, plan, c, d, out);
+    flat_ground(b, model, plan, outline, d, out);
   }
 
   for_each_solid(model, plan, nullptr, [&](const Solid& s) { b.building_faces(s); });
@@ -169,7 +205,7 @@ FluidSolid fluid_solid(const CityModel& model, const std::vector<SolidUnit>& pla
   if (const auto why = solid_problem(solid))
     throw std::runtime_error("fluid: the domain less the buildings is not one closed manifold solid: " + *why);
   out.solid = in_wind_frame(std::move(solid), wf);
-  if (!terrain) out.domain_volume = d.volume();
+  if (!terrain) out.domain_volume = area * (d.z1 - d.z0);
   return out;
 }
 

@@ -47,6 +47,36 @@ test::Converted expect_fluid_reads_back(const std::vector<std::string>& inputs, 
 const std::regex groups_line(
     R"(citymorph physical groups: inlet (\d+) outlet (\d+) sides (\d+) top (\d+) ground (\d+) buildings (\d+))");
 
+// The fluid of a wind-rose study's round domain (12 sectors of 6 facets): one valid solid for OpenCASCADE, of the
+// prism's volume less the buildings'; gmsh meshes it in 3D with a physical group per sector, 6 facets each.
+// labels: external
+TEST(FluidVolume, ARoundDomainReadsBackAndMeshesWithASectorGroupEach) {
+  const fs::path dir = test::scratch_dir();
+  Params p;
+  p.wind_directions = "0:360:90";
+  p.domain_size = "5,5,5,6";
+  p.cell_size = 40;
+  const test::Converted c = expect_fluid_reads_back({CITYMORPH_SAMPLE}, p, dir);
+  ASSERT_TRUE(c.report.domain && c.report.domain->rose);
+  const std::string out = run("cd " + dir.string() + " && timeout 900 gmsh fluid.geo -3 -o fluid.msh");
+  EXPECT_EQ(out.find("Error"), std::string::npos) << out.substr(0, 3000);
+  EXPECT_NE(out.find("Done meshing 3D"), std::string::npos) << out.substr(0, 3000);
+  std::smatch m;
+  const std::regex sectors(R"(citymorph physical groups: ((?:sector_\d+ \d+ ){12})top (\d+) ground (\d+) buildings (\d+))");
+  ASSERT_TRUE(std::regex_search(out, m, sectors)) << out.substr(0, 3000);
+  const std::string each = m[1];
+  const std::regex group(R"(sector_(\d+) (\d+))");
+  int k = 0;
+  for (auto it = std::sregex_iterator(each.begin(), each.end(), group); it != std::sregex_iterator(); ++it, ++k) {
+    EXPECT_EQ(std::stoi((*it)[1]), k);
+    EXPECT_EQ((*it)[2], "6") << "sector " << k;
+  }
+  EXPECT_EQ(k, 12);
+  EXPECT_EQ(m[2], "1");
+  EXPECT_GE(std::stod(m[3]), 1);
+  EXPECT_GT(std::stod(m[4]), 0);
+}
+
 // labels: external
 TEST(FluidVolume, TheSampleReadsBackAndMeshesWithNamedGroups) {
   const fs::path dir = test::scratch_dir();

@@ -7,10 +7,12 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
 
+#include "core/wind_rose.h"
 #include "tests/support/pipeline_check.h"
 #include "tests/support/files.h"
 #include "tests/support/steep_slope.h"
@@ -135,6 +137,67 @@ TEST(OpenFoamCase, ASteepSlopeMeshesAndRunsTwentyIterations) {
   EXPECT_GT(c.model.terrain->relief(), 40);
   expect_meshes(dir / "steep");
   expect_runs(dir / "steep", 20);
+}
+
+// The last sum of the flux through each sector patch a direction's simpleFoam log holds (its surfaceFieldValue
+// function objects): negative in, positive out.
+std::map<int, double> sector_fluxes(const std::string& log) {
+  std::map<int, double> out;
+  const std::regex sum(R"(sum\(sector_(\d+)\) of phi = ([^\s]+))");
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), sum); it != std::sregex_iterator(); ++it)
+    out[std::stoi((*it)[1])] = std::strtod((*it)[2].str().c_str(), nullptr);
+  return out;
+}
+
+// The sample as a wind-rose study (4 directions, 12 sectors) on a round and on a polygonal domain: the Allrun meshes
+// once (checkMesh Mesh OK, a patch per sector) and runs 20 simpleFoam iterations for the wind from 0 and from 90 on
+// the shared mesh, each with finite residuals; the flux enters through every sector clearly upwind (its normal
+// within 75 degrees of the wind's origin) and leaves through every sector clearly downwind.
+// labels: external
+TEST(OpenFoamCase, TheSampleAsAWindRoseMeshesOnceAndRunsTwoDirections) {
+  for (const char* shape : {"round", "polygon"}) {
+    SCOPED_TRACE(shape);
+    const fs::path dir = test::scratch_dir() / shape;
+    fs::create_directories(dir);
+    Params p;
+    p.iterations = 20;
+    p.wind_directions = "0:360:90";
+    p.domain_shape = shape;
+    p.cell_size = 20;
+    p.domain_size = "5,5,5,6";  // a radius 5 H past the buildings, not 15 H: CI-sized (62,472 cells when measured)
+    const test::Converted c = test::convert({CITYMORPH_SAMPLE}, p, {(dir / "rose.foam").string()});
+    ASSERT_TRUE(c.report.domain && c.report.domain->rose);
+    const fs::path cas = dir / "rose";
+    for (const char* d : {"wind_0", "wind_90", "wind_180", "wind_270"}) EXPECT_TRUE(fs::exists(cas / d / "0/U")) << d;
+    const std::string allrun = foam(cas, "./Allrun 0 90");
+    ASSERT_NE(allrun.find("checkMesh: Mesh OK"), std::string::npos)
+        << allrun << test::read_file(cas / "log.snappyHexMesh").substr(0, 3000);
+    const std::string check = test::read_file(cas / "log.checkMesh");
+    EXPECT_NE(check.find("\nMesh OK."), std::string::npos) << check;
+    const std::set<std::string> have = patches(cas / "constant/polyMesh/boundary");
+    for (int k = 0; k < 12; ++k) EXPECT_TRUE(have.count(sector_name(k))) << sector_name(k);
+    std::printf("%s rose: %ld cells, radius %.1f m\n", shape, cells_of(check), c.report.domain->rose->radius);
+    for (double direction : {0.0, 90.0}) {
+      const std::string name = direction == 0 ? "wind_0" : "wind_90";
+      const std::string log = test::read_file(cas / name / "log.simpleFoam");
+      EXPECT_NE(log.find("\nEnd\n"), std::string::npos) << log.substr(log.size() > 3000 ? log.size() - 3000 : 0);
+      const std::regex residual(R"(Initial residual = ([^,]+),)");
+      std::size_t residuals = 0;
+      for (auto it = std::sregex_iterator(log.begin(), log.end(), residual); it != std::sregex_iterator(); ++it, ++residuals)
+        EXPECT_TRUE(std::isfinite(std::strtod((*it)[1].str().c_str(), nullptr))) << (*it)[0];
+      EXPECT_GE(residuals, 20u * 5);
+      const std::map<int, double> flux = sector_fluxes(log);
+      ASSERT_EQ(flux.size(), 12u) << name;
+      const WindFrame wind(direction);
+      for (const auto& [k, phi] : flux) {
+        const Point n = sector_normal(k, 12);
+        const double along = CGAL::to_double(n.x()) * wind.ux + CGAL::to_double(n.y()) * wind.uy;
+        std::printf("  %s sector_%02d: n.u %+.2f, flux %+.4g m3/s\n", name.c_str(), k, along, phi);
+        if (along < -0.26) EXPECT_LT(phi, 0) << name << " sector " << k << " is upwind";
+        if (along > 0.26) EXPECT_GT(phi, 0) << name << " sector " << k << " is downwind";
+      }
+    }
+  }
 }
 
 // simpleFoam runs `iterations` iterations on the meshed case with finite residuals and no floating-point trap.

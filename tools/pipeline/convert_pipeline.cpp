@@ -39,6 +39,11 @@ Pipeline convert_pipeline(const Params& params, const ConvertJob& job) {
   if (!io::wants_terrain(params) &&
       (choice<Switch>(params, &Params::flat_bases) == Switch::on || choice<Switch>(params, &Params::terrain_pad) == Switch::on))
     throw ParamError("--flat-bases and --terrain-pad need a terrain: give --terrain dtm or --terrain FILE");
+  const bool study = !params.wind_directions.empty() ||
+                     choice<DomainShape>(params, &Params::domain_shape) == DomainShape::round ||
+                     choice<DomainShape>(params, &Params::domain_shape) == DomainShape::polygon;
+  if (study && io::wants_terrain(params))
+    throw ParamError("a round or polygonal domain (--wind-directions, --domain-shape) does not take a terrain yet");
   Pipeline p(params);
   p.add(std::make_unique<io::ReadStage>(job.inputs, params));
   p.add(std::make_unique<repair::SanitizeStage>());
