@@ -230,8 +230,8 @@ Domain size_domain(const CityModel& model, const Params& params, const ToLocal& 
   if (model.buildings.empty()) throw InputError("no building left to put in a flow domain");
   if (wants_rose(params)) return rose_domain(model, params);
   if (!params.wind_directions.empty())
-    throw ParamError("--domain-shape box takes one wind direction (--wind-direction); a study of several "
-                     "(--wind-directions) needs --domain-shape round or polygon");
+    throw ParamError("a box domain is sized for one wind direction: a study of several (--wind-directions) is a "
+                     "box case per direction or a round or polygonal domain");
   Domain d;
   d.frame = WindFrame(params.wind_direction);
   double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;

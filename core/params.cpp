@@ -210,9 +210,9 @@ const std::array kSpecs = {
               "case of its own sharing the mesh of a round or polygonal domain",
               &Params::wind_directions, std::nullopt, false, "", std::nullopt, false, check_wind_directions},
     ParamSpec{"domain-shape", "", "cfd", "",
-              "the flow domain: box (aligned with one wind direction), round (a cylinder, its lateral boundary in "
-              "--domain-sectors sectors), polygon (one flat face per sector); auto: round with --wind-directions, "
-              "else box",
+              "the flow domain: box (aligned with the wind; with --wind-directions a case NAME_DEG.foam per "
+              "direction), round (a cylinder, its lateral boundary in --domain-sectors sectors), polygon (one flat "
+              "face per sector); auto: round with --wind-directions, else box",
               &Params::domain_shape, std::nullopt, false, "auto|box|round|polygon"},
     ParamSpec{"domain-sectors", "", "cfd", "",
               "sectors (patches sector_00 ...) of a round or polygonal domain, the first centred on north; at "

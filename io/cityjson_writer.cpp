@@ -105,11 +105,11 @@ class SourceFacts {
       if (part < s.parts.size() && s.parts[part].kind == FateKind::merged) add_once(merged, ref.feature);
     }
     if (const auto it = merged_into_.find(b.id); it != merged_into_.end())
-      for (const auto& [id, part] : it->second)
+      for (const auto& held : it->second)  // not a structured binding: clang 14 cannot capture one
         if (std::none_of(b.sources.begin(), b.sources.end(), [&](const SourceRef& r) {
-              return r.feature == id && static_cast<std::size_t>(r.part) == part;
+              return r.feature == held.first && static_cast<std::size_t>(r.part) == held.second;
             }))
-          add_once(absorbed, id);
+          add_once(absorbed, held.first);
     std::string joined;
     for (const std::string& h : height_sources) joined += (joined.empty() ? "" : ",") + h;
     if (!joined.empty()) attributes["heightSource"] = joined;

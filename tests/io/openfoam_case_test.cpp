@@ -200,6 +200,29 @@ TEST(OpenFoamCase, TheSampleAsAWindRoseMeshesOnceAndRunsTwoDirections) {
   }
 }
 
+// A study of box cases (--domain-shape box): a case per direction, each aligned with its wind (the frame its
+// blockMeshDict names) and sized for it; the one for 90 degrees meshes.
+// labels: external
+TEST(OpenFoamCase, AStudyOfBoxCasesWritesACasePerDirection) {
+  const fs::path dir = test::scratch_dir();
+  Params p;
+  p.wind_directions = "0,90";
+  p.domain_shape = "box";
+  const test::Converted c = test::convert({CITYMORPH_SAMPLE}, p, {(dir / "box.foam").string()});
+  std::size_t domains = 0;
+  for (const StageRecord& s : c.report.stages) domains += s.name == "domain";
+  EXPECT_EQ(domains, 2u);
+  for (const char* d : {"box_0", "box_90"}) {
+    EXPECT_TRUE(fs::exists(dir / d / (std::string(d) + ".foam"))) << d;
+    EXPECT_TRUE(fs::exists(dir / d / "0/U")) << d;
+  }
+  EXPECT_FALSE(fs::exists(dir / "box"));
+  const std::string north = test::read_file(dir / "box_0/system/blockMeshDict");
+  const std::string east = test::read_file(dir / "box_90/system/blockMeshDict");
+  EXPECT_NE(north, east);
+  expect_meshes(dir / "box_90");
+}
+
 // simpleFoam runs `iterations` iterations on the meshed case with finite residuals and no floating-point trap.
 void expect_runs(const fs::path& cas, int iterations) {
   const std::string run = foam(cas, "simpleFoam");

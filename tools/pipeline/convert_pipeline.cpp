@@ -1,11 +1,14 @@
 #include "tools/pipeline/convert_pipeline.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <memory>
+#include <sstream>
 
 #include "core/domain_stage.h"
 #include "core/solids/solids_stage.h"
 #include "core/suppress_stage.h"
+#include "core/wind_rose.h"
 #include "io/cad_reader.h"
 #include "io/cad_writers.h"
 #include "io/cityjson_check_stage.h"
@@ -39,11 +42,14 @@ Pipeline convert_pipeline(const Params& params, const ConvertJob& job) {
   if (!io::wants_terrain(params) &&
       (choice<Switch>(params, &Params::flat_bases) == Switch::on || choice<Switch>(params, &Params::terrain_pad) == Switch::on))
     throw ParamError("--flat-bases and --terrain-pad need a terrain: give --terrain dtm or --terrain FILE");
-  const bool study = !params.wind_directions.empty() ||
-                     choice<DomainShape>(params, &Params::domain_shape) == DomainShape::round ||
-                     choice<DomainShape>(params, &Params::domain_shape) == DomainShape::polygon;
-  if (study && io::wants_terrain(params))
-    throw ParamError("a round or polygonal domain (--wind-directions, --domain-shape) does not take a terrain yet");
+  const DomainShape shape = choice<DomainShape>(params, &Params::domain_shape);
+  const bool box_study = shape == DomainShape::box && !params.wind_directions.empty();
+  if ((!params.wind_directions.empty() || shape == DomainShape::round || shape == DomainShape::polygon) &&
+      io::wants_terrain(params))
+    throw ParamError("a study of several directions or a round or polygonal domain does not take a terrain yet");
+  if (box_study && std::any_of(job.outputs.begin(), job.outputs.end(), [&](const std::string& out) { return io::wants_fluid(out, params); }))
+    throw ParamError("--domain-shape box with --wind-directions writes a case per direction; the fluid volume needs "
+                     "one domain (round or polygon, or one --wind-direction)");
   Pipeline p(params);
   p.add(std::make_unique<io::ReadStage>(job.inputs, params));
   p.add(std::make_unique<repair::SanitizeStage>());
@@ -62,19 +68,34 @@ Pipeline convert_pipeline(const Params& params, const ConvertJob& job) {
   auto needs_domain = [&](const std::string& out) {
     return io::wants_terrain(params) || io::is_openfoam_case(out) || io::wants_fluid(out, params);
   };
-  if (std::any_of(job.outputs.begin(), job.outputs.end(), needs_domain))
-    p.add(std::make_unique<DomainStage>(
-        params, std::any_of(job.outputs.begin(), job.outputs.end(), io::is_openfoam_case), [](const Frame& frame, double x, double y) {
-      return io::FrameTransform(frame).to_local(x, y);
-    }));
+  const ToLocal to_local = [](const Frame& frame, double x, double y) { return io::FrameTransform(frame).to_local(x, y); };
+  if (!box_study && std::any_of(job.outputs.begin(), job.outputs.end(), needs_domain))
+    p.add(std::make_unique<DomainStage>(params, std::any_of(job.outputs.begin(), job.outputs.end(), io::is_openfoam_case),
+                                        to_local));
   if (io::wants_terrain(params) && !job.outputs.empty()) p.add(std::make_unique<io::TerrainStage>(params));
   if (std::any_of(job.outputs.begin(), job.outputs.end(), io::wants_solids)) {
     const bool grouped = std::any_of(job.outputs.begin(), job.outputs.end(),
                                      [&](const std::string& out) { return io::wants_groups(out, params); });
     p.add(std::make_unique<solids::SolidsStage>(grouped));
   }
-  for (const std::string& out : job.outputs)
-    p.add(std::make_unique<io::WriteStage>(out, params, job.force, io::writes_geo(out, job.outputs)));
+  for (const std::string& out : job.outputs) {
+    if (!box_study || !io::is_openfoam_case(out)) {
+      p.add(std::make_unique<io::WriteStage>(out, params, job.force, io::writes_geo(out, job.outputs)));
+      continue;
+    }
+    // A box study: a box case per direction, NAME_DEG.foam, each with the domain sized for it.
+    for (double direction : parse_wind_directions(params.wind_directions)) {
+      Params one = params;
+      one.wind_direction = direction;
+      one.wind_directions.clear();
+      std::ostringstream name;
+      name.precision(10);
+      name << std::filesystem::path(out).stem().string() << '_' << direction << ".foam";
+      p.add(std::make_unique<DomainStage>(one, true, to_local));
+      p.add(std::make_unique<io::WriteStage>((std::filesystem::path(out).parent_path() / name.str()).string(), one,
+                                             job.force, false));
+    }
+  }
   return p;
 }
 

@@ -47,6 +47,11 @@ class PythonProgress : public Progress {
   }
   void stage_finished(const StageRecord& record, const CityModel&) override { between_stages(record.name, 1, 1, "end"); }
 
+  bool stopped() {
+    const std::lock_guard lock(mutex_);
+    return error_ || interrupted_;
+  }
+
   bool stop_requested() override {
     {
       py::gil_scoped_acquire gil;
@@ -63,10 +68,6 @@ class PythonProgress : public Progress {
   }
 
  private:
-  bool stopped() {
-    const std::lock_guard lock(mutex_);
-    return error_ || interrupted_;
-  }
   // Ctrl-C (with the GIL held, on the thread that started the run).
   void check_signals() {
     if (PyErr_CheckSignals() == 0) return;
@@ -181,7 +182,7 @@ std::tuple<int, std::string, std::string> run(const std::string& command, const 
         code = e.code(), message = e.what();
       }
     }
-    if (code == -1) watch.raise_stop();
+    if (code == -1 || watch.stopped()) watch.raise_stop();  // also a callback that raised in the last stage
     if (code == exit_ok && cmd.report.validation_errors.value_or(0) > 0) code = exit_invalid;
     if (code == exit_ok && command == "validate" && cmd.report.error_count() > 0) code = exit_invalid;
     return {code, cmd.report_json(), message};

@@ -34,6 +34,22 @@ TEST(ConvertPipeline, TheCaseAndTheRegionAddTheirStages) {
                    "write city.foam", "write city.step"}));
 }
 
+// A study of box cases: each direction's domain sized, then its case written; a round study: one domain.
+TEST(ConvertPipeline, AStudyOfBoxCasesSizesADomainPerDirection) {
+  Params p;
+  p.wind_directions = "0,90";
+  p.domain_shape = "box";
+  EXPECT_EQ(convert_pipeline(p, {{"in.shp"}, {"r.foam", "r.step"}}).stage_names(),
+            (Names{"read", "sanitize", "suppress", "simplify", "repair", "validate", "solids", "domain",
+                   "write r_0.foam", "domain", "write r_90.foam", "write r.step"}));
+  p.domain_shape = "auto";
+  EXPECT_EQ(convert_pipeline(p, {{"in.shp"}, {"r.foam"}}).stage_names(),
+            (Names{"read", "sanitize", "suppress", "simplify", "repair", "validate", "domain", "solids", "write r.foam"}));
+  p.domain_shape = "box";
+  p.body = "fluid";
+  EXPECT_THROW(convert_pipeline(p, {{"in.shp"}, {"f.step"}}), ParamError);
+}
+
 TEST(ConvertPipeline, ValidateTakesFootprintsOrSolidsNotBoth) {
   const Params p;
   EXPECT_EQ(validate_pipeline(p, {"a.shp", "b.gpkg"}).stage_names(), (Names{"read", "validate"}));
