@@ -415,7 +415,8 @@ void write_openfoam_case(const CityModel& model, const std::vector<SolidUnit>& p
     std::string directions;
     for (const RoseDirection& r : d.rose->directions) {
       write_direction_case(dir, d, r, params);
-      directions += (directions.empty() ? "" : " ") + num(r.direction);
+      if (!directions.empty()) directions += ' ';
+      directions += num(r.direction);
     }
     std::string allrun = kAllrunRose;
     allrun.replace(allrun.find("DIRECTIONS"), 10, directions);

@@ -428,13 +428,13 @@ Json run_rose_table(const fs::path& data, const fs::path& out) {
               "%8s %14s\n", "domain", "meshes", "cells", "snappy s", "Mesh OK", "study mesh s");
   Json rows = Json::array();
   const Dataset nyc = citymorph::check::shared_dataset("nyc-osm-valhalla");
-  for (const std::string shape : {"round", "box"}) {
+  for (const std::string& shape : {std::string("round"), std::string("box")}) {
     const fs::path dir = out / "rose" / shape;
     fs::remove_all(dir);
     fs::create_directories(dir);
     std::vector<std::string> args = convert_args(data, nyc, {});
-    for (const std::string& a : {"--region-center", "-74.0041,40.7359", "--region-radius", "250", "--cell-size", "16",
-                                 "--building-cell-size", "4", "--force", "--domain-shape"})
+    for (const char* a : {"--region-center", "-74.0041,40.7359", "--region-radius", "250", "--cell-size", "16",
+                          "--building-cell-size", "4", "--force", "--domain-shape"})
       args.push_back(a);
     args.push_back(shape);
     if (shape == "round") args.insert(args.end(), {"--wind-directions", "0:360:30"});

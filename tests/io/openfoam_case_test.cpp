@@ -193,8 +193,12 @@ TEST(OpenFoamCase, TheSampleAsAWindRoseMeshesOnceAndRunsTwoDirections) {
         const Point n = sector_normal(k, 12);
         const double along = CGAL::to_double(n.x()) * wind.ux + CGAL::to_double(n.y()) * wind.uy;
         std::printf("  %s sector_%02d: n.u %+.2f, flux %+.4g m3/s\n", name.c_str(), k, along, phi);
-        if (along < -0.26) EXPECT_LT(phi, 0) << name << " sector " << k << " is upwind";
-        if (along > 0.26) EXPECT_GT(phi, 0) << name << " sector " << k << " is downwind";
+        if (along < -0.26) {
+          EXPECT_LT(phi, 0) << name << " sector " << k << " is upwind";
+        }
+        if (along > 0.26) {
+          EXPECT_GT(phi, 0) << name << " sector " << k << " is downwind";
+        }
       }
     }
   }

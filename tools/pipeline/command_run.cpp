@@ -34,9 +34,9 @@ class CommandRun::Watch : public Progress {
   void advance(std::size_t done, std::size_t total, const std::string& unit) override {
     if (display_) display_->advance(done, total, unit);
   }
-  void stage_finished(const StageRecord& record, const CityModel& model) override {
-    if (keep_input_ && record.name == "read") input = model;
-    if (display_) display_->stage_finished(record, model);
+  void stage_finished(const StageRecord& record, const CityModel& after) override {
+    if (keep_input_ && record.name == "read") input = after;
+    if (display_) display_->stage_finished(record, after);
   }
   bool stop_requested() override { return display_ && display_->stop_requested(); }
   CityModel input;  // the model after the read stage (kept only for an HTML report)
