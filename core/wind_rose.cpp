@@ -67,6 +67,12 @@ Point sector_normal(int k, int n) {
 
 std::string sector_name(int k) { return (k < 10 ? "sector_0" : "sector_") + std::to_string(k); }
 
+int side_sector(std::size_t side, int sectors, int facets) {
+  // Corner m is the clockwise corner n - m: the side from it to the next is the clockwise facet n - m - 1.
+  const std::size_t n = static_cast<std::size_t>(sectors) * facets;
+  return static_cast<int>((n - side % n - 1) % n) / facets;
+}
+
 bool sector_is_inlet(int k, int n, double direction) {
   const Point normal = sector_normal(k, n);
   const double from = direction * M_PI / 180;

@@ -31,6 +31,10 @@ Point sector_normal(int k, int n);
 // Sector k's patch name: sector_00, sector_01, ...
 std::string sector_name(int k);
 
+// The sector of side `side` of a round or polygonal domain's lateral boundary (`sectors` x `facets` sides): the side
+// from corner `side` to the next of Rose::corners, which run counter-clockwise while sectors are numbered clockwise.
+int side_sector(std::size_t side, int sectors, int facets);
+
 // Whether sector k is an inlet for wind from `direction` (degrees, where it comes from): the flow enters through it,
 // its outward normal against the flow (n . u < 0). A sector along the flow (n . u = 0) and the downwind ones are
 // outlets; the outlets' inletOutlet conditions let no flow back in.

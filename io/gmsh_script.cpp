@@ -57,7 +57,7 @@ void write_fluid_geo(const std::string& cad_path, const Domain& d, bool with_bui
     for (std::size_t m = 0; m < n; ++m) {
       const double px = CGAL::to_double(outline[m].x()), py = CGAL::to_double(outline[m].y());
       const double qx = CGAL::to_double(outline[(m + 1) % n].x()), qy = CGAL::to_double(outline[(m + 1) % n].y());
-      const int sector = static_cast<int>((n - m - 1) % n) / d.rose->facets;  // as the fluid names it (Rose::corners)
+      const int sector = side_sector(m, d.rose->sectors, d.rose->facets);
       g << sector_name(sector) << "() += " << box(std::min(px, qx), std::min(py, qy), d.z0, std::max(px, qx),
                                                   std::max(py, qy), d.z1) << ";\n";
     }

@@ -328,15 +328,14 @@ std::string sector_stl(const Domain& d) {
   const double lo = d.z0 - d.mesh.cell, hi = d.z1 + d.mesh.cell;
   std::ostringstream os;
   os.precision(17);
-  const int n = static_cast<int>(corners.size());
+  const std::size_t n = corners.size();
   for (int k = 0; k < r.sectors; ++k) {
     const std::string name = sector_name(k).substr(7);
     os << "solid " << name << "\n";
-    // Corners run counter-clockwise; sector k's facets are those centred on its bearings (see Rose::corners).
-    for (int j = 0; j < r.facets; ++j) {
-      const int i = ((n - (k * r.facets + j)) % n + n) % n;
-      const Point& a = corners[(i + n - 1) % n];
-      const Point& b = corners[i];
+    for (std::size_t m = n; m-- > 0;) {  // the sector's sides, clockwise
+      if (side_sector(m, r.sectors, r.facets) != k) continue;
+      const Point& a = corners[m];
+      const Point& b = corners[(m + 1) % n];
       const double ax = CGAL::to_double(a.x()), ay = CGAL::to_double(a.y());
       const double bx = CGAL::to_double(b.x()), by = CGAL::to_double(b.y());
       const double len = std::hypot(by - ay, ax - bx);

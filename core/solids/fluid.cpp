@@ -137,9 +137,7 @@ std::vector<Point> rose_sides(FluidBuilder& b, const Domain& d, double& area) {
     const double qx = CGAL::to_double(q.x()), qy = CGAL::to_double(q.y());
     area += (px * qy - qx * py) / 2;
     const double len = std::hypot(qy - py, px - qx);
-    // Corner m is the clockwise corner n - m: the facet from it to the next counter-clockwise is the clockwise
-    // facet n - m - 1 (Rose::corners), of sector (n - m - 1) / facets.
-    const int sector = static_cast<int>((n - m - 1) % n) / r.facets;
+    const int sector = side_sector(m, r.sectors, r.facets);
     b.face({{{px, py, d.z0}, {qx, qy, d.z0}, {qx, qy, d.z1}, {px, py, d.z1}}}, {(qy - py) / len, (px - qx) / len, 0},
            sector_name(sector));
     top.push_back({px, py, d.z1});
