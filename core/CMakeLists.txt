@@ -12,6 +12,8 @@ add_library(citymorph_core
   roof_estimate.cpp
   terrain.cpp
   wind_rose.cpp
+  edits.cpp
+  edit_stage.cpp
   box_pairs.cpp
 )
 target_include_directories(citymorph_core PUBLIC ${CMAKE_SOURCE_DIR})

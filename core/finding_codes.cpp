@@ -106,6 +106,12 @@ constexpr std::array kCodes = {
     CodeInfo{Code::input_objects_ignored, "input_objects_ignored", info,
              "a CityJSON input holds city objects that are not buildings (terrain, roads, water, ...): not read, "
              "counted by type"},
+    CodeInfo{Code::input_edit_source_missing, "input_edit_source_missing", warning,
+             "a manual edit (--edits) names a source id the input does not hold (the data changed since the edit was "
+             "made): the edit is not applied"},
+    CodeInfo{Code::input_edit_not_applied, "input_edit_not_applied", warning,
+             "a manual edit (--edits) that cannot be applied as given (a vertex index the footprint does not have, "
+             "a move that makes the ring invalid, a merge of buildings that do not touch): not applied"},
 };
 
 }  // namespace

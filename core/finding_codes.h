@@ -69,6 +69,8 @@ enum class Code : int {
   input_survey_not_covered = 915,  // the elevation survey does not cover the footprint: the next source used
   input_implausible_height = 916,  // a height above --max-height: the next source used, or the building rejected
   input_objects_ignored = 917,     // CityJSON input: city objects that are not buildings, not read (info)
+  input_edit_source_missing = 918,  // a manual edit names a source id the input does not have: not applied
+  input_edit_not_applied = 919,     // a manual edit that cannot be applied (a vertex that is not there, ...)
 };
 
 struct CodeInfo {

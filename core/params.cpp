@@ -272,6 +272,10 @@ const std::array kSpecs = {
               &Params::flat_bases, std::nullopt, false, "off|on"},
     ParamSpec{"max-slope", "", "terrain", "%",
               "terrain steeper than this under a building gives a warning (522)", &Params::max_slope, 0.0, true},
+    ParamSpec{"edits", "", "edit", "",
+              "a file of manual edits (written by `citymorph edit`, docs/editor.md) replayed on the input: deletions, "
+              "heights, buildings kept as drawn, merges, vertices, the region and parameters",
+              &Params::edits},
 };
 
 void check_range(const ParamSpec& spec, double v) {

@@ -87,6 +87,8 @@ struct Params {
   std::string terrain_pad = "off";              // on: ground the data does not cover is flat at the boundary height
   std::string flat_bases = "off";               // on: each building's floor flat at the lowest terrain under it
   double max_slope = 30;                        // percent; steeper terrain under a building gives a warning (522)
+  // manual edits (core/edits.h)
+  std::string edits;                            // an edits file (citymorph edit writes it), replayed on the input
 };
 
 // The default of a parameter that is unset unless given, and then follows --cluster: `on` with clustering, and

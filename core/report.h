@@ -87,6 +87,15 @@ struct OutputRecord {
   std::string note;        // why it was not written
 };
 
+// One manual edit (--edits, `citymorph edit`) and what became of it.
+struct EditRecord {
+  std::size_t index = 0;             // its place in the edits file, from 1
+  std::string op;                    // as the file names it
+  std::vector<std::string> sources;  // the source ids it names
+  std::string fate;                  // applied, missing (a source id not in the input), not applied
+  std::string note;                  // what it did, or why not
+};
+
 // A solid written for several buildings (--solids group).
 struct SolidRecord {
   std::string name;
@@ -121,6 +130,7 @@ class Report {
   std::vector<Finding> findings;
   std::vector<SolidRecord> solids;
   std::vector<OutputRecord> outputs;
+  std::vector<EditRecord> edits;  // every manual edit, in order, when --edits gave some
   // Errors the validate stage found in the result; unset until it runs. Solids are written only when it is 0.
   std::optional<std::size_t> validation_errors;
   std::optional<Domain> domain;  // the flow domain and its mesh, when a CFD output was asked for

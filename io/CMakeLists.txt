@@ -6,6 +6,7 @@ add_library(citymorph_io
   cityjson_check_stage.cpp
   cityjson_reader.cpp
   cityjson_writer.cpp
+  edits_json.cpp
   elevation_points.cpp
   elevation_survey.cpp
   footprint_writer.cpp

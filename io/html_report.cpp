@@ -12,6 +12,17 @@
 namespace citymorph::io {
 namespace {
 
+// Inside a <script> element no text may close it.
+std::string script_safe(const std::string& data) {
+  std::string safe;
+  safe.reserve(data.size());
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    if (data[i] == '<' && i + 1 < data.size() && data[i + 1] == '/') safe += "<\\";
+    else safe += data[i];
+  }
+  return safe;
+}
+
 using Json = nlohmann::ordered_json;
 
 // Edge lengths are binned at these bounds (metres); the last bin is open.
@@ -61,7 +72,8 @@ char fate_letter(const PartFate& f) {
   return 'k';
 }
 
-// The buildings as JSON text: [[id, height, [source indices], fate letters, [rings]], ...]; fates are the parts'.
+// The buildings as JSON text: [[id, height, [source indices], fate letters, [rings], [parts]], ...]; fates are the
+// parts'; parts: each source's polygon part (the editor's vertex edits name it).
 std::string buildings_text(const CityModel& m, const Report& report, const std::map<std::string, std::size_t>& index) {
   std::string out = "[";
   for (std::size_t i = 0; i < m.buildings.size(); ++i) {
@@ -70,8 +82,10 @@ std::string buildings_text(const CityModel& m, const Report& report, const std::
     std::ostringstream head;
     head.precision(10);
     head << '[' << b.id << ',' << b.height << ",[";
-    std::string fates;
+    std::string fates, parts;
     for (std::size_t k = 0; k < b.sources.size(); ++k) {
+      if (k) parts += ',';
+      parts += std::to_string(b.sources[k].part);
       const auto it = index.find(b.sources[k].feature);
       head << (k ? "," : "") << (it == index.end() ? -1 : static_cast<long long>(it->second));
       const SourceRecord& s = report.source(b.sources[k].feature);
@@ -85,6 +99,8 @@ std::string buildings_text(const CityModel& m, const Report& report, const std::
       out += ',';
       append_ring(out, h);
     }
+    out += "],[";
+    out += parts;
     out += "]]";
   }
   return out + "]";
@@ -107,6 +123,9 @@ std::string html_report_data(const Report& report, const RunInfo& run, const Cit
   for (const OutputRecord& o : report.outputs)
     outputs.push_back({{"path", o.path}, {"written", o.written}, {"bytes", o.bytes}, {"solids", o.solids}, {"note", o.note}});
   meta["outputs"] = outputs;
+  Json edits = Json::array();
+  for (const EditRecord& e : report.edits) edits.push_back({e.index, e.op, e.sources, e.fate, e.note});
+  meta["edits"] = edits;
   meta["counts"] = {{"sources", report.sources().size()},      {"kept", report.count(FateKind::kept)},
                     {"merged", report.count(FateKind::merged)}, {"suppressed", report.count(FateKind::suppressed)},
                     {"rejected", report.count(FateKind::rejected)}};
@@ -163,25 +182,26 @@ std::string html_report_data(const Report& report, const RunInfo& run, const Cit
                      ",\n\"sources\":" + sources.dump() + ",\n\"findings\":" + findings.dump() +
                      ",\n\"hist\":" + hist.dump() + ",\n\"input\":" + buildings_text(input, report, index) +
                      ",\n\"output\":" + buildings_text(output, report, index) + "}";
-  // Inside a <script> element no text may close it.
-  std::string safe;
-  safe.reserve(data.size());
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    if (data[i] == '<' && i + 1 < data.size() && data[i + 1] == '/') safe += "<\\";
-    else safe += data[i];
-  }
-  return safe;
+  return script_safe(data);
 }
 
-void write_html_report(const Report& report, const RunInfo& run, const CityModel& input, const CityModel& output,
-                       const std::string& path) {
+std::string html_report_page(const std::string& data_json) {
   const std::string_view page = kHtmlReportTemplate;
   const std::string_view marker = "/*CITYMORPH_DATA*/";
   const std::size_t at = page.find(marker);
   if (at == std::string_view::npos) throw std::logic_error("html_report.html has no data marker");
+  std::string out(page.substr(0, at));
+  out += script_safe(data_json);
+  out += page.substr(at + marker.size());
+  return out;
+}
+
+void write_html_report(const Report& report, const RunInfo& run, const CityModel& input, const CityModel& output,
+                       const std::string& path) {
+  const std::string page = html_report_page(html_report_data(report, run, input, output));
   std::ofstream out(path, std::ios::binary);
   if (!out) throw std::runtime_error(path + ": cannot be written");
-  out << page.substr(0, at) << html_report_data(report, run, input, output) << page.substr(at + marker.size());
+  out << page;
   out.close();
   if (!out) throw std::runtime_error(path + ": write failed");
 }

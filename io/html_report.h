@@ -17,6 +17,9 @@ namespace citymorph::io {
 void write_html_report(const Report& report, const RunInfo& run, const CityModel& input, const CityModel& output,
                        const std::string& path);
 
+// The page with this data in it (the editor's page: the data with its "editor" part).
+std::string html_report_page(const std::string& data_json);
+
 // The page's data (JSON), as embedded in the page.
 std::string html_report_data(const Report& report, const RunInfo& run, const CityModel& input,
                              const CityModel& output);

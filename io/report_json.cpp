@@ -194,6 +194,12 @@ std::string report_json(const Report& report, const RunInfo& run) {
     stages.push_back(sj);
   }
   j["stages"] = stages;
+  if (!report.edits.empty()) {
+    Json edits = Json::array();
+    for (const EditRecord& e : report.edits)
+      edits.push_back({{"edit", e.index}, {"op", e.op}, {"sources", e.sources}, {"fate", e.fate}, {"note", e.note}});
+    j["edits"] = edits;
+  }
   j["seconds"] = run.seconds;
   if (run.peak_memory_mb > 0) j["peak_memory_mb"] = run.peak_memory_mb;
   std::map<int, std::size_t> by_code;

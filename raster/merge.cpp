@@ -21,7 +21,8 @@ struct Group {
 }  // namespace
 
 std::vector<MergeGroup> merge_by_height(const std::vector<MergeItem>& items, const std::vector<Contact>& contacts,
-                                        double tolerance, MergeLimit limit) {
+                                        double tolerance, MergeLimit limit,
+                                        const std::vector<std::pair<int, int>>& apart) {
   std::vector<Group> groups(items.size());
   for (std::size_t i = 0; i < items.size(); ++i) {
     Group& g = groups[i];
@@ -39,8 +40,16 @@ std::vector<MergeGroup> merge_by_height(const std::vector<MergeItem>& items, con
   // by building ids.
   using Entry = std::tuple<double, int, int, int, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  const std::set<std::pair<int, int>> kept_apart(apart.begin(), apart.end());
+  auto apart_from = [&](const Group& ga, const Group& gb) {
+    for (int x : ga.members)
+      for (int y : gb.members)
+        if (kept_apart.count({x, y}) || kept_apart.count({y, x})) return true;
+    return false;
+  };
   auto push = [&](int a, int b) {
     const Group &ga = groups[a], &gb = groups[b];
+    if (!kept_apart.empty() && apart_from(ga, gb)) return;
     const double lowest = std::min(ga.lowest, gb.lowest), highest = std::max(ga.highest, gb.highest);
     if (limit == MergeLimit::span && highest - lowest > tolerance) return;
     if (limit == MergeLimit::change) {

@@ -25,8 +25,10 @@ struct MergeGroup {
   double height = 0;         // area-weighted
 };
 
-// Groups of `items` (index i is label i + 1 in `contacts`). Items in no contact stay alone.
+// Groups of `items` (index i is label i + 1 in `contacts`). Items in no contact stay alone. `apart`: pairs of item
+// indices that never end in one group (kept apart by a manual edit).
 std::vector<MergeGroup> merge_by_height(const std::vector<MergeItem>& items, const std::vector<Contact>& contacts,
-                                        double tolerance, MergeLimit limit = MergeLimit::span);
+                                        double tolerance, MergeLimit limit = MergeLimit::span,
+                                        const std::vector<std::pair<int, int>>& apart = {});
 
 }  // namespace citymorph::raster

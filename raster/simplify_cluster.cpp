@@ -191,6 +191,23 @@ void record_gone(const cv::Mat& source, const cv::Mat& labels, const std::vector
   }
 }
 
+// The members kept apart by the options' source pairs, as pairs of member indices.
+std::vector<std::pair<int, int>> apart_members(const std::vector<const Building*>& buildings, const RasterOptions& o) {
+  std::vector<std::pair<int, int>> out;
+  auto holds = [&](int k, const std::string& id) {
+    for (const SourceRef& s : buildings[k]->sources)
+      if (s.feature == id) return true;
+    return false;
+  };
+  const int n = static_cast<int>(buildings.size());
+  for (const auto& [first, second] : o.apart)
+    for (int a = 0; a < n; ++a)
+      if (holds(a, first))
+        for (int b = 0; b < n; ++b)
+          if (b != a && holds(b, second)) out.emplace_back(a, b);
+  return out;
+}
+
 // Merging by height (clustering on; otherwise every building its own group), then the image relabelled by group.
 void merge(cv::Mat& labels, const cv::Mat& source, const std::vector<const Building*>& buildings,
            const std::vector<double>& area, const RasterOptions& o, ClusterResult& result) {
@@ -200,7 +217,7 @@ void merge(cv::Mat& labels, const cv::Mat& source, const std::vector<const Build
   if (o.cluster) {
     std::vector<MergeItem> items(n);
     for (int k = 0; k < n; ++k) items[k] = {buildings[k]->id, area[k], buildings[k]->height};
-    groups = merge_by_height(items, label_contacts(labels), o.merge_tolerance, o.merge_limit);
+    groups = merge_by_height(items, label_contacts(labels), o.merge_tolerance, o.merge_limit, apart_members(buildings, o));
   } else {
     for (int k = 0; k < n; ++k) groups.push_back({{k}, buildings[k]->height});
   }

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "core/city_model.h"
@@ -26,6 +28,8 @@ struct RasterOptions {
   std::optional<double> keep_tall;  // a building the opening would erase is kept when at least this tall
   double fill_holes = 25;         // m2: enclosed open ground up to this becomes built
   double min_area = 10;           // m2: pieces smaller than this join a neighbour
+  // Pairs of source ids whose buildings the height merge never joins (manual edits: "apart").
+  std::vector<std::pair<std::string, std::string>> apart;
   PolygonizeOptions polygonize;
 };
 

@@ -92,13 +92,23 @@ ClusterResult unsimplified(const std::vector<const Building*>& members) {
 // depend on scheduling. A cluster that fails falls back to its buildings unsimplified, the reason in `failures`.
 std::vector<ClusterResult> simplify_clusters(const CityModel& model, const std::vector<std::vector<std::size_t>>& clusters,
                                              const RasterOptions& options, unsigned threads, const Ticker& tick,
-                                             std::vector<std::string>& failures) {
+                                             std::vector<std::string>& failures, ClusterCache* cache,
+                                             std::atomic<std::size_t>& reused) {
   std::vector<ClusterResult> results(clusters.size());
   failures.assign(clusters.size(), {});
   std::atomic<std::size_t> done{0};
   parallel_for(clusters.size(), threads, [&](std::size_t i) {
     std::vector<const Building*> members;
     for (std::size_t k : clusters[i]) members.push_back(&model.buildings[k]);
+    const std::string key = cache ? ClusterCache::key(members, options) : std::string();
+    if (cache)
+      if (std::optional<ClusterCache::Entry> hit = cache->find(key)) {
+        results[i] = std::move(hit->result);
+        failures[i] = std::move(hit->failure);
+        ++reused;
+        if (tick) tick(++done, clusters.size());
+        return;
+      }
     try {
       results[i] = simplify_cluster(members, options);
     } catch (const std::exception& e) {
@@ -107,6 +117,7 @@ std::vector<ClusterResult> simplify_clusters(const CityModel& model, const std::
       failures[i] = "unknown error";
     }
     if (!failures[i].empty()) results[i] = unsimplified(members);
+    if (cache) cache->put(key, {results[i], failures[i]});
     if (tick) tick(++done, clusters.size());
   });
   return results;
@@ -395,6 +406,43 @@ void check_memory(const RasterEstimate& e, const RasterOptions& options, std::op
 
 }  // namespace
 
+std::string ClusterCache::key(const std::vector<const Building*>& members, const RasterOptions& options) {
+  std::ostringstream os;
+  auto held = [&](const std::string& id) {
+    for (const Building* b : members)
+      for (const SourceRef& s : b->sources)
+        if (s.feature == id) return true;
+    return false;
+  };
+  for (const auto& [first, second] : options.apart)
+    if (held(first) && held(second)) os << "apart " << first << ' ' << second << '|';
+  os << std::hexfloat;  // every double exactly
+  for (const Building* b : members) {
+    os << b->id << ' ' << b->height << ' ' << b->footprint.number_of_holes() << ':';
+    auto ring = [&](const Ring& r) {
+      os << r.size() << '[';
+      for (const Point& p : r) os << p.x() << ',' << p.y() << ';';
+      os << ']';
+    };
+    ring(b->footprint.outer_boundary());
+    for (const Ring& h : b->footprint.holes()) ring(h);
+    os << '|';
+  }
+  return os.str();
+}
+
+std::optional<ClusterCache::Entry> ClusterCache::find(const std::string& key) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = entries_.find(key);
+  if (it == entries_.end()) return std::nullopt;
+  return it->second;
+}
+
+void ClusterCache::put(const std::string& key, const Entry& entry) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  entries_.emplace(key, entry);
+}
+
 void SimplifyStage::run(CityModel& model, Report& report, StageRecord& record) {
   // Clusters of reach: buildings whose boxes come within `reach` of each other, transitively; each is
   // rasterized on its own, so memory follows the built area and not the extent of the map.
@@ -406,8 +454,10 @@ void SimplifyStage::run(CityModel& model, Report& report, StageRecord& record) {
   record.counts["estimated_seconds"] = estimate.seconds;
   check_memory(estimate, options_, max_memory_mb_);
   std::vector<std::string> failures;
+  std::atomic<std::size_t> reused{0};
   const std::vector<ClusterResult> results =
-      simplify_clusters(model, clusters, options_, threads_, ticker("clusters"), failures);
+      simplify_clusters(model, clusters, options_, threads_, ticker("clusters"), failures, cache_.get(), reused);
+  if (cache_) record.counts["clusters_reused"] = static_cast<double>(reused);
   report_fallbacks(model, clusters, failures, report, record);
   Assembly assembly(model, report, options_);
   for (std::size_t i = 0; i < clusters.size(); ++i) assembly.add(clusters[i], results[i], i, record);

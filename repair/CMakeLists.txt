@@ -13,6 +13,7 @@ add_library(citymorph_repair
   partition.cpp
   validate_partition.cpp
   validate_stage.cpp
+  as_drawn_stage.cpp
 )
 target_link_libraries(citymorph_repair PUBLIC citymorph_core)
 citymorph_may_include(core)

@@ -23,12 +23,13 @@ PACKAGES=(
   nlohmann-json3-dev                           # config and report JSON
   libjemalloc-dev                              # the tool's allocator (faster for many small allocations)
   libocct-data-exchange-dev libocct-modeling-algorithms-dev  # `citymorph validate` reads STEP/IGES back with OpenCASCADE
+  libcpp-httplib-dev                           # `citymorph edit`: the map editor's server on 127.0.0.1
 )
 TEST_PACKAGES=(
   libgeos-dev                                  # tests and benchmark: GEOS as an independent validity oracle
   gmsh                                         # tests mesh the written solids
   openfoam                                     # tests mesh the OpenFOAM case (blockMesh, snappyHexMesh, checkMesh, simpleFoam)
-  chromium                                     # tests open the HTML report in a headless browser
+  chromium                                     # tests open the HTML report and drive the editor's page headless
   libgtest-dev googletest                      # tests
   python3 python3-jsonschema                   # tests check CityJSON outputs against the CityJSON schemas
 )
@@ -41,6 +42,9 @@ PYTHON_PACKAGES=(
 SANITIZE_PACKAGES=(
   clang-14 libclang-rt-14-dev                  # the sanitizer build: clang, its sanitizer runtimes and libFuzzer
 )
+# The editor's browser test drives Chromium with puppeteer-core from npm: Node.js and npm as the machine has them,
+# else Debian's.
+((tests)) && ! command -v npm >/dev/null && TEST_PACKAGES+=(nodejs npm)
 ((tests)) && PACKAGES+=("${TEST_PACKAGES[@]}")
 ((python)) && PACKAGES+=("${PYTHON_PACKAGES[@]}")
 ((sanitize)) && PACKAGES+=("${SANITIZE_PACKAGES[@]}")
@@ -69,6 +73,11 @@ if ((sanitize)); then
 fi
 build="${1:-$here/build}"
 if ((tests)); then
+  # The browser test's one dependency, pinned by its lock file; it downloads no browser (Debian's chromium is used).
+  browser_test="$here/tests/tools/edit/browser"
+  if [ ! -d "$browser_test/node_modules/puppeteer-core" ] || [ "$browser_test/package-lock.json" -nt "$browser_test/node_modules" ]; then
+    PUPPETEER_SKIP_DOWNLOAD=1 npm ci --prefix "$browser_test" --ignore-scripts --no-audit --no-fund --loglevel=error
+  fi
   cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCITYMORPH_TESTS=ON -DCITYMORPH_PYTHON=ON >/dev/null
   cmake --build "$build" -j "$(nproc)"
 else

@@ -2,6 +2,7 @@
 # the benchmark share.
 add_subdirectory(pipeline)
 add_subdirectory(cli)
+add_subdirectory(edit)
 if(CITYMORPH_PYTHON)  # the Python module and the QGIS plugin over it
   add_subdirectory(python)
   add_subdirectory(qgis)
@@ -12,7 +13,7 @@ endif()
 
 # Programs: thin main()s.
 add_executable(citymorph citymorph.cpp)
-target_link_libraries(citymorph PRIVATE citymorph_pipeline citymorph_cli)
+target_link_libraries(citymorph PRIVATE citymorph_pipeline citymorph_cli citymorph_edit)
 target_compile_definitions(citymorph PRIVATE CITYMORPH_VERSION="${PROJECT_VERSION}")
 # The tool's allocator is jemalloc (Debian's libjemalloc): the exact geometry and OpenCASCADE's reader make millions of
 # small allocations, which it serves faster than glibc's (README, "Speed targets"); the outputs are the same bytes.
@@ -42,8 +43,8 @@ target_link_libraries(citymorph-bench-writers PRIVATE citymorph_io)
 set_target_properties(citymorph-bench-writers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(CITYMORPH_TESTS)  # the benchmark judges with GEOS (tools/check)
-  add_executable(citymorph-bench bench_pipeline.cpp bench_markdown.cpp bench_heights.cpp)
-  target_link_libraries(citymorph-bench PRIVATE citymorph_check nlohmann_json::nlohmann_json)
+  add_executable(citymorph-bench bench_pipeline.cpp bench_markdown.cpp bench_heights.cpp bench_edit.cpp)
+  target_link_libraries(citymorph-bench PRIVATE citymorph_check citymorph_edit nlohmann_json::nlohmann_json)
   target_compile_definitions(citymorph-bench PRIVATE CITYMORPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(citymorph-bench citymorph)
   set_target_properties(citymorph-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -189,6 +189,21 @@ void rose_table(std::ostringstream& os, const Json& rows) {
                r.contains("mesh_ok") ? yes_no(r, "mesh_ok") : "-", fmt(number(r, "study_snappy_seconds"), 1)});
 }
 
+void editor_table(std::ostringstream& os, const Json& rows) {
+  os << "\n## Map editor\n\nAn editing session on the whole of nyc-osm (`citymorph edit`'s, in the benchmark's "
+        "process): the time to open it, and each edit's until the page's new data is ready (the run of the pipeline "
+        "with the clusters the edit did not change reused, and the page's data). A height change and a deletion of "
+        "every 10th building kept. The page's own part (parsing and drawing) is the editor's browser test's: its "
+        "median round trip is printed by `ctest -R Editor.browser_nyc-osm -V`.\n\n"
+        "| edit | edits | median ms | 90th percentile ms | slowest ms | slowest edit's source |\n"
+        "|---|---:|---:|---:|---:|---|\n";
+  for (const Json& r : rows) {
+    const std::string source = text(r, "max_source");
+    os << row({text(r, "edit"), fmt(number(r, "edits")), fmt(number(r, "median_ms")), fmt(number(r, "p90_ms")),
+               fmt(number(r, "max_ms")), source.empty() ? std::string("-") : std::string("`") + source + "`"});
+  }
+}
+
 bool has_rows(const Json& run, const char* key) { return run.contains(key) && !run[key].empty(); }
 
 }  // namespace
@@ -224,6 +239,7 @@ std::string bench_markdown(const Json& run) {
   if (has_rows(run, "heights")) heights_table(os, run["heights"]);
   if (has_rows(run, "terrain")) terrain_table(os, run["terrain"]);
   if (has_rows(run, "wind_rose")) rose_table(os, run["wind_rose"]);
+  if (has_rows(run, "editor")) editor_table(os, run["editor"]);
   return os.str();
 }
 

@@ -5,8 +5,9 @@
 // symmetric difference, a scaling run on boston, and the speed targets (--only speed).
 // Then the OpenFOAM case of nyc-osm for the input, DP and the raster stage, meshed by OpenFOAM (--only case: that alone),
 // and the fluid volume of nyc-osm and boston against gmsh's own Boolean (--only fluid); the terrain (--only terrain);
-// a wind rose's one round mesh against a box mesh per direction (--only rose).
-//   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid|heights|terrain|rose] [--no-scaling]
+// a wind rose's one round mesh against a box mesh per direction (--only rose); the map editor's edits (--only edit).
+//   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid|heights|terrain|rose|edit]
+//          [--no-scaling]
 //          [--no-match] [--try LABEL=ARGS]... [--markdown FILE]
 //   --markdown FILE writes the run's tables as Markdown (docs/benchmarks.md); citymorph-bench --markdown-from
 //   BENCH.json FILE writes them from an earlier run's JSON without running anything.
@@ -31,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/bench_edit.h"
 #include "tools/bench_heights.h"
 #include "tools/bench_markdown.h"
 #include "tools/check/datasets.h"
@@ -626,7 +628,8 @@ int main(int argc, char** argv) {
       for (std::string w; words >> w;) args.push_back(w);
       tries.emplace_back(t.substr(0, t.find('=')), args);
     } else {
-      std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid|heights|terrain|rose] [--no-scaling]\n"
+      std::fprintf(stderr, "usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid|heights|terrain|rose|edit]\n"
+                           "       [--no-scaling]\n"
                            "       [--no-match] (no DP tolerance bisection)\n"
                            "       [--try LABEL=ARGS]...  (rows run with these convert arguments after each dataset's own)\n"
                            "       [--markdown FILE]  (the tables as Markdown, e.g. docs/benchmarks.md)\n"
@@ -642,7 +645,8 @@ int main(int argc, char** argv) {
   const Json provenance = citymorph::bench_provenance(argc, argv, commit);
   GDALAllRegister();
   Json rows = Json::array(), matched = Json::array(), scale = Json::array(), cases = Json::array();
-  if (only != "case" && only != "fluid" && only != "speed" && only != "heights" && only != "terrain" && only != "rose") {
+  if (only != "case" && only != "fluid" && only != "speed" && only != "heights" && only != "terrain" && only != "rose" &&
+      only != "edit") {
     print_header();
     run_table(data, out, only, rows, matched);
   }
@@ -658,12 +662,15 @@ int main(int argc, char** argv) {
   if (only.empty() || only == "terrain") terrain = run_terrain_table(data, out);
   Json rose = Json::array();
   if (only.empty() || only == "rose") rose = run_rose_table(data, out);
+  Json editor = Json::array();
+  if (only.empty() || only == "edit") editor = citymorph::run_edit_table(data, out);
   Json all{{"rows", rows}, {"dp_matched_to_raster", matched}, {"scaling_boston", scale}, {"speed", speed},
                  {"openfoam_case", cases},
                  {"fluid", fluid},
                  {"heights", heights},
                  {"terrain", terrain},
                  {"wind_rose", rose},
+                 {"editor", editor},
                  {"cores", std::thread::hardware_concurrency()}};
   all.update(provenance);
   std::ofstream(out / "bench.json") << all.dump(2) << "\n";

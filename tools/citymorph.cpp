@@ -5,6 +5,10 @@
 #include <map>
 #include <memory>
 
+#include <csignal>
+#include <thread>
+
+#include <pthread.h>
 #include <unistd.h>
 
 #include "io/elevation_survey.h"
@@ -14,6 +18,8 @@
 #include "tools/cli/command_line.h"
 #include "tools/cli/reference.h"
 #include "tools/cli/summary.h"
+#include "tools/edit/edit_server.h"
+#include "tools/edit/edit_session.h"
 #include "tools/pipeline/command_run.h"
 #include "tools/pipeline/convert_pipeline.h"
 
@@ -190,6 +196,33 @@ int convert(const CommandLine& cl, const Params& params) {
   return exit_ok;
 }
 
+// The map editor: one session served on 127.0.0.1 until Ctrl-C (or SIGTERM); every edit is saved as it is made.
+int edit(const CommandLine& cl, const Params& params) {
+  // The signals are taken by one thread (below), so they are blocked before any other thread starts.
+  sigset_t stops;
+  sigemptyset(&stops);
+  sigaddset(&stops, SIGINT);
+  sigaddset(&stops, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stops, nullptr);
+  EditSession session({cl.inputs, params, cl.out_dir, cl.force});
+  EditServer server(session, new_token());
+  server.bind(cl.port);
+  std::printf("citymorph edit: open %s\n", server.url().c_str());
+  std::printf("%zu edits; each one is saved in %s as it is made; Ctrl-C stops\n", session.edits().size(),
+              session.edits_path().c_str());
+  std::fflush(stdout);
+  std::thread watcher([&] {
+    int signal = 0;
+    sigwait(&stops, &signal);
+    server.stop();
+  });
+  server.serve();
+  kill(getpid(), SIGTERM);  // wakes the watcher when the server stopped by itself (it is blocked, so nothing dies)
+  watcher.join();
+  std::printf("citymorph edit: stopped; %zu edits in %s\n", session.edits().size(), session.edits_path().c_str());
+  return exit_ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -208,6 +241,7 @@ int main(int argc, char** argv) {
     const Params params = command_params(cl.config_path, cl.settings);
     if (cl.command == "info") return info(cl, params);
     if (cl.command == "validate") return validate(cl, params);
+    if (cl.command == "edit") return edit(cl, params);
     return convert(cl, params);
   } catch (const ParamError& e) {
     std::fprintf(stderr, "citymorph: %s\n", e.what());
@@ -216,6 +250,12 @@ int main(int argc, char** argv) {
     const char* kind = e.code() == exit_input ? "input error: " : e.code() == exit_internal ? "internal error: " : "";
     std::fprintf(stderr, "citymorph: %s%s\n", kind, e.what());
     return e.code();
+  } catch (const InputError& e) {  // an --edits file
+    std::fprintf(stderr, "citymorph: input error: %s\n", e.what());
+    return exit_input;
+  } catch (const SessionError& e) {
+    std::fprintf(stderr, "citymorph: %s\n", e.what());
+    return exit_usage;
   } catch (const std::logic_error& e) {
     std::fprintf(stderr, "citymorph: internal error: %s\n", e.what());
     return exit_internal;

@@ -29,6 +29,18 @@ TEST(MergeByHeight, SmallestDifferenceFirstAndNoGroupSpanningMoreThanTheToleranc
   EXPECT_DOUBLE_EQ(groups[0].height, 12.5);
 }
 
+TEST(MergeByHeight, BuildingsKeptApartNeverEndInOneGroup) {
+  // 10 - 11 - 12 m in a row: all three merge; kept apart, 10 and 12 cannot share a group, and 11 joins 10 (the
+  // smaller difference, then the smaller id).
+  const std::vector<Contact> row{{1, 2, 10}, {2, 3, 10}};
+  EXPECT_EQ(members_of(merge_by_height(items_of_heights({10, 11, 12}), row, 10)),
+            (std::vector<std::vector<int>>{{0, 1, 2}}));
+  EXPECT_EQ(members_of(merge_by_height(items_of_heights({10, 11, 12}), row, 10, MergeLimit::span, {{2, 0}})),
+            (std::vector<std::vector<int>>{{0, 1}, {2}}));
+  EXPECT_EQ(members_of(merge_by_height(items_of_heights({10, 11, 12}), row, 10, MergeLimit::span, {{0, 1}, {1, 2}})),
+            (std::vector<std::vector<int>>{{0}, {1}, {2}}));
+}
+
 TEST(MergeByHeight, TheChangeLimitLetsAGroupSpanMoreThanTheToleranceButMovesNoHeightFurther) {
   // The same row: 10 and 15 merge (12.5 m), then 21 joins, as no height moves by more than 10 m (15.33 m: 10 m
   // up 5.33, 21 m down 5.67), though the group spans 11 m.

@@ -80,6 +80,13 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
       const std::string ext = std::filesystem::path(cl.reports.back()).extension().string();
       if (ext != ".json" && ext != ".html")
         throw ParamError("--report " + cl.reports.back() + ": the report is .json or .html");
+    } else if (name == "--port" && cl.command == "edit") {
+      const std::string v = take_value();
+      if (v.empty() || v.size() > 5 || !std::all_of(v.begin(), v.end(), ::isdigit) || std::stoi(v) > 65535)
+        throw ParamError("--port " + v + ": a port is a whole number from 0 to 65535");
+      cl.port = std::stoi(v);
+    } else if (name == "--out-dir" && cl.command == "edit") {
+      cl.out_dir = take_value();
     } else if (name == "--config") {
       cl.config_path = take_value();
     } else if (const ParamSpec* spec = name.rfind("--", 0) == 0 ? find_param(name.substr(2)) : nullptr) {
@@ -105,6 +112,10 @@ std::span<const GeneralOption> general_options() {
       {"--config", "FILE.json", "", "parameters as a JSON object {\"min-area\": 10, ...}; flags override it"},
       {"--progress, --no-progress", "", "",
        "progress on stderr (default: on a terminal a live line per stage, else a line at each stage's end)"},
+      {"--port", "N", "edit", "the editor's port on 127.0.0.1 (default: a free one)"},
+      {"--out-dir", "DIR", "edit",
+       "the folder the editor exports to and keeps edits.json in (default: the current folder; --edits names "
+       "another edits file)"},
       {"-q, --quiet", "", "", "errors only"},
   };
   return options;
@@ -115,6 +126,8 @@ std::span<const CommandInfo> commands() {
       {"convert", "IN [IN2 ...] -o OUT [-o OUT2 ...]", "read, sanitise, suppress, repair, validate; write"},
       {"info", "IN [IN2 ...]", "features, polygons, edges, CRS, bounds and heights of the inputs"},
       {"validate", "IN [IN2 ...]", "check rings, polygons and the partition between buildings; exit 5 on errors"},
+      {"edit", "IN [IN2 ...] [--out-dir DIR] [--port N]",
+       "the map editor in a browser: fix what automation got wrong, every edit saved to edits.json (docs/editor.md)"},
   };
   return list;
 }

@@ -13,7 +13,7 @@
 namespace citymorph {
 
 struct CommandLine {
-  std::string command;  // "convert", "info", "help", "version"
+  std::string command;  // "convert", "info", "validate", "edit", "help", "version"
   std::vector<std::string> inputs;
   std::vector<std::string> outputs;
   std::vector<std::string> reports;  // --report: .json, .html (several allowed)
@@ -25,6 +25,8 @@ struct CommandLine {
   bool quiet = false;  // errors only: no summary, no progress
   enum class ProgressMode { automatic, on, off } progress = ProgressMode::automatic;  // automatic: on a terminal
   std::vector<std::pair<const ParamSpec*, std::string>> settings;  // parameter flags, in the order given (command_params)
+  int port = 0;              // edit: the port on 127.0.0.1 (0: a free one)
+  std::string out_dir = ".";  // edit: the folder exports and edits.json go to
 };
 
 // Throws ParamError for an unknown command or flag, or a flag without its value.

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/domain_stage.h"
+#include "core/edit_stage.h"
 #include "core/solids/solids_stage.h"
 #include "core/suppress_stage.h"
 #include "core/wind_rose.h"
@@ -13,6 +14,7 @@
 #include "io/cad_writers.h"
 #include "io/cityjson_check_stage.h"
 #include "io/cityjson_reader.h"
+#include "io/edits_json.h"
 #include "io/frame.h"
 #include "io/gmsh_script.h"
 #include "io/read_stage.h"
@@ -20,6 +22,7 @@
 #include "io/region_stage.h"
 #include "io/terrain_stage.h"
 #include "io/write_stage.h"
+#include "repair/as_drawn_stage.h"
 #include "repair/dp_simplify_stage.h"
 #include "raster/simplify_stage.h"
 #include "repair/check_stage.h"
@@ -38,7 +41,18 @@ unsigned threads_of(const Params& params) {
 
 }  // namespace
 
-Pipeline convert_pipeline(const Params& params, const ConvertJob& job) {
+std::vector<Edit> job_edits(const Params& params, const ConvertJob& job) {
+  if (job.edits) return *job.edits;
+  if (params.edits.empty()) return {};
+  return io::read_edits(params.edits);
+}
+
+Pipeline convert_pipeline(const Params& given, const ConvertJob& job) {
+  const std::vector<Edit> edits = job_edits(given, job);
+  Params params = given;
+  apply_edit_params(params, edits);
+  const auto held = std::make_shared<HeldEdits>();
+  const ToLocal to_local = [](const Frame& frame, double x, double y) { return io::FrameTransform(frame).to_local(x, y); };
   if (!io::wants_terrain(params) &&
       (choice<Switch>(params, &Params::flat_bases) == Switch::on || choice<Switch>(params, &Params::terrain_pad) == Switch::on))
     throw ParamError("--flat-bases and --terrain-pad need a terrain: give --terrain dtm or --terrain FILE");
@@ -53,13 +67,19 @@ Pipeline convert_pipeline(const Params& params, const ConvertJob& job) {
   Pipeline p(params);
   p.add(std::make_unique<io::ReadStage>(job.inputs, params));
   p.add(std::make_unique<repair::SanitizeStage>());
+  if (!edits.empty()) p.add(std::make_unique<EditStage>(edits, to_local, held));
   if (io::wants_region(params)) p.add(std::make_unique<io::RegionStage>(params));
   p.add(std::make_unique<SuppressStage>(params));
   const unsigned threads = threads_of(params);
   const SimplifyMethod simplify = choice<SimplifyMethod>(params, &Params::simplify);
-  if (simplify == SimplifyMethod::raster)
-    p.add(std::make_unique<raster::SimplifyStage>(raster::raster_options(params), threads, params.max_memory));
+  if (!edits.empty()) p.add(std::make_unique<HoldAsDrawnStage>(held));
+  if (simplify == SimplifyMethod::raster) {
+    raster::RasterOptions options = raster::raster_options(params);
+    options.apart = apart_pairs(edits);
+    p.add(std::make_unique<raster::SimplifyStage>(options, threads, params.max_memory, job.clusters));
+  }
   if (simplify == SimplifyMethod::dp) p.add(std::make_unique<repair::DpStage>(params.dp_tolerance));
+  if (!edits.empty()) p.add(std::make_unique<repair::AsDrawnStage>(held));
   // The validation after the repair reuses the checks of the pairs the repair's last check saw unchanged.
   const auto checks = std::make_shared<repair::PairChecks>();
   if (choice<RepairMethod>(params, &Params::repair) == RepairMethod::snap) p.add(std::make_unique<repair::RepairStage>(params.snap_tolerance, threads, checks));
@@ -68,7 +88,6 @@ Pipeline convert_pipeline(const Params& params, const ConvertJob& job) {
   auto needs_domain = [&](const std::string& out) {
     return io::wants_terrain(params) || io::is_openfoam_case(out) || io::wants_fluid(out, params);
   };
-  const ToLocal to_local = [](const Frame& frame, double x, double y) { return io::FrameTransform(frame).to_local(x, y); };
   if (!box_study && std::any_of(job.outputs.begin(), job.outputs.end(), needs_domain))
     p.add(std::make_unique<DomainStage>(params, std::any_of(job.outputs.begin(), job.outputs.end(), io::is_openfoam_case),
                                         to_local));
