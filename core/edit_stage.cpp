@@ -63,11 +63,7 @@ class Editor {
   std::vector<std::size_t> buildings_of(const std::string& id) const {
     std::vector<std::size_t> out;
     for (std::size_t i = 0; i < model_.buildings.size(); ++i)
-      for (const SourceRef& s : model_.buildings[i].sources)
-        if (s.feature == id) {
-          out.push_back(i);
-          break;
-        }
+      if (holds_source(model_.buildings[i], id)) out.push_back(i);
     return out;
   }
   std::string absent(const std::string& id) const {
@@ -196,11 +192,10 @@ void HoldAsDrawnStage::run(CityModel& model, Report& /*report*/, StageRecord& re
   held_->kept.clear();
   std::erase_if(model.buildings, [&](Building& b) {
     for (const auto& [edit, id] : held_->keep)
-      for (const SourceRef& s : b.sources)
-        if (s.feature == id) {
-          held_->kept.push_back({edit, std::move(b)});
-          return true;
-        }
+      if (holds_source(b, id)) {
+        held_->kept.push_back({edit, std::move(b)});
+        return true;
+      }
     return false;
   });
   record.counts["held"] = static_cast<double>(held_->kept.size());

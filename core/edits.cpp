@@ -1,5 +1,6 @@
 #include "core/edits.h"
 
+#include <algorithm>
 #include <sstream>
 
 namespace citymorph {
@@ -37,6 +38,10 @@ std::size_t edit_source_count(EditOp op) {
     case EditOp::param: return 0;
     default: return 1;
   }
+}
+
+bool holds_source(const Building& building, const std::string& id) {
+  return std::any_of(building.sources.begin(), building.sources.end(), [&](const SourceRef& s) { return s.feature == id; });
 }
 
 std::vector<std::pair<std::string, std::string>> apart_pairs(const std::vector<Edit>& edits) {

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/city_model.h"
 #include "core/params.h"
 
 namespace citymorph {
@@ -50,6 +51,9 @@ struct Edit {
 
 // The pairs of source ids kept apart, in the order of the edits.
 std::vector<std::pair<std::string, std::string>> apart_pairs(const std::vector<Edit>& edits);
+
+// Whether one of the building's source parts belongs to the source feature `id` (edits name features, not parts).
+bool holds_source(const Building& building, const std::string& id);
 
 // How many source ids each operation takes.
 std::size_t edit_source_count(EditOp op);

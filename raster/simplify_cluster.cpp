@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 
+#include "core/edits.h"
 #include "core/fault_injection.h"
 #include "core/geometry_stats.h"
 #include "raster/grid.h"
@@ -194,17 +195,12 @@ void record_gone(const cv::Mat& source, const cv::Mat& labels, const std::vector
 // The members kept apart by the options' source pairs, as pairs of member indices.
 std::vector<std::pair<int, int>> apart_members(const std::vector<const Building*>& buildings, const RasterOptions& o) {
   std::vector<std::pair<int, int>> out;
-  auto holds = [&](int k, const std::string& id) {
-    for (const SourceRef& s : buildings[k]->sources)
-      if (s.feature == id) return true;
-    return false;
-  };
   const int n = static_cast<int>(buildings.size());
   for (const auto& [first, second] : o.apart)
     for (int a = 0; a < n; ++a)
-      if (holds(a, first))
+      if (holds_source(*buildings[a], first))
         for (int b = 0; b < n; ++b)
-          if (b != a && holds(b, second)) out.emplace_back(a, b);
+          if (b != a && holds_source(*buildings[b], second)) out.emplace_back(a, b);
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <map>
 
+#include "core/edits.h"
 #include "core/geometry_stats.h"
 #include "core/pieces.h"
 #include "core/box_pairs.h"
@@ -409,10 +410,7 @@ void check_memory(const RasterEstimate& e, const RasterOptions& options, std::op
 std::string ClusterCache::key(const std::vector<const Building*>& members, const RasterOptions& options) {
   std::ostringstream os;
   auto held = [&](const std::string& id) {
-    for (const Building* b : members)
-      for (const SourceRef& s : b->sources)
-        if (s.feature == id) return true;
-    return false;
+    return std::any_of(members.begin(), members.end(), [&](const Building* b) { return holds_source(*b, id); });
   };
   for (const auto& [first, second] : options.apart)
     if (held(first) && held(second)) os << "apart " << first << ' ' << second << '|';

@@ -56,8 +56,7 @@ std::size_t give_way(std::vector<Building>& buildings, const Building& kept, Rep
 
 std::optional<std::size_t> holding(const std::vector<Building>& buildings, const std::string& id) {
   for (std::size_t i = 0; i < buildings.size(); ++i)
-    for (const SourceRef& s : buildings[i].sources)
-      if (s.feature == id) return i;
+    if (holds_source(buildings[i], id)) return i;
   return std::nullopt;
 }
 

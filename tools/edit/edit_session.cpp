@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <map>
 
@@ -190,32 +189,31 @@ bool EditSession::redo() {
 
 std::string EditSession::page_data() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  Json data = Json::parse(io::html_report_data(report_, io::RunInfo{"edit", seconds_, 0}, input_, output_));
   Json edits = Json::array();
   for (const Edit& e : edits_) edits.push_back(Json::parse(io::edit_json(e)));
   Json region = nullptr;  // the influence region on the page's map (local metres)
-  if (!effective_.region_center.empty() && effective_.region_radius) {
-    double x = 0, y = 0;
-    if (std::sscanf(effective_.region_center.c_str(), "%lf,%lf", &x, &y) == 2) {
-      const Point c = io::FrameTransform(report_.frame).to_local(x, y);
-      region = {c.x(), c.y(), *effective_.region_radius};
-    }
+  if (const auto centre = parse_numbers(effective_.region_center, 2); centre && effective_.region_radius) {
+    const Point c = io::FrameTransform(report_.frame).to_local((*centre)[0], (*centre)[1]);
+    region = {c.x(), c.y(), *effective_.region_radius};
   }
   Json domain = nullptr;  // the flow domain drawn (--domain), on the page's map
-  double box[4];
-  if (std::sscanf(effective_.domain.c_str(), "%lf,%lf,%lf,%lf", &box[0], &box[1], &box[2], &box[3]) == 4) {
+  if (const auto box = parse_numbers(effective_.domain, 4)) {
     const io::FrameTransform frame(report_.frame);
-    const Point a = frame.to_local(box[0], box[1]), b = frame.to_local(box[2], box[3]);
+    const Point a = frame.to_local((*box)[0], (*box)[1]), b = frame.to_local((*box)[2], (*box)[3]);
     domain = {std::min(a.x(), b.x()), std::min(a.y(), b.y()), std::max(a.x(), b.x()), std::max(a.y(), b.y())};
   }
-  data["editor"] = {{"edits", edits},
-                    {"region", region},
-                    {"domain", domain},
-                    {"undo", !edits_.empty()},
-                    {"redo", !undone_.empty()},
-                    {"edits_file", edits_path_},
-                    {"seconds", seconds_}};
-  return data.dump();
+  const Json editor = {{"edits", edits},           {"region", region},
+                       {"domain", domain},         {"undo", !edits_.empty()},
+                       {"redo", !undone_.empty()}, {"edits_file", edits_path_},
+                       {"seconds", seconds_}};
+  // The report's data is a JSON object: the editor's part goes in before its closing brace, so that the report's
+  // data (half a megabyte on nyc-osm) is not parsed and written again on every edit.
+  std::string data = io::html_report_data(report_, io::RunInfo{"edit", seconds_, 0}, input_, output_);
+  data.pop_back();
+  data += ",\n\"editor\":";
+  data += editor.dump();
+  data += '}';
+  return data;
 }
 
 std::vector<std::string> EditSession::export_outputs(const std::vector<std::string>& names) {
