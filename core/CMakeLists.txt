@@ -1,13 +1,13 @@
 add_library(citymorph_core
   fault_injection.cpp
   finding_codes.cpp
+  flow_domain.cpp
   geometry_stats.cpp
   params.cpp
   pipeline.cpp
   progress.cpp
   report.cpp
   suppress_stage.cpp
-  domain_stage.cpp
   douglas_peucker.cpp
   roof_estimate.cpp
   terrain.cpp

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,10 @@ struct Frame {
   std::string projected_crs;    // the metric frame as a PROJ string (or the source name)
   double origin_x = 0, origin_y = 0;  // local = projected - origin
 };
+
+// Input coordinates (the input's CRS) to the local frame: io/frame's FrameTransform, given by the caller (core knows
+// no projection).
+using ToLocal = std::function<Point(const Frame&, double x, double y)>;
 
 // Buildings that become one solid together, or each its own (core/solids/solids_stage.h plans them).
 struct SolidUnit {

@@ -8,7 +8,6 @@
 #include <utility>
 #include <vector>
 
-#include "core/domain_stage.h"
 #include "core/edits.h"
 #include "core/pipeline.h"
 

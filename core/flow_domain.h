@@ -1,5 +1,5 @@
 // The flow domain as data: the wind frame, the box around the buildings, and the mesh sized for it
-// (core/domain_stage.h sizes them).
+// (io/cfd/domain_stage.h sizes them).
 #pragma once
 
 #include <array>

@@ -12,7 +12,6 @@ add_library(citymorph_io
   footprint_writer.cpp
   frame.cpp
   gdal_util.cpp
-  gmsh_script.cpp
   html_report.cpp
   iges_writer.cpp
   mesh_writer.cpp
@@ -21,23 +20,20 @@ add_library(citymorph_io
   ogr_layers.cpp
   ogr_osm.cpp
   ogr_reader.cpp
-  openfoam_case.cpp
   osm_tags.cpp
   part_workers.cpp
   read_stage.cpp
   region_stage.cpp
   report_json.cpp
   sample_district.cpp
-  solid_checks.cpp
   step_writer.cpp
   step_parts.cpp
   terrain_stage.cpp
   wkt.cpp
-  write_stage.cpp
 )
 target_include_directories(citymorph_io PRIVATE ${GEOGRAPHICLIB_INCLUDE_DIR})
-target_link_libraries(citymorph_io PUBLIC citymorph_core citymorph_solids PRIVATE GDAL::GDAL ${GEOGRAPHICLIB_LIBRARY} nlohmann_json::nlohmann_json)
-citymorph_may_include(core core/solids)
+target_link_libraries(citymorph_io PUBLIC citymorph_validate citymorph_core citymorph_solids PRIVATE GDAL::GDAL ${GEOGRAPHICLIB_LIBRARY} nlohmann_json::nlohmann_json)
+citymorph_may_include(core core/solids repair/validate)
 # OpenCASCADE is the reference reader: `citymorph validate` reads STEP and IGES back with it.
 target_include_directories(citymorph_io SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(citymorph_io PRIVATE TKSTEP TKIGES TKXSBase TKTopAlgo TKBRep TKGeomBase TKG3d TKMath TKernel)
@@ -47,3 +43,5 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_S
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/html_report.html CITYMORPH_HTML_REPORT)
 configure_file(html_report_template.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/io/html_report_template.h @ONLY)
 target_include_directories(citymorph_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+add_subdirectory(cfd)

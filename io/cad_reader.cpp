@@ -8,10 +8,18 @@
 #include "io/cad_shape.h"
 #include "io/cad_writers.h"
 #include "io/part_workers.h"
-#include "io/solid_checks.h"
+#include "repair/validate/solid.h"
 #include "io/step_parts.h"
 
 namespace citymorph::io {
+
+using validate::SolidFaces;
+using validate::SolidResult;
+using validate::check_of;
+using validate::floor_of;
+using validate::kOnFace;
+using validate::solids_of;
+using validate::vertices_inside_faces;
 
 bool is_cad_input(const std::string& path) {
   const std::string ext = lower_extension(path);

@@ -442,6 +442,8 @@ void apply_survey(std::vector<RawInput>& inputs, const OGRSpatialReference& srs,
 
 }  // namespace
 
+// One function: the inputs read, their one CRS, the frame sized on all of them and the buildings made in it are the
+// three phases of one read, each a loop over the inputs of the one before.
 CityModel read_footprints(const std::vector<std::string>& paths, const Params& params, Report& report,
                           HeightPolicy heights, const Ticker& tick) {
   ensure_gdal();

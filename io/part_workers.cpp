@@ -20,6 +20,13 @@
 #include "io/cad_shape.h"
 
 namespace citymorph::io {
+
+using validate::FlatFace;
+using validate::SolidResult;
+using validate::check_of;
+using validate::check_solid;
+using validate::solids_of;
+
 namespace {
 
 // The results of a part's process, as bytes through a pipe.

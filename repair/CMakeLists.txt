@@ -1,7 +1,6 @@
+add_subdirectory(validate)
 add_library(citymorph_repair
-  check_stage.cpp
   dp_simplify_stage.cpp
-  validate_footprint.cpp
   polygon_ops.cpp
   sanitize_stage.cpp
   grid_round.cpp
@@ -11,9 +10,7 @@ add_library(citymorph_repair
   snap.cpp
   t_joints.cpp
   partition.cpp
-  validate_partition.cpp
-  validate_stage.cpp
   as_drawn_stage.cpp
 )
-target_link_libraries(citymorph_repair PUBLIC citymorph_core)
-citymorph_may_include(core)
+target_link_libraries(citymorph_repair PUBLIC citymorph_validate citymorph_core)
+citymorph_may_include(core repair/validate)

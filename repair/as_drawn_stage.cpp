@@ -5,8 +5,12 @@
 
 #include "core/geometry_stats.h"
 #include "repair/polygon_ops.h"
+#include "repair/validate/partition.h"
 
 namespace citymorph::repair {
+
+using validate::intersection_area;
+
 namespace {
 
 bool boxes_meet(const Footprint& a, const Footprint& b) {

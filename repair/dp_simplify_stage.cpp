@@ -1,9 +1,13 @@
 #include "repair/dp_simplify_stage.h"
 
 #include "core/douglas_peucker.h"
-#include "repair/validate_footprint.h"
+#include "repair/validate/footprint.h"
 
 namespace citymorph::repair {
+
+using validate::is_valid;
+using validate::validate_footprint;
+using validate::validate_ring;
 
 std::optional<Ring> simplify_ring(const Ring& ring, double tolerance) {
   const auto& v = ring.container();

@@ -8,10 +8,17 @@
 #include "repair/grid_round.h"
 #include "repair/polygon_ops.h"
 #include "repair/t_joints.h"
-#include "repair/validate_footprint.h"
-#include "repair/validate_partition.h"
+#include "repair/validate/footprint.h"
+#include "repair/validate/partition.h"
 
 namespace citymorph::repair {
+
+using validate::PairContact;
+using validate::is_valid;
+using validate::kSliverArea;
+using validate::pair_contact;
+using validate::validate_footprint;
+
 namespace {
 
 constexpr double kCutMargin = 2 * kGrid;  // metres: what rounding both sides to the grid can take off a gap

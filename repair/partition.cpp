@@ -1,6 +1,6 @@
 #include "repair/partition.h"
 
-#include "repair/arrangement_faces.h"
+#include "core/arrangement_faces.h"
 #include "core/box_pairs.h"
 #include "core/pieces.h"
 

@@ -1,12 +1,8 @@
 #include "repair/polygon_ops.h"
 
-#include "repair/arrangement_faces.h"
-#include "repair/validate_footprint.h"
+#include "core/arrangement_faces.h"
+#include "repair/validate/footprint.h"
 
-#include <CGAL/Arr_curve_data_traits_2.h>
-#include <CGAL/Arr_extended_dcel.h>
-#include <CGAL/Arr_segment_traits_2.h>
-#include <CGAL/Arrangement_2.h>
 #include <CGAL/minkowski_sum_2.h>
 
 #include <cmath>
@@ -14,34 +10,17 @@
 #include <map>
 
 namespace citymorph::repair {
+
+using validate::RingTouch;
+using validate::ring_touches;
+
 namespace {
 
-// An edge's data is a bit mask of the rings' owners whose inside flips across it. Overlapping edges combine
-// by XOR: two edges of one owner on the same segment flip it twice (even-odd), edges of two owners flip both.
-struct FlipOwners {
-  int operator()(int a, int b) const { return a ^ b; }
-};
-
-using SegmentTraits = CGAL::Arr_segment_traits_2<ExactKernel>;
-using Traits = CGAL::Arr_curve_data_traits_2<SegmentTraits, int, FlipOwners>;
-struct FaceInside {
-  std::optional<int> inside;  // mask of the owners the face is inside of
-};
-using Dcel = CGAL::Arr_face_extended_dcel<Traits, FaceInside>;
-using Arrangement = CGAL::Arrangement_2<Traits, Dcel>;
-using EPoint = ExactKernel::Point_2;
-
-void add_ring(const Ring& ring, std::vector<Traits::Curve_2>& curves, int owner = 1) {
-  const std::size_t n = ring.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const EPoint a(ring[i].x(), ring[i].y()), b(ring[(i + 1) % n].x(), ring[(i + 1) % n].y());
-    if (a != b) curves.emplace_back(SegmentTraits::Curve_2(a, b), owner);
-  }
-}
-
-void add_footprint(const Footprint& f, std::vector<Traits::Curve_2>& curves, int owner = 1) {
-  for_each_ring(f, [&](const Ring& r) { add_ring(r, curves, owner); });
-}
+using faces::add_footprint;
+using faces::EPoint;
+using faces::FlipOwners;
+using Arrangement = faces::OwnerArrangement;
+using Traits = faces::OwnerTraits;
 
 // The polygons formed by the faces whose owner mask `keep` accepts, adjacent kept faces merged.
 template <typename Keep>
@@ -119,19 +98,6 @@ std::vector<Footprint> subtract(const Footprint& a, const Footprint& b) {
   add_footprint(a, curves, 1);
   add_footprint(b, curves, 2);
   return regions(curves, [](int owners) { return owners == 1; });
-}
-
-double intersection_area(const Footprint& a, const Footprint& b) {
-  std::vector<Traits::Curve_2> curves;
-  add_footprint(a, curves, 1);
-  add_footprint(b, curves, 2);
-  Arrangement arr;
-  CGAL::insert(arr, curves.begin(), curves.end());
-  faces::flood_faces(arr, 0, FlipOwners());
-  ExactKernel::FT area = 0;
-  for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
-    if (!f->is_unbounded() && f->data().inside == 3) area += faces::face_area(f);
-  return CGAL::to_double(CGAL::exact(area));  // the lazy approximation can be far off after long sums
 }
 
 std::vector<Footprint> intersect(const Footprint& a, const Footprint& b) {

@@ -33,9 +33,6 @@ std::vector<Footprint> repair_for_solids(const Footprint& input);
 // The parts of valid `a` outside valid `b`.
 std::vector<Footprint> subtract(const Footprint& a, const Footprint& b);
 
-// The area two valid footprints share.
-double intersection_area(const Footprint& a, const Footprint& b);
-
 // The parts two valid footprints share.
 std::vector<Footprint> intersect(const Footprint& a, const Footprint& b);
 

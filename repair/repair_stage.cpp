@@ -16,10 +16,19 @@
 #include "repair/ring_set.h"
 #include "repair/snap.h"
 #include "repair/t_joints.h"
-#include "repair/validate_footprint.h"
-#include "repair/validate_partition.h"
+#include "repair/validate/footprint.h"
+#include "repair/validate/partition.h"
 
 namespace citymorph::repair {
+
+using validate::PairChecks;
+using validate::Problem;
+using validate::is_valid;
+using validate::problem_finding;
+using validate::remove_repeated_vertices;
+using validate::validate_footprint;
+using validate::validate_partition;
+
 namespace {
 
 // A safety net: on the shared datasets the first opening leaves nothing (--simplify none on all six; nyc-osm and

@@ -14,7 +14,7 @@
 
 #include "core/pipeline.h"
 #include "repair/repair_counts.h"
-#include "repair/validate_partition.h"
+#include "repair/validate/partition.h"
 
 namespace citymorph::repair {
 
@@ -26,7 +26,7 @@ RepairCounts repair_buildings(CityModel& model, Report& report, double tolerance
 class RepairStage : public Stage {
  public:
   explicit RepairStage(double tolerance, unsigned threads = 0,
-                       std::shared_ptr<PairChecks> checks = std::make_shared<PairChecks>())
+                       std::shared_ptr<validate::PairChecks> checks = std::make_shared<validate::PairChecks>())
       : tolerance_(tolerance), threads_(threads), checks_(std::move(checks)) {}
   std::string name() const override { return "repair"; }
   void run(CityModel& model, Report& report, StageRecord& record) override;
@@ -34,7 +34,7 @@ class RepairStage : public Stage {
  private:
   double tolerance_;
   unsigned threads_;
-  std::shared_ptr<PairChecks> checks_;
+  std::shared_ptr<validate::PairChecks> checks_;
 };
 
 }  // namespace citymorph::repair

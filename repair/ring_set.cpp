@@ -1,8 +1,10 @@
 #include "repair/ring_set.h"
 
-#include "repair/validate_footprint.h"
+#include "repair/validate/footprint.h"
 
 namespace citymorph::repair {
+
+using validate::validate_ring;
 
 Rings unpack(const std::vector<Building>& buildings) {
   Rings r;

@@ -5,10 +5,18 @@
 
 #include "core/pieces.h"
 #include "repair/polygon_ops.h"
-#include "repair/validate_footprint.h"
-#include "repair/validate_partition.h"
+#include "repair/validate/footprint.h"
+#include "repair/validate/partition.h"
 
 namespace citymorph::repair {
+
+using validate::Problem;
+using validate::is_valid;
+using validate::pair_contact;
+using validate::problem_finding;
+using validate::remove_repeated_vertices;
+using validate::validate_footprint;
+
 namespace {
 
 // Merges exact duplicates into the first of them, which takes the greater height.

@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <set>
 
-#include "repair/validate_partition.h"
+#include "repair/validate/partition.h"
 
 namespace citymorph::repair {
+
+using validate::kOnEdge;
+
 namespace {
 
 using EPoint = ExactKernel::Point_2;

@@ -1,10 +1,13 @@
 #include "repair/t_joints.h"
 
 #include "repair/ring_set.h"
-#include "repair/validate_footprint.h"
-#include "repair/validate_partition.h"
+#include "repair/validate/footprint.h"
+#include "repair/validate/partition.h"
 
 namespace citymorph::repair {
+
+using validate::kOnEdge;
+using validate::validate_ring;
 
 std::set<int> insert_near_t_joints(std::vector<Building>& buildings, RepairCounts& n) {
   Rings r = unpack(buildings);

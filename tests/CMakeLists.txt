@@ -49,7 +49,8 @@ function(citymorph_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE citymorph_test_support citymorph_pipeline citymorph_cli citymorph_check
-                        citymorph_io citymorph_raster citymorph_repair citymorph_solids citymorph_core GDAL::GDAL
+                        citymorph_cfd citymorph_io citymorph_raster citymorph_repair citymorph_validate citymorph_solids
+                        citymorph_core GDAL::GDAL
                         nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     CITYMORPH_BINARY="$<TARGET_FILE:citymorph>"
@@ -62,27 +63,31 @@ function(citymorph_test name)
 endfunction()
 
 citymorph_test(test_core core/params_test.cpp core/suppress_stage_test.cpp core/report_test.cpp
-               core/douglas_peucker_test.cpp core/box_pairs_test.cpp core/pipeline_test.cpp core/domain_stage_test.cpp
+               core/douglas_peucker_test.cpp core/box_pairs_test.cpp core/pipeline_test.cpp
                core/progress_test.cpp core/parallel_test.cpp core/geometry_stats_test.cpp core/finding_codes_test.cpp
                core/roof_estimate_test.cpp core/fault_injection_test.cpp core/terrain_test.cpp core/wind_rose_test.cpp
                core/edits_test.cpp core/edit_stage_test.cpp)
-citymorph_test(test_solids core/solids/extrude_test.cpp core/solids/solids_stage_test.cpp core/solids/fluid_test.cpp
-               core/solids/loops_test.cpp core/solids/open_contacts_test.cpp core/solids/triangulate_test.cpp)
+citymorph_test(test_solids core/solids/extrude_test.cpp core/solids/solids_stage_test.cpp core/solids/loops_test.cpp
+               core/solids/triangulate_test.cpp)
 citymorph_test(test_io io/frame_test.cpp io/ogr_reader_test.cpp io/ogr_reader_bad_input_test.cpp
                io/footprint_writer_test.cpp io/sample_district_test.cpp io/report_json_test.cpp
-               io/cad_writers_test.cpp io/cad_reader_test.cpp io/cad_writers_gmsh_test.cpp io/write_stage_test.cpp
-               io/region_stage_test.cpp io/openfoam_case_test.cpp io/gmsh_script_test.cpp io/osm_tags_test.cpp
+               io/cad_writers_test.cpp io/cad_reader_test.cpp io/cad_writers_gmsh_test.cpp
+               io/region_stage_test.cpp io/osm_tags_test.cpp
                io/ogr_reader_osm_test.cpp io/html_report_test.cpp io/step_parts_test.cpp io/elevation_survey_test.cpp
                io/ogr_reader_elevation_test.cpp io/ogr_heights_test.cpp io/elevation_survey_unseen_test.cpp
                io/wkt_test.cpp io/gdal_util_test.cpp io/read_stage_test.cpp io/terrain_stage_test.cpp
                io/cityjson_writer_test.cpp io/cityjson_reader_test.cpp io/edits_json_test.cpp)
 target_include_directories(test_io SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(test_io PRIVATE TKSTEP TKIGES TKXSBase TKPrim TKTopAlgo TKBRep TKGeomBase TKG3d TKMath TKernel)
-citymorph_test(test_repair repair/check_stage_test.cpp repair/polygon_ops_test.cpp repair/validate_footprint_test.cpp
-               repair/validate_partition_test.cpp repair/repair_stage_test.cpp repair/grid_round_test.cpp
+citymorph_test(test_cfd io/cfd/domain_stage_test.cpp io/cfd/fluid_test.cpp io/cfd/open_contacts_test.cpp
+               io/cfd/openfoam_case_test.cpp io/cfd/gmsh_script_test.cpp)
+citymorph_test(test_validate repair/validate/footprint_test.cpp repair/validate/partition_test.cpp
+               repair/validate/validate_stage_test.cpp repair/validate/check_stage_test.cpp
+               repair/validate/open_air_test.cpp repair/validate/mesh_features_test.cpp)
+citymorph_test(test_repair repair/polygon_ops_test.cpp repair/repair_stage_test.cpp repair/grid_round_test.cpp
                repair/repair_stage_data_test.cpp repair/sanitize_stage_test.cpp repair/dp_simplify_stage_test.cpp
                repair/openings_test.cpp repair/ring_set_test.cpp repair/snap_test.cpp repair/t_joints_test.cpp
-               repair/partition_test.cpp repair/validate_stage_test.cpp repair/as_drawn_stage_test.cpp)
+               repair/partition_test.cpp repair/as_drawn_stage_test.cpp)
 citymorph_test(test_raster raster/simplify_stage_test.cpp raster/polygonize_test.cpp
                raster/simplify_stage_data_test.cpp raster/labels_test.cpp raster/merge_test.cpp
                raster/arc_shape_test.cpp raster/simplify_cluster_test.cpp)
@@ -91,6 +96,7 @@ citymorph_test(test_tools tools/citymorph_test.cpp tools/cli/command_line_test.c
                tools/docs_test.cpp tools/golden_test.cpp tools/pipeline/convert_pipeline_test.cpp
                tools/pipeline/convert_pipeline_fallback_test.cpp tools/pipeline/convert_pipeline_extremes_test.cpp
                tools/pipeline/command_run_test.cpp tools/pipeline/cad_check_stage_test.cpp
+               tools/pipeline/write_stage_test.cpp
                tools/citymorph_heights_test.cpp tools/edit/edit_session_test.cpp tools/edit/edit_server_test.cpp)
 target_link_libraries(test_tools PRIVATE citymorph_edit)
 
@@ -117,7 +123,7 @@ add_test(NAME Layering.AnIncludeOfAnotherRoomIsRefused
                  -DMAY=raster,core -P ${CMAKE_SOURCE_DIR}/tools/check_includes.cmake)
 set_tests_properties(Layering.RasterIncludesOnlyCoreAndItself PROPERTIES LABELS unit)
 set_tests_properties(Layering.AnIncludeOfAnotherRoomIsRefused PROPERTIES LABELS unit
-                     PASS_REGULAR_EXPRESSION "raster_source.cpp: #include \"repair/validate_footprint.h\"")
+                     PASS_REGULAR_EXPRESSION "raster_source.cpp: #include \"repair/validate/footprint.h\"")
 
 # The editor's page in Debian's Chromium, driven by puppeteer-core (scripts/setup.sh --tests installs it): the sample,
 # and nyc-osm with the time of an edit through the page.

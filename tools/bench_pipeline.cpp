@@ -599,6 +599,7 @@ Json run_scaling(const fs::path& data, const fs::path& out) {
 
 }  // namespace
 
+// One function: the options read, then each table run in turn and written to the one JSON and Markdown.
 int main(int argc, char** argv) {
   citymorph_binary = (fs::canonical("/proc/self/exe").parent_path() / "citymorph").string();
   fs::path data = citymorph::check::shared_data_dir();

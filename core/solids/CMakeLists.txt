@@ -1,10 +1,8 @@
-# How solids are made: extrusion of footprints (per building or per group sharing walls), the fluid volume around
-# them, the terrain as a slab or surface, triangulation for mesh formats, and the solids stage.
+# How solids are made: extrusion of footprints (per building or per group sharing walls), the terrain as a slab or
+# surface, triangulation for mesh formats, and the solids stage. The fluid volume around them is io/cfd's.
 add_library(citymorph_solids
   extrude.cpp
-  fluid.cpp
   loops.cpp
-  open_contacts.cpp
   solids_stage.cpp
   terrain_solid.cpp
   triangulate.cpp

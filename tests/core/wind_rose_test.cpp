@@ -6,10 +6,12 @@
 
 #include <cmath>
 
-#include "core/domain_stage.h"
+#include "io/cfd/domain_stage.h"
 #include "tests/support/test_support.h"
 
 namespace citymorph {
+
+using cfd::size_domain;
 namespace {
 
 TEST(WindRose, DirectionListsAndRanges) {

@@ -10,7 +10,7 @@
 
 #include "repair/repair_stage.h"
 #include "repair/sanitize_stage.h"
-#include "repair/validate_stage.h"
+#include "repair/validate/validate_stage.h"
 #include "tests/fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -42,7 +42,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Pipeline p{Params{}};
   p.add(std::make_unique<repair::SanitizeStage>());
   p.add(std::make_unique<repair::RepairStage>(1.5));
-  p.add(std::make_unique<repair::ValidateStage>(1.5));
+  p.add(std::make_unique<validate::ValidateStage>(1.5));
   try {
     p.run(model, report);
   } catch (const std::exception& e) {

@@ -12,8 +12,8 @@
 
 #include "raster/labels.h"
 #include "raster/polygonize.h"
-#include "repair/validate_footprint.h"
-#include "repair/validate_partition.h"
+#include "repair/validate/footprint.h"
+#include "repair/validate/partition.h"
 #include "tests/fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -44,8 +44,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   CityModel model;
   for (int r = 1; r <= n; ++r) {
     if (f[r].outer_boundary().is_empty()) fuzz::fail("region " + std::to_string(r) + " has no footprint");
-    const auto problems = repair::validate_footprint(f[r]);
-    if (!repair::is_valid(problems)) {
+    const auto problems = validate::validate_footprint(f[r]);
+    if (!validate::is_valid(problems)) {
       std::ostringstream ring;
       ring << f[r];
       fuzz::fail("region " + std::to_string(r) + ": " + problems.front().message + "\n" + ring.str());
@@ -55,7 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     b.footprint = f[r];
     model.buildings.push_back(b);
   }
-  for (const Finding& x : repair::validate_partition(model, 0.0))
+  for (const Finding& x : validate::validate_partition(model, 0.0))
     if (x.code == Code::partition_overlap || x.code == Code::partition_t_joint ||
         x.code == Code::partition_corner_contact || x.code == Code::partition_pinch)
       fuzz::fail(x.message);

@@ -14,9 +14,11 @@
 
 #include "core/geometry_stats.h"
 #include "io/cad_shape.h"
-#include "io/solid_checks.h"
+#include "repair/validate/solid.h"
 #include "io/cad_writers.h"
 #include "tests/support/pipeline_check.h"
+
+using namespace citymorph::validate;
 
 namespace citymorph::io {
 namespace {

@@ -11,8 +11,8 @@
 #include "core/geometry_stats.h"
 #include "tests/support/test_support.h"
 #include "raster/labels.h"
-#include "repair/validate_footprint.h"
-#include "repair/validate_partition.h"
+#include "repair/validate/footprint.h"
+#include "repair/validate/partition.h"
 
 namespace citymorph::raster {
 namespace {
@@ -43,7 +43,7 @@ TEST(Polygonize, NeighboursShareTheirWallExactly) {
   const auto f = polygonize(m, 2, grid_of(m), {}, {}, counts);
   EXPECT_NEAR(footprint_area(f[1]), 35, 1e-9);
   EXPECT_NEAR(footprint_area(f[2]), 28, 1e-9);
-  const repair::PairContact c = repair::pair_contact(f[1], f[2], 1.5);
+  const validate::PairContact c = validate::pair_contact(f[1], f[2], 1.5);
   EXPECT_NEAR(c.shared_length, 7, 1e-9);
   EXPECT_FALSE(c.overlap);
   EXPECT_EQ(f[1].outer_boundary().size(), 4u);
@@ -59,7 +59,7 @@ TEST(Polygonize, IslandInACourtyardBecomesAHole) {
   ASSERT_EQ(f[1].number_of_holes(), 1u);
   EXPECT_NEAR(footprint_area(f[1]), 16 * 16 - 64, 1e-9);
   EXPECT_NEAR(footprint_area(f[2]), 16, 1e-9);
-  EXPECT_TRUE(repair::is_valid(repair::validate_footprint(f[1])));
+  EXPECT_TRUE(validate::is_valid(validate::validate_footprint(f[1])));
 }
 
 TEST(Labels, CornerOnlyContactsAreResolved) {
@@ -100,11 +100,11 @@ TEST(Polygonize, RandomLabelImagesGiveAConformingPartition) {
     const auto f = polygonize(regions, n, grid_of(m), sources, o, counts);
     for (int r = 1; r <= n; ++r) {
       ASSERT_FALSE(f[r].outer_boundary().is_empty()) << "region " << r;
-      const auto problems = repair::validate_footprint(f[r]);
-      EXPECT_TRUE(repair::is_valid(problems)) << "region " << r << ": " << problems.front().message << "\n"
+      const auto problems = validate::validate_footprint(f[r]);
+      EXPECT_TRUE(validate::is_valid(problems)) << "region " << r << ": " << problems.front().message << "\n"
                                               << f[r];
     }
-    for (const Finding& x : repair::validate_partition(model_of(f), 0.0))
+    for (const Finding& x : validate::validate_partition(model_of(f), 0.0))
       EXPECT_TRUE(x.code != Code::partition_overlap && x.code != Code::partition_t_joint &&
                   x.code != Code::partition_corner_contact)
           << x.message;
@@ -140,7 +140,7 @@ TEST(Polygonize, TurnedSquareKeepsItsAreaWithoutSourceVertices) {
   const auto f = polygonize(m, 1, g, {}, o, counts);
   EXPECT_LE(f[1].outer_boundary().size(), 5u);
   EXPECT_NEAR(footprint_area(f[1]), side * side, 0.01 * side * side);
-  EXPECT_TRUE(repair::is_valid(repair::validate_footprint(f[1])));
+  EXPECT_TRUE(validate::is_valid(validate::validate_footprint(f[1])));
 }
 
 // The same kind of turned square (40 m, 30 degrees) with a narrow wedge cut 12 m into one wall, 2 m wide at the
@@ -160,7 +160,7 @@ TEST(Polygonize, AConflictSimplifiesLessOnlyWhereItIs) {
   PolygonizeCounts counts;
   const auto f = polygonize(m, 1, g, {}, o, counts);
   EXPECT_GT(counts.arc_cuts, 0u);
-  EXPECT_TRUE(repair::is_valid(repair::validate_footprint(f[1])));
+  EXPECT_TRUE(validate::is_valid(validate::validate_footprint(f[1])));
   std::size_t long_walls = 0;
   const auto& outer = f[1].outer_boundary();
   for (auto e = outer.edges_begin(); e != outer.edges_end(); ++e)

@@ -9,7 +9,7 @@
 
 #include "core/geometry_stats.h"
 #include "raster/simplify_stage.h"
-#include "repair/validate_footprint.h"
+#include "repair/validate/footprint.h"
 #include "tests/support/pipeline_check.h"
 
 namespace citymorph::raster {
@@ -197,7 +197,7 @@ TEST(SimplifyData, NycOsmUnclusteredApproximationError) {
     SimplifyStage(raster_options(q)).run(model, rep, record);
     std::vector<const Footprint*> out;
     for (const Building& b : model.buildings) {
-      EXPECT_TRUE(repair::is_valid(repair::validate_footprint(b.footprint))) << b.id;
+      EXPECT_TRUE(validate::is_valid(validate::validate_footprint(b.footprint))) << b.id;
       out.push_back(&b.footprint);
     }
     return check::symmetric_difference_area(in, out) / area;

@@ -9,8 +9,8 @@
 #include <string>
 
 #include "core/geometry_stats.h"
-#include "repair/validate_footprint.h"
-#include "repair/validate_partition.h"
+#include "repair/validate/footprint.h"
+#include "repair/validate/partition.h"
 #include "tests/repair/repair_fixtures.h"
 
 namespace citymorph::raster {
@@ -41,8 +41,8 @@ double max_y(const Footprint& fp) { return fp.outer_boundary().bbox().ymax(); }
 // Every footprint valid, and no overlap, T-joint or corner-only contact between any two.
 void expect_clean_partition(const Fixture& f) {
   for (const Building& b : f.model.buildings)
-    EXPECT_TRUE(repair::is_valid(repair::validate_footprint(b.footprint))) << "building " << b.id;
-  for (const Finding& x : repair::validate_partition(f.model, 1.5))
+    EXPECT_TRUE(validate::is_valid(validate::validate_footprint(b.footprint))) << "building " << b.id;
+  for (const Finding& x : validate::validate_partition(f.model, 1.5))
     EXPECT_NE(x.severity, Severity::error) << x.message;
 }
 
@@ -103,8 +103,8 @@ TEST(Simplify, HeightsFurtherApartThanTmKeepOneSharedWall) {
   f.add(rect(10, 0, 25, 20), 30);
   simplify(f);
   ASSERT_EQ(f.model.buildings.size(), 2u);
-  const repair::PairContact c =
-      repair::pair_contact(f.model.buildings[0].footprint, f.model.buildings[1].footprint, 1.5);
+  const validate::PairContact c =
+      validate::pair_contact(f.model.buildings[0].footprint, f.model.buildings[1].footprint, 1.5);
   EXPECT_FALSE(c.overlap);
   EXPECT_NEAR(c.shared_length, 20, 1e-9);
   EXPECT_EQ(find(f, 1)->height, 12);
@@ -159,8 +159,8 @@ TEST(Simplify, ThinHouseBetweenOthersIsAbsorbedWithoutANotch) {
   EXPECT_EQ(thin.rule, "feature-size");
   ASSERT_TRUE(thin.building);
   EXPECT_TRUE(*thin.building == 1 || *thin.building == 3);
-  const repair::PairContact c =
-      repair::pair_contact(f.model.buildings[0].footprint, f.model.buildings[1].footprint, 1.5);
+  const validate::PairContact c =
+      validate::pair_contact(f.model.buildings[0].footprint, f.model.buildings[1].footprint, 1.5);
   EXPECT_NEAR(c.shared_length, 20, 1e-9);
   expect_clean_partition(f);
 }
@@ -376,7 +376,7 @@ TEST(Simplify, TerracedHousesWhosePartyWallJogsByOneMetreKeepOneStraightSharedWa
   const Footprint &a = find(f, 1)->footprint, &b = find(f, 2)->footprint;
   EXPECT_EQ(a.outer_boundary().size(), 4u) << a.outer_boundary();
   EXPECT_EQ(b.outer_boundary().size(), 4u) << b.outer_boundary();
-  const repair::PairContact c = repair::pair_contact(a, b, 1.5);
+  const validate::PairContact c = validate::pair_contact(a, b, 1.5);
   EXPECT_FALSE(c.overlap);
   EXPECT_NEAR(c.shared_length, std::hypot(1.0, 20.0), 0.5);  // one wall from the front corner to the back one
   expect_clean_partition(f);

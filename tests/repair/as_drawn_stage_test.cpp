@@ -4,7 +4,10 @@
 
 #include "core/geometry_stats.h"
 #include "repair/polygon_ops.h"
+#include "repair/validate/partition.h"
 #include "tests/support/test_support.h"
+
+using namespace citymorph::validate;
 
 namespace citymorph::repair {
 namespace {

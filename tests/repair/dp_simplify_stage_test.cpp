@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/geometry_stats.h"
-#include "repair/validate_footprint.h"
+#include "repair/validate/footprint.h"
 #include "tests/support/geometry.h"
 
 namespace citymorph::repair {
@@ -19,7 +19,7 @@ TEST(DpSimplify, StaircaseWithinTheToleranceBecomesOneWall) {
   const auto s = simplify_ring(r, 1.0);
   ASSERT_TRUE(s);
   EXPECT_LT(s->size(), r.size());
-  EXPECT_FALSE(repair::validate_ring(*s));
+  EXPECT_FALSE(validate::validate_ring(*s));
   EXPECT_EQ(s->orientation(), r.orientation());
 }
 
@@ -39,7 +39,7 @@ TEST(DpSimplify, TheStageKeepsAFootprintThatSimplifyingWouldBreak) {
   EXPECT_EQ(record.counts.at("simplified"), 1);
   EXPECT_EQ(m.buildings[0].footprint.outer_boundary(), before.outer_boundary());
   EXPECT_EQ(m.buildings[1].footprint.outer_boundary().size(), 4u);  // the 0.5 m step is gone
-  for (const Building& b : m.buildings) EXPECT_TRUE(repair::is_valid(repair::validate_footprint(b.footprint)));
+  for (const Building& b : m.buildings) EXPECT_TRUE(validate::is_valid(validate::validate_footprint(b.footprint)));
 }
 
 }  // namespace

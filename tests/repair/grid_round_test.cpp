@@ -7,11 +7,13 @@
 #include <random>
 
 #include "core/geometry_stats.h"
-#include "repair/validate_footprint.h"
-#include "repair/validate_partition.h"
+#include "repair/validate/footprint.h"
+#include "repair/validate/partition.h"
 #include "tools/check/geos_oracle.h"
 #include "tests/repair/repair_fixtures.h"
 #include "tests/support/test_support.h"
+
+using namespace citymorph::validate;
 
 namespace citymorph::repair {
 namespace {

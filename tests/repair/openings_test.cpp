@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include "core/geometry_stats.h"
-#include "repair/validate_stage.h"
-#include "repair/validate_partition.h"
+#include "repair/validate/validate_stage.h"
+#include "repair/validate/partition.h"
 #include "tests/repair/repair_fixtures.h"
+
+using namespace citymorph::validate;
 
 namespace citymorph::repair {
 namespace {

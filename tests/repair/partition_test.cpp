@@ -7,8 +7,10 @@
 #include <algorithm>
 
 #include "core/geometry_stats.h"
-#include "repair/validate_partition.h"
+#include "repair/validate/partition.h"
 #include "tests/support/test_support.h"
+
+using namespace citymorph::validate;
 
 namespace citymorph::repair {
 namespace {

@@ -8,9 +8,11 @@
 #include <sstream>
 
 #include "io/wkt.h"
-#include "repair/validate_footprint.h"
+#include "repair/validate/footprint.h"
 #include "tests/support/test_support.h"
 #include "tests/support/files.h"
+
+using namespace citymorph::validate;
 
 namespace citymorph::repair {
 namespace {

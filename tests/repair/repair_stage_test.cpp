@@ -8,10 +8,12 @@
 #include <random>
 #include <string>
 
-#include "repair/validate_stage.h"
-#include "repair/validate_partition.h"
+#include "repair/validate/validate_stage.h"
+#include "repair/validate/partition.h"
 #include "tests/repair/repair_fixtures.h"
 #include "tests/support/test_support.h"
+
+using namespace citymorph::validate;
 
 namespace citymorph::repair {
 namespace {

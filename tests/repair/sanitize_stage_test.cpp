@@ -4,8 +4,10 @@
 
 #include <algorithm>
 
-#include "repair/validate_footprint.h"
+#include "repair/validate/footprint.h"
 #include "tests/repair/repair_fixtures.h"
+
+using namespace citymorph::validate;
 
 namespace citymorph::repair {
 namespace {

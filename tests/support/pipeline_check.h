@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "repair/validate_stage.h"
+#include "repair/validate/validate_stage.h"
 #include "tests/support/accounting.h"
 #include "tests/support/test_support.h"
 #include "tools/check/datasets.h"
@@ -54,7 +54,7 @@ inline CityModel repaired_sample() {
 inline void expect_validates(const Converted& r, double gap_tolerance) {
   Report check;
   for (const SourceRecord& s : r.report.sources()) check.add_source(s.id, s.file, s.fid);
-  EXPECT_EQ(repair::validate_model(r.model, check, gap_tolerance), 0u);
+  EXPECT_EQ(validate::validate_model(r.model, check, gap_tolerance), 0u);
   for (const Finding& f : check.findings)
     if (f.severity == Severity::error) ADD_FAILURE() << f.message;
 }

@@ -15,7 +15,7 @@
 #include "io/edits_json.h"
 #include "io/frame.h"
 #include "io/html_report.h"
-#include "io/write_stage.h"
+#include "tools/pipeline/write_stage.h"
 #include "tools/pipeline/convert_pipeline.h"
 
 namespace citymorph {
@@ -59,7 +59,7 @@ fs::path confined(const std::string& out_dir, const std::string& name) {
     throw SessionError("'" + name + "': an export is named by a path relative to the output folder");
   for (const fs::path& part : p)
     if (part == ".." || part == ".") throw SessionError("'" + name + "': an export may not name '..' or '.'");
-  if (!io::is_output_format(name)) throw SessionError("'" + name + "': not a format convert writes");
+  if (!is_output_format(name)) throw SessionError("'" + name + "': not a format convert writes");
   return fs::path(out_dir) / p;
 }
 

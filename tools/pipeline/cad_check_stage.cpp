@@ -6,7 +6,7 @@
 #include "io/cad_reader.h"
 #include "io/cad_writers.h"
 #include "io/frame.h"
-#include "repair/validate_partition.h"
+#include "repair/validate/partition.h"
 
 namespace citymorph {
 
@@ -20,7 +20,7 @@ void CadCheckStage::run(CityModel&, Report& report, StageRecord& record) {
   if (std::find(notes.begin(), notes.end(), io::kTerrainNote) != notes.end() && !floors.buildings.empty())
     floors.buildings.erase(std::max_element(floors.buildings.begin(), floors.buildings.end(),
                                             [](const Building& a, const Building& b) { return a.id < b.id; }));
-  for (Finding& f : repair::validate_partition(floors, gap_tolerance_, threads_)) {
+  for (Finding& f : validate::validate_partition(floors, gap_tolerance_, threads_)) {
     f.file = path_;
     f.message = path_ + ": " + std::regex_replace(f.message, std::regex("^buildings"), "solids");
     report.findings.push_back(std::move(f));

@@ -1,6 +1,6 @@
 // `citymorph validate` of a STEP or IGES file, as a stage: the solids read back with OpenCASCADE and checked (4xx,
 // io/cad_reader.h), then their floors checked as a partition (overlapping solids, T-joints and corner-only contacts
-// between walls, narrow gaps; repair/validate_partition.h), the numbers being the solids' order in the file.
+// between walls, narrow gaps; repair/validate/partition.h), the numbers being the solids' order in the file.
 #pragma once
 
 #include "core/pipeline.h"

@@ -5,7 +5,7 @@
 #include <memory>
 #include <sstream>
 
-#include "core/domain_stage.h"
+#include "io/cfd/domain_stage.h"
 #include "core/edit_stage.h"
 #include "core/solids/solids_stage.h"
 #include "core/suppress_stage.h"
@@ -16,19 +16,19 @@
 #include "io/cityjson_reader.h"
 #include "io/edits_json.h"
 #include "io/frame.h"
-#include "io/gmsh_script.h"
+#include "io/cfd/gmsh_script.h"
 #include "io/read_stage.h"
-#include "io/openfoam_case.h"
+#include "io/cfd/openfoam_case.h"
 #include "io/region_stage.h"
 #include "io/terrain_stage.h"
-#include "io/write_stage.h"
+#include "tools/pipeline/write_stage.h"
 #include "repair/as_drawn_stage.h"
 #include "repair/dp_simplify_stage.h"
 #include "raster/simplify_stage.h"
-#include "repair/check_stage.h"
+#include "repair/validate/check_stage.h"
 #include "repair/repair_stage.h"
 #include "repair/sanitize_stage.h"
-#include "repair/validate_stage.h"
+#include "repair/validate/validate_stage.h"
 #include "tools/pipeline/cad_check_stage.h"
 
 namespace citymorph {
@@ -61,7 +61,7 @@ Pipeline convert_pipeline(const Params& given, const ConvertJob& job) {
   if ((!params.wind_directions.empty() || shape == DomainShape::round || shape == DomainShape::polygon) &&
       io::wants_terrain(params))
     throw ParamError("a study of several directions or a round or polygonal domain does not take a terrain yet");
-  if (box_study && std::any_of(job.outputs.begin(), job.outputs.end(), [&](const std::string& out) { return io::wants_fluid(out, params); }))
+  if (box_study && std::any_of(job.outputs.begin(), job.outputs.end(), [&](const std::string& out) { return wants_fluid(out, params); }))
     throw ParamError("--domain-shape box with --wind-directions writes a case per direction; the fluid volume needs "
                      "one domain (round or polygon, or one --wind-direction)");
   Pipeline p(params);
@@ -81,25 +81,25 @@ Pipeline convert_pipeline(const Params& given, const ConvertJob& job) {
   if (simplify == SimplifyMethod::dp) p.add(std::make_unique<repair::DpStage>(params.dp_tolerance));
   if (!edits.empty()) p.add(std::make_unique<repair::AsDrawnStage>(held));
   // The validation after the repair reuses the checks of the pairs the repair's last check saw unchanged.
-  const auto checks = std::make_shared<repair::PairChecks>();
+  const auto checks = std::make_shared<validate::PairChecks>();
   if (choice<RepairMethod>(params, &Params::repair) == RepairMethod::snap) p.add(std::make_unique<repair::RepairStage>(params.snap_tolerance, threads, checks));
-  p.add(std::make_unique<repair::ValidateStage>(params.snap_tolerance, threads, checks));
+  p.add(std::make_unique<validate::ValidateStage>(params.snap_tolerance, threads, checks));
   // A terrain lies under the flow domain: with --terrain every output has one.
   auto needs_domain = [&](const std::string& out) {
-    return io::wants_terrain(params) || io::is_openfoam_case(out) || io::wants_fluid(out, params);
+    return io::wants_terrain(params) || cfd::is_openfoam_case(out) || wants_fluid(out, params);
   };
   if (!box_study && std::any_of(job.outputs.begin(), job.outputs.end(), needs_domain))
-    p.add(std::make_unique<DomainStage>(params, std::any_of(job.outputs.begin(), job.outputs.end(), io::is_openfoam_case),
+    p.add(std::make_unique<cfd::DomainStage>(params, std::any_of(job.outputs.begin(), job.outputs.end(), cfd::is_openfoam_case),
                                         to_local));
   if (io::wants_terrain(params) && !job.outputs.empty()) p.add(std::make_unique<io::TerrainStage>(params));
-  if (std::any_of(job.outputs.begin(), job.outputs.end(), io::wants_solids)) {
+  if (std::any_of(job.outputs.begin(), job.outputs.end(), wants_solids)) {
     const bool grouped = std::any_of(job.outputs.begin(), job.outputs.end(),
-                                     [&](const std::string& out) { return io::wants_groups(out, params); });
+                                     [&](const std::string& out) { return wants_groups(out, params); });
     p.add(std::make_unique<solids::SolidsStage>(grouped));
   }
   for (const std::string& out : job.outputs) {
-    if (!box_study || !io::is_openfoam_case(out)) {
-      p.add(std::make_unique<io::WriteStage>(out, params, job.force, io::writes_geo(out, job.outputs)));
+    if (!box_study || !cfd::is_openfoam_case(out)) {
+      p.add(std::make_unique<WriteStage>(out, params, job.force, cfd::writes_geo(out, job.outputs)));
       continue;
     }
     // A box study: a box case per direction, NAME_DEG.foam, each with the domain sized for it.
@@ -110,8 +110,8 @@ Pipeline convert_pipeline(const Params& given, const ConvertJob& job) {
       std::ostringstream name;
       name.precision(10);
       name << std::filesystem::path(out).stem().string() << '_' << direction << ".foam";
-      p.add(std::make_unique<DomainStage>(one, true, to_local));
-      p.add(std::make_unique<io::WriteStage>((std::filesystem::path(out).parent_path() / name.str()).string(), one,
+      p.add(std::make_unique<cfd::DomainStage>(one, true, to_local));
+      p.add(std::make_unique<WriteStage>((std::filesystem::path(out).parent_path() / name.str()).string(), one,
                                              job.force, false));
     }
   }
@@ -130,14 +130,14 @@ Pipeline validate_pipeline(const Params& params, const std::vector<std::string>&
   p.add(std::make_unique<io::ReadStage>(inputs, params, io::HeightPolicy::optional));
   for (const std::string& path : inputs)  // a CityJSON file's solids, as a STEP file's
     if (io::is_cityjson_input(path)) p.add(std::make_unique<io::CityJsonCheckStage>(path, params));
-  p.add(std::make_unique<repair::ValidateStage>(params.snap_tolerance, threads_of(params)));
+  p.add(std::make_unique<validate::ValidateStage>(params.snap_tolerance, threads_of(params)));
   return p;
 }
 
 Pipeline info_pipeline(const Params& params, const std::vector<std::string>& inputs) {
   Pipeline p(params);
   p.add(std::make_unique<io::ReadStage>(inputs, params, io::HeightPolicy::optional));
-  p.add(std::make_unique<repair::CheckStage>());
+  p.add(std::make_unique<validate::CheckStage>());
   return p;
 }
 

@@ -12,7 +12,7 @@
 #include <numbers>
 
 #include "core/geometry_stats.h"
-#include "repair/validate_footprint.h"
+#include "repair/validate/footprint.h"
 #include "tests/support/pipeline_check.h"
 
 namespace citymorph {
