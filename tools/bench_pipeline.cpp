@@ -12,11 +12,7 @@
 //   --markdown FILE writes the run's tables as Markdown (docs/benchmarks.md); citymorph-bench --markdown-from
 //   BENCH.json FILE writes them from an earlier run's JSON without running anything.
 #include <ogrsf_frmts.h>
-#include <spawn.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -27,7 +23,6 @@
 #include <tuple>
 #include <iterator>
 #include <cstdlib>
-#include <fcntl.h>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -37,8 +32,7 @@
 #include "tools/bench_markdown.h"
 #include "tools/check/datasets.h"
 #include "tools/check/geos_oracle.h"  // the same GEOS symmetric difference the tests use
-
-extern char** environ;
+#include "tools/check/program_run.h"
 
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
@@ -58,26 +52,13 @@ struct Result {
 
 std::string citymorph_binary;
 
-// Runs citymorph with `args`; returns the exit code, the wall time and the peak resident memory.
+// Runs citymorph with `args`, its output dropped; returns the exit code, the wall time and the peak resident memory.
 int spawn(const std::vector<std::string>& args, double& seconds, double& peak_mb) {
-  std::vector<char*> argv{citymorph_binary.data()};
-  std::vector<std::string> copy = args;
-  for (std::string& a : copy) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  const auto t0 = std::chrono::steady_clock::now();
-  pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) return -1;
-  int status = 0;
-  rusage usage{};
-  wait4(pid, &status, 0, &usage);
-  seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
-  posix_spawn_file_actions_destroy(&actions);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::vector<std::string> argv{citymorph_binary};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const citymorph::check::ProgramRun program = citymorph::check::run_program(argv, "/dev/null");
+  seconds = program.seconds, peak_mb = program.peak_mb;
+  return program.exit_code;
 }
 
 std::vector<std::unique_ptr<OGRPolygon>> read_polygons(const fs::path& path) {
@@ -227,9 +208,8 @@ void run_table(const fs::path& data, const fs::path& out, const std::string& onl
 
 // Seconds a shell command takes (its output to `log`), and whether it exited 0.
 std::pair<double, bool> timed_shell(const std::string& command, const fs::path& log) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const bool ok = std::system((command + " > '" + log.string() + "' 2>&1").c_str()) == 0;
-  return {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), ok};
+  const citymorph::check::ProgramRun program = citymorph::check::run_shell(command, log.string());
+  return {program.seconds, program.exit_code == 0};
 }
 
 // Seconds a shell command takes in `dir`, with OpenFOAM's environment; its output to log.<name>.

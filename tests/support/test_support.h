@@ -13,6 +13,7 @@
 
 #include "core/city_model.h"
 #include "tools/check/datasets.h"
+#include "tools/check/program_run.h"
 
 namespace citymorph::test {
 
@@ -89,23 +90,11 @@ inline std::filesystem::path scratch_dir() {
   return dir;
 }
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
+// What a command did: its exit code and its stdout and stderr together (tools/check/program_run.h).
+using CommandResult = check::ProgramRun;
 
 // Runs a shell command (already quoted), its stderr with its stdout.
-inline CommandResult run_shell(const std::string& command) {
-  const std::string cmd = command + " 2>&1";
-  CommandResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, pipe)) r.output.append(buf, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+inline CommandResult run_shell(const std::string& command) { return check::run_shell(command); }
 
 // Runs the citymorph executable with `args` (already shell-quoted).
 inline CommandResult run_citymorph(const std::string& args) { return run_shell(std::string(CITYMORPH_BINARY) + " " + args); }
