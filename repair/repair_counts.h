@@ -1,4 +1,5 @@
-// What the repair stage did, counted by its steps (each step adds to the same counts).
+// What the repair stage did, counted by its steps (each step adds to the same counts), and what the stage found
+// between them; its record's counts (core/stage_counts.h).
 #pragma once
 
 #include <cstddef>
@@ -21,6 +22,35 @@ struct RepairCounts {
   std::size_t absorbed = 0;          // buildings entirely inside a taller one, merged into it
   std::size_t micro_merged = 0;      // vertices moved onto another building's vertex within 1 cm after noding
   std::size_t grid_inserted = 0;     // vertices rounding to the output grid inserted into another building's edge
+  // The stage's own: buildings in an error before and after the repair around them, the buildings it repaired, the
+  // rounds of openings, and what was rejected as the last resort.
+  std::size_t buildings_in_error = 0, left_by_snapping = 0, buildings_repaired = 0, opening_rounds = 0;
+  std::size_t rejected_unmended = 0;
+
+  template <typename F>
+  void each(F&& f) const {
+    auto count = [&f](const char* name, std::size_t n) { f(name, static_cast<double>(n)); };
+    count("buildings_in_error", buildings_in_error);
+    count("left_by_snapping", left_by_snapping);
+    count("rejected_unmended", rejected_unmended);
+    count("opening_rounds", opening_rounds);
+    count("buildings_repaired", buildings_repaired);
+    count("vertex_clusters", vertex_clusters);
+    count("vertices_moved", vertices_moved);
+    count("edge_snaps", edge_snaps);
+    count("refused", refused);
+    count("near_t_joints_inserted", t_joints);
+    count("reverted", reverted);
+    count("split_pieces", split);
+    count("overlaps_resolved", overlaps);
+    count("corner_contacts_opened", corner_contacts);
+    count("pinches_opened", pinches);
+    count("gaps_widened", gaps_widened);
+    count("repaired_after_snapping", repaired);
+    count("absorbed", absorbed);
+    count("near_vertices_merged", micro_merged);
+    count("grid_vertices_inserted", grid_inserted);
+  }
 };
 
 }  // namespace citymorph::repair

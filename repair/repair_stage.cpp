@@ -9,6 +9,7 @@
 #include "core/geometry_stats.h"
 #include "core/parallel.h"
 #include "core/pieces.h"
+#include "core/stage_counts.h"
 #include "repair/grid_round.h"
 #include "repair/openings.h"
 #include "repair/partition.h"
@@ -410,15 +411,13 @@ void RepairStage::run(CityModel& model, Report& report, StageRecord& record) {
   std::vector<Finding> errors;  // of the partition, as the last check found them
   PairChecks& checks = *checks_;
   std::set<int> wrong = buildings_in_error(model, tolerance_, threads_, checks, errors);
-  record.counts["buildings_in_error"] = static_cast<double>(wrong.size());
-  std::size_t repaired = 0;
+  n.buildings_in_error = wrong.size();
   if (!wrong.empty()) {
-    add_counts(n, repair_around(model, report, wrong, tolerance_, threads_, repaired));
+    add_counts(n, repair_around(model, report, wrong, tolerance_, threads_, n.buildings_repaired));
     wrong = buildings_in_error(model, tolerance_, threads_, checks, errors);
   }
-  record.counts["left_by_snapping"] = static_cast<double>(wrong.size());
-  std::size_t opening_rounds = 0;
-  for (; opening_rounds < kOpeningRounds && !wrong.empty(); ++opening_rounds) {
+  n.left_by_snapping = wrong.size();
+  for (; n.opening_rounds < kOpeningRounds && !wrong.empty(); ++n.opening_rounds) {
     next_id = next_building_id(model.buildings);  // the repair has made new buildings
     std::map<int, std::size_t> index;
     for (std::size_t k = 0; k < model.buildings.size(); ++k) index[model.buildings[k].id] = k;
@@ -435,30 +434,12 @@ void RepairStage::run(CityModel& model, Report& report, StageRecord& record) {
   }
   // The last resort: what the pass could not mend is rejected (an invalid building; of a pair, the lower one), so
   // that the result validates clean.
-  std::size_t given_up = 0;
   for (int pass = 0; pass < 4 && !wrong.empty(); ++pass) {
-    given_up += reject_unmended(model, report, wrong, errors);
+    n.rejected_unmended += reject_unmended(model, report, wrong, errors);
     wrong = buildings_in_error(model, tolerance_, threads_, checks, errors);
   }
-  record.counts["rejected_unmended"] = static_cast<double>(given_up);
   relink_fates(model, report);
-  record.counts["opening_rounds"] = static_cast<double>(opening_rounds);
-  record.counts["buildings_repaired"] = static_cast<double>(repaired);
-  record.counts["vertex_clusters"] = static_cast<double>(n.vertex_clusters);
-  record.counts["vertices_moved"] = static_cast<double>(n.vertices_moved);
-  record.counts["edge_snaps"] = static_cast<double>(n.edge_snaps);
-  record.counts["refused"] = static_cast<double>(n.refused);
-  record.counts["near_t_joints_inserted"] = static_cast<double>(n.t_joints);
-  record.counts["reverted"] = static_cast<double>(n.reverted);
-  record.counts["split_pieces"] = static_cast<double>(n.split);
-  record.counts["overlaps_resolved"] = static_cast<double>(n.overlaps);
-  record.counts["corner_contacts_opened"] = static_cast<double>(n.corner_contacts);
-  record.counts["pinches_opened"] = static_cast<double>(n.pinches);
-  record.counts["gaps_widened"] = static_cast<double>(n.gaps_widened);
-  record.counts["repaired_after_snapping"] = static_cast<double>(n.repaired);
-  record.counts["absorbed"] = static_cast<double>(n.absorbed);
-  record.counts["near_vertices_merged"] = static_cast<double>(n.micro_merged);
-  record.counts["grid_vertices_inserted"] = static_cast<double>(n.grid_inserted);
+  record_counts(record, n);
 }
 
 }  // namespace citymorph::repair

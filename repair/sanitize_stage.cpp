@@ -4,6 +4,7 @@
 #include <map>
 
 #include "core/pieces.h"
+#include "core/stage_counts.h"
 #include "repair/polygon_ops.h"
 #include "repair/validate/footprint.h"
 #include "repair/validate/partition.h"
@@ -112,11 +113,7 @@ SanitizeCounts sanitize(CityModel& model, Report& report) {
 
 void SanitizeStage::run(CityModel& model, Report& report, StageRecord& record) {
   const SanitizeCounts n = sanitize(model, report);
-  record.counts["repeated_vertices_removed"] = static_cast<double>(n.repeated_vertices);
-  record.counts["repaired"] = static_cast<double>(n.repaired);
-  record.counts["split_pieces"] = static_cast<double>(n.split);
-  record.counts["collapsed_rejected"] = static_cast<double>(n.collapsed);
-  record.counts["duplicates_merged"] = static_cast<double>(n.duplicates);
+  record_counts(record, n);
 }
 
 }  // namespace citymorph::repair

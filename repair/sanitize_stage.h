@@ -13,6 +13,16 @@ struct SanitizeCounts {
   std::size_t split = 0;       // extra buildings created by a repair that gave several polygons
   std::size_t collapsed = 0;   // invalid footprints with nothing left: rejected
   std::size_t duplicates = 0;  // merged into an identical building
+
+  // The stage's record's counts (core/stage_counts.h).
+  template <typename F>
+  void each(F&& f) const {
+    f("repeated_vertices_removed", static_cast<double>(repeated_vertices));
+    f("repaired", static_cast<double>(repaired));
+    f("split_pieces", static_cast<double>(split));
+    f("collapsed_rejected", static_cast<double>(collapsed));
+    f("duplicates_merged", static_cast<double>(duplicates));
+  }
 };
 
 SanitizeCounts sanitize(CityModel& model, Report& report);
