@@ -8,8 +8,8 @@
 #include "io/cad_shape.h"
 #include "io/cad_writers.h"
 #include "io/part_workers.h"
-#include "repair/validate/solid.h"
 #include "io/step_parts.h"
+#include "repair/validate/solid.h"
 
 namespace citymorph::io {
 

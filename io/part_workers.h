@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "repair/validate/solid.h"
 #include "io/step_parts.h"
+#include "repair/validate/solid.h"
 
 namespace citymorph::io {
 
@@ -17,9 +17,9 @@ inline double seconds_since(Clock::time_point t) { return std::chrono::duration<
 
 // The solids of a file and how it was read.
 struct ReadResult {
-  std::vector<validate::SolidResult> solids;          // in the file's order
-  std::vector<bool> loose_shells_closed;    // shells outside any solid
-  std::size_t parts = 0;                    // 0: the file read whole in this process
+  std::vector<validate::SolidResult> solids;  // in the file's order
+  std::vector<bool> loose_shells_closed;      // shells outside any solid
+  std::size_t parts = 0;                      // 0: the file read whole in this process
   double seconds_split = 0, seconds_read = 0, seconds_solids = 0, part_peak_mb = 0;
   unsigned parts_at_once = 0;
 };

@@ -1,6 +1,6 @@
 # Every check, by level (val3dity-style): rings and polygons (1xx-2xx), the partition between buildings (3xx), one
-# solid read back (4xx, on OpenCASCADE shapes), what the mesh must resolve (502), and the stages that report them. Below the repair, which is judged by
-# them; it reads no file (io/ reads STEP and IGES back and hands the shapes here).
+# solid read back (4xx, on OpenCASCADE shapes), what the mesh must resolve (502), and the stages that report them.
+# Below the repair, which is judged by them; it reads no file (io/ reads STEP and IGES back and hands the shapes here).
 add_library(citymorph_validate
   check_stage.cpp
   footprint.cpp

@@ -14,8 +14,8 @@
 
 #include "core/geometry_stats.h"
 #include "io/cad_shape.h"
-#include "repair/validate/solid.h"
 #include "io/cad_writers.h"
+#include "repair/validate/solid.h"
 #include "tests/support/pipeline_check.h"
 
 using namespace citymorph::validate;

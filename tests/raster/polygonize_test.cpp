@@ -9,10 +9,10 @@
 #include <random>
 
 #include "core/geometry_stats.h"
-#include "tests/support/test_support.h"
 #include "raster/labels.h"
 #include "repair/validate/footprint.h"
 #include "repair/validate/partition.h"
+#include "tests/support/test_support.h"
 
 namespace citymorph::raster {
 namespace {

@@ -9,9 +9,9 @@
 #include "core/geometry_stats.h"
 #include "repair/validate/footprint.h"
 #include "repair/validate/partition.h"
-#include "tools/check/geos_oracle.h"
 #include "tests/repair/repair_fixtures.h"
 #include "tests/support/test_support.h"
+#include "tools/check/geos_oracle.h"
 
 using namespace citymorph::validate;
 

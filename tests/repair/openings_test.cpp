@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "core/geometry_stats.h"
-#include "repair/validate/validate_stage.h"
 #include "repair/validate/partition.h"
+#include "repair/validate/validate_stage.h"
 #include "tests/repair/repair_fixtures.h"
 
 using namespace citymorph::validate;

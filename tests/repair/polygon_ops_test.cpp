@@ -9,8 +9,8 @@
 
 #include "io/wkt.h"
 #include "repair/validate/footprint.h"
-#include "tests/support/test_support.h"
 #include "tests/support/files.h"
+#include "tests/support/test_support.h"
 
 using namespace citymorph::validate;
 

@@ -8,8 +8,8 @@
 #include <random>
 #include <string>
 
-#include "repair/validate/validate_stage.h"
 #include "repair/validate/partition.h"
+#include "repair/validate/validate_stage.h"
 #include "tests/repair/repair_fixtures.h"
 #include "tests/support/test_support.h"
 

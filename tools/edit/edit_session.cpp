@@ -15,8 +15,8 @@
 #include "io/edits_json.h"
 #include "io/frame.h"
 #include "io/html_report.h"
-#include "tools/pipeline/write_stage.h"
 #include "tools/pipeline/convert_pipeline.h"
+#include "tools/pipeline/write_stage.h"
 
 namespace citymorph {
 namespace {

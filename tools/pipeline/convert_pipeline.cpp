@@ -5,31 +5,31 @@
 #include <memory>
 #include <sstream>
 
-#include "io/cfd/domain_stage.h"
 #include "core/edit_stage.h"
 #include "core/solids/solids_stage.h"
 #include "core/suppress_stage.h"
 #include "core/wind_rose.h"
 #include "io/cad_reader.h"
 #include "io/cad_writers.h"
+#include "io/cfd/domain_stage.h"
+#include "io/cfd/gmsh_script.h"
+#include "io/cfd/openfoam_case.h"
 #include "io/cityjson_check_stage.h"
 #include "io/cityjson_reader.h"
 #include "io/edits_json.h"
 #include "io/frame.h"
-#include "io/cfd/gmsh_script.h"
 #include "io/read_stage.h"
-#include "io/cfd/openfoam_case.h"
 #include "io/region_stage.h"
 #include "io/terrain_stage.h"
-#include "tools/pipeline/write_stage.h"
+#include "raster/simplify_stage.h"
 #include "repair/as_drawn_stage.h"
 #include "repair/dp_simplify_stage.h"
-#include "raster/simplify_stage.h"
-#include "repair/validate/check_stage.h"
 #include "repair/repair_stage.h"
 #include "repair/sanitize_stage.h"
+#include "repair/validate/check_stage.h"
 #include "repair/validate/validate_stage.h"
 #include "tools/pipeline/cad_check_stage.h"
+#include "tools/pipeline/write_stage.h"
 
 namespace citymorph {
 namespace {
