@@ -216,10 +216,11 @@ TEST(CityJsonReader, BadFilesAreClearErrorsOrFindings) {
 // closed for surfaceCheck).
 // labels: external
 TEST(CityJsonReader, EachSharedFileConvertsToStepAndStlThatValidate) {
+  CITYMORPH_NEEDS_DATA({"cityjson/delft.json", "cityjson/multi_lod.json", "cityjson/zurich_subset_lod2.json",
+                        "cityjson/DH_01_subs.city.json"});
   for (const char* name : {"delft.json", "multi_lod.json", "zurich_subset_lod2.json", "DH_01_subs.city.json"}) {
     SCOPED_TRACE(name);
     const std::string in = test::shared_data(std::string("cityjson/") + name);
-    if (!fs::exists(in)) GTEST_SKIP() << in;
     const fs::path dir = test::scratch_dir() / name;
     fs::create_directories(dir);
     const fs::path step = dir / "city.step", stl = dir / "city.stl";
