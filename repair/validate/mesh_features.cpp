@@ -55,8 +55,8 @@ MeshFeatures mesh_features(const CityModel& model, double cell) {
     double best = std::numeric_limits<double>::infinity();
     Point where(0, 0);
     auto edges = [](const Footprint& fp) {
-      std::vector<Segment> out(fp.outer_boundary().edges_begin(), fp.outer_boundary().edges_end());
-      for (const Ring& h : fp.holes()) out.insert(out.end(), h.edges_begin(), h.edges_end());
+      std::vector<Segment> out;
+      for_each_ring(fp, [&](const Ring& r) { out.insert(out.end(), r.edges_begin(), r.edges_end()); });
       return out;
     };
     const std::vector<Segment> ea = edges(a.footprint), eb = edges(b.footprint);
