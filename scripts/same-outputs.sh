@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Proves a refactor: converts the same inputs with the citymorph of an earlier revision and with the current build,
-# and compares every output byte for byte (STEP, IGES, STL, OBJ, GeoJSON; on nyc-osm also the fluid volume, its gmsh
-# script and every file of the OpenFOAM case), and the reports' accounting (sources, findings, counts; timings differ
-# by nature). Exit 0 when everything is identical.
+# and compares every output byte for byte (STEP, IGES, STL, OBJ, GeoJSON; on nyc-osm also on terrain, the fluid
+# volume, its gmsh script and every file of the OpenFOAM case; the sample with manual edits), and the reports'
+# accounting (sources, findings, edits, every stage's counts; timings and memory differ by nature); and validates a
+# STEP file and a CityJSON file with both. Exit 0 when everything is identical.
 #   usage: scripts/same-outputs.sh BASE_REV [quick]    (quick: the sample and nyc-osm only, no boston)
 # The base revision is built in a temporary git worktree (only the `citymorph` and `sample` targets). To prove
 # several steps against one base, BASE_BUILD=DIR reuses that revision's build (the folder holding its `citymorph`;
-# each run prints where its build is).
+# each run prints where its build is). The current build is build/, or NEW_BUILD=DIR.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 base_rev="${1:?usage: scripts/same-outputs.sh BASE_REV [quick]}"
@@ -27,9 +28,11 @@ else
     { tail -20 "$work/build.log"; exit 2; }
   old="$work/build/citymorph"
 fi
-new="$here/build/citymorph"
-sample="$here/build/sample/district.shp"
+new_build="${NEW_BUILD:-$here/build}"
+new="$new_build/citymorph"
+sample="$new_build/sample/district.shp"
 nyc="$data/nyc-osm-valhalla/derived/nyc_osm_buildings.shp"
+dtm="$data/nyc-osm-elevation/dtm.tif"
 boston="$data/boston-osgearth/boston_buildings_utm19.shp"
 
 # name | inputs and options (the outputs are added below)
@@ -40,7 +43,26 @@ cases=(
   "nyc-group|$nyc --height-field height_m --solids group"
   "nyc-dp|$nyc --height-field height_m --simplify dp"
   "nyc-plain|$nyc --height-field height_m --walls plain --step-schema ap203"
+  "nyc-terrain|$nyc --height-field height_m --region-center=-74.0041,40.7359 --region-radius 150 --cell-size 16
+    --building-cell-size 4 --terrain dtm --dtm $dtm --terrain-pad=on"
+  "sample-edits|$sample --edits $work/edits.json"
 )
+# Manual edits of every kind on the sample, one of a source it does not have.
+mkdir -p "$work"
+cat >"$work/edits.json" <<'EDITS'
+{
+  "citymorph_edits": 1,
+  "edits": [
+    {"op":"delete","source":"district:17"},
+    {"op":"height","source":"district:4","height":47.5},
+    {"op":"keep","source":"district:30"},
+    {"op":"merge","sources":["district:8","district:9"]},
+    {"op":"apart","sources":["district:10","district:11"]},
+    {"op":"delete-vertex","source":"district:12","part":0,"ring":0,"vertex":1},
+    {"op":"delete","source":"district:9999"}
+  ]
+}
+EDITS
 if [ "$quick" != quick ]; then
   cases+=(
     "boston|$boston --where STORY_HT_>0 --floors-field STORY_HT_ --floor-height 3"
@@ -48,8 +70,14 @@ if [ "$quick" != quick ]; then
   )
 fi
 
-# The report without what differs by nature: timings, memory, the stage list.
-accounting() { jq -S '{counts, frame, findings, sources, solids}' "$1"; }
+# The report without what differs by nature (timings, memory): the accounting, and each stage's counts and the
+# model's statistics after it.
+accounting() {
+  jq -S 'def steady: with_entries(select(.key | test("seconds|_mb$") | not));
+         {counts, frame, findings, sources, solids, edits,
+          stages: [.stages[] | {name: (.name | sub("/(old|new)/"; "/SIDE/")), after,
+                                counts: ((.counts // {}) | steady), parts: [(.parts // [])[] | steady]}]}' "$1"
+}
 
 # Converts a case with both builds, each into its own folder: NAME, the outputs (names of -o files), the arguments.
 convert_both() {
@@ -100,5 +128,31 @@ done
 # The CFD side on nyc-osm: the fluid volume (STEP, IGES and its gmsh script) and the OpenFOAM case, every file.
 convert_both nyc-cfd "fluid.step fluid.igs case.foam" "$nyc" --height-field height_m --body fluid
 compare_both nyc-cfd
-echo "outputs in $work"
+
+# The checks of files read back, by both builds: the STEP written above (OpenCASCADE: the solids and their
+# partition) and a CityJSON file's solids.
+validate_both() {
+  local name="$1" file="$2" side bin dir
+  for side in old new; do
+    dir="$work/$side/$name"
+    mkdir -p "$dir"
+    bin="$old"; [ "$side" = new ] && bin="$new"
+    "$bin" validate "$file" --report "$dir/report.json" >"$dir/stdout" 2>&1 ||
+      echo "$name ($side): exit $?" >>"$dir/stdout"
+  done
+}
+validate_both nyc-validate-step "$work/new/nyc/city.step"
+compare_both nyc-validate-step
+validate_both validate-cityjson "$data/cityjson/zurich_subset_lod2.json"
+compare_both validate-cityjson
+if [ "$status" = 0 ]; then
+  rm -rf "$work/old" "$work/new" "$work"/*.report.diff  # all the same: nothing to look at
+  if [ -d "$work/build" ]; then
+    echo "the base build stays in $work/build (BASE_BUILD=$work/build)"
+  else
+    rm -rf "$work"
+  fi
+else
+  echo "outputs in $work"
+fi
 exit $status

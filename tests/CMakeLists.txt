@@ -99,6 +99,7 @@ citymorph_test(test_tools tools/citymorph_test.cpp tools/cli/command_line_test.c
                tools/pipeline/write_stage_test.cpp tools/check/program_run_test.cpp
                tools/citymorph_heights_test.cpp tools/edit/edit_session_test.cpp tools/edit/edit_server_test.cpp)
 target_link_libraries(test_tools PRIVATE citymorph_edit)
+citymorph_test(test_support support/test_support_test.cpp)
 
 # The fuzz targets (tests/fuzz) replayed on their seed corpora and on every input a fuzzer found that broke an
 # invariant (tests/fuzz/regressions), in every build: the crashes found stay fixed.

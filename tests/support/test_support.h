@@ -3,12 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
-#include <unistd.h>
-#include <random>
 #include <filesystem>
+#include <random>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "core/city_model.h"
@@ -79,12 +81,44 @@ inline unsigned random_seed() {
   return seed;
 }
 
+// The folder of this process's scratch folders. Per process: two test runs on one machine (a build and a sanitizer
+// build) must not write over each other.
+inline std::filesystem::path scratch_root() {
+  return std::filesystem::temp_directory_path() / "citymorph-tests" / std::to_string(getpid());
+}
+
+inline std::filesystem::path scratch_path(const ::testing::TestInfo& info) {
+  return scratch_root() / (std::string(info.test_suite_name()) + "." + info.name());
+}
+
+// Removes a test's scratch folder when the test ends without failing (a failing test's stays, to be looked at, and
+// so do all with CITYMORPH_KEEP_SCRATCH set), and the process's folder at the end when it is empty. ctest starts
+// every test as its own process: without this, a full run leaves gigabytes in the temporary folder, run after run.
+class ScratchCleaner : public ::testing::EmptyTestEventListener {
+ public:
+  void OnTestEnd(const ::testing::TestInfo& info) override {
+    if (info.result()->Failed() || std::getenv("CITYMORPH_KEEP_SCRATCH")) return;
+    std::error_code ignored;
+    const std::filesystem::path dir = scratch_path(info), root = scratch_root();
+    std::filesystem::remove_all(dir, ignored);
+    // A parameterized test's name holds slashes: the folders above it go too, while empty.
+    for (auto up = dir.parent_path(); up != root && up.string().size() > root.string().size(); up = up.parent_path())
+      if (!std::filesystem::remove(up, ignored)) break;
+  }
+  void OnTestProgramEnd(const ::testing::UnitTest&) override {
+    std::error_code ignored;
+    std::filesystem::remove(scratch_root(), ignored);  // only when empty
+  }
+};
+
 // A fresh, empty folder for one test's files.
 inline std::filesystem::path scratch_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  // Per process: two test runs on one machine (a build and a sanitizer build) must not write over each other.
-  auto dir = std::filesystem::temp_directory_path() / "citymorph-tests" / std::to_string(getpid()) /
-             (std::string(info->test_suite_name()) + "." + info->name());
+  static const bool cleaner = [] {  // once per process, on the first test that asks (the listeners take ownership)
+    ::testing::UnitTest::GetInstance()->listeners().Append(new ScratchCleaner);
+    return true;
+  }();
+  (void)cleaner;
+  const auto dir = scratch_path(*::testing::UnitTest::GetInstance()->current_test_info());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
