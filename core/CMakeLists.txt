@@ -15,6 +15,7 @@ add_library(citymorph_core
   edits.cpp
   edit_stage.cpp
   box_pairs.cpp
+  number_text.cpp
 )
 target_include_directories(citymorph_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(citymorph_core PUBLIC CGAL::CGAL citymorph_flags)

@@ -33,6 +33,8 @@ struct Building {
   double base = 0;                 // base elevation (0 for now)
   std::optional<double> ground;    // the surveyed ground's elevation at the footprint, when a survey gave it
 
+  double top() const { return base + height; }  // the roof's elevation
+
   std::vector<std::string> source_ids() const {
     std::vector<std::string> ids;
     for (const SourceRef& s : sources) ids.push_back(s.feature);

@@ -1,12 +1,29 @@
 #include "core/edit_stage.h"
 
 #include <algorithm>
+#include <array>
 #include <map>
 
 #include "core/geometry_stats.h"
+#include "core/stage_counts.h"
 
 namespace citymorph {
 namespace {
+
+// The edit stage's counts: the edits, each fate's share of them, the buildings held for keeping as drawn.
+struct EditCounts {
+  std::size_t edits = 0, kept_as_drawn = 0;
+  std::array<std::size_t, 3> by_fate{};  // by EditFate
+
+  template <typename F>
+  void each(F&& f) const {
+    f("edits", static_cast<double>(edits));
+    f("applied", static_cast<double>(by_fate[static_cast<std::size_t>(EditFate::applied)]));
+    f("missing", static_cast<double>(by_fate[static_cast<std::size_t>(EditFate::missing)]));
+    f("not_applied", static_cast<double>(by_fate[static_cast<std::size_t>(EditFate::not_applied)]));
+    f("kept_as_drawn", static_cast<double>(kept_as_drawn));
+  }
+};
 
 class Editor {
  public:
@@ -18,7 +35,7 @@ class Editor {
     rec.index = index + 1;
     rec.op = std::string(edit_op_name(e.op));
     rec.sources = e.sources;
-    rec.fate = "applied";
+    rec.fate = EditFate::applied;
     if (e.op == EditOp::region || e.op == EditOp::domain || e.op == EditOp::param) {
       rec.note = describe(e) + " (set before the run)";
       return;
@@ -46,14 +63,14 @@ class Editor {
 
  private:
   void missing(EditRecord& rec, const Edit& e, const std::string& id) {
-    rec.fate = "missing";
+    rec.fate = EditFate::missing;
     rec.note = "the input has no source " + id;
     Finding& f = report_.add(Code::input_edit_source_missing, "edit " + std::to_string(rec.index) + " (" + describe(e) +
                                                            "): the input has no source " + id + "; not applied");
     f.sources = {id};
   }
   void not_applied(EditRecord& rec, const Edit& e, const std::string& why) {
-    rec.fate = "not applied";
+    rec.fate = EditFate::not_applied;
     rec.note = why;
     Finding& f = report_.add(Code::input_edit_not_applied, "edit " + std::to_string(rec.index) + " (" + describe(e) + "): " + why);
     f.sources = e.sources;
@@ -179,13 +196,11 @@ void EditStage::run(CityModel& model, Report& report, StageRecord& record) {
   *held_ = {};
   Editor editor(model, report, to_local_, *held_);
   for (std::size_t i = 0; i < edits_.size(); ++i) editor.apply(i, edits_[i]);
-  std::map<std::string, double> by_fate;
-  for (const EditRecord& r : report.edits) by_fate[r.fate] += 1;
-  record.counts["edits"] = static_cast<double>(edits_.size());
-  record.counts["applied"] = by_fate["applied"];
-  record.counts["missing"] = by_fate["missing"];
-  record.counts["not_applied"] = by_fate["not applied"];
-  record.counts["kept_as_drawn"] = static_cast<double>(held_->keep.size());
+  EditCounts counts;
+  counts.edits = edits_.size();
+  for (const EditRecord& r : report.edits) ++counts.by_fate[static_cast<std::size_t>(r.fate)];
+  counts.kept_as_drawn = held_->keep.size();
+  record_counts(record, counts);
 }
 
 void HoldAsDrawnStage::run(CityModel& model, Report& /*report*/, StageRecord& record) {

@@ -5,19 +5,14 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <sstream>
 #include <vector>
 
+#include "core/number_text.h"
 #include "core/wind_rose.h"
 
 namespace citymorph {
 
-std::string format_number(double v) {
-  std::ostringstream os;
-  os.precision(15);
-  os << v;
-  return os.str();
-}
+std::string format_number(double v) { return number_text(v, 15); }
 
 namespace {
 

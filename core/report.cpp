@@ -16,6 +16,15 @@ std::string_view fate_name(FateKind k) {
   return "?";
 }
 
+std::string_view edit_fate_name(EditFate f) {
+  switch (f) {
+    case EditFate::applied: return "applied";
+    case EditFate::missing: return "missing";
+    case EditFate::not_applied: return "not applied";
+  }
+  return "?";
+}
+
 FateKind SourceRecord::overall() const {
   auto any = [&](FateKind k) {
     return std::any_of(parts.begin(), parts.end(), [k](const PartFate& p) { return p.kind == k; });

@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/city_model.h"
@@ -87,12 +88,16 @@ struct OutputRecord {
   std::string note;        // why it was not written
 };
 
+// What became of a manual edit: applied, missing (it names a source id not in the input), not applied.
+enum class EditFate { applied, missing, not_applied };
+std::string_view edit_fate_name(EditFate f);  // as the report writes it: "applied", "missing", "not applied"
+
 // One manual edit (--edits, `citymorph edit`) and what became of it.
 struct EditRecord {
   std::size_t index = 0;             // its place in the edits file, from 1
   std::string op;                    // as the file names it
   std::vector<std::string> sources;  // the source ids it names
-  std::string fate;                  // applied, missing (a source id not in the input), not applied
+  EditFate fate = EditFate::applied;
   std::string note;                  // what it did, or why not
 };
 

@@ -27,6 +27,21 @@ struct CadCheck {
   // Seconds: cutting the file into parts, OpenCASCADE's reading, the solids' checks (both summed over the parts'
   // processes when in parts), the contacts between solids.
   double seconds_split = 0, seconds_read = 0, seconds_solids = 0, seconds_contacts = 0;
+
+  // The counts the CAD check stage reports (core/stage_counts.h); the split's only when read in parts.
+  template <typename F>
+  void each(F&& f) const {
+    f("solids", static_cast<double>(solids));
+    f("volume_m3", volume);
+    f("parts", static_cast<double>(parts));
+    if (parts > 0) {
+      f("seconds_split", seconds_split);
+      f("parts_peak_mb", part_peak_mb * parts_at_once);  // an upper bound: each part's process at its own peak
+    }
+    f("seconds_read", seconds_read);
+    f("seconds_solids", seconds_solids);
+    f("seconds_contacts", seconds_contacts);
+  }
 };
 
 // A STEP file's solids are read in parts of about this many bytes of their entities when the file allows it.

@@ -1,13 +1,12 @@
 #include "io/cityjson_check_stage.h"
 
+#include "core/stage_counts.h"
 #include "io/cityjson_reader.h"
 
 namespace citymorph::io {
 
 void CityJsonCheckStage::run(CityModel&, Report& report, StageRecord& record) {
-  const SolidsChecked checked = check_cityjson_solids(path_, params_, report);
-  record.counts["solids"] = static_cast<double>(checked.solids);
-  record.counts["volume_m3"] = checked.volume;
+  record_counts(record, check_cityjson_solids(path_, params_, report));
 }
 
 }  // namespace citymorph::io

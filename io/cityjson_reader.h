@@ -32,6 +32,12 @@ void read_cityjson(const std::string& path, const Params& params, Report& report
 struct SolidsChecked {
   std::size_t solids = 0;
   double volume = 0;  // m3
+
+  template <typename F>
+  void each(F&& f) const {  // the check stage's counts (core/stage_counts.h)
+    f("solids", static_cast<double>(solids));
+    f("volume_m3", volume);
+  }
 };
 SolidsChecked check_cityjson_solids(const std::string& path, const Params& params, Report& report);
 

@@ -171,7 +171,7 @@ Json header(const CityModel& model) {
   for (const Building& b : model.buildings)
     for (const Point& p : b.footprint.outer_boundary()) {
       lo[0] = std::min(lo[0], p.x()), lo[1] = std::min(lo[1], p.y()), lo[2] = std::min(lo[2], b.base);
-      hi[0] = std::max(hi[0], p.x()), hi[1] = std::max(hi[1], p.y()), hi[2] = std::max(hi[2], b.base + b.height);
+      hi[0] = std::max(hi[0], p.x()), hi[1] = std::max(hi[1], p.y()), hi[2] = std::max(hi[2], b.top());
     }
   Json metadata{{"geographicalExtent", {lo[0] + model.frame.origin_x, lo[1] + model.frame.origin_y, lo[2],
                                         hi[0] + model.frame.origin_x, hi[1] + model.frame.origin_y, hi[2]}}};

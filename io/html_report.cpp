@@ -124,7 +124,8 @@ std::string html_report_data(const Report& report, const RunInfo& run, const Cit
     outputs.push_back({{"path", o.path}, {"written", o.written}, {"bytes", o.bytes}, {"solids", o.solids}, {"note", o.note}});
   meta["outputs"] = outputs;
   Json edits = Json::array();
-  for (const EditRecord& e : report.edits) edits.push_back({e.index, e.op, e.sources, e.fate, e.note});
+  for (const EditRecord& e : report.edits)
+    edits.push_back({e.index, e.op, e.sources, std::string(edit_fate_name(e.fate)), e.note});
   meta["edits"] = edits;
   meta["counts"] = {{"sources", report.sources().size()},      {"kept", report.count(FateKind::kept)},
                     {"merged", report.count(FateKind::merged)}, {"suppressed", report.count(FateKind::suppressed)},

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/number_text.h"
 #include "io/ogr_layers.h"
 #include "io/ogr_osm.h"
 #include "io/osm_tags.h"
@@ -73,12 +74,21 @@ void read_tag_height(const std::map<std::string, std::string>& tags, const Heigh
   }
 }
 
-std::vector<std::string> height_order(const std::string& text) {
-  std::vector<std::string> order;
+// A source of --height-source.
+enum class HeightSource { attribute, elevation, fallback };
+
+// The sources --height-source names (checked by the parameter table: core/params.cpp), in its order, each once;
+// "tags" and "floors" are the attribute's, read as one in read_height's order.
+std::vector<HeightSource> height_order(const std::string& text) {
+  std::vector<HeightSource> order;
   std::stringstream ss(text);
   for (std::string item; std::getline(ss, item, ',');) {
-    if (item == "tags" || item == "floors") item = "attribute";  // read as one, in read_height's order
-    if (std::find(order.begin(), order.end(), item) == order.end()) order.push_back(item);
+    HeightSource source;
+    if (item == "attribute" || item == "tags" || item == "floors") source = HeightSource::attribute;
+    else if (item == "elevation") source = HeightSource::elevation;
+    else if (item == "default") source = HeightSource::fallback;
+    else continue;  // not a source: the parameter table refuses it before any run
+    if (std::find(order.begin(), order.end(), source) == order.end()) order.push_back(source);
   }
   return order;
 }
@@ -87,13 +97,6 @@ Finding note(Code code, std::string message, std::optional<double> measured = st
              std::optional<double> tolerance = std::nullopt) {
   Finding f{code, Severity::warning, {}, {}, {}, {}, measured, tolerance, std::move(message)};
   return f;
-}
-
-std::string metres_text(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v << " m";
-  return os.str();
 }
 
 }  // namespace
@@ -118,8 +121,8 @@ HeightChoice choose_height(const HeightResult& attribute, const SurveyResult* su
     c.record.survey = survey->height;
     c.record.ground = survey->ground;
   }
-  for (const std::string& source : height_order(params.height_source)) {
-    if (source == "attribute") {
+  for (const HeightSource source : height_order(params.height_source)) {
+    if (source == HeightSource::attribute) {
       if (!attribute.metres) {
         if (!attribute.reason.empty()) failed.push_back(attribute.reason);
         continue;
@@ -131,7 +134,7 @@ HeightChoice choose_height(const HeightResult& attribute, const SurveyResult* su
         c.notes.push_back(note(attribute.code, attribute.reason + "; the floors were used instead", c.metres));
       break;
     }
-    if (source == "elevation" && survey) {
+    if (source == HeightSource::elevation && survey) {
       if (!survey->height || *survey->height <= 0) {
         const bool covered = survey->status != SurveyResult::Status::not_covered;
         const std::string why = survey->height ? "the survey's roof is not above its ground (" +
@@ -146,7 +149,7 @@ HeightChoice choose_height(const HeightResult& attribute, const SurveyResult* su
       c.record.source = "elevation";
       break;
     }
-    if (source == "default" && params.default_height) {
+    if (source == HeightSource::fallback && params.default_height) {
       if (too_high(*params.default_height, "--default-height")) continue;
       c.metres = params.default_height;
       c.record.source = "default";

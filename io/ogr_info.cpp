@@ -1,9 +1,9 @@
 #include "io/ogr_info.h"
 
 #include <algorithm>
-#include <sstream>
 
 #include "core/errors.h"
+#include "core/number_text.h"
 #include "io/gdal_util.h"
 #include "io/ogr_heights.h"
 #include "io/ogr_layers.h"
@@ -14,14 +14,6 @@ using ogr::choose_layer;
 using ogr::height_fields;
 using ogr::HeightFields;
 using ogr::open_input;
-
-namespace {
-std::string number_text(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-}  // namespace
 
 std::vector<LayerInfo> describe_layers(const std::string& path, const Params& params) {
   ensure_gdal();

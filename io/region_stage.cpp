@@ -6,9 +6,9 @@
 
 #include <cmath>
 #include <memory>
-#include <sstream>
 
 #include "core/geometry_stats.h"
+#include "core/number_text.h"
 #include "core/suppress_stage.h"
 #include "io/frame.h"
 #include "io/gdal_util.h"
@@ -16,12 +16,7 @@
 namespace citymorph::io {
 namespace {
 
-std::string number(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
+std::string number(double v) { return number_text(v, 10); }
 
 // The polygons of the region file in the local frame.
 std::vector<Footprint> region_polygons(const std::string& path, const Frame& frame) {

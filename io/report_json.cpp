@@ -197,7 +197,11 @@ std::string report_json(const Report& report, const RunInfo& run) {
   if (!report.edits.empty()) {
     Json edits = Json::array();
     for (const EditRecord& e : report.edits)
-      edits.push_back({{"edit", e.index}, {"op", e.op}, {"sources", e.sources}, {"fate", e.fate}, {"note", e.note}});
+      edits.push_back({{"edit", e.index},
+                       {"op", e.op},
+                       {"sources", e.sources},
+                       {"fate", std::string(edit_fate_name(e.fate))},
+                       {"note", e.note}});
     j["edits"] = edits;
   }
   j["seconds"] = run.seconds;

@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/number_text.h"
+#include "core/stage_counts.h"
 #include "io/elevation_survey.h"
 #include "io/frame.h"
 #include "io/gdal_util.h"
@@ -18,12 +20,8 @@ namespace {
 constexpr double kMaxNodes = 4e6;       // the grid's step grows until it has at most this many nodes
 constexpr double kRoofClearance = 1.0;  // a raised roof stands this far above the terrain's highest point under it
 
-std::string metres(double v) {
-  std::ostringstream os;
-  os.precision(4);
-  os << v << " m";
-  return os.str();
-}
+// Lengths in this stage's messages, to 4 significant digits.
+std::string metres(double v) { return metres_text(v, 4); }
 
 std::string source_of(const Params& params) { return params.terrain == "dtm" ? params.dtm : params.terrain; }
 
@@ -39,8 +37,33 @@ InputError shortfall(const std::string& source, const TerrainSource& data, doubl
   return InputError(source, why.str());
 }
 
+// The stage's counts: the grid sampled, the data's gaps in the domain, the terrain built.
+struct TerrainCounts {
+  double grid_step = 0, data_pixel = 0;
+  double filled_area = 0, padded_area = 0;  // m2 of the domain without elevation data: filled, padded
+  std::size_t triangles = 0, vertices = 0;
+  double relief = 0, min_z = 0, max_z = 0, boundary_z = 0, tolerance = 0, buffer = 0, max_error = 0;
+
+  template <typename F>
+  void each(F&& f) const {
+    f("grid_step", grid_step);
+    f("data_pixel", data_pixel);
+    f("filled_area", filled_area);
+    f("padded_area", padded_area);
+    f("triangles", static_cast<double>(triangles));
+    f("vertices", static_cast<double>(vertices));
+    f("relief", relief);
+    f("min_z", min_z);
+    f("max_z", max_z);
+    f("boundary_z", boundary_z);
+    f("tolerance", tolerance);
+    f("buffer", buffer);
+    f("max_error", max_error);
+  }
+};
+
 // The findings and counts of the domain's ground filled (no-data) and padded (beyond the data).
-void report_gaps(const std::string& source, double filled_m2, double padded_m2, Report& report, StageRecord& record) {
+void report_gaps(const std::string& source, double filled_m2, double padded_m2, Report& report, TerrainCounts& counts) {
   if (filled_m2 > 0) {
     Finding& f = report.add(Code::terrain_filled, source + ": " + metres(filled_m2) +
                                                       "2 of the domain had no elevation: filled from their neighbours");
@@ -54,13 +77,13 @@ void report_gaps(const std::string& source, double filled_m2, double padded_m2, 
     f.file = source;
     f.measured = padded_m2;
   }
-  record.counts["filled_area"] = filled_m2;
-  record.counts["padded_area"] = padded_m2;
+  counts.filled_area = filled_m2;
+  counts.padded_area = padded_m2;
 }
 
 // The grid over the domain's rectangle, its nodes sampled from the data (no-data filled, reported).
 HeightGrid sample_grid(const CityModel& model, const std::array<Point, 4>& corners, double step, const Params& params,
-                       Report& report, StageRecord& record) {
+                       Report& report, TerrainCounts& counts) {
   double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
   for (const Point& c : corners)
     xmin = std::min(xmin, c.x()), ymin = std::min(ymin, c.y()), xmax = std::max(xmax, c.x()), ymax = std::max(ymax, c.y());
@@ -123,9 +146,9 @@ HeightGrid sample_grid(const CityModel& model, const std::array<Point, 4>& corne
   for (std::size_t k = 0; k < g.z.size(); ++k)
     if (std::isnan(g.z[k])) g.z[k] = 0, g.covered[k] = 0;  // no value anywhere near: eased to the boundary
   report_gaps(source, static_cast<double>(missing_in_domain) * cell_area, static_cast<double>(beyond) * cell_area,
-              report, record);
-  record.counts["grid_step"] = step;
-  record.counts["data_pixel"] = data.pixel_size;
+              report, counts);
+  counts.grid_step = step;
+  counts.data_pixel = data.pixel_size;
   return g;
 }
 
@@ -171,7 +194,7 @@ void place_buildings(CityModel& model, const Params& params, Report& report) {
 void lift_domain(Domain& d, const CityModel& model) {
   const Terrain& t = *model.terrain;
   double top = t.max_z;
-  for (const Building& b : model.buildings) top = std::max(top, b.base + b.height);
+  for (const Building& b : model.buildings) top = std::max(top, b.top());
   const double clearance = d.z1 - d.h_max;
   MeshSizes& m = d.mesh;
   d.z0 = std::floor(t.min_z) - m.cell;
@@ -201,7 +224,8 @@ void TerrainStage::run(CityModel& model, Report& report, StageRecord& record) {
   options.tolerance = params_.terrain_tolerance.value_or(d.mesh.cell / 16);
   const double room = std::min({d.buildings[0] - d.x0, d.buildings[1] - d.y0, d.x1 - d.buildings[2], d.y1 - d.buildings[3]});
   options.buffer = params_.terrain_buffer.value_or(std::max(0.0, room / 2));
-  const HeightGrid grid = sample_grid(model, corners, d.mesh.wall_cell, params_, report, record);
+  TerrainCounts counts;
+  const HeightGrid grid = sample_grid(model, corners, d.mesh.wall_cell, params_, report, counts);
   std::vector<TerrainFootprint> footprints;
   for (const Building& b : model.buildings) footprints.push_back({b.id, &b.footprint});
   try {
@@ -214,15 +238,16 @@ void TerrainStage::run(CityModel& model, Report& report, StageRecord& record) {
   lift_domain(d, model);
   report.domain = d;
   const Terrain& t = *model.terrain;
-  record.counts["triangles"] = static_cast<double>(t.triangles.size());
-  record.counts["vertices"] = static_cast<double>(t.vertices.size());
-  record.counts["relief"] = t.relief();
-  record.counts["min_z"] = t.min_z;
-  record.counts["max_z"] = t.max_z;
-  record.counts["boundary_z"] = t.boundary_z;
-  record.counts["tolerance"] = t.tolerance;
-  record.counts["buffer"] = t.buffer;
-  record.counts["max_error"] = t.max_error;
+  counts.triangles = t.triangles.size();
+  counts.vertices = t.vertices.size();
+  counts.relief = t.relief();
+  counts.min_z = t.min_z;
+  counts.max_z = t.max_z;
+  counts.boundary_z = t.boundary_z;
+  counts.tolerance = t.tolerance;
+  counts.buffer = t.buffer;
+  counts.max_error = t.max_error;
+  record_counts(record, counts);
 }
 
 }  // namespace citymorph::io

@@ -6,24 +6,77 @@
 #include <exception>
 #include <fstream>
 #include <iomanip>
+#include <optional>
 #include <sstream>
-#include <map>
 
+#include "core/box_pairs.h"
 #include "core/edits.h"
 #include "core/geometry_stats.h"
-#include "core/pieces.h"
-#include "core/box_pairs.h"
+#include "core/number_text.h"
 #include "core/parallel.h"
+#include "core/pieces.h"
+#include "core/stage_counts.h"
 
 namespace citymorph::raster {
 namespace {
 
-std::string metres(double v) {
-  std::ostringstream os;
-  os.precision(4);
-  os << v << " m";
-  return os.str();
-}
+// Lengths in this stage's messages, to 4 significant digits.
+std::string metres(double v) { return metres_text(v, 4); }
+
+// The stage's counts: the estimate made first, the clusters' work summed over them, the assembled result.
+struct SimplifyCounts {
+  double estimated_peak_mb = 0, largest_cluster_pixels = 0, estimated_seconds = 0;
+  double clusters = 0, clusters_fallen_back = 0;
+  std::optional<double> clusters_reused;  // only with a cache of clusters (an editor session)
+  double closed_pixels = 0, holes_filled = 0, slot_pixels_filled = 0, crumbs_restored = 0, kept_tall = 0,
+         corner_fixes = 0, small_pieces_joined = 0;
+  double arcs = 0, arcs_simplified_less = 0, arcs_raw = 0, arc_cuts = 0, vertices_recovered = 0, jogs_removed = 0,
+         walls_regularised = 0;
+  double seconds_rasterize = 0, seconds_morphology = 0, seconds_merge = 0, seconds_polygonize = 0, seconds_metrics = 0;
+  double largest_cluster = 0, merged = 0, absorbed = 0, removed_by_opening = 0, pieces_split = 0, lost = 0;
+  double area_in = 0, area_out = 0, area_ratio = 0, symmetric_difference_ratio = 0, hausdorff = 0, hausdorff_p95 = 0;
+
+  template <typename F>
+  void each(F&& f) const {
+    f("estimated_peak_mb", estimated_peak_mb);
+    f("largest_cluster_pixels", largest_cluster_pixels);
+    f("estimated_seconds", estimated_seconds);
+    f("clusters", clusters);
+    f("clusters_fallen_back", clusters_fallen_back);
+    if (clusters_reused) f("clusters_reused", *clusters_reused);
+    f("closed_pixels", closed_pixels);
+    f("holes_filled", holes_filled);
+    f("slot_pixels_filled", slot_pixels_filled);
+    f("crumbs_restored", crumbs_restored);
+    f("kept_tall", kept_tall);
+    f("corner_fixes", corner_fixes);
+    f("small_pieces_joined", small_pieces_joined);
+    f("arcs", arcs);
+    f("arcs_simplified_less", arcs_simplified_less);
+    f("arcs_raw", arcs_raw);
+    f("arc_cuts", arc_cuts);
+    f("vertices_recovered", vertices_recovered);
+    f("jogs_removed", jogs_removed);
+    f("walls_regularised", walls_regularised);
+    f("seconds_rasterize", seconds_rasterize);
+    f("seconds_morphology", seconds_morphology);
+    f("seconds_merge", seconds_merge);
+    f("seconds_polygonize", seconds_polygonize);
+    f("seconds_metrics", seconds_metrics);
+    f("largest_cluster", largest_cluster);
+    f("merged", merged);
+    f("absorbed", absorbed);
+    f("removed_by_opening", removed_by_opening);
+    f("pieces_split", pieces_split);
+    f("lost", lost);
+    f("area_in", area_in);
+    f("area_out", area_out);
+    f("area_ratio", area_ratio);
+    f("symmetric_difference_ratio", symmetric_difference_ratio);
+    f("hausdorff", hausdorff);
+    f("hausdorff_p95", hausdorff_p95);
+  }
+};
 
 struct Tally {
   std::size_t buildings = 0, edges = 0, short_edges = 0;
@@ -126,7 +179,7 @@ std::vector<ClusterResult> simplify_clusters(const CityModel& model, const std::
 
 // One warning per cluster that fell back, naming its buildings and the reason.
 void report_fallbacks(const CityModel& model, const std::vector<std::vector<std::size_t>>& clusters,
-                      const std::vector<std::string>& failures, Report& report, StageRecord& record) {
+                      const std::vector<std::string>& failures, Report& report, SimplifyCounts& counts) {
   std::size_t n = 0;
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     if (failures[i].empty()) continue;
@@ -143,15 +196,16 @@ void report_fallbacks(const CityModel& model, const std::vector<std::vector<std:
       for (const std::string& s : b.source_ids()) f.sources.push_back(s);
     }
   }
-  record.counts["clusters_fallen_back"] = static_cast<double>(n);
+  counts.clusters_fallen_back = static_cast<double>(n);
 }
 
 // The clusters' results as one model again, cluster by cluster, with the fate of every source and the stage's
 // totals.
 class Assembly {
  public:
-  Assembly(const CityModel& model, Report& report, const RasterOptions& options)
-      : model_(model), report_(report), options_(options), next_id_(next_building_id(model.buildings)) {}
+  Assembly(const CityModel& model, Report& report, const RasterOptions& options, SimplifyCounts& counts)
+      : model_(model), report_(report), options_(options), counts_(counts),
+        next_id_(next_building_id(model.buildings)) {}
 
   void add(const std::vector<std::size_t>& cluster, const ClusterResult& res, std::size_t index, StageRecord& record) {
     Tally before, after;
@@ -162,28 +216,27 @@ class Assembly {
     add_metrics(cluster, res, index, before, after, record);
   }
 
-  // The stage's counts, and the buildings that replace the model's.
-  std::vector<Building> finish(StageRecord& record) {
+  // The stage's totals, and the buildings that replace the model's.
+  std::vector<Building> finish() {
     double p95 = 0;
     if (!errors_.empty()) {
       auto at = errors_.begin() + static_cast<long>(0.95 * static_cast<double>(errors_.size() - 1));
       std::nth_element(errors_.begin(), at, errors_.end());
       p95 = *at;
     }
-    auto& c = record.counts;
-    c["largest_cluster"] = static_cast<double>(largest_);
-    c["merged"] = static_cast<double>(merged_);
-    c["absorbed"] = static_cast<double>(absorbed_);
-    c["removed_by_opening"] = static_cast<double>(removed_);
-    c["pieces_split"] = static_cast<double>(split_);
-    c["lost"] = static_cast<double>(lost_);
-    c["area_in"] = area_in_;
-    c["area_out"] = area_out_;
-    c["area_ratio"] = area_in_ > 0 ? area_out_ / area_in_ : 0;
-    c["symmetric_difference_ratio"] = area_in_ > 0 ? symdiff_ / area_in_ : 0;
-    c["hausdorff"] = hausdorff_;
-    c["hausdorff_p95"] = p95;
-    for (const auto& [k, v] : seconds_) c[k] = v;
+    SimplifyCounts& c = counts_;
+    c.largest_cluster = static_cast<double>(largest_);
+    c.merged = static_cast<double>(merged_);
+    c.absorbed = static_cast<double>(absorbed_);
+    c.removed_by_opening = static_cast<double>(removed_);
+    c.pieces_split = static_cast<double>(split_);
+    c.lost = static_cast<double>(lost_);
+    c.area_in = area_in_;
+    c.area_out = area_out_;
+    c.area_ratio = area_in_ > 0 ? area_out_ / area_in_ : 0;
+    c.symmetric_difference_ratio = area_in_ > 0 ? symdiff_ / area_in_ : 0;
+    c.hausdorff = hausdorff_;
+    c.hausdorff_p95 = p95;
     return std::move(out_);
   }
 
@@ -277,26 +330,26 @@ class Assembly {
     hausdorff_ = std::max(hausdorff_, m.hausdorff);
     errors_.insert(errors_.end(), m.errors.begin(), m.errors.end());
     largest_ = std::max(largest_, cluster.size());
-    seconds_["seconds_rasterize"] += res.seconds_rasterize;
-    seconds_["seconds_morphology"] += res.seconds_morphology;
-    seconds_["seconds_merge"] += res.seconds_merge;
-    seconds_["seconds_polygonize"] += res.seconds_polygonize;
-    seconds_["seconds_metrics"] += res.seconds_metrics;
-    auto& c = record.counts;
-    c["closed_pixels"] += static_cast<double>(res.closed_pixels);
-    c["holes_filled"] += static_cast<double>(res.holes_filled);
-    c["slot_pixels_filled"] += static_cast<double>(res.slot_pixels);
-    c["crumbs_restored"] += static_cast<double>(res.crumbs_restored);
-    c["kept_tall"] += static_cast<double>(res.kept_tall);
-    c["corner_fixes"] += static_cast<double>(res.corner_fixes);
-    c["small_pieces_joined"] += static_cast<double>(res.small_pieces);
-    c["arcs"] += static_cast<double>(res.polygonize.arcs);
-    c["arcs_simplified_less"] += static_cast<double>(res.polygonize.arcs_lowered);
-    c["arcs_raw"] += static_cast<double>(res.polygonize.arcs_raw);
-    c["arc_cuts"] += static_cast<double>(res.polygonize.arc_cuts);
-    c["vertices_recovered"] += static_cast<double>(res.polygonize.recovered);
-    c["jogs_removed"] += static_cast<double>(res.polygonize.jogs_removed);
-    c["walls_regularised"] += static_cast<double>(res.polygonize.walls_regularised);
+    SimplifyCounts& c = counts_;
+    c.seconds_rasterize += res.seconds_rasterize;
+    c.seconds_morphology += res.seconds_morphology;
+    c.seconds_merge += res.seconds_merge;
+    c.seconds_polygonize += res.seconds_polygonize;
+    c.seconds_metrics += res.seconds_metrics;
+    c.closed_pixels += static_cast<double>(res.closed_pixels);
+    c.holes_filled += static_cast<double>(res.holes_filled);
+    c.slot_pixels_filled += static_cast<double>(res.slot_pixels);
+    c.crumbs_restored += static_cast<double>(res.crumbs_restored);
+    c.kept_tall += static_cast<double>(res.kept_tall);
+    c.corner_fixes += static_cast<double>(res.corner_fixes);
+    c.small_pieces_joined += static_cast<double>(res.small_pieces);
+    c.arcs += static_cast<double>(res.polygonize.arcs);
+    c.arcs_simplified_less += static_cast<double>(res.polygonize.arcs_lowered);
+    c.arcs_raw += static_cast<double>(res.polygonize.arcs_raw);
+    c.arc_cuts += static_cast<double>(res.polygonize.arc_cuts);
+    c.vertices_recovered += static_cast<double>(res.polygonize.recovered);
+    c.jogs_removed += static_cast<double>(res.polygonize.jogs_removed);
+    c.walls_regularised += static_cast<double>(res.polygonize.walls_regularised);
     if (cluster.size() < 2) return;
     record.parts.push_back({{"cluster", static_cast<double>(index)},
                             {"buildings_in", static_cast<double>(before.buildings)},
@@ -317,12 +370,12 @@ class Assembly {
   const CityModel& model_;
   Report& report_;
   const RasterOptions& options_;
+  SimplifyCounts& counts_;
   int next_id_;
   std::vector<Building> out_;
   std::size_t merged_ = 0, absorbed_ = 0, removed_ = 0, split_ = 0, lost_ = 0, largest_ = 0;
   double area_in_ = 0, area_out_ = 0, symdiff_ = 0, hausdorff_ = 0;
   std::vector<float> errors_;
-  std::map<std::string, double> seconds_;
 };
 
 }  // namespace
@@ -447,20 +500,22 @@ void SimplifyStage::run(CityModel& model, Report& report, StageRecord& record) {
   const double reach = (options_.cluster ? options_.cluster_gap : 0) + 2 * options_.pixel;
   const std::vector<std::vector<std::size_t>> clusters = box_groups(model.buildings, reach / 2);
   const RasterEstimate estimate = estimate_raster(model, clusters, options_, threads_);
-  record.counts["estimated_peak_mb"] = estimate.peak_bytes / 1048576;
-  record.counts["largest_cluster_pixels"] = static_cast<double>(estimate.largest_pixels);
-  record.counts["estimated_seconds"] = estimate.seconds;
+  SimplifyCounts counts;
+  counts.estimated_peak_mb = estimate.peak_bytes / 1048576;
+  counts.largest_cluster_pixels = static_cast<double>(estimate.largest_pixels);
+  counts.estimated_seconds = estimate.seconds;
   check_memory(estimate, options_, max_memory_mb_);
   std::vector<std::string> failures;
   std::atomic<std::size_t> reused{0};
   const std::vector<ClusterResult> results =
       simplify_clusters(model, clusters, options_, threads_, ticker("clusters"), failures, cache_.get(), reused);
-  if (cache_) record.counts["clusters_reused"] = static_cast<double>(reused);
-  report_fallbacks(model, clusters, failures, report, record);
-  Assembly assembly(model, report, options_);
+  if (cache_) counts.clusters_reused = static_cast<double>(reused);
+  report_fallbacks(model, clusters, failures, report, counts);
+  Assembly assembly(model, report, options_, counts);
   for (std::size_t i = 0; i < clusters.size(); ++i) assembly.add(clusters[i], results[i], i, record);
-  model.buildings = assembly.finish(record);
-  record.counts["clusters"] = static_cast<double>(clusters.size());
+  model.buildings = assembly.finish();
+  counts.clusters = static_cast<double>(clusters.size());
+  record_counts(record, counts);
 }
 
 }  // namespace citymorph::raster

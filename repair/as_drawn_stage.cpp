@@ -25,7 +25,7 @@ EditRecord* record_of(Report& report, std::size_t edit) {
 
 void not_applied(Report& report, std::size_t edit, const std::vector<std::string>& sources, const std::string& why) {
   if (EditRecord* r = record_of(report, edit)) {
-    r->fate = "not applied";
+    r->fate = EditFate::not_applied;
     r->note = why;
   }
   Finding& f = report.add(Code::input_edit_not_applied, "edit " + std::to_string(edit + 1) + ": " + why);

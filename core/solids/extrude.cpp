@@ -49,8 +49,8 @@ std::size_t WallSplits::EdgeHash::operator()(const std::pair<Point, Point>& e) c
 WallSplits::WallSplits(const CityModel& model) {
   for (const Building& b : model.buildings)
     for_each_edge(b.footprint, [&](const Point& p, const Point& q) {
-      tops_[undirected(p, q)].emplace_back(b.id, b.base + b.height);
-      tops_[{p, p}].emplace_back(b.id, b.base + b.height);
+      tops_[undirected(p, q)].emplace_back(b.id, b.top());
+      tops_[{p, p}].emplace_back(b.id, b.top());
     });
 }
 
@@ -60,7 +60,7 @@ std::vector<double> WallSplits::at(const Point& a, const Point& b, const Buildin
   std::vector<double> out;
   auto it = tops_.find(undirected(a, b));
   if (it == tops_.end()) return out;
-  const double z0 = building.base, z1 = building.base + building.height;
+  const double z0 = building.base, z1 = building.top();
   for (auto [id, top] : it->second)
     if (id != building.id && top > z0 && top < z1) out.push_back(top);
   std::sort(out.begin(), out.end());
@@ -75,7 +75,7 @@ Solid extrude(const Building& building, const WallSplits* splits, const Terrain*
   Solid s;
   s.building = building.id;
   s.name = "building_" + std::to_string(building.id);
-  const double z1 = building.base + building.height;
+  const double z1 = building.top();
   auto bottom_at = [&](const Point& p) { return ground ? ground->z_at(p) : building.base; };
   std::vector<const Ring*> rings{&building.footprint.outer_boundary()};
   for (const Ring& h : building.footprint.holes()) rings.push_back(&h);
@@ -172,7 +172,7 @@ Solid build_group(const CityModel& model, const std::vector<std::size_t>& member
   std::map<Edge, std::size_t> owner;  // directed footprint edge -> member
   for (std::size_t m = 0; m < members.size(); ++m)
     for_each_edge(model.buildings[members[m]].footprint, [&](const Point& p, const Point& q) { owner[{p, q}] = m; });
-  auto top_of = [&](std::size_t m) { return model.buildings[members[m]].base + model.buildings[members[m]].height; };
+  auto top_of = [&](std::size_t m) { return model.buildings[members[m]].top(); };
 
   std::vector<Edge> floor;
   std::map<double, std::vector<Edge>> roofs;  // roof level -> its boundary edges

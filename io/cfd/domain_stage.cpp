@@ -6,27 +6,19 @@
 #include <sstream>
 
 #include "core/geometry_stats.h"
+#include "core/number_text.h"
 #include "core/wind_rose.h"
 #include "repair/validate/mesh_features.h"
 
 namespace citymorph::cfd {
 namespace {
 
-std::string metres(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v << " m";
-  return os.str();
-}
-
 std::string times_h(double factor, double h) {
   std::ostringstream os;
   os.precision(6);
-  os << factor << " x H_max = " << metres(factor * h);
+  os << factor << " x H_max = " << metres_text(factor * h);
   return os.str();
 }
-
-double top_of(const Building& b) { return b.base + b.height; }
 
 }  // namespace
 
@@ -42,7 +34,7 @@ double frontal_area(const std::vector<Building>& buildings, const WindFrame& fra
       const double y = frame.to_wind(p).y();
       lo = std::min(lo, y), hi = std::max(hi, y);
     }
-    if (hi > lo) events.push_back({lo, {+1, top_of(b)}}), events.push_back({hi, {-1, top_of(b)}});
+    if (hi > lo) events.push_back({lo, {+1, b.top()}}), events.push_back({hi, {-1, b.top()}});
   }
   std::sort(events.begin(), events.end());
   std::multiset<double> open;
@@ -90,7 +82,7 @@ bool wants_rose(const Params& params) {
 double rose_extent(const CityModel& model, Domain& d, Rose& rose) {
   double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
   for (const Building& b : model.buildings) {
-    d.h_max = std::max(d.h_max, top_of(b));
+    d.h_max = std::max(d.h_max, b.top());
     for (const Point& p : b.footprint.outer_boundary()) {
       xmin = std::min(xmin, CGAL::to_double(p.x())), xmax = std::max(xmax, CGAL::to_double(p.x()));
       ymin = std::min(ymin, CGAL::to_double(p.y())), ymax = std::max(ymax, CGAL::to_double(p.y()));
@@ -143,9 +135,10 @@ Domain rose_domain(const CityModel& model, const Params& params) {
       if (sector_is_inlet(k, rose.sectors, direction)) r.inlets.push_back(k);
     rose.directions.push_back(r);
   }
-  d.rules = {{"inlet", "the farthest footprint corner, " + metres(farthest) + " from the centre, plus the larger of " +
-                           times_h(size[0], h) + " (inlet) and " + times_h(size[2], h) +
-                           " (outlet) (COST 732 / Franke et al. 2007): radius " + metres(rose.radius) +
+  d.rules = {{"inlet", "the farthest footprint corner, " + metres_text(farthest) +
+                           " from the centre, plus the larger of " + times_h(size[0], h) + " (inlet) and " +
+                           times_h(size[2], h) +
+                           " (outlet) (COST 732 / Franke et al. 2007): radius " + metres_text(rose.radius) +
                            ", so that in every direction the inlet is at least that far upwind"},
              {"sides", "the same radius: the domain is round"},
              {"outlet", "the same radius (City4CFD's round domain is the reference)"},
@@ -188,7 +181,7 @@ Domain size_domain(const CityModel& model, const Params& params, const ToLocal& 
   d.frame = WindFrame(params.wind_direction);
   double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
   for (const Building& b : model.buildings) {
-    d.h_max = std::max(d.h_max, top_of(b));
+    d.h_max = std::max(d.h_max, b.top());
     for (const Point& p : b.footprint.outer_boundary()) {
       const Point w = d.frame.to_wind(p);
       xmin = std::min(xmin, w.x()), xmax = std::max(xmax, w.x());
@@ -290,7 +283,7 @@ void DomainStage::run(CityModel& model, Report& report, StageRecord& record) {
     if (!feature->below) continue;
     Finding& w = report.add(Code::mesh_feature_below_cell,
                             std::to_string(feature->below) + " " + what + " than the wall cell " +
-                                metres(d.mesh.wall_cell) + " (the smallest " + metres(feature->size) +
+                                metres_text(d.mesh.wall_cell) + " (the smallest " + metres_text(feature->size) +
                                 "): the mesh does not resolve them; a larger --feature-size, --cluster-gap or "
                                 "--snap-tolerance (or --building-cell-size given first) removes them");
     w.location = feature->where;
@@ -301,7 +294,7 @@ void DomainStage::run(CityModel& model, Report& report, StageRecord& record) {
     std::ostringstream os;
     os << "the mesh of the flow domain is estimated at " << std::llround(d.mesh.estimated_cells) << " cells ("
        << d.mesh.cells[0] << " x " << d.mesh.cells[1] << " x " << d.mesh.cells[2] << " background cells of "
-       << metres(d.mesh.cell) << ", walls at " << metres(d.mesh.wall_cell) << "), more than --max-cells "
+       << metres_text(d.mesh.cell) << ", walls at " << metres_text(d.mesh.wall_cell) << "), more than --max-cells "
        << std::llround(params_.max_cells)
        << "; a larger --cell-size or --building-cell-size, a smaller --domain-size or --region-radius, or a larger "
           "--max-cells changes that";

@@ -130,7 +130,7 @@ void terrain_ground(FluidBuilder& b, const CityModel& model, const Terrain& t, c
   for (const Building& bu : model.buildings) {
     auto floors = t.floors.find(bu.id);
     if (floors == t.floors.end()) continue;
-    for (std::size_t k : floors->second) out.buildings_volume += prism(k, bu.base + bu.height);
+    for (std::size_t k : floors->second) out.buildings_volume += prism(k, bu.top());
   }
 }
 

@@ -26,8 +26,6 @@ std::pair<Point, Point> closest_points(const Segment& s, const Segment& t) {
   return best;
 }
 
-double top_of(const Building& b) { return b.base + b.height; }
-
 }  // namespace
 
 MeshFeatures mesh_features(const CityModel& model, double cell) {
@@ -78,7 +76,7 @@ MeshFeatures mesh_features(const CityModel& model, double cell) {
       }
     }
     if (best == 0)
-      note(f.smallest_step, std::abs(top_of(a) - top_of(b)), where);
+      note(f.smallest_step, std::abs(a.top() - b.top()), where);
     else if (std::isfinite(best))
       note(f.narrowest_gap, std::sqrt(best), where);
   }

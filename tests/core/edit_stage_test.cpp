@@ -56,7 +56,7 @@ TEST(EditStage, DeleteSuppressesTheSourceAndRestoreBringsItBackInReadingOrder) {
   const PartFate& gone = f.report.fate({"t:a", 0});
   EXPECT_EQ(gone.kind, FateKind::suppressed);
   EXPECT_EQ(gone.rule, "edit");
-  EXPECT_EQ(f.report.edits.at(0).fate, "applied");
+  EXPECT_EQ(f.report.edits.at(0).fate, EditFate::applied);
 
   Fixture g;
   g.run({on(EditOp::remove, "t:a"), on(EditOp::remove, "t:c"), on(EditOp::restore, "t:a")});
@@ -87,10 +87,10 @@ TEST(EditStage, AnEditOfASourceTheInputDoesNotHoldIsAFindingAndChangesNothing) {
   f.run({on(EditOp::remove, "t:gone"), on(EditOp::remove, "t:d")});
   EXPECT_EQ(f.model.buildings.size(), before.buildings.size());
   ASSERT_EQ(f.report.edits.size(), 2u);
-  EXPECT_EQ(f.report.edits[0].fate, "missing");
+  EXPECT_EQ(f.report.edits[0].fate, EditFate::missing);
   EXPECT_EQ(f.findings(Code::input_edit_source_missing), 1u);
   // t:d is in the input but was rejected when read: not applied, with the reason.
-  EXPECT_EQ(f.report.edits[1].fate, "not applied");
+  EXPECT_EQ(f.report.edits[1].fate, EditFate::not_applied);
   EXPECT_NE(f.report.edits[1].note.find("rejected"), std::string::npos);
   EXPECT_EQ(f.findings(Code::input_edit_not_applied), 1u);
 }
@@ -113,7 +113,7 @@ TEST(EditStage, VerticesAreMovedInsertedAndDeleted) {
   EXPECT_EQ(f.building("t:b")->footprint.outer_boundary()[1], Point(25, -3));
   EXPECT_EQ(f.building("t:c")->footprint.outer_boundary().size(), 3u);
   EXPECT_DOUBLE_EQ(footprint_area(f.building("t:c")->footprint), 50);
-  for (const EditRecord& r : f.report.edits) EXPECT_EQ(r.fate, "applied") << r.note;
+  for (const EditRecord& r : f.report.edits) EXPECT_EQ(r.fate, EditFate::applied) << r.note;
 }
 
 TEST(EditStage, AVertexEditThatBreaksTheRingOrNamesNoVertexIsNotApplied) {
@@ -128,10 +128,10 @@ TEST(EditStage, AVertexEditThatBreaksTheRingOrNamesNoVertexIsNotApplied) {
   Edit again = triangle;
   f.run({cross, none, triangle, again, again});  // a square keeps three vertices, then no fewer
   EXPECT_EQ(f.building("t:a")->footprint.outer_boundary()[1], Point(10, 0));
-  EXPECT_EQ(f.report.edits[0].fate, "not applied");
-  EXPECT_EQ(f.report.edits[1].fate, "not applied");
-  EXPECT_EQ(f.report.edits[2].fate, "applied");
-  EXPECT_EQ(f.report.edits[3].fate, "not applied");
+  EXPECT_EQ(f.report.edits[0].fate, EditFate::not_applied);
+  EXPECT_EQ(f.report.edits[1].fate, EditFate::not_applied);
+  EXPECT_EQ(f.report.edits[2].fate, EditFate::applied);
+  EXPECT_EQ(f.report.edits[3].fate, EditFate::not_applied);
   EXPECT_EQ(f.building("t:c")->footprint.outer_boundary().size(), 3u);
   EXPECT_EQ(f.findings(Code::input_edit_not_applied), 4u);
 }
@@ -161,7 +161,7 @@ TEST(EditStage, MergesAndPairsKeptApartAreHeldForAfterSimplifying) {
   EXPECT_EQ(f.held->merges[0].second, "t:b");
   ASSERT_EQ(f.held->apart.size(), 1u);
   EXPECT_EQ(f.held->apart[0].edit, 1u);
-  EXPECT_EQ(f.report.edits[2].fate, "missing");
+  EXPECT_EQ(f.report.edits[2].fate, EditFate::missing);
   EXPECT_EQ(f.model.buildings.size(), 3u);  // nothing changes before simplifying
   EXPECT_EQ(apart_pairs({Edit{EditOp::apart, {"t:b", "t:c"}}}).at(0).second, "t:c");
 }

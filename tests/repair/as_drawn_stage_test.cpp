@@ -36,7 +36,7 @@ TEST(AsDrawnStage, TheSimplifiedNeighboursGiveWayToABuildingKeptAsDrawn) {
   f.model.buildings.push_back(f.add("t:under", 26, 2, 28, 4, 9));   // wholly under it
   const Building kept = f.add("t:landmark", 25, 0, 40, 20, 30);
   f.held->kept.push_back({0, kept});
-  f.report.edits.push_back({1, "keep", {"t:landmark"}, "applied", ""});
+  f.report.edits.push_back({1, "keep", {"t:landmark"}, EditFate::applied, ""});
   f.run();
   ASSERT_EQ(f.model.buildings.size(), 2u);
   const Building& block = f.model.buildings[0];
@@ -54,7 +54,7 @@ TEST(AsDrawnStage, TwoTouchingBuildingsMergeIntoTheirUnionWithTheAreaWeightedHei
   f.model.buildings.push_back(f.add("t:a", 0, 0, 30, 10, 10));  // 300 m2
   f.model.buildings.push_back(f.add("t:b", 30, 0, 40, 10, 30));  // 100 m2, sharing the wall x = 30
   f.held->merges.push_back({0, "t:b", "t:a"});
-  f.report.edits.push_back({1, "merge", {"t:b", "t:a"}, "applied", ""});
+  f.report.edits.push_back({1, "merge", {"t:b", "t:a"}, EditFate::applied, ""});
   f.run();
   ASSERT_EQ(f.model.buildings.size(), 1u);
   const Building& one = f.model.buildings[0];
@@ -65,7 +65,7 @@ TEST(AsDrawnStage, TwoTouchingBuildingsMergeIntoTheirUnionWithTheAreaWeightedHei
   EXPECT_EQ(one.sources.size(), 2u);
   EXPECT_EQ(f.report.fate({"t:b", 0}).kind, FateKind::merged);
   EXPECT_EQ(f.report.fate({"t:b", 0}).building, 1);
-  EXPECT_EQ(f.report.edits[0].fate, "applied");
+  EXPECT_EQ(f.report.edits[0].fate, EditFate::applied);
 }
 
 TEST(AsDrawnStage, AMergeOfBuildingsThatDoNotTouchIsNotApplied) {
@@ -74,13 +74,13 @@ TEST(AsDrawnStage, AMergeOfBuildingsThatDoNotTouchIsNotApplied) {
   f.model.buildings.push_back(f.add("t:b", 12, 0, 20, 10, 10));
   f.held->merges.push_back({0, "t:a", "t:b"});
   f.held->merges.push_back({1, "t:a", "t:gone"});
-  f.report.edits.push_back({1, "merge", {"t:a", "t:b"}, "applied", ""});
-  f.report.edits.push_back({2, "merge", {"t:a", "t:gone"}, "applied", ""});
+  f.report.edits.push_back({1, "merge", {"t:a", "t:b"}, EditFate::applied, ""});
+  f.report.edits.push_back({2, "merge", {"t:a", "t:gone"}, EditFate::applied, ""});
   f.run();
   EXPECT_EQ(f.model.buildings.size(), 2u);
-  EXPECT_EQ(f.report.edits[0].fate, "not applied");
+  EXPECT_EQ(f.report.edits[0].fate, EditFate::not_applied);
   EXPECT_NE(f.report.edits[0].note.find("do not touch"), std::string::npos);
-  EXPECT_EQ(f.report.edits[1].fate, "not applied");
+  EXPECT_EQ(f.report.edits[1].fate, EditFate::not_applied);
   std::size_t findings = 0;
   for (const Finding& x : f.report.findings) findings += x.code == Code::input_edit_not_applied;
   EXPECT_EQ(findings, 2u);
@@ -94,12 +94,12 @@ TEST(AsDrawnStage, BuildingsKeptApartThatEndInOneBuildingAreReported) {
   f.model.buildings.push_back(f.add("t:c", 30, 0, 40, 10, 10));
   f.held->apart.push_back({0, "t:a", "t:b"});
   f.held->apart.push_back({1, "t:a", "t:c"});
-  f.report.edits.push_back({1, "apart", {"t:a", "t:b"}, "applied", ""});
-  f.report.edits.push_back({2, "apart", {"t:a", "t:c"}, "applied", ""});
+  f.report.edits.push_back({1, "apart", {"t:a", "t:b"}, EditFate::applied, ""});
+  f.report.edits.push_back({2, "apart", {"t:a", "t:c"}, EditFate::applied, ""});
   f.run();
-  EXPECT_EQ(f.report.edits[0].fate, "not applied");
+  EXPECT_EQ(f.report.edits[0].fate, EditFate::not_applied);
   EXPECT_NE(f.report.edits[0].note.find("building 1"), std::string::npos);
-  EXPECT_EQ(f.report.edits[1].fate, "applied");
+  EXPECT_EQ(f.report.edits[1].fate, EditFate::applied);
 }
 
 }  // namespace

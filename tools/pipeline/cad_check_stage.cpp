@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <regex>
 
+#include "core/stage_counts.h"
 #include "io/cad_reader.h"
 #include "io/cad_writers.h"
 #include "io/frame.h"
@@ -28,17 +29,7 @@ void CadCheckStage::run(CityModel&, Report& report, StageRecord& record) {
   // A file written here says in its header where its coordinates are: the report's frame (the first file's).
   if (report.frame.projected_crs.empty())
     if (auto frame = io::frame_from_notes(notes)) report.frame = *frame;
-  record.counts["solids"] = static_cast<double>(check.solids);
-  record.counts["volume_m3"] = check.volume;
-  record.counts["parts"] = static_cast<double>(check.parts);
-  if (check.parts > 0) {
-    record.counts["seconds_split"] = check.seconds_split;
-    // An upper bound of what the parts' processes held at once (each its own peak).
-    record.counts["parts_peak_mb"] = check.part_peak_mb * check.parts_at_once;
-  }
-  record.counts["seconds_read"] = check.seconds_read;
-  record.counts["seconds_solids"] = check.seconds_solids;
-  record.counts["seconds_contacts"] = check.seconds_contacts;
+  record_counts(record, check);
 }
 
 }  // namespace citymorph

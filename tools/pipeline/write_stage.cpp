@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/solids/extrude.h"
+#include "core/stage_counts.h"
 #include "core/solids/solids_stage.h"
 #include "io/cad_writers.h"
 #include "io/cfd/fluid.h"
@@ -144,8 +145,35 @@ bool wants_groups(const std::string& path, const Params& params) {
   return is_openfoam_case(path) || ext == ".stl" || ext == ".obj";
 }
 
+// What was written (bytes and solids, when written), and for a fluid volume its volumes and faces, and the edge
+// contacts opened for it.
+struct WriteStage::Counts {
+  bool written = false;
+  double bytes = 0;
+  std::size_t solids = 0;  // written only when there are solids
+  std::optional<double> contacts_opened;
+  struct Fluid {
+    double domain_volume, buildings_volume, fluid_volume, faces;
+  };
+  std::optional<Fluid> fluid;
+
+  template <typename F>
+  void each(F&& f) const {
+    f("written", written ? 1.0 : 0.0);
+    f("bytes", bytes);
+    if (solids) f("solids", static_cast<double>(solids));
+    if (contacts_opened) f("contacts_opened", *contacts_opened);
+    if (fluid) {
+      f("domain_volume", fluid->domain_volume);
+      f("buildings_volume", fluid->buildings_volume);
+      f("fluid_volume", fluid->fluid_volume);
+      f("fluid_faces", fluid->faces);
+    }
+  }
+};
+
 std::size_t WriteStage::write_fluid(const CityModel& given, const std::vector<SolidUnit>& given_plan, Report& report,
-                                    StageRecord& record) {
+                                    Counts& counts) {
   if (!given.domain) throw std::logic_error(path_ + ": no flow domain (the domain stage did not run)");
   // A group split per building (warning 405) would leave the air touching itself along an edge: open it first.
   const bool split = std::any_of(given_plan.begin(), given_plan.end(),
@@ -170,7 +198,7 @@ std::size_t WriteStage::write_fluid(const CityModel& given, const std::vector<So
       f.measured = c.width;
       f.file = path_;
     }
-    record.counts["contacts_opened"] = static_cast<double>(opened.contacts.size());
+    counts.contacts_opened = static_cast<double>(opened.contacts.size());
   }
   const CityModel& model = split ? opened.model : given;
   const std::vector<SolidUnit>& plan = split ? opened.plan : given_plan;
@@ -195,10 +223,8 @@ std::size_t WriteStage::write_fluid(const CityModel& given, const std::vector<So
   if (geo_script_)
     write_fluid_geo(path_, *model.domain, choice<BodyChoice>(params_, &Params::body) == BodyChoice::both, notes,
                     ground_boxes);
-  record.counts["domain_volume"] = fluid.domain_volume;
-  record.counts["buildings_volume"] = fluid.buildings_volume;
-  record.counts["fluid_volume"] = fluid.fluid_volume();
-  record.counts["fluid_faces"] = static_cast<double>(fluid.solid.faces.size());
+  counts.fluid = Counts::Fluid{fluid.domain_volume, fluid.buildings_volume, fluid.fluid_volume(),
+                               static_cast<double>(fluid.solid.faces.size())};
   return list.size();
 }
 
@@ -213,8 +239,9 @@ void WriteStage::run(CityModel& model, Report& report, StageRecord& record) {
   // The last guard: no number that is not finite reaches a file, and no file is left half written.
   if (const auto why = non_finite(model)) throw std::runtime_error(path_ + ": not written: " + *why + " is not a finite number");
   const bool with_geo = geo_script_ && wants_fluid(path_, params_);
+  Counts counts;
   try {
-    write(model, report, record);
+    write(model, report, counts);
   } catch (...) {
     remove_output(path_, with_geo);
     throw;
@@ -224,9 +251,10 @@ void WriteStage::run(CityModel& model, Report& report, StageRecord& record) {
       remove_output(path_, with_geo);
       throw std::runtime_error(path_ + ": removed: " + file.string() + " held a number that is not finite, " + *where);
     }
+  record_counts(record, counts);
 }
 
-void WriteStage::write(CityModel& model, Report& report, StageRecord& record) {
+void WriteStage::write(CityModel& model, Report& report, Counts& counts) {
   OutputRecord out{path_, false, 0, 0, ""};
   if (is_cityjson_output(path_) && (report.validation_errors.value_or(0) == 0 || force_)) {
     write_cityjson(model, path_, choice<SolidsChoice>(params_, &Params::solids) == SolidsChoice::group, &report);
@@ -252,7 +280,7 @@ void WriteStage::write(CityModel& model, Report& report, StageRecord& record) {
     if (is_openfoam_case(path_)) {
       write_openfoam_case(model, plan, params_, path_);
     } else if (wants_fluid(path_, params_)) {
-      out.solids = write_fluid(model, plan, report, record);
+      out.solids = write_fluid(model, plan, report, counts);
     } else
       write_cad(model, plan, path_, choice<StepSchema>(params_, &Params::step_schema),
                 choice<Walls>(params_, &Params::walls), ticker("solids"));
@@ -262,9 +290,9 @@ void WriteStage::write(CityModel& model, Report& report, StageRecord& record) {
     out.written = true;
     out.bytes = size_of(is_openfoam_case(path_) ? case_folder(path_) : path_);
   }
-  record.counts["written"] = out.written;
-  record.counts["bytes"] = static_cast<double>(out.bytes);
-  if (out.solids) record.counts["solids"] = static_cast<double>(out.solids);
+  counts.written = out.written;
+  counts.bytes = static_cast<double>(out.bytes);
+  counts.solids = out.solids;
   report.outputs.push_back(std::move(out));
 }
 

@@ -32,12 +32,13 @@ class WriteStage : public Stage {
   void run(CityModel& model, Report& report, StageRecord& record) override;
 
  private:
-  void write(CityModel& model, Report& report, StageRecord& record);
+  struct Counts;  // the stage's counts (write_stage.cpp)
+  void write(CityModel& model, Report& report, Counts& counts);
   // The fluid (and with --body both the buildings' solids) in the wind frame, and the gmsh script beside it; returns
   // how many solids were written. A group the plan splits (warning 405) has its edge contacts opened first (warning
   // 504), in a copy of the model: the fluid's buildings then differ from the model's by the corners lowered.
   std::size_t write_fluid(const CityModel& model, const std::vector<SolidUnit>& plan, Report& report,
-                          StageRecord& record);
+                          Counts& counts);
 
   std::string path_;
   Params params_;

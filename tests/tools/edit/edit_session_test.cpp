@@ -53,7 +53,7 @@ TEST(EditSession, ItsExportsEqualTheReplayOfItsEditsFileByteForByte) {
   EXPECT_EQ(report.source(ids[0]).parts[0].rule, "edit");
   EXPECT_EQ(report.source(ids[2]).parts[0].reason, "kept as drawn by manual edit 3");
   ASSERT_EQ(report.edits.size(), 5u);
-  for (const EditRecord& r : report.edits) EXPECT_EQ(r.fate, "applied") << r.op << ": " << r.note;
+  for (const EditRecord& r : report.edits) EXPECT_EQ(r.fate, EditFate::applied) << r.op << ": " << r.note;
 
   const fs::path replay = dir / "replay";
   fs::create_directories(replay / "sub");
@@ -87,7 +87,7 @@ TEST(EditSession, BuildingsKeptApartAreNotMerged) {
   session.add("{\"op\": \"apart\", \"sources\": [\"" + into + "\", \"" + merged + "\"]}");
   const Report apart = session.report();
   EXPECT_NE(apart.source(merged).parts[0].building, apart.source(into).parts[0].building);
-  EXPECT_EQ(apart.edits.at(0).fate, "applied");
+  EXPECT_EQ(apart.edits.at(0).fate, EditFate::applied);
   // Undone: merged again.
   session.undo();
   EXPECT_EQ(session.report().source(merged).parts[0].building, building);
@@ -181,8 +181,8 @@ TEST(EditSession, AnEditsFileOfOtherDataReportsWhatItCannotFindAndAppliesTheRest
   p.edits = (dir / "edits.json").string();
   const test::Converted r = test::convert({CITYMORPH_SAMPLE}, p);
   ASSERT_EQ(r.report.edits.size(), 2u);
-  EXPECT_EQ(r.report.edits[0].fate, "missing");
-  EXPECT_EQ(r.report.edits[1].fate, "applied");
+  EXPECT_EQ(r.report.edits[0].fate, EditFate::missing);
+  EXPECT_EQ(r.report.edits[1].fate, EditFate::applied);
   std::size_t missing = 0;
   for (const Finding& f : r.report.findings) missing += f.code == Code::input_edit_source_missing;
   EXPECT_EQ(missing, 1u);
