@@ -2,7 +2,6 @@
 
 #include "core/douglas_peucker.h"
 #include "core/geometry_stats.h"
-#include "core/open_air.h"
 #include "core/segment_geometry.h"
 #include "raster/arc_shape.h"
 
@@ -453,24 +452,19 @@ struct Conflict {
 // One function: the segment index, the arcs' buildings and the traced cracks are built once here and shared by the
 // three tests each candidate pair goes through (crossing, clearance, open ground across a third building's corner).
 std::vector<Conflict> conflicting_arcs(const std::vector<Arc>& arcs, const std::vector<Vertex>& vertices,
-                                       const cv::Mat& regions, const Grid& grid, double clearance) {
+                                       double clearance) {
   std::vector<Segment2> segs;
   std::vector<Conflict> bad(arcs.size());
-  // Two segments of arcs on open ground, of different buildings, with open air between them (core/open_air.h, asked
-  // of the traced raster: the way between their closest points has its midpoint on a ground pixel): closer than the
-  // clearance only where their cracks already were (around the corner of a third building between them), and no
-  // closer than that.
-  auto on_ground = [&](const Point& p) {
-    const int col = static_cast<int>(std::floor((p.x() - grid.x0) / grid.pixel));
-    const int row = static_cast<int>(std::floor((grid.y0 - p.y()) / grid.pixel));
-    return row < 0 || col < 0 || row >= regions.rows || col >= regions.cols || regions.at<int>(row, col) == 0;
-  };
-  auto across_ground = [&](const Segment2& s, const Segment2& t) {
-    const Arc &a = arcs[s.arc], &b = arcs[t.arc];
+  // Two arcs on open ground whose buildings differ and share no wall: closer than the clearance only where
+  // their cracks already were (around the corner of a third building between them), and no closer than that.
+  std::set<std::pair<int, int>> touching;
+  for (const Arc& a : arcs)
+    if (a.left > 0 && a.right > 0) touching.insert(std::minmax(a.left, a.right));
+  auto across_ground = [&](std::size_t i, std::size_t j) {
+    const Arc &a = arcs[i], &b = arcs[j];
     if ((a.left > 0) == (a.right > 0) || (b.left > 0) == (b.right > 0)) return false;
-    if (std::max(a.left, a.right) == std::max(b.left, b.right)) return false;
-    const auto [p, q] = closest_points(Segment(s.a, s.b), Segment(t.a, t.b));
-    return open_air_at_midpoint(Segment(p, q), [&](const Point& m) { return !on_ground(m); });
+    const int p = std::max(a.left, a.right), q = std::max(b.left, b.right);
+    return p != q && !touching.count(std::minmax(p, q));
   };
   // Distance between the traced cracks two simplified segments stand for.
   auto raw_distance = [&](const Segment2& s, const Segment2& t) {
@@ -540,7 +534,7 @@ std::vector<Conflict> conflicting_arcs(const std::vector<Arc>& arcs, const std::
           conflict = true;
         } else if (s.arc != t.arc && d2 < clearance * clearance) {
           const double raw = raw_distance(s, t);
-          conflict = raw >= clearance || (across_ground(s, t) && std::sqrt(d2) < raw - 1e-6);
+          conflict = raw >= clearance || (across_ground(s.arc, t.arc) && std::sqrt(d2) < raw - 1e-6);
         }
       }
     }
@@ -673,12 +667,11 @@ std::size_t lower_where_in_conflict(Network& net, std::size_t i, const std::vect
 // otherwise the part of the arc the conflict is in is lowered a level: the arc is cut where that part begins and
 // ends, so that one touch does not put a whole outline back on its cracks; an arc already raw gives up both ends.
 // At most 16 rounds.
-void settle_arcs(Network& net, ArcShaper& shaper, const cv::Mat& regions, const Grid& grid, double clearance,
-                 PolygonizeCounts& counts) {
+void settle_arcs(Network& net, ArcShaper& shaper, double clearance, PolygonizeCounts& counts) {
   for (int round = 0; round < 16; ++round) {
     ++counts.rounds;
     for (Arc& arc : net.arcs) shaper.shape(arc);
-    const std::vector<Conflict> bad = conflicting_arcs(net.arcs, net.vertices, regions, grid, clearance);
+    const std::vector<Conflict> bad = conflicting_arcs(net.arcs, net.vertices, clearance);
     bool any = false;
     for (std::size_t i = 0; i < bad.size(); ++i) {
       if (!bad[i].any) continue;
@@ -832,7 +825,7 @@ std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const G
   // more attempts confirm.
   std::vector<Footprint> out;
   for (int attempt = 0; attempt < 3; ++attempt) {
-    settle_arcs(net, shaper, regions, grid, options.clearance, counts);
+    settle_arcs(net, shaper, options.clearance, counts);
     const Sides sides = region_sides(net.arcs, n_regions);  // after settling, which cuts arcs
     out.assign(static_cast<std::size_t>(n_regions) + 1, Footprint());
     std::vector<bool> bad_region(static_cast<std::size_t>(n_regions) + 1, false);
