@@ -227,7 +227,9 @@ std::string bench_markdown(const Json& run) {
   std::ostringstream os;
   os << "# Benchmarks\n\nMeasured by one run of the benchmark, which wrote this page:\n\n"
      << "- date: " << run.value("date", "unknown") << "\n- machine: " << run.value("machine", "unknown")
-     << "\n- commit: " << run.value("commit", "unknown") << "\n- command: `" << run.value("command", "") << "`\n\n"
+     << "\n- commit: " << run.value("commit", "unknown") << "\n- command: `" << run.value("command", "") << "`\n";
+  if (run.contains("note")) os << "- note: " << run["note"].get<std::string>() << "\n";
+  os << "\n"
      << "Inputs, with each dataset's options: tools/check/datasets.cpp. Earlier figures are in git and in "
         "CHANGELOG.md.\n\n";
   if (has_rows(run, "rows")) paper_table(os, run["rows"]);

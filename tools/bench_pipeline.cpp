@@ -8,9 +8,10 @@
 // a wind rose's one round mesh against a box mesh per direction (--only rose); the map editor's edits (--only edit).
 //   usage: citymorph-bench [--data DIR] [--out DIR] [--only NAME|scaling|speed|case|fluid|heights|terrain|rose|edit]
 //          [--no-scaling]
-//          [--no-match] [--try LABEL=ARGS]... [--markdown FILE]
+//          [--no-match] [--try LABEL=ARGS]... [--markdown FILE] [--note TEXT]
 //   --markdown FILE writes the run's tables as Markdown (docs/benchmarks.md); citymorph-bench --markdown-from
-//   BENCH.json FILE writes them from an earlier run's JSON without running anything.
+//   BENCH.json FILE writes them from an earlier run's JSON without running anything. --note TEXT (the JSON's
+//   "note") says what the figures need said, such as other work that shared the machine; the page prints it.
 #include <ogrsf_frmts.h>
 
 #include <cmath>
@@ -587,6 +588,7 @@ int main(int argc, char** argv) {
   std::string only;
   bool scaling = true;
   fs::path markdown;
+  std::string note;
   if (argc == 4 && std::string(argv[1]) == "--markdown-from") {
     std::ifstream in(argv[2]);
     const Json run = Json::parse(in, nullptr, false);
@@ -600,6 +602,7 @@ int main(int argc, char** argv) {
     else if (a == "--markdown" && i + 1 < argc) markdown = argv[++i];
     else if (a == "--out" && i + 1 < argc) out = argv[++i];
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
+    else if (a == "--note" && i + 1 < argc) note = argv[++i];
     else if (a == "--no-scaling") scaling = false;
     else if (a == "--no-match") match_dp = false;
     else if (a == "--try" && i + 1 < argc && std::string(argv[i + 1]).find('=') != std::string::npos) {
@@ -614,6 +617,7 @@ int main(int argc, char** argv) {
                            "       [--no-match] (no DP tolerance bisection)\n"
                            "       [--try LABEL=ARGS]...  (rows run with these convert arguments after each dataset's own)\n"
                            "       [--markdown FILE]  (the tables as Markdown, e.g. docs/benchmarks.md)\n"
+                           "       [--note TEXT]  (printed under the page's header: what shared the machine, ...)\n"
                            "   or: citymorph-bench --markdown-from BENCH.json FILE\n");
       return 2;
     }
@@ -623,7 +627,8 @@ int main(int argc, char** argv) {
   timed_shell("git -C '" CITYMORPH_SOURCE_DIR "' describe --always --dirty", out / "commit.log");
   std::string commit = slurp(out / "commit.log");
   commit = commit.substr(0, commit.find('\n'));
-  const Json provenance = citymorph::bench_provenance(argc, argv, commit);
+  Json provenance = citymorph::bench_provenance(argc, argv, commit);
+  if (!note.empty()) provenance["note"] = note;
   GDALAllRegister();
   Json rows = Json::array(), matched = Json::array(), scale = Json::array(), cases = Json::array();
   if (only != "case" && only != "fluid" && only != "speed" && only != "heights" && only != "terrain" && only != "rose" &&
