@@ -14,10 +14,10 @@ namespace citymorph::cfd {
 namespace {
 
 std::string times_h(double factor, double h) {
-  std::ostringstream os;
-  os.precision(6);
-  os << factor << " x H_max = " << metres_text(factor * h);
-  return os.str();
+  std::string text = number_text(factor);
+  text += " x H_max = ";
+  text += metres_text(factor * h);
+  return text;
 }
 
 }  // namespace
