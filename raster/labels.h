@@ -58,7 +58,8 @@ std::size_t resolve_corner_contacts(cv::Mat& labels);
 // labels, also two pieces of one label): a pixel that dilations of two regions by half the gap both reach, from
 // opposite sides, takes the nearest label (the ground beyond the end of a thin building between two others is not
 // a slot); between two regions that share a wall elsewhere only a pixel with one of them on each side does (the
-// ground at the end of their wall is not a slot). Returns how many pixels were filled.
+// ground at the end of their wall is not a slot). A pixel filled is ground in the middle of a way between the two:
+// open air by the rule of core/open_air.h, read on the raster. Returns how many pixels were filled.
 std::size_t fill_narrow_slots(cv::Mat& labels, int max_gap_pixels);
 
 // 4-connected regions of equal non-zero label, numbered from 1 in scan order; `region_label[r]` is the label

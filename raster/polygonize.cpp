@@ -2,6 +2,7 @@
 
 #include "core/douglas_peucker.h"
 #include "core/geometry_stats.h"
+#include "core/open_air.h"
 #include "core/segment_geometry.h"
 #include "raster/arc_shape.h"
 
@@ -446,26 +447,86 @@ struct Conflict {
   std::vector<Span> spans;
 };
 
+// The traced label raster, asked which building holds a point: the one whose pixels cover every pixel within
+// `reach` of it, `reach` being the farthest simplification may move a wall from its cracks (the arc and jog
+// tolerances, the distance to a recovered source vertex, the shift of a regularised wall), so that the building's
+// footprint will hold the point too. Nearer a wall than that, or on the ground, no building holds it (0).
+class FirmHolder {
+ public:
+  FirmHolder(const cv::Mat& regions, const Grid& grid, const PolygonizeOptions& options)
+      : regions_(regions), grid_(grid) {
+    const double reach = std::max({0.0, options.arc_tolerance, options.jog_tolerance, options.recover_distance,
+                                   options.regularise_shift}) / grid.pixel;
+    const double most = regions.rows + regions.cols;  // no building is held that far around a point
+    if (reach > 0) reach_ = static_cast<int>(std::min(std::ceil(reach), most));
+  }
+
+  int region_holding(const Point& m) const {
+    const int col = static_cast<int>(std::floor((m.x() - grid_.x0) / grid_.pixel));
+    const int row = static_cast<int>(std::floor((grid_.y0 - m.y()) / grid_.pixel));
+    const int region = at(row, col);
+    for (int r = row - reach_; r <= row + reach_ && region; ++r)
+      for (int c = col - reach_; c <= col + reach_; ++c)
+        if (at(r, c) != region) return 0;
+    return region;
+  }
+
+ private:
+  int at(int row, int col) const {
+    return row < 0 || col < 0 || row >= regions_.rows || col >= regions_.cols ? 0 : regions_.at<int>(row, col);
+  }
+
+  const cv::Mat& regions_;
+  const Grid& grid_;
+  int reach_ = 0;  // pixels
+};
+
+// Whether two segments of arcs on open ground, of two buildings apart (they share no wall anywhere), have open air
+// between them (core/open_air.h): the way between their closest points has its midpoint on the ground side of both
+// segments and held by no third building (FirmHolder). Such segments come closer than the clearance only where their
+// cracks already were (around the corner of a third building between them), and no closer than that.
+class AcrossGround {
+ public:
+  AcrossGround(const std::vector<Arc>& arcs, const FirmHolder& holder) : arcs_(arcs), holder_(holder) {
+    for (const Arc& a : arcs)
+      if (a.left > 0 && a.right > 0) touching_.insert(std::minmax(a.left, a.right));
+  }
+
+  bool operator()(const Segment2& s, const Segment2& t) const {
+    const Arc &a = arcs_[s.arc], &b = arcs_[t.arc];
+    if ((a.left > 0) == (a.right > 0) || (b.left > 0) == (b.right > 0)) return false;
+    const int p = std::max(a.left, a.right), q = std::max(b.left, b.right);
+    if (p == q || touching_.count(std::minmax(p, q))) return false;
+    const auto [from, to] = closest_points(Segment(s.a, s.b), Segment(t.a, t.b));
+    return open_air(
+        Segment(from, to), [&](const Point& m) { return on_building_side(s, m) || on_building_side(t, m); },
+        [&](const Point& m) {
+          const int k = holder_.region_holding(m);
+          return k != 0 && k != p && k != q;
+        });
+  }
+
+ private:
+  // Whether m lies on the building's side of segment g (arcs are traced with their building on the left or right).
+  bool on_building_side(const Segment2& g, const Point& m) const {
+    return CGAL::orientation(g.a, g.b, m) == (arcs_[g.arc].left > 0 ? CGAL::LEFT_TURN : CGAL::RIGHT_TURN);
+  }
+
+  const std::vector<Arc>& arcs_;
+  const FirmHolder& holder_;
+  std::set<std::pair<int, int>> touching_;
+};
+
 // Arcs that cross, touch or overlap another arc (or themselves) anywhere but at a shared vertex, or whose
 // segments came closer than `clearance` to another arc's where the cracks they stand for were not that close, or
 // (two buildings facing each other across open ground) closer than those cracks were.
 // One function: the segment index, the arcs' buildings and the traced cracks are built once here and shared by the
 // three tests each candidate pair goes through (crossing, clearance, open ground across a third building's corner).
 std::vector<Conflict> conflicting_arcs(const std::vector<Arc>& arcs, const std::vector<Vertex>& vertices,
-                                       double clearance) {
+                                       const FirmHolder& holder, double clearance) {
   std::vector<Segment2> segs;
   std::vector<Conflict> bad(arcs.size());
-  // Two arcs on open ground whose buildings differ and share no wall: closer than the clearance only where
-  // their cracks already were (around the corner of a third building between them), and no closer than that.
-  std::set<std::pair<int, int>> touching;
-  for (const Arc& a : arcs)
-    if (a.left > 0 && a.right > 0) touching.insert(std::minmax(a.left, a.right));
-  auto across_ground = [&](std::size_t i, std::size_t j) {
-    const Arc &a = arcs[i], &b = arcs[j];
-    if ((a.left > 0) == (a.right > 0) || (b.left > 0) == (b.right > 0)) return false;
-    const int p = std::max(a.left, a.right), q = std::max(b.left, b.right);
-    return p != q && !touching.count(std::minmax(p, q));
-  };
+  const AcrossGround across_ground(arcs, holder);
   // Distance between the traced cracks two simplified segments stand for.
   auto raw_distance = [&](const Segment2& s, const Segment2& t) {
     double best = std::numeric_limits<double>::infinity();
@@ -534,7 +595,7 @@ std::vector<Conflict> conflicting_arcs(const std::vector<Arc>& arcs, const std::
           conflict = true;
         } else if (s.arc != t.arc && d2 < clearance * clearance) {
           const double raw = raw_distance(s, t);
-          conflict = raw >= clearance || (across_ground(s.arc, t.arc) && std::sqrt(d2) < raw - 1e-6);
+          conflict = raw >= clearance || (across_ground(s, t) && std::sqrt(d2) < raw - 1e-6);
         }
       }
     }
@@ -667,11 +728,12 @@ std::size_t lower_where_in_conflict(Network& net, std::size_t i, const std::vect
 // otherwise the part of the arc the conflict is in is lowered a level: the arc is cut where that part begins and
 // ends, so that one touch does not put a whole outline back on its cracks; an arc already raw gives up both ends.
 // At most 16 rounds.
-void settle_arcs(Network& net, ArcShaper& shaper, double clearance, PolygonizeCounts& counts) {
+void settle_arcs(Network& net, ArcShaper& shaper, const FirmHolder& holder, double clearance,
+                 PolygonizeCounts& counts) {
   for (int round = 0; round < 16; ++round) {
     ++counts.rounds;
     for (Arc& arc : net.arcs) shaper.shape(arc);
-    const std::vector<Conflict> bad = conflicting_arcs(net.arcs, net.vertices, clearance);
+    const std::vector<Conflict> bad = conflicting_arcs(net.arcs, net.vertices, holder, clearance);
     bool any = false;
     for (std::size_t i = 0; i < bad.size(); ++i) {
       if (!bad[i].any) continue;
@@ -823,9 +885,10 @@ std::vector<Footprint> polygonize(const cv::Mat& regions, int n_regions, const G
 
   // Regions whose rings are not simple, or not where they belong, after simplification get raw arcs; up to two
   // more attempts confirm.
+  const FirmHolder holder(regions, grid, options);
   std::vector<Footprint> out;
   for (int attempt = 0; attempt < 3; ++attempt) {
-    settle_arcs(net, shaper, options.clearance, counts);
+    settle_arcs(net, shaper, holder, options.clearance, counts);
     const Sides sides = region_sides(net.arcs, n_regions);  // after settling, which cuts arcs
     out.assign(static_cast<std::size_t>(n_regions) + 1, Footprint());
     std::vector<bool> bad_region(static_cast<std::size_t>(n_regions) + 1, false);

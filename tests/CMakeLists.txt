@@ -66,7 +66,7 @@ citymorph_test(test_core core/params_test.cpp core/suppress_stage_test.cpp core/
                core/douglas_peucker_test.cpp core/box_pairs_test.cpp core/pipeline_test.cpp
                core/progress_test.cpp core/parallel_test.cpp core/geometry_stats_test.cpp core/finding_codes_test.cpp
                core/roof_estimate_test.cpp core/fault_injection_test.cpp core/terrain_test.cpp core/wind_rose_test.cpp
-               core/edits_test.cpp core/edit_stage_test.cpp core/number_text_test.cpp)
+               core/edits_test.cpp core/edit_stage_test.cpp core/number_text_test.cpp core/open_air_test.cpp)
 citymorph_test(test_solids core/solids/extrude_test.cpp core/solids/solids_stage_test.cpp core/solids/loops_test.cpp
                core/solids/triangulate_test.cpp)
 citymorph_test(test_io io/frame_test.cpp io/ogr_reader_test.cpp io/ogr_reader_bad_input_test.cpp

@@ -10,23 +10,6 @@
 #include "repair/validate/open_air.h"
 
 namespace citymorph::validate {
-namespace {
-
-// The closest points of two segments that do not cross (an end point of one and its nearest point on the other).
-std::pair<Point, Point> closest_points(const Segment& s, const Segment& t) {
-  std::pair<Point, Point> best{s.source(), nearest_on(t, s.source())};
-  double best2 = CGAL::to_double(CGAL::squared_distance(best.first, best.second));
-  auto consider = [&](const Point& p, const Point& q) {
-    const double d2 = CGAL::to_double(CGAL::squared_distance(p, q));
-    if (d2 < best2) best2 = d2, best = {p, q};
-  };
-  consider(s.target(), nearest_on(t, s.target()));
-  consider(nearest_on(s, t.source()), t.source());
-  consider(nearest_on(s, t.target()), t.target());
-  return best;
-}
-
-}  // namespace
 
 MeshFeatures mesh_features(const CityModel& model, double cell) {
   MeshFeatures f;

@@ -1,6 +1,7 @@
 #include "repair/validate/open_air.h"
 
 #include "core/geometry_stats.h"
+#include "core/open_air.h"
 #include "repair/validate/partition.h"
 
 namespace citymorph::validate {
@@ -21,13 +22,17 @@ bool holds(const Footprint& f, const Point& p) {
 
 bool open_air(const std::vector<Building>& buildings, const std::vector<std::vector<std::size_t>>& neighbours,
               std::size_t i, std::size_t j, const Segment& way) {
-  const Point middle = CGAL::midpoint(way.source(), way.target());
-  for (std::size_t side : {i, j})
-    if (footprint_side(buildings[side].footprint, middle) == CGAL::ON_BOUNDED_SIDE) return false;
-  for (std::size_t side : {i, j})
-    for (std::size_t k : neighbours[side])
-      if (k != i && k != j && holds(buildings[k].footprint, middle)) return false;
-  return true;
+  auto inside_either = [&](const Point& middle) {
+    return footprint_side(buildings[i].footprint, middle) == CGAL::ON_BOUNDED_SIDE ||
+           footprint_side(buildings[j].footprint, middle) == CGAL::ON_BOUNDED_SIDE;
+  };
+  auto held_by_another = [&](const Point& middle) {
+    for (std::size_t side : {i, j})
+      for (std::size_t k : neighbours[side])
+        if (k != i && k != j && holds(buildings[k].footprint, middle)) return true;
+    return false;
+  };
+  return citymorph::open_air(way, inside_either, held_by_another);
 }
 
 }  // namespace citymorph::validate

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <random>
 
 #include "core/geometry_stats.h"
@@ -167,6 +168,40 @@ TEST(Polygonize, AConflictSimplifiesLessOnlyWhereItIs) {
     long_walls += std::sqrt(CGAL::to_double(e->squared_length())) > 30;
   EXPECT_EQ(long_walls, 3u) << f[1];  // the fourth is the wall the wedge cuts in two
   EXPECT_LE(outer.size(), 10u) << f[1];
+}
+
+// Building 1's pixels end 2 m from building 2's straight west wall, but its source has its two east corners 0.8 m
+// further east, where simplification would recover them; 3 m of clearance. The two face each other across open
+// ground (core/open_air.h), so the east wall may not come closer to building 2 than the traced 2 m: those corners
+// are not recovered. Joined by a wall at the top, they touch and are no longer apart: the corners are recovered and
+// the gap is 1.2 m, which shows the rule is what holds the wall back.
+TEST(Polygonize, BuildingsFacingAcrossOpenGroundComeNoCloserThanTraced) {
+  auto image = [](bool joined) {
+    cv::Mat m = cv::Mat::zeros(26, 40, CV_32S);
+    for (int r = 0; r < 26; ++r)
+      for (int c = 0; c < 40; ++c) {
+        if (r >= 3 && r < 23 && c < 20) m.at<int>(r, c) = 1;
+        else if (c >= 22 || (joined && r < 3 && c >= 10)) m.at<int>(r, c) = 2;
+      }
+    return m;
+  };
+  const std::vector<Point> sources = {{100, 197}, {120.8, 197}, {120.8, 177}, {100, 177}};
+  PolygonizeOptions o;
+  o.recover_distance = 1, o.clearance = 3;
+  for (bool joined : {false, true}) {
+    SCOPED_TRACE(joined ? "joined" : "apart");
+    const cv::Mat m = image(joined);
+    PolygonizeCounts counts;
+    const auto f = polygonize(m, 2, grid_of(m), sources, o, counts);
+    // Building 2's west wall stays straight at x = 122; building 1 reaches as far east as its east wall.
+    double east = 0;
+    for (const Point& p : f[1].outer_boundary()) east = std::max(east, CGAL::to_double(p.x()));
+    const double gap = 122 - east;
+    std::printf("%s: %.3f m between them, %zu arcs lowered, %zu recovered\n", joined ? "joined" : "apart", gap,
+                counts.arcs_lowered, counts.recovered);
+    if (joined) EXPECT_NEAR(gap, 1.2, 1e-9);
+    else EXPECT_GE(gap, 2.0 - 1e-6);
+  }
 }
 
 }  // namespace
