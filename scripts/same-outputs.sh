@@ -80,7 +80,9 @@ accounting() {
 }
 
 # Converts a case with both builds, each into its own folder: NAME, the outputs (names of -o files), the arguments.
-convert_both() {
+# Runs `citymorph COMMAND ARGS...` with each build, into the case's folder of each side: the outputs named (a list
+# of file names, may be empty) are written there, with the report and what the command printed.
+run_both() {
   local name="$1" outputs="$2" side bin dir out
   shift 2
   for side in old new; do
@@ -89,7 +91,7 @@ convert_both() {
     bin="$old"; [ "$side" = new ] && bin="$new"
     local flags=()
     for out in $outputs; do flags+=(-o "$dir/$out"); done
-    "$bin" convert "$@" "${flags[@]}" --force --report "$dir/report.json" >"$dir/stdout" 2>&1 ||
+    "$bin" "$@" "${flags[@]}" --report "$dir/report.json" >"$dir/stdout" 2>&1 ||
       echo "$name ($side): exit $?" >>"$dir/stdout"
   done
 }
@@ -122,28 +124,18 @@ status=0
 for c in "${cases[@]}"; do
   name="${c%%|*}"
   # shellcheck disable=SC2086
-  convert_both "$name" "city.step city.igs city.stl city.obj city.geojson" ${c#*|}
+  run_both "$name" "city.step city.igs city.stl city.obj city.geojson" convert ${c#*|} --force
   compare_both "$name"
 done
 # The CFD side on nyc-osm: the fluid volume (STEP, IGES and its gmsh script) and the OpenFOAM case, every file.
-convert_both nyc-cfd "fluid.step fluid.igs case.foam" "$nyc" --height-field height_m --body fluid
+run_both nyc-cfd "fluid.step fluid.igs case.foam" convert "$nyc" --height-field height_m --body fluid --force
 compare_both nyc-cfd
 
 # The checks of files read back, by both builds: the STEP written above (OpenCASCADE: the solids and their
 # partition) and a CityJSON file's solids.
-validate_both() {
-  local name="$1" file="$2" side bin dir
-  for side in old new; do
-    dir="$work/$side/$name"
-    mkdir -p "$dir"
-    bin="$old"; [ "$side" = new ] && bin="$new"
-    "$bin" validate "$file" --report "$dir/report.json" >"$dir/stdout" 2>&1 ||
-      echo "$name ($side): exit $?" >>"$dir/stdout"
-  done
-}
-validate_both nyc-validate-step "$work/new/nyc/city.step"
+run_both nyc-validate-step "" validate "$work/new/nyc/city.step"
 compare_both nyc-validate-step
-validate_both validate-cityjson "$data/cityjson/zurich_subset_lod2.json"
+run_both validate-cityjson "" validate "$data/cityjson/zurich_subset_lod2.json"
 compare_both validate-cityjson
 if [ "$status" = 0 ]; then
   rm -rf "$work/old" "$work/new" "$work"/*.report.diff  # all the same: nothing to look at
