@@ -96,7 +96,7 @@ citymorph_test(test_tools tools/citymorph_test.cpp tools/cli/command_line_test.c
                tools/docs_test.cpp tools/golden_test.cpp tools/pipeline/convert_pipeline_test.cpp
                tools/pipeline/convert_pipeline_fallback_test.cpp tools/pipeline/convert_pipeline_extremes_test.cpp
                tools/pipeline/command_run_test.cpp tools/pipeline/cad_check_stage_test.cpp
-               tools/pipeline/write_stage_test.cpp tools/check/program_run_test.cpp
+               tools/pipeline/write_stage_test.cpp tools/pipeline/non_finite_text_test.cpp tools/check/program_run_test.cpp
                tools/citymorph_heights_test.cpp tools/edit/edit_session_test.cpp tools/edit/edit_server_test.cpp)
 target_link_libraries(test_tools PRIVATE citymorph_edit)
 citymorph_test(test_support support/test_support_test.cpp)

@@ -3,6 +3,7 @@ add_library(citymorph_pipeline
   cad_check_stage.cpp
   command_run.cpp
   convert_pipeline.cpp
+  non_finite_text.cpp
   write_stage.cpp
 )
 target_link_libraries(citymorph_pipeline PUBLIC citymorph_cfd citymorph_io citymorph_raster citymorph_repair citymorph_solids

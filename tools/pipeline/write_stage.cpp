@@ -1,11 +1,8 @@
 #include "tools/pipeline/write_stage.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <sstream>
 
@@ -20,6 +17,7 @@
 #include "io/cityjson_writer.h"
 #include "io/footprint_writer.h"
 #include "io/frame.h"
+#include "tools/pipeline/non_finite_text.h"
 
 namespace citymorph {
 
@@ -74,25 +72,6 @@ std::optional<std::string> non_finite(const CityModel& model) {
                    std::to_string(CGAL::to_double(p.y())) + ")";
     });
     if (vertex) return os.str() + *vertex;
-  }
-  return std::nullopt;
-}
-
-// Where a text file spells a number `inf`, `infinity` or `nan` (a whole word, any case, signed or not), as
-// "line N: TEXT"; nullopt when nowhere.
-std::optional<std::string> non_finite_word(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::string line;
-  for (std::size_t n = 1; std::getline(in, line); ++n) {
-    std::string low = line;
-    std::transform(low.begin(), low.end(), low.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    for (const char* word : {"infinity", "inf", "nan"})
-      for (std::size_t at = low.find(word); at != std::string::npos; at = low.find(word, at + 1)) {
-        const std::size_t end = at + std::strlen(word);
-        auto is_word = [&](std::size_t i) { return std::isalnum(static_cast<unsigned char>(low[i])) || low[i] == '_'; };
-        if ((at == 0 || !is_word(at - 1)) && (end == low.size() || !is_word(end)))
-          return "line " + std::to_string(n) + ": " + line.substr(0, 120);
-      }
   }
   return std::nullopt;
 }
