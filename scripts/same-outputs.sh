@@ -79,7 +79,6 @@ accounting() {
                                 counts: ((.counts // {}) | steady), parts: [(.parts // [])[] | steady]}]}' "$1"
 }
 
-# Converts a case with both builds, each into its own folder: NAME, the outputs (names of -o files), the arguments.
 # Runs `citymorph COMMAND ARGS...` with each build, into the case's folder of each side: the outputs named (a list
 # of file names, may be empty) are written there, with the report and what the command printed.
 run_both() {
