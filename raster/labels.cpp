@@ -264,7 +264,7 @@ namespace {
 
 // True when the pixel has region a on one side and region b on the opposite side (across or diagonally).
 bool between(const cv::Mat& regions, int r, int c, int a, int b) {
-  auto at = [&](int y, int x) { return y < 0 || x < 0 || y >= regions.rows || x >= regions.cols ? 0 : regions.at<int>(y, x); };
+  auto at = [&](int y, int x) { return label_at(regions, y, x); };
   auto pair = [&](int p, int q) { return (p == a && q == b) || (p == b && q == a); };
   return pair(at(r, c - 1), at(r, c + 1)) || pair(at(r - 1, c), at(r + 1, c)) ||
          pair(at(r - 1, c - 1), at(r + 1, c + 1)) || pair(at(r - 1, c + 1), at(r + 1, c - 1));

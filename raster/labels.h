@@ -10,6 +10,11 @@
 
 namespace citymorph::raster {
 
+// The label of pixel (row, col) of `labels` (CV_32S), 0 (open ground) outside the raster.
+inline int label_at(const cv::Mat& labels, int row, int col) {
+  return row < 0 || col < 0 || row >= labels.rows || col >= labels.cols ? 0 : labels.at<int>(row, col);
+}
+
 // An elliptic structuring element whose diameter in pixels is the odd number nearest below diameter / pixel
 // (at least 1): closing with it fills gaps narrower than `diameter`, opening removes parts narrower than it.
 cv::Mat disc(double diameter, double pixel);

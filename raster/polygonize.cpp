@@ -5,6 +5,7 @@
 #include "core/open_air.h"
 #include "core/segment_geometry.h"
 #include "raster/arc_shape.h"
+#include "raster/labels.h"
 
 #include <CGAL/box_intersection_d.h>
 
@@ -35,7 +36,7 @@ class Cracks {
         south_seen_(static_cast<std::size_t>(rows_) * (cols_ + 1), 0) {}
 
   int pixel(int r, int c) const {
-    return r < 0 || c < 0 || r >= rows_ || c >= cols_ ? 0 : regions_.at<int>(r, c);
+    return label_at(regions_, r, c);
   }
   bool exists(int r, int c, int d) const {
     switch (d) {
@@ -464,17 +465,14 @@ class FirmHolder {
   int region_holding(const Point& m) const {
     const int col = static_cast<int>(std::floor((m.x() - grid_.x0) / grid_.pixel));
     const int row = static_cast<int>(std::floor((grid_.y0 - m.y()) / grid_.pixel));
-    const int region = at(row, col);
+    const int region = label_at(regions_, row, col);
     for (int r = row - reach_; r <= row + reach_ && region; ++r)
       for (int c = col - reach_; c <= col + reach_; ++c)
-        if (at(r, c) != region) return 0;
+        if (label_at(regions_, r, c) != region) return 0;
     return region;
   }
 
  private:
-  int at(int row, int col) const {
-    return row < 0 || col < 0 || row >= regions_.rows || col >= regions_.cols ? 0 : regions_.at<int>(row, col);
-  }
 
   const cv::Mat& regions_;
   const Grid& grid_;
